@@ -1,0 +1,2 @@
+pub mod gear;
+pub mod mesh_stiffness;

@@ -1,0 +1,513 @@
+//! Time-varying mesh stiffness by the potential energy method (Yang & Lin 1987, Tian 2004), with the
+//! root segment below the base circle and the fillet-foundation compliance of Sainsot et al. (2004),
+//! tabulated once per gear pair; and the ISO 6336-1 single stiffness as an independent reference.
+
+use crate::gear::{GearGeometry, GearMaterial, GearPair};
+
+/// Shear correction factor of a rectangular section in the shear energy (Tian 2004).
+const SHEAR_CORRECTION: f64 = 1.2;
+
+/// Simpson intervals per tooth segment: the integrands are smooth, so 256 intervals resolve the
+/// compliances to far better than 1e-6.
+const SIMPSON_INTERVALS: usize = 256;
+
+/// Points of the single-pair stiffness table along the contact path.
+const PATH_TABLE_POINTS: usize = 513;
+
+/// The compliances of one tooth loaded at one point of its flank, each in m/N per unit face width
+/// already divided out (that is, for the gear's face width).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToothCompliance {
+    /// 1/kb, bending of the tooth as a variable-section cantilever \[m/N\].
+    pub bending_m_per_n: f64,
+    /// 1/ks, shear \[m/N\].
+    pub shear_m_per_n: f64,
+    /// 1/ka, axial compression \[m/N\].
+    pub axial_m_per_n: f64,
+    /// 1/kf, deflection of the fillet and gear body (Sainsot et al. 2004) \[m/N\].
+    pub fillet_foundation_m_per_n: f64,
+}
+
+impl ToothCompliance {
+    /// The sum of the four compliances \[m/N\].
+    pub fn total_m_per_n(&self) -> f64 {
+        self.bending_m_per_n + self.shear_m_per_n + self.axial_m_per_n + self.fillet_foundation_m_per_n
+    }
+}
+
+/// Where on a tooth the contact force acts and at what angle, in the tooth's own frame: x along the
+/// tooth centre line from the gear centre, h across it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToothLoadPoint {
+    /// Position of the contact point along the centre line \[m\].
+    pub x_m: f64,
+    /// Half-thickness offset of the contact point from the centre line \[m\].
+    pub h_m: f64,
+    /// Load angle β between the force and the normal to the centre line \[rad\].
+    pub load_angle_rad: f64,
+}
+
+impl ToothLoadPoint {
+    /// The load point at contact radius `radius_m` on the involute of `gear`:
+    /// β = α_R − ψ(R), with α_R = arccos(rb/R).
+    pub fn on_involute(gear: &GearGeometry, radius_m: f64) -> Self {
+        let psi = gear.half_tooth_angle_rad(radius_m);
+        let alpha = (gear.base_radius_m() / radius_m).acos();
+        Self {
+            x_m: radius_m * psi.cos(),
+            h_m: radius_m * psi.sin(),
+            load_angle_rad: alpha - psi,
+        }
+    }
+}
+
+/// Hertzian contact compliance of a pair, 1/kh = 4(1 − ν²)/(π·E·b) (Yang & Sun 1985), \[m/N\].
+pub fn hertz_compliance_m_per_n(material: &GearMaterial, face_width_m: f64) -> f64 {
+    4.0 * (1.0 - material.poisson_ratio.powi(2))
+        / (std::f64::consts::PI * material.youngs_modulus_pa * face_width_m)
+}
+
+/// The bending, shear and axial energy integrands of the cantilever tooth for a unit force,
+/// per unit length dx at a section of half-thickness `h_m` and position `x_m`.
+fn beam_energy_densities(
+    material: &GearMaterial,
+    width_m: f64,
+    load: &ToothLoadPoint,
+    x_m: f64,
+    h_m: f64,
+) -> [f64; 3] {
+    let (sb, cb) = load.load_angle_rad.sin_cos();
+    let e = material.youngs_modulus_pa;
+    let area = 2.0 * h_m * width_m;
+    let second_moment = 2.0 * h_m.powi(3) * width_m / 3.0;
+    let moment = cb * (load.x_m - x_m) - sb * load.h_m;
+    [
+        moment * moment / (e * second_moment),
+        SHEAR_CORRECTION * cb * cb / (material.shear_modulus_pa() * area),
+        sb * sb / (e * area),
+    ]
+}
+
+fn simpson<const N: usize>(a: f64, b: f64, f: impl Fn(f64) -> [f64; N]) -> [f64; N] {
+    let n = SIMPSON_INTERVALS;
+    let step = (b - a) / n as f64;
+    let mut sum = [0.0; N];
+    for i in 0..=n {
+        let weight = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let v = f(a + step * i as f64);
+        for (s, vi) in sum.iter_mut().zip(v) {
+            *s += weight * vi;
+        }
+    }
+    sum.map(|s| s * step / 3.0)
+}
+
+/// Sainsot, Velex & Duverger (2004), Table 1: coefficients A..F of L*, M*, P*, Q* in
+/// X*(hfi, θf) = A/θf² + B·hfi² + C·hfi/θf + D/θf + E·hfi + F.
+const SAINSOT_COEFFICIENTS: [[f64; 6]; 4] = [
+    [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
+    [60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086],
+    [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236],
+    [-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904],
+];
+
+/// The compliance model of one gear's teeth: the tooth is a cantilever on the root circle,
+/// involute above the base circle and, where the root circle lies inside the base circle, a
+/// straight segment of the base-circle thickness below it (the usual simplification of the
+/// trochoidal fillet, Chen & Shao 2011).
+#[derive(Debug, Clone)]
+pub struct ToothModel {
+    gear: GearGeometry,
+    material: GearMaterial,
+}
+
+impl ToothModel {
+    /// The tooth model of `gear` in `material`.
+    pub fn new(gear: GearGeometry, material: GearMaterial) -> Self {
+        Self { gear, material }
+    }
+
+    /// Half angle θf of the tooth at the root circle \[rad\].
+    pub fn root_half_angle_rad(&self) -> f64 {
+        let g = &self.gear;
+        if g.has_root_segment() {
+            let hb = g.base_radius_m() * g.base_half_tooth_angle_rad().sin();
+            (hb / g.root_radius_m()).asin()
+        } else {
+            g.half_tooth_angle_rad(g.root_radius_m())
+        }
+    }
+
+    /// The compliances of the tooth loaded at contact radius `radius_m`.
+    pub fn compliance_at(&self, radius_m: f64) -> ToothCompliance {
+        let g = &self.gear;
+        let load = ToothLoadPoint::on_involute(g, radius_m);
+        let (rb, rf, b) = (g.base_radius_m(), g.root_radius_m(), g.face_width_m);
+        let psi_b = g.base_half_tooth_angle_rad();
+
+        // Involute part, parametrised by the roll length t = sqrt(R² − rb²), in which x(t) and
+        // h(t) are smooth down to the base circle.
+        let involute_start_m = rf.max(rb);
+        let t0 = (involute_start_m.powi(2) - rb * rb).max(0.0).sqrt();
+        let tc = (radius_m * radius_m - rb * rb).max(0.0).sqrt();
+        let involute = simpson(t0, tc, |t| {
+            let r = rb.hypot(t);
+            let psi = psi_b - (t / rb - (t / rb).atan());
+            let (sp, cp) = psi.sin_cos();
+            let dx_dt = t / r * cp + sp * t * t / (rb * r);
+            beam_energy_densities(&self.material, b, &load, r * cp, r * sp).map(|d| d * dx_dt)
+        });
+
+        let root = if g.has_root_segment() {
+            let hb = rb * psi_b.sin();
+            let x_root = (rf * rf - hb * hb).sqrt();
+            let x_base = rb * psi_b.cos();
+            simpson(x_root, x_base, |x| {
+                beam_energy_densities(&self.material, b, &load, x, hb)
+            })
+        } else {
+            [0.0; 3]
+        };
+
+        ToothCompliance {
+            bending_m_per_n: involute[0] + root[0],
+            shear_m_per_n: involute[1] + root[1],
+            axial_m_per_n: involute[2] + root[2],
+            fillet_foundation_m_per_n: self.fillet_foundation_compliance(&load),
+        }
+    }
+
+    /// Sainsot et al. (2004), Eq. (5): 1/kf = cos²β/(E·b)·[L*(uf/Sf)² + M*(uf/Sf) + P*(1 + Q*·tan²β)],
+    /// with uf the distance from the root circle to where the force line crosses the centre line,
+    /// Sf = 2·rf·θf the root thickness and hfi = rf/r_bore.
+    fn fillet_foundation_compliance(&self, load: &ToothLoadPoint) -> f64 {
+        let g = &self.gear;
+        let rf = g.root_radius_m();
+        let theta_f = self.root_half_angle_rad();
+        let hfi = rf / g.bore_radius_m;
+        let [l, m, p, q] = SAINSOT_COEFFICIENTS.map(|[a, b, c, d, e, f]| {
+            a / (theta_f * theta_f) + b * hfi * hfi + c * hfi / theta_f + d / theta_f + e * hfi + f
+        });
+        let beta = load.load_angle_rad;
+        let uf = load.x_m - load.h_m * beta.tan() - rf * theta_f.cos();
+        let ratio = uf / (2.0 * rf * theta_f);
+        beta.cos().powi(2) / (self.material.youngs_modulus_pa * g.face_width_m)
+            * (l * ratio * ratio + m * ratio + p * (1.0 + q * beta.tan().powi(2)))
+    }
+}
+
+/// Stiffness and friction direction of a mesh at one mesh phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshState {
+    /// Total mesh stiffness k(φ), the sum over the tooth pairs in contact \[N/m\].
+    pub stiffness_n_per_m: f64,
+    /// Σ (k_i/k)·s_i over the pairs in contact, with s_i = +1 before and −1 after the pitch point:
+    /// the friction force is μ·(this)·Fm.
+    pub friction_direction: f64,
+}
+
+/// The time-varying mesh stiffness of a gear pair. The single-pair stiffness is tabulated once along
+/// the contact path; k(φ) sums the pairs in contact at mesh phase φ exactly, so the jumps between
+/// single and double contact fall where the contact ratio puts them.
+///
+/// Mesh phase φ = frac(z_pinion·θ_pinion/2π); φ = 0 where a new tooth pair enters contact.
+#[derive(Debug, Clone)]
+pub struct MeshStiffness {
+    contact_start_m: f64,
+    contact_length_m: f64,
+    base_pitch_m: f64,
+    pitch_point_m: f64,
+    contact_ratio: f64,
+    /// Single-pair stiffness at equally spaced points from contact start to end \[N/m\].
+    pair_stiffness_n_per_m: Vec<f64>,
+}
+
+impl MeshStiffness {
+    /// Tabulate the mesh stiffness of `pair` (both gears in `material`).
+    pub fn new(pair: &GearPair, material: &GearMaterial) -> Self {
+        let pinion = ToothModel::new(pair.pinion.clone(), *material);
+        let wheel = ToothModel::new(pair.wheel.clone(), *material);
+        let hertz = hertz_compliance_m_per_n(
+            material,
+            pair.pinion.face_width_m.min(pair.wheel.face_width_m),
+        );
+        let start = pair.contact_start_m();
+        let length = pair.contact_end_m() - start;
+        let pair_stiffness_n_per_m = (0..PATH_TABLE_POINTS)
+            .map(|i| {
+                let s = start + length * i as f64 / (PATH_TABLE_POINTS - 1) as f64;
+                let compliance = hertz
+                    + pinion.compliance_at(pair.pinion_contact_radius_m(s)).total_m_per_n()
+                    + wheel.compliance_at(pair.wheel_contact_radius_m(s)).total_m_per_n();
+                1.0 / compliance
+            })
+            .collect();
+        Self {
+            contact_start_m: start,
+            contact_length_m: length,
+            base_pitch_m: pair.pinion.base_pitch_m(),
+            pitch_point_m: pair.pitch_point_m(),
+            contact_ratio: pair.contact_ratio(),
+            pair_stiffness_n_per_m,
+        }
+    }
+
+    /// The transverse contact ratio εα of the pair.
+    pub fn contact_ratio(&self) -> f64 {
+        self.contact_ratio
+    }
+
+    /// Mesh phases inside one period where the stiffness or the friction direction jumps:
+    /// a pair enters (0), a pair leaves (εα − 1), a pair passes the pitch point.
+    pub fn discontinuity_phases(&self) -> [f64; 3] {
+        let pitch = (self.pitch_point_m - self.contact_start_m) / self.base_pitch_m;
+        [0.0, self.contact_ratio.fract(), pitch.fract()]
+    }
+
+    /// Stiffness of one tooth pair in contact at line-of-action position `s_m` \[N/m\]; zero outside
+    /// the contact path.
+    pub fn pair_stiffness_n_per_m(&self, s_m: f64) -> f64 {
+        let u = (s_m - self.contact_start_m) / self.contact_length_m;
+        if !(0.0..=1.0).contains(&u) {
+            return 0.0;
+        }
+        let pos = u * (PATH_TABLE_POINTS - 1) as f64;
+        let i = (pos as usize).min(PATH_TABLE_POINTS - 2);
+        let w = pos - i as f64;
+        let t = &self.pair_stiffness_n_per_m;
+        t[i] + w * (t[i + 1] - t[i])
+    }
+
+    /// Line-of-action positions of the tooth pairs in contact at mesh phase `phase` (in \[0, 1)),
+    /// newest pair first.
+    pub fn pair_positions_m(&self, phase: f64) -> impl Iterator<Item = f64> + '_ {
+        let end = self.contact_start_m + self.contact_length_m;
+        (0..)
+            .map(move |j| self.contact_start_m + (phase + j as f64) * self.base_pitch_m)
+            .take_while(move |&s| s <= end)
+    }
+
+    /// Stiffness and friction direction at mesh phase `phase` (any real number; its fractional
+    /// part is used).
+    pub fn state_at(&self, phase: f64) -> MeshState {
+        let phase = phase - phase.floor();
+        let mut stiffness = 0.0;
+        let mut directed = 0.0;
+        for s in self.pair_positions_m(phase) {
+            let k = self.pair_stiffness_n_per_m(s);
+            stiffness += k;
+            directed += if s < self.pitch_point_m { k } else { -k };
+        }
+        MeshState {
+            stiffness_n_per_m: stiffness,
+            friction_direction: if stiffness > 0.0 {
+                directed / stiffness
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// k(φ) at `points` equally spaced phases over one mesh period: `(phase, stiffness_n_per_m)`.
+    pub fn tabulate(&self, points: usize) -> Vec<(f64, f64)> {
+        (0..points)
+            .map(|i| {
+                let phase = i as f64 / points as f64;
+                (phase, self.state_at(phase).stiffness_n_per_m)
+            })
+            .collect()
+    }
+
+    /// Mean of k(φ) over one mesh period \[N/m\].
+    pub fn mean_n_per_m(&self) -> f64 {
+        let table = self.tabulate(4096);
+        table.iter().map(|(_, k)| k).sum::<f64>() / table.len() as f64
+    }
+}
+
+/// ISO 6336-1:2019 method B, §9: theoretical single stiffness c′th = 1/q′ with
+/// q′ = C1 + C2/zn1 + C3/zn2 + … (no profile shift), times CM = 0.8, CR = 1 (solid blanks),
+/// CB = 1 (standard basic rack): the maximum stiffness of one tooth pair \[N/m\].
+pub fn iso6336_single_stiffness_n_per_m(pair: &GearPair) -> f64 {
+    let (c1, c2, c3) = (0.04723, 0.15551, 0.25791);
+    let q = c1 + c2 / f64::from(pair.pinion.teeth) + c3 / f64::from(pair.wheel.teeth);
+    let c_th_n_per_mm_um = 1.0 / q;
+    let width_mm = 1e3 * pair.pinion.face_width_m.min(pair.wheel.face_width_m);
+    // N/(mm·µm) · mm = N/µm = 1e6 N/m.
+    0.8 * c_th_n_per_mm_um * width_mm * 1e6
+}
+
+/// ISO 6336-1 mesh stiffness cγα = c′·(0.75·εα + 0.25) \[N/m\].
+pub fn iso6336_mesh_stiffness_n_per_m(pair: &GearPair) -> f64 {
+    iso6336_single_stiffness_n_per_m(pair) * (0.75 * pair.contact_ratio() + 0.25)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn pair_22_41() -> GearPair {
+        let a = 20f64.to_radians();
+        GearPair {
+            pinion: GearGeometry::standard(22, 6e-3, 28e-3, a, 25e-3),
+            wheel: GearGeometry::standard(41, 6e-3, 28e-3, a, 35e-3),
+        }
+    }
+
+    #[test]
+    fn double_and_single_contact_zones_follow_the_contact_ratio() {
+        let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
+        let eps = mesh.contact_ratio();
+        let double = mesh.state_at(0.5 * (eps - 1.0)).stiffness_n_per_m;
+        let single = mesh.state_at(0.5 * eps).stiffness_n_per_m;
+        assert_eq!(mesh.pair_positions_m(0.1).count(), 2);
+        assert_eq!(mesh.pair_positions_m(0.9).count(), 1);
+        // Two pairs in contact are much stiffer than one: between 1.4 and 2 times.
+        assert!(double > 1.4 * single && double < 2.0 * single, "{double} {single}");
+    }
+
+    #[test]
+    fn friction_reverses_across_the_pitch_point() {
+        let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
+        let [_, leave, pitch] = mesh.discontinuity_phases();
+        // The pitch point lies in the single-contact zone for this pair.
+        assert!(pitch > leave);
+        assert_relative_eq!(mesh.state_at(pitch - 1e-3).friction_direction, 1.0);
+        assert_relative_eq!(mesh.state_at(pitch + 1e-3).friction_direction, -1.0);
+        // In double contact one pair approaches and the other recedes: partial cancellation.
+        assert!(mesh.state_at(0.5 * leave).friction_direction.abs() < 0.5);
+    }
+
+    #[test]
+    fn iso6336_reference_stiffness_of_the_22_41_pair() {
+        // c′th = 1/(0.04723 + 0.15551/22 + 0.25791/41) = 16.50 N/(mm·µm); ·0.8·28 mm = 3.70e8 N/m.
+        let pair = pair_22_41();
+        assert_relative_eq!(iso6336_single_stiffness_n_per_m(&pair), 3.70e8, max_relative = 0.003);
+        assert_relative_eq!(iso6336_mesh_stiffness_n_per_m(&pair), 5.50e8, max_relative = 0.005);
+    }
+}
+
+/// Hand calculations at the pitch point of the 22/41 pair, in a formulation independent of
+/// [`ToothModel`]: Tian's (2004) integrals over the involute's base-circle angle α for the involute
+/// part, the closed form of a constant-section cantilever for the root segment, and the
+/// fillet-foundation term worked out by hand.
+#[cfg(test)]
+mod pitch_point_hand_calculation {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn gear(teeth: u32, bore_m: f64) -> GearGeometry {
+        GearGeometry::standard(teeth, 6e-3, 28e-3, 20f64.to_radians(), bore_m)
+    }
+
+    /// Bending + shear + axial compliance of `g` loaded at radius `r_m` \[m/N\].
+    fn tian_beam_compliance(g: &GearGeometry, r_m: f64) -> f64 {
+        let m = GearMaterial::default();
+        let (e, nu, b, rb) = (m.youngs_modulus_pa, m.poisson_ratio, g.face_width_m, g.base_radius_m());
+        let a2 = g.base_half_tooth_angle_rad();
+        let a1 = (r_m * r_m - rb * rb).sqrt() / rb - a2; // load angle β = tan α_R − α2
+        // Involute part: Tian (2004) Eqs. (3)–(5), Simpson over α ∈ [−α1, α2].
+        let n = 2000;
+        let step = (a2 + a1) / n as f64;
+        let mut sum = 0.0;
+        for i in 0..=n {
+            let a = -a1 + step * i as f64;
+            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let d = a.sin() + (a2 - a) * a.cos();
+            let num = 1.0 + a1.cos() * ((a2 - a) * a.sin() - a.cos());
+            let kb = 3.0 * num * num * (a2 - a) * a.cos() / (2.0 * e * b * d.powi(3));
+            let ks = 1.2 * (1.0 + nu) * (a2 - a) * a.cos() * a1.cos().powi(2) / (e * b * d);
+            let ka = (a2 - a) * a.cos() * a1.sin().powi(2) / (2.0 * e * b * d);
+            sum += w * (kb + ks + ka);
+        }
+        let involute = sum * step / 3.0;
+        // Root segment: half-thickness hb from x_r to x_b, M(x) = cos β (x_c − x) − sin β h_c.
+        let (rf, hb) = (g.root_radius_m(), rb * a2.sin());
+        let (xr, xb) = ((rf * rf - hb * hb).sqrt(), rb * a2.cos());
+        let xc = rb * (a1.cos() + (a1 + a2) * a1.sin());
+        let hc = rb * ((a1 + a2) * a1.cos() - a1.sin());
+        let moment = |x: f64| a1.cos() * (xc - x) - a1.sin() * hc;
+        let len = xb - xr;
+        let bending = (moment(xr).powi(3) - moment(xb).powi(3)) / (3.0 * a1.cos())
+            / (e * 2.0 * hb.powi(3) * b / 3.0);
+        let shear = 1.2 * a1.cos().powi(2) * len * 2.0 * (1.0 + nu) / (e * 2.0 * hb * b);
+        let axial = a1.sin().powi(2) * len / (e * 2.0 * hb * b);
+        involute + bending + shear + axial
+    }
+
+    #[test]
+    fn beam_compliances_match_tian_and_the_closed_form_root_segment() {
+        let pair = GearPair { pinion: gear(22, 25e-3), wheel: gear(41, 35e-3) };
+        let s = pair.pitch_point_m();
+        for (g, r) in [
+            (&pair.pinion, pair.pinion_contact_radius_m(s)),
+            (&pair.wheel, pair.wheel_contact_radius_m(s)),
+        ] {
+            let c = ToothModel::new(g.clone(), GearMaterial::default()).compliance_at(r);
+            let model = c.bending_m_per_n + c.shear_m_per_n + c.axial_m_per_n;
+            // Two quadratures of the same energy: agreement to 1e-4 shows both are converged.
+            assert_relative_eq!(model, tian_beam_compliance(g, r), max_relative = 1e-4);
+        }
+    }
+
+    #[test]
+    fn fillet_foundation_of_gear2_at_the_pitch_point_by_hand() {
+        // R = 66 mm, ψ = π/44, x_c = 65.83 mm, h_c = 4.71 mm, β = 20° − 4.09° = 15.91°;
+        // θf = asin(5.35/58.5) = 0.0915 rad, Sf = 2·58.5·0.0915 = 10.71 mm,
+        // uf = 65.83 − 4.71·tan β − 58.5·cos θf = 6.23 mm, uf/Sf = 0.582, hfi = 58.5/25 = 2.34;
+        // L* = 6.897, M* = 1.190, P* = 3.140, Q* = 0.4634;
+        // bracket = 6.897·0.582² + 1.190·0.582 + 3.140·(1 + 0.4634·tan²β) = 6.287;
+        // 1/kf = cos²β/(E·b)·6.287 = 0.9250/(206.8e9·0.028)·6.287 = 1.004e-9 m/N.
+        let g = gear(22, 25e-3);
+        let c = ToothModel::new(g.clone(), GearMaterial::default()).compliance_at(g.pitch_radius_m());
+        // 0.5 %: the hand calculation carries four significant figures.
+        assert_relative_eq!(c.fillet_foundation_m_per_n, 1.004e-9, max_relative = 5e-3);
+    }
+
+    #[test]
+    fn single_pair_stiffness_at_the_pitch_point_by_hand() {
+        // 1/k = 1/kh + Σ(beam + fillet) with 1/kh = 4(1 − 0.09)/(π·206.8e9·0.028) = 2.001e-10.
+        let pair = GearPair { pinion: gear(22, 25e-3), wheel: gear(41, 35e-3) };
+        let s = pair.pitch_point_m();
+        let fillet = |g: &GearGeometry, r| {
+            ToothModel::new(g.clone(), GearMaterial::default()).compliance_at(r).fillet_foundation_m_per_n
+        };
+        let (rp, rw) = (pair.pinion_contact_radius_m(s), pair.wheel_contact_radius_m(s));
+        let hand = 1.0
+            / (2.001e-10
+                + tian_beam_compliance(&pair.pinion, rp)
+                + fillet(&pair.pinion, rp)
+                + tian_beam_compliance(&pair.wheel, rw)
+                + fillet(&pair.wheel, rw));
+        let mesh = MeshStiffness::new(&pair, &GearMaterial::default());
+        // 0.2 %: the table interpolates linearly between 513 points and kh carries 4 figures.
+        assert_relative_eq!(mesh.pair_stiffness_n_per_m(s), hand, max_relative = 2e-3);
+        // ISO 6336-1's c′ is the maximum single-pair stiffness, 3.70e8 N/m here: within 20 %.
+        assert_relative_eq!(hand, iso6336_single_stiffness_n_per_m(&pair), max_relative = 0.2);
+    }
+
+    #[test]
+    fn mesh_stiffness_over_one_period_against_iso6336() {
+        let pair = GearPair { pinion: gear(22, 25e-3), wheel: gear(41, 35e-3) };
+        let mesh = MeshStiffness::new(&pair, &GearMaterial::default());
+        let table = mesh.tabulate(400);
+        let min = table.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        let max = table.iter().map(|p| p.1).fold(0.0, f64::max);
+        let (c_single, c_mesh) = (
+            iso6336_single_stiffness_n_per_m(&pair),
+            iso6336_mesh_stiffness_n_per_m(&pair),
+        );
+        // 20 %: ISO 6336-1 method B is an empirical fit for the "average" gear; the potential
+        // energy method with the Sainsot fillet term lands 15–20 % softer for this pair.
+        assert_relative_eq!(mesh.mean_n_per_m(), c_mesh, max_relative = 0.2);
+        assert_relative_eq!(max, c_mesh, max_relative = 0.2);
+        assert_relative_eq!(min, c_single, max_relative = 0.2);
+    }
+}
