@@ -1,2 +1,18 @@
+//! `ptolife-stages` owns ptolife's computations: the involute gear geometry, the time-varying mesh
+//! stiffness by the potential energy method, the lumped-parameter driveline network and its
+//! equations of motion, the time integrator and the streaming `simulate` stage, and the signal
+//! statistics the validation reads. It owns no files, YAML, threads or logging: those are the
+//! pipeline's.
+//!
+//! Main types: [`gear::GearPair`], [`mesh_stiffness::MeshStiffness`], [`driveline::Driveline`]
+//! (bodies and elements as data), [`model::DrivelineModel`] (the assembled equations),
+//! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
+//! [`shao2022::Shao2022Parameters`] (the paper's driveline presets).
+
+pub mod driveline;
 pub mod gear;
+pub mod integrator;
 pub mod mesh_stiffness;
+pub mod model;
+pub mod shao2022;
+pub mod simulate;

@@ -1,0 +1,343 @@
+//! The driveline as data: bodies (rotors with θ, gears with θ, x, y) and the elements between them
+//! (torsional couplings, radial couplings, gear meshes, drag torques), with the validation that
+//! every parameter is physical before a model is assembled from it.
+
+use crate::gear::{GearGeometry, GearMaterial, GearPair};
+
+/// Index of a body in [`Driveline::bodies`].
+pub type BodyId = usize;
+
+/// A bad driveline or simulation parameter, found before any integration.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{parameter}: {reason}")]
+#[non_exhaustive]
+pub struct ParameterError {
+    /// Path of the parameter, for example `bodies[gear2].mass_kg`.
+    pub parameter: String,
+    /// What is wrong and what was expected.
+    pub reason: String,
+}
+
+impl ParameterError {
+    /// A parameter error for `parameter`.
+    pub fn new(parameter: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            parameter: parameter.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Support of a gear to ground (bearings, shaft and housing) along the line of action (lateral, x)
+/// and perpendicular to it (vertical, y).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Support {
+    /// Lateral stiffness \[N/m\] (Table 2: 5.0e8).
+    pub lateral_stiffness_n_per_m: f64,
+    /// Vertical stiffness \[N/m\] (Table 2: 5.0e8).
+    pub vertical_stiffness_n_per_m: f64,
+    /// Lateral damping \[N·s/m\] (Table 2: 4.0e5).
+    pub lateral_damping_n_s_per_m: f64,
+    /// Vertical damping \[N·s/m\] (Table 2: 4.0e5).
+    pub vertical_damping_n_s_per_m: f64,
+}
+
+impl Default for Support {
+    /// The supports of Table 2.
+    fn default() -> Self {
+        Self {
+            lateral_stiffness_n_per_m: 5.0e8,
+            vertical_stiffness_n_per_m: 5.0e8,
+            lateral_damping_n_s_per_m: 4.0e5,
+            vertical_damping_n_s_per_m: 4.0e5,
+        }
+    }
+}
+
+/// The translational part of a gear body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearBody {
+    /// Tooth geometry.
+    pub geometry: GearGeometry,
+    /// Translating mass: the gear plus the shaft and bearing masses lumped onto it \[kg\].
+    pub mass_kg: f64,
+    /// Support to ground.
+    pub support: Support,
+}
+
+/// A rigid body of the network: a rotor (θ only) or a gear (θ, x, y).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Name used in signal names, for example `engine`, `gear2`, `load`.
+    pub name: String,
+    /// Polar moment of inertia about the rotation axis \[kg·m²\].
+    pub inertia_kg_m2: f64,
+    /// Present for gears.
+    pub gear: Option<GearBody>,
+}
+
+/// A torsional spring-damper between two bodies: clutch, shaft segment, spline, coupling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorsionalCoupling {
+    /// Name, for example `clutch`.
+    pub name: String,
+    /// The bodies it joins; the torque is `k·(θa − θb) + c·(ωa − ωb)`.
+    pub bodies: (BodyId, BodyId),
+    /// Torsional stiffness \[N·m/rad\].
+    pub stiffness_nm_per_rad: f64,
+    /// Torsional damping \[N·m·s/rad\].
+    pub damping_nm_s_per_rad: f64,
+}
+
+/// A radial spring-damper between two gears, acting alike on x and y: the centring of a splined
+/// sleeve in the gear it engages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadialCoupling {
+    /// Name, for example `spline-radial`.
+    pub name: String,
+    /// The two gears it joins.
+    pub bodies: (BodyId, BodyId),
+    /// Radial stiffness \[N/m\].
+    pub stiffness_n_per_m: f64,
+    /// Radial damping \[N·s/m\].
+    pub damping_n_s_per_m: f64,
+}
+
+/// A gear mesh between a driving pinion and a driven wheel (paper Eqs. 2–6).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearMeshDefinition {
+    /// Name, the two gear numbers: `2-4`, `1-3`.
+    pub name: String,
+    /// The driving gear.
+    pub pinion: BodyId,
+    /// The driven gear.
+    pub wheel: BodyId,
+    /// Mesh damping ratio ξ in c = 2ξ·sqrt(k·m1·m2/(m1 + m2)) (paper: 0.07).
+    pub damping_ratio: f64,
+    /// Equivalent tooth friction coefficient λ in Ff = λ·f·Fm.
+    pub friction_coefficient: f64,
+}
+
+/// A constant torque opposing the rotation of a body: churning and bearing drag of an idle gear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DragTorque {
+    /// The body it acts on.
+    pub body: BodyId,
+    /// Magnitude \[N·m\].
+    pub torque_nm: f64,
+}
+
+/// A driveline network: bodies and the elements between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Driveline {
+    /// Name of the variant, for example `shao2022 (1000 position)`.
+    pub name: String,
+    /// Material of every gear.
+    pub material: GearMaterial,
+    /// The bodies.
+    pub bodies: Vec<Body>,
+    /// Torsional couplings.
+    pub torsional_couplings: Vec<TorsionalCoupling>,
+    /// Radial couplings.
+    pub radial_couplings: Vec<RadialCoupling>,
+    /// Gear meshes.
+    pub meshes: Vec<GearMeshDefinition>,
+    /// Drag torques.
+    pub drags: Vec<DragTorque>,
+    /// The body the engine torque acts on.
+    pub engine: BodyId,
+    /// The body the load torque acts on.
+    pub load: BodyId,
+    /// Index in `meshes` of the pair that carries the power.
+    pub engaged_mesh: usize,
+}
+
+fn positive(parameter: String, value: f64) -> Result<(), ParameterError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ParameterError::new(
+            parameter,
+            format!("must be a finite number greater than zero, got {value}"),
+        ))
+    }
+}
+
+fn non_negative(parameter: String, value: f64) -> Result<(), ParameterError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParameterError::new(
+            parameter,
+            format!("must be a finite number of zero or more, got {value}"),
+        ))
+    }
+}
+
+impl Driveline {
+    /// The gear data of body `id`, or an error naming `parameter` when it is not a gear.
+    pub fn gear(&self, id: BodyId, parameter: &str) -> Result<&GearBody, ParameterError> {
+        self.bodies
+            .get(id)
+            .and_then(|b| b.gear.as_ref())
+            .ok_or_else(|| ParameterError::new(parameter, format!("body {id} is not a gear")))
+    }
+
+    /// The pinion and wheel geometry of mesh `index`.
+    pub fn gear_pair(&self, index: usize) -> Result<GearPair, ParameterError> {
+        let mesh = &self.meshes[index];
+        let at = format!("meshes[{}]", mesh.name);
+        Ok(GearPair {
+            pinion: self.gear(mesh.pinion, &format!("{at}.pinion"))?.geometry.clone(),
+            wheel: self.gear(mesh.wheel, &format!("{at}.wheel"))?.geometry.clone(),
+        })
+    }
+
+    /// Speed ratio engine / load through the engaged pair.
+    pub fn transmission_ratio(&self) -> Result<f64, ParameterError> {
+        Ok(self.gear_pair(self.engaged_mesh)?.ratio())
+    }
+
+    /// Check every parameter: masses, inertias, stiffnesses and geometry positive and finite,
+    /// dampings, friction and drags non-negative, references in range, contact ratios of at
+    /// least 1, every body reachable from the engine.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        let n = self.bodies.len();
+        let body_ref = |parameter: String, id: BodyId| {
+            if id < n {
+                Ok(())
+            } else {
+                Err(ParameterError::new(parameter, format!("no body {id}; there are {n}")))
+            }
+        };
+        body_ref("engine".into(), self.engine)?;
+        body_ref("load".into(), self.load)?;
+        for body in &self.bodies {
+            let at = format!("bodies[{}]", body.name);
+            positive(format!("{at}.inertia_kg_m2"), body.inertia_kg_m2)?;
+            if let Some(gear) = &body.gear {
+                positive(format!("{at}.mass_kg"), gear.mass_kg)?;
+                let g = &gear.geometry;
+                if g.teeth < 5 {
+                    return Err(ParameterError::new(
+                        format!("{at}.teeth"),
+                        format!("must be at least 5, got {}", g.teeth),
+                    ));
+                }
+                positive(format!("{at}.module_m"), g.module_m)?;
+                positive(format!("{at}.face_width_m"), g.face_width_m)?;
+                positive(format!("{at}.pressure_angle_rad"), g.pressure_angle_rad)?;
+                positive(format!("{at}.bore_radius_m"), g.bore_radius_m)?;
+                if g.bore_radius_m >= g.root_radius_m() {
+                    return Err(ParameterError::new(
+                        format!("{at}.bore_radius_m"),
+                        format!(
+                            "must be smaller than the root radius {:.4} m, got {}",
+                            g.root_radius_m(),
+                            g.bore_radius_m
+                        ),
+                    ));
+                }
+                let s = &gear.support;
+                positive(format!("{at}.support.lateral_stiffness_n_per_m"), s.lateral_stiffness_n_per_m)?;
+                positive(format!("{at}.support.vertical_stiffness_n_per_m"), s.vertical_stiffness_n_per_m)?;
+                non_negative(format!("{at}.support.lateral_damping_n_s_per_m"), s.lateral_damping_n_s_per_m)?;
+                non_negative(format!("{at}.support.vertical_damping_n_s_per_m"), s.vertical_damping_n_s_per_m)?;
+            }
+        }
+        positive("material.youngs_modulus_pa".into(), self.material.youngs_modulus_pa)?;
+        positive("material.density_kg_per_m3".into(), self.material.density_kg_per_m3)?;
+        let nu = self.material.poisson_ratio;
+        if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
+            return Err(ParameterError::new(
+                "material.poisson_ratio",
+                format!("must lie in [0, 0.5), got {nu}"),
+            ));
+        }
+        for c in &self.torsional_couplings {
+            let at = format!("torsional_couplings[{}]", c.name);
+            body_ref(format!("{at}.bodies"), c.bodies.0)?;
+            body_ref(format!("{at}.bodies"), c.bodies.1)?;
+            positive(format!("{at}.stiffness_nm_per_rad"), c.stiffness_nm_per_rad)?;
+            non_negative(format!("{at}.damping_nm_s_per_rad"), c.damping_nm_s_per_rad)?;
+        }
+        for c in &self.radial_couplings {
+            let at = format!("radial_couplings[{}]", c.name);
+            self.gear(c.bodies.0, &format!("{at}.bodies"))?;
+            self.gear(c.bodies.1, &format!("{at}.bodies"))?;
+            positive(format!("{at}.stiffness_n_per_m"), c.stiffness_n_per_m)?;
+            non_negative(format!("{at}.damping_n_s_per_m"), c.damping_n_s_per_m)?;
+        }
+        if self.engaged_mesh >= self.meshes.len() {
+            return Err(ParameterError::new(
+                "engaged_mesh",
+                format!("no mesh {}; there are {}", self.engaged_mesh, self.meshes.len()),
+            ));
+        }
+        for (i, m) in self.meshes.iter().enumerate() {
+            let at = format!("meshes[{}]", m.name);
+            non_negative(format!("{at}.damping_ratio"), m.damping_ratio)?;
+            non_negative(format!("{at}.friction_coefficient"), m.friction_coefficient)?;
+            let pair = self.gear_pair(i)?;
+            if pair.pinion.module_m != pair.wheel.module_m {
+                return Err(ParameterError::new(
+                    format!("{at}.wheel.module_m"),
+                    "must equal the pinion's module",
+                ));
+            }
+            let eps = pair.contact_ratio();
+            if !(eps.is_finite() && eps >= 1.0) {
+                return Err(ParameterError::new(
+                    format!("{at}.contact_ratio"),
+                    format!("the gear geometry gives a contact ratio of {eps:.3}; at least 1 is needed for continuous contact"),
+                ));
+            }
+        }
+        for d in &self.drags {
+            body_ref("drags.body".into(), d.body)?;
+            non_negative(format!("drags[{}].torque_nm", self.bodies[d.body].name), d.torque_nm)?;
+        }
+        let speeds = self.nominal_speed_ratios()?;
+        if let Some(i) = speeds.iter().position(Option::is_none) {
+            return Err(ParameterError::new(
+                format!("bodies[{}]", self.bodies[i].name),
+                "is not connected to the engine by any coupling or mesh",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Speed of every body relative to the engine's, from the kinematics of the couplings
+    /// (equal speeds) and meshes (ratio of tooth counts); `None` for a body not connected.
+    pub fn nominal_speed_ratios(&self) -> Result<Vec<Option<f64>>, ParameterError> {
+        let mut ratio = vec![None; self.bodies.len()];
+        ratio[self.engine] = Some(1.0);
+        let mut links: Vec<(BodyId, BodyId, f64)> = self
+            .torsional_couplings
+            .iter()
+            .map(|c| (c.bodies.0, c.bodies.1, 1.0))
+            .collect();
+        for (i, m) in self.meshes.iter().enumerate() {
+            links.push((m.pinion, m.wheel, 1.0 / self.gear_pair(i)?.ratio()));
+        }
+        loop {
+            let mut changed = false;
+            for &(a, b, r) in &links {
+                match (ratio[a], ratio[b]) {
+                    (Some(ra), None) => {
+                        ratio[b] = Some(ra * r);
+                        changed = true;
+                    }
+                    (None, Some(rb)) => {
+                        ratio[a] = Some(rb / r);
+                        changed = true;
+                    }
+                    _ => {}
+                }
+            }
+            if !changed {
+                return Ok(ratio);
+            }
+        }
+    }
+}

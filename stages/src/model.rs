@@ -1,0 +1,309 @@
+//! The equations of motion assembled from a [`Driveline`]: degree-of-freedom layout, diagonal mass
+//! matrix, and the generalised forces of every element (paper Eq. 12 generalised to any network).
+
+use crate::driveline::{Driveline, ParameterError};
+use crate::mesh_stiffness::MeshStiffness;
+use std::f64::consts::TAU;
+
+/// Standard gravity as the paper reports accelerations, g = 9.8 m/s².
+pub const GRAVITY_M_PER_S2: f64 = 9.8;
+
+/// Where a gear's three coordinates sit in the coordinate vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GearDofs {
+    /// Rotation θ.
+    pub angle: usize,
+    /// Lateral x, along the line of action.
+    pub lateral: usize,
+    /// Vertical y, perpendicular to it.
+    pub vertical: usize,
+}
+
+#[derive(Debug, Clone)]
+struct CompiledCoupling {
+    a: usize,
+    b: usize,
+    stiffness: f64,
+    damping: f64,
+}
+
+#[derive(Debug, Clone)]
+struct CompiledSupport {
+    dof: usize,
+    stiffness: f64,
+    damping: f64,
+}
+
+#[derive(Debug, Clone)]
+struct CompiledMesh {
+    pinion: GearDofs,
+    wheel: GearDofs,
+    pinion_teeth: f64,
+    pinion_base_radius_m: f64,
+    wheel_base_radius_m: f64,
+    /// 2ξ·sqrt(m1·m2/(m1 + m2)): the damping is this times sqrt(k).
+    damping_per_sqrt_stiffness: f64,
+    friction_coefficient: f64,
+    stiffness: MeshStiffness,
+    /// Mesh phases of the jumps in one period.
+    jumps: [f64; 3],
+}
+
+/// The instantaneous state of one mesh.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MeshSample {
+    /// Dynamic mesh force Fm = k·δ + c·δ̇ \[N\].
+    pub force_n: f64,
+    /// Tooth friction force Ff = μ·f·Fm along y \[N\].
+    pub friction_n: f64,
+    /// Mesh stiffness k(φ) \[N/m\].
+    pub stiffness_n_per_m: f64,
+    /// Mesh phase φ in \[0, 1).
+    pub phase: f64,
+}
+
+/// External torques on the engine and load bodies at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inputs {
+    /// Torque driving the engine body \[N·m\].
+    pub engine_torque_nm: f64,
+    /// Torque resisting the load body \[N·m\].
+    pub load_torque_nm: f64,
+}
+
+/// The assembled equations of motion M·q̈ = f(t, q, q̇) with a diagonal M.
+#[derive(Debug, Clone)]
+pub struct DrivelineModel {
+    driveline: Driveline,
+    body_dofs: Vec<usize>,
+    gear_dofs: Vec<Option<GearDofs>>,
+    inverse_mass: Vec<f64>,
+    torsional: Vec<CompiledCoupling>,
+    radial: Vec<CompiledCoupling>,
+    supports: Vec<CompiledSupport>,
+    meshes: Vec<CompiledMesh>,
+    drags: Vec<(usize, f64)>,
+}
+
+impl DrivelineModel {
+    /// Validate `driveline` and assemble its equations; the mesh stiffness of every pair is
+    /// tabulated here, once.
+    pub fn new(driveline: Driveline) -> Result<Self, ParameterError> {
+        driveline.validate()?;
+        let mut mass = Vec::new();
+        let mut body_dofs = Vec::new();
+        let mut gear_dofs = Vec::new();
+        let mut supports = Vec::new();
+        for body in &driveline.bodies {
+            let angle = mass.len();
+            body_dofs.push(angle);
+            mass.push(body.inertia_kg_m2);
+            gear_dofs.push(body.gear.as_ref().map(|g| {
+                let dofs = GearDofs { angle, lateral: angle + 1, vertical: angle + 2 };
+                mass.extend([g.mass_kg, g.mass_kg]);
+                let s = &g.support;
+                supports.push(CompiledSupport {
+                    dof: dofs.lateral,
+                    stiffness: s.lateral_stiffness_n_per_m,
+                    damping: s.lateral_damping_n_s_per_m,
+                });
+                supports.push(CompiledSupport {
+                    dof: dofs.vertical,
+                    stiffness: s.vertical_stiffness_n_per_m,
+                    damping: s.vertical_damping_n_s_per_m,
+                });
+                dofs
+            }));
+        }
+        let torsional = driveline
+            .torsional_couplings
+            .iter()
+            .map(|c| CompiledCoupling {
+                a: body_dofs[c.bodies.0],
+                b: body_dofs[c.bodies.1],
+                stiffness: c.stiffness_nm_per_rad,
+                damping: c.damping_nm_s_per_rad,
+            })
+            .collect();
+        // A radial coupling acts on x and y alike: compile it as two one-dimensional couplings.
+        let radial = driveline
+            .radial_couplings
+            .iter()
+            .flat_map(|c| {
+                let (a, b) = (gear_dofs[c.bodies.0].unwrap(), gear_dofs[c.bodies.1].unwrap());
+                [(a.lateral, b.lateral), (a.vertical, b.vertical)].map(|(a, b)| CompiledCoupling {
+                    a,
+                    b,
+                    stiffness: c.stiffness_n_per_m,
+                    damping: c.damping_n_s_per_m,
+                })
+            })
+            .collect();
+        let meshes = driveline
+            .meshes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let pair = driveline.gear_pair(i)?;
+                let stiffness = MeshStiffness::new(&pair, &driveline.material);
+                let (mp, mw) = (
+                    driveline.gear(m.pinion, "")?.mass_kg,
+                    driveline.gear(m.wheel, "")?.mass_kg,
+                );
+                Ok(CompiledMesh {
+                    pinion: gear_dofs[m.pinion].unwrap(),
+                    wheel: gear_dofs[m.wheel].unwrap(),
+                    pinion_teeth: f64::from(pair.pinion.teeth),
+                    pinion_base_radius_m: pair.pinion.base_radius_m(),
+                    wheel_base_radius_m: pair.wheel.base_radius_m(),
+                    damping_per_sqrt_stiffness: 2.0 * m.damping_ratio * (mp * mw / (mp + mw)).sqrt(),
+                    friction_coefficient: m.friction_coefficient,
+                    jumps: stiffness.discontinuity_phases(),
+                    stiffness,
+                })
+            })
+            .collect::<Result<_, ParameterError>>()?;
+        let drags = driveline
+            .drags
+            .iter()
+            .map(|d| (body_dofs[d.body], d.torque_nm))
+            .collect();
+        Ok(Self {
+            inverse_mass: mass.iter().map(|m| 1.0 / m).collect(),
+            body_dofs,
+            gear_dofs,
+            torsional,
+            radial,
+            supports,
+            meshes,
+            drags,
+            driveline,
+        })
+    }
+
+    /// The network this model was assembled from.
+    pub fn driveline(&self) -> &Driveline {
+        &self.driveline
+    }
+
+    /// Number of coordinates (degrees of freedom).
+    pub fn dof_count(&self) -> usize {
+        self.inverse_mass.len()
+    }
+
+    /// Index of body `id`'s rotation in the coordinate vector.
+    pub fn angle_dof(&self, id: usize) -> usize {
+        self.body_dofs[id]
+    }
+
+    /// Coordinates of body `id` if it is a gear.
+    pub fn gear_dofs(&self, id: usize) -> Option<GearDofs> {
+        self.gear_dofs[id]
+    }
+
+    /// The mesh stiffness of mesh `index`.
+    pub fn mesh_stiffness(&self, index: usize) -> &MeshStiffness {
+        &self.meshes[index].stiffness
+    }
+
+    /// Mesh frequency of mesh `index` when the engine turns at `engine_speed_rad_per_s` \[Hz\].
+    pub fn mesh_frequency_hz(&self, index: usize, engine_speed_rad_per_s: f64) -> f64 {
+        let pinion = self.driveline.meshes[index].pinion;
+        let ratio = self.driveline.nominal_speed_ratios().expect("validated")[pinion]
+            .expect("validated");
+        self.meshes[index].pinion_teeth * engine_speed_rad_per_s * ratio / TAU
+    }
+
+    /// Accelerations `acc` = M⁻¹·f(q, q̇) under `inputs`; when `meshes` is given, the state of
+    /// every mesh is written into it.
+    pub fn accelerations(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        inputs: Inputs,
+        acc: &mut [f64],
+        mut meshes: Option<&mut [MeshSample]>,
+    ) {
+        acc.fill(0.0);
+        let engine = self.body_dofs[self.driveline.engine];
+        let load = self.body_dofs[self.driveline.load];
+        acc[engine] += inputs.engine_torque_nm;
+        acc[load] -= inputs.load_torque_nm;
+        for c in self.torsional.iter().chain(&self.radial) {
+            let f = c.stiffness * (q[c.a] - q[c.b]) + c.damping * (v[c.a] - v[c.b]);
+            acc[c.a] -= f;
+            acc[c.b] += f;
+        }
+        for s in &self.supports {
+            acc[s.dof] -= s.stiffness * q[s.dof] + s.damping * v[s.dof];
+        }
+        for &(dof, torque) in &self.drags {
+            acc[dof] -= torque.copysign(v[dof]);
+        }
+        for (i, m) in self.meshes.iter().enumerate() {
+            let (p, w) = (m.pinion, m.wheel);
+            let phase = m.pinion_teeth * q[p.angle] / TAU;
+            let state = m.stiffness.state_at(phase);
+            let k = state.stiffness_n_per_m;
+            // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
+            let deflection = m.pinion_base_radius_m * q[p.angle] - m.wheel_base_radius_m * q[w.angle]
+                + q[p.lateral]
+                - q[w.lateral];
+            let rate = m.pinion_base_radius_m * v[p.angle] - m.wheel_base_radius_m * v[w.angle]
+                + v[p.lateral]
+                - v[w.lateral];
+            let force = k * deflection + m.damping_per_sqrt_stiffness * k.sqrt() * rate;
+            let friction = m.friction_coefficient * state.friction_direction * force;
+            acc[p.angle] -= m.pinion_base_radius_m * force;
+            acc[w.angle] += m.wheel_base_radius_m * force;
+            acc[p.lateral] -= force;
+            acc[w.lateral] += force;
+            acc[p.vertical] += friction;
+            acc[w.vertical] -= friction;
+            if let Some(out) = meshes.as_deref_mut() {
+                out[i] = MeshSample {
+                    force_n: force,
+                    friction_n: friction,
+                    stiffness_n_per_m: k,
+                    phase: phase - phase.floor(),
+                };
+            }
+        }
+        for (a, inv_m) in acc.iter_mut().zip(&self.inverse_mass) {
+            *a *= inv_m;
+        }
+    }
+
+    /// Time until the next jump of a mesh stiffness or friction direction, extrapolating the
+    /// pinion angles linearly from `q` and `v` \[s\]; `None` when no pinion turns forward.
+    /// The integrator ends its steps here, so that no step straddles a jump: RK4 across a jump
+    /// is only first-order accurate.
+    pub fn time_to_next_mesh_jump_s(&self, q: &[f64], v: &[f64]) -> Option<f64> {
+        let mut soonest: Option<f64> = None;
+        for m in &self.meshes {
+            let rate = m.pinion_teeth * v[m.pinion.angle] / TAU;
+            if rate <= 0.0 {
+                continue;
+            }
+            let phase = m.pinion_teeth * q[m.pinion.angle] / TAU;
+            let frac = phase - phase.floor();
+            let ahead = m
+                .jumps
+                .iter()
+                .map(|&d| if d > frac + 1e-12 { d - frac } else { d + 1.0 - frac })
+                .fold(f64::INFINITY, f64::min);
+            let tau = ahead / rate;
+            soonest = Some(soonest.map_or(tau, |s: f64| s.min(tau)));
+        }
+        soonest
+    }
+
+    /// Generalised forces (not divided by mass) at rest relative to the nominal motion, for the
+    /// static solution.
+    pub(crate) fn forces(&self, q: &[f64], v: &[f64], inputs: Inputs, out: &mut [f64]) {
+        self.accelerations(q, v, inputs, out, None);
+        for (f, inv_m) in out.iter_mut().zip(&self.inverse_mass) {
+            *f /= inv_m;
+        }
+    }
+}

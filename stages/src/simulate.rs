@@ -1,0 +1,550 @@
+//! The `simulate` stage: a streaming source that starts the driveline from its static deflected
+//! state at nominal speed, discards a warm-up, and yields blocks of samples at the output rate.
+
+use crate::driveline::ParameterError;
+use crate::integrator::{Integrator, OdeSystem, Rk4};
+use crate::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
+use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
+
+/// What drives the model: the engine's torque and the machine's load torque.
+pub trait Excitation {
+    /// Engine torque before the governor's correction \[N·m\], at time `time_s` since the start
+    /// of the simulation and engine crank angle `engine_angle_rad`.
+    fn engine_torque_nm(&self, time_s: f64, engine_angle_rad: f64) -> f64;
+    /// Load torque at the PTO \[N·m\].
+    fn load_torque_nm(&self, time_s: f64, load_angle_rad: f64) -> f64;
+    /// Mean engine torque \[N·m\], for the static initial state.
+    fn mean_engine_torque_nm(&self) -> f64;
+    /// Mean load torque \[N·m\], for the static initial state.
+    fn mean_load_torque_nm(&self) -> f64;
+}
+
+/// Engine speed governor: a PI controller on engine speed adding to the engine torque, so that the
+/// mean PTO speed stays at its nominal value whatever the losses and load fluctuations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Governor {
+    /// Proportional gain \[N·m·s/rad\]. Default 20: with about 2.6 kg·m² of inertia on the engine
+    /// side this closes the loop near 1.2 Hz, far below the torsional modes and the 90–110 Hz
+    /// firing frequency, so the governor holds the mean speed without shaping the vibration.
+    pub proportional_nm_s_per_rad: f64,
+    /// Integral gain \[N·m/rad\]. Default 40, a PI zero at 0.3 Hz, below the crossover.
+    pub integral_nm_per_rad: f64,
+}
+
+impl Default for Governor {
+    fn default() -> Self {
+        Self {
+            proportional_nm_s_per_rad: 20.0,
+            integral_nm_per_rad: 40.0,
+        }
+    }
+}
+
+/// Settings of one simulation run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationSettings {
+    /// Analysed duration after the warm-up \[s\] (default 10, as in the paper's RMS values).
+    pub duration_s: f64,
+    /// Discarded warm-up \[s\] (default 1).
+    pub warmup_s: f64,
+    /// Output sample rate \[Hz\] (default 6000, as the paper's simulation and bench).
+    pub sample_rate_hz: f64,
+    /// Integration steps per output sample (default 10: dt = 1/60 000 s at 6000 Hz).
+    pub steps_per_sample: u32,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        Self {
+            duration_s: 10.0,
+            warmup_s: 1.0,
+            sample_rate_hz: 6000.0,
+            steps_per_sample: 10,
+        }
+    }
+}
+
+impl SimulationSettings {
+    /// Number of output samples in the analysed window.
+    pub fn sample_count(&self) -> usize {
+        (self.duration_s * self.sample_rate_hz).round() as usize
+    }
+
+    /// Integration step \[s\].
+    pub fn step_s(&self) -> f64 {
+        1.0 / (self.sample_rate_hz * f64::from(self.steps_per_sample))
+    }
+
+    fn validate(&self) -> Result<(), ParameterError> {
+        let finite_positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ParameterError::new(
+                    format!("simulation.{name}"),
+                    format!("must be a finite number greater than zero, got {v}"),
+                ))
+            }
+        };
+        finite_positive("duration_s", self.duration_s)?;
+        finite_positive("sample_rate_hz", self.sample_rate_hz)?;
+        if !(self.warmup_s.is_finite() && self.warmup_s >= 0.0) {
+            return Err(ParameterError::new(
+                "simulation.warmup_s",
+                format!("must be a finite number of zero or more, got {}", self.warmup_s),
+            ));
+        }
+        if self.steps_per_sample == 0 {
+            return Err(ParameterError::new(
+                "simulation.steps_per_sample",
+                "must be at least 1",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Why a simulation stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimulationError {
+    /// A parameter is not physical; found before integrating.
+    #[error("invalid parameter {0}")]
+    Parameter(#[from] ParameterError),
+    /// The state became non-finite or left the range a gear mesh can hold.
+    #[error("{label}: the integration diverged at t = {time_s:.6} s ({reason})")]
+    Diverged {
+        /// Label of the run (the drive mode id).
+        label: String,
+        /// Simulated time since the start, warm-up included \[s\].
+        time_s: f64,
+        /// What was found.
+        reason: String,
+    },
+}
+
+/// Names of the columns of a [`SignalBlock`], in order. Names carry their unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalLayout {
+    names: Vec<String>,
+}
+
+impl SignalLayout {
+    /// Column names, in order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Index of column `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+}
+
+/// A block of consecutive output samples, one vector per signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalBlock {
+    /// The column names.
+    pub layout: Arc<SignalLayout>,
+    /// Sample times in the analysed window (0 at the end of the warm-up) \[s\].
+    pub time_s: Vec<f64>,
+    /// One column per name in `layout`.
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl SignalBlock {
+    /// The samples of column `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.layout.index(name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether the block holds no sample.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Append `other`, which must have the same layout.
+    pub fn append(&mut self, other: &SignalBlock) {
+        debug_assert_eq!(self.layout, other.layout);
+        self.time_s.extend_from_slice(&other.time_s);
+        for (a, b) in self.columns.iter_mut().zip(&other.columns) {
+            a.extend_from_slice(b);
+        }
+    }
+}
+
+/// The model with its excitation and governor as one first-order system. State:
+/// `[q (n), q̇ (n), ∫(ω_ref − ω_engine) dt]`.
+struct DrivenDriveline<'a, E> {
+    model: &'a DrivelineModel,
+    excitation: &'a E,
+    governor: Governor,
+    engine_speed_ref_rad_per_s: f64,
+    engine_dof: usize,
+    load_dof: usize,
+}
+
+impl<E: Excitation> DrivenDriveline<'_, E> {
+    fn inputs(&self, t_s: f64, y: &[f64]) -> Inputs {
+        let n = self.model.dof_count();
+        let error = self.engine_speed_ref_rad_per_s - y[n + self.engine_dof];
+        let correction = self.governor.proportional_nm_s_per_rad * error
+            + self.governor.integral_nm_per_rad * y[2 * n];
+        Inputs {
+            engine_torque_nm: self.excitation.engine_torque_nm(t_s, y[self.engine_dof]) + correction,
+            load_torque_nm: self.excitation.load_torque_nm(t_s, y[self.load_dof]),
+        }
+    }
+
+    fn evaluate(&self, t_s: f64, y: &[f64], dydt: &mut [f64], meshes: Option<&mut [MeshSample]>) -> Inputs {
+        let n = self.model.dof_count();
+        let inputs = self.inputs(t_s, y);
+        let (q, rest) = y.split_at(n);
+        let v = &rest[..n];
+        let (dq, rest) = dydt.split_at_mut(n);
+        dq.copy_from_slice(v);
+        self.model.accelerations(q, v, inputs, &mut rest[..n], meshes);
+        rest[n] = self.engine_speed_ref_rad_per_s - v[self.engine_dof];
+        inputs
+    }
+}
+
+impl<E: Excitation> OdeSystem for DrivenDriveline<'_, E> {
+    fn dimension(&self) -> usize {
+        2 * self.model.dof_count() + 1
+    }
+
+    fn derivative(&self, t_s: f64, y: &[f64], dydt: &mut [f64]) {
+        self.evaluate(t_s, y, dydt, None);
+    }
+}
+
+/// Fraction of the integration step by which a step stops short of a predicted mesh jump. The
+/// linear prediction errs by about ½·α·τ² (angular acceleration α ≈ 4e4 rad/s² of the pinion):
+/// under 1e-8 s, a thousandth of the 1.7e-5 s step.
+const JUMP_MARGIN: f64 = 1e-3;
+
+/// A mesh deflection beyond this means the model has left any physical state: the static
+/// deflection at full torque is about 3e-5 m.
+const DIVERGED_DEFLECTION_M: f64 = 1e-3;
+
+/// The `simulate` stage. Create it with [`Simulator::new`] (which validates everything), then pull
+/// blocks with [`Simulator::next_block`] until it returns `None`. The blocks do not depend on how
+/// many samples are asked for at a time.
+pub struct Simulator<E: Excitation, I: Integrator = Rk4> {
+    label: String,
+    model: Arc<DrivelineModel>,
+    excitation: E,
+    governor: Governor,
+    settings: SimulationSettings,
+    engine_speed_rad_per_s: f64,
+    integrator: I,
+    layout: Arc<SignalLayout>,
+    state: Vec<f64>,
+    derivative: Vec<f64>,
+    meshes: Vec<MeshSample>,
+    sample_index: u64,
+    emitted: usize,
+    warmed_up: bool,
+}
+
+impl<E: Excitation> Simulator<E, Rk4> {
+    /// A simulator with the RK4 integrator.
+    pub fn new(
+        label: impl Into<String>,
+        model: Arc<DrivelineModel>,
+        excitation: E,
+        governor: Governor,
+        engine_speed_rad_per_s: f64,
+        settings: SimulationSettings,
+    ) -> Result<Self, SimulationError> {
+        Self::with_integrator(label, model, excitation, governor, engine_speed_rad_per_s, settings, Rk4::default())
+    }
+}
+
+impl<E: Excitation, I: Integrator> Simulator<E, I> {
+    /// A simulator with a given integrator. Checks the settings (the sample rate must exceed twice
+    /// the highest mesh frequency) and computes the static deflected state.
+    pub fn with_integrator(
+        label: impl Into<String>,
+        model: Arc<DrivelineModel>,
+        excitation: E,
+        governor: Governor,
+        engine_speed_rad_per_s: f64,
+        settings: SimulationSettings,
+        integrator: I,
+    ) -> Result<Self, SimulationError> {
+        settings.validate()?;
+        if !(engine_speed_rad_per_s.is_finite() && engine_speed_rad_per_s > 0.0) {
+            return Err(ParameterError::new(
+                "engine_speed_rad_per_s",
+                format!("must be a finite number greater than zero, got {engine_speed_rad_per_s}"),
+            )
+            .into());
+        }
+        for (i, mesh) in model.driveline().meshes.iter().enumerate() {
+            let fm = model.mesh_frequency_hz(i, engine_speed_rad_per_s);
+            if settings.sample_rate_hz <= 2.0 * fm {
+                return Err(ParameterError::new(
+                    "simulation.sample_rate_hz",
+                    format!(
+                        "must exceed twice the mesh frequency of pair {} ({fm:.1} Hz), got {}",
+                        mesh.name, settings.sample_rate_hz
+                    ),
+                )
+                .into());
+            }
+        }
+        let layout = Arc::new(signal_layout(&model));
+        let meshes = vec![MeshSample::default(); model.driveline().meshes.len()];
+        let mut sim = Self {
+            label: label.into(),
+            excitation,
+            governor,
+            settings,
+            engine_speed_rad_per_s,
+            integrator,
+            layout,
+            state: Vec::new(),
+            derivative: Vec::new(),
+            meshes,
+            sample_index: 0,
+            emitted: 0,
+            warmed_up: false,
+            model,
+        };
+        sim.state = sim.static_state()?;
+        sim.derivative = vec![0.0; sim.state.len()];
+        Ok(sim)
+    }
+
+    /// The names of the columns of every block.
+    pub fn layout(&self) -> &Arc<SignalLayout> {
+        &self.layout
+    }
+
+    /// The settings of this run.
+    pub fn settings(&self) -> &SimulationSettings {
+        &self.settings
+    }
+
+    /// Samples left to emit.
+    pub fn remaining_samples(&self) -> usize {
+        self.settings.sample_count() - self.emitted
+    }
+
+    /// The static deflected state: every body at its nominal speed, displacements solving
+    /// f(q) = 0 under the mean torques with the engine angle held at zero (Newton with a
+    /// finite-difference Jacobian, the forces being piecewise linear in q), and the governor's
+    /// integral set to balance whatever torque the engine side still lacks (the idle drag).
+    fn static_state(&self) -> Result<Vec<f64>, SimulationError> {
+        let model = &self.model;
+        let d = model.driveline();
+        let n = model.dof_count();
+        let mut v = vec![0.0; n];
+        for (id, ratio) in d.nominal_speed_ratios()?.into_iter().enumerate() {
+            v[model.angle_dof(id)] = self.engine_speed_rad_per_s * ratio.expect("validated");
+        }
+        let inputs = Inputs {
+            engine_torque_nm: self.excitation.mean_engine_torque_nm(),
+            load_torque_nm: self.excitation.mean_load_torque_nm(),
+        };
+        let pinned = model.angle_dof(d.engine);
+        let free: Vec<usize> = (0..n).filter(|&i| i != pinned).collect();
+        let mut q = vec![0.0; n];
+        let mut f0 = vec![0.0; n];
+        let mut f1 = vec![0.0; n];
+        for _ in 0..4 {
+            model.forces(&q, &v, inputs, &mut f0);
+            let mut jacobian = DMatrix::zeros(free.len(), free.len());
+            for (col, &j) in free.iter().enumerate() {
+                let h = 1e-9;
+                q[j] += h;
+                model.forces(&q, &v, inputs, &mut f1);
+                q[j] -= h;
+                for (row, &i) in free.iter().enumerate() {
+                    jacobian[(row, col)] = (f1[i] - f0[i]) / h;
+                }
+            }
+            let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| -f0[i]));
+            let step = jacobian.lu().solve(&rhs).ok_or_else(|| {
+                ParameterError::new("driveline", "the static stiffness matrix is singular")
+            })?;
+            for (k, &j) in free.iter().enumerate() {
+                q[j] += step[k];
+            }
+            if step.amax() < 1e-15 {
+                break;
+            }
+        }
+        model.forces(&q, &v, inputs, &mut f0);
+        let mut y = q;
+        y.extend_from_slice(&v);
+        y.push(-f0[pinned] / self.governor.integral_nm_per_rad);
+        Ok(y)
+    }
+
+    fn time_s(&self) -> f64 {
+        self.sample_index as f64 / self.settings.sample_rate_hz
+    }
+
+    /// Integrate over one sample period in steps of at most `step_s`, ending a step just before
+    /// each predicted mesh jump and crossing it with a step of twice [`JUMP_MARGIN`] steps.
+    fn advance_one_sample(&mut self) -> Result<(), SimulationError> {
+        let dt = self.settings.step_s();
+        let margin = JUMP_MARGIN * dt;
+        let n = self.model.dof_count();
+        let mut t = self.time_s();
+        let t_end = (self.sample_index + 1) as f64 / self.settings.sample_rate_hz;
+        while t < t_end {
+            let mut h = dt.min(t_end - t);
+            let (q, v) = self.state[..2 * n].split_at(n);
+            if let Some(tau) = self.model.time_to_next_mesh_jump_s(q, v) {
+                if tau <= 2.0 * margin {
+                    h = h.min(tau + margin);
+                } else if tau < h {
+                    h = tau - margin;
+                }
+            }
+            let system = driven(&self.model, &self.excitation, self.governor, self.engine_speed_rad_per_s);
+            self.integrator.step(&system, t, h, &mut self.state);
+            t = if t_end - (t + h) < 1e-3 * margin { t_end } else { t + h };
+        }
+        self.sample_index += 1;
+        self.check_state()
+    }
+
+    fn check_state(&self) -> Result<(), SimulationError> {
+        let diverged = |reason: String| SimulationError::Diverged {
+            label: self.label.clone(),
+            time_s: self.time_s(),
+            reason,
+        };
+        if let Some(i) = self.state.iter().position(|x| !x.is_finite()) {
+            return Err(diverged(format!("state component {i} is not finite")));
+        }
+        let model = &self.model;
+        for mesh in &model.driveline().meshes {
+            let (p, w) = (model.gear_dofs(mesh.pinion).unwrap(), model.gear_dofs(mesh.wheel).unwrap());
+            let (gp, gw) = (
+                &model.driveline().bodies[mesh.pinion].gear.as_ref().unwrap().geometry,
+                &model.driveline().bodies[mesh.wheel].gear.as_ref().unwrap().geometry,
+            );
+            let q = &self.state;
+            let deflection = gp.base_radius_m() * q[p.angle] - gw.base_radius_m() * q[w.angle]
+                + q[p.lateral]
+                - q[w.lateral];
+            if deflection.abs() > DIVERGED_DEFLECTION_M {
+                return Err(diverged(format!(
+                    "mesh {} deflection {deflection:.3e} m exceeds {DIVERGED_DEFLECTION_M} m",
+                    mesh.name
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Simulate up to `max_samples` further output samples; `None` once the analysed duration is
+    /// complete. The first call integrates through the warm-up.
+    pub fn next_block(&mut self, max_samples: usize) -> Result<Option<SignalBlock>, SimulationError> {
+        if !self.warmed_up {
+            let warmup_samples = (self.settings.warmup_s * self.settings.sample_rate_hz).round() as usize;
+            for _ in 0..warmup_samples {
+                self.advance_one_sample()?;
+            }
+            self.warmed_up = true;
+        }
+        let count = max_samples.min(self.remaining_samples());
+        if count == 0 {
+            return Ok(None);
+        }
+        let mut block = SignalBlock {
+            layout: self.layout.clone(),
+            time_s: Vec::with_capacity(count),
+            columns: vec![Vec::with_capacity(count); self.layout.names().len()],
+        };
+        let warmup_s = (self.settings.warmup_s * self.settings.sample_rate_hz).round() / self.settings.sample_rate_hz;
+        for _ in 0..count {
+            // Sample 0 is the state at the end of the warm-up; each later one is a sample period on.
+            if self.emitted > 0 {
+                self.advance_one_sample()?;
+            }
+            self.record(&mut block, warmup_s);
+            self.emitted += 1;
+        }
+        Ok(Some(block))
+    }
+
+    fn record(&mut self, block: &mut SignalBlock, warmup_s: f64) {
+        let t = self.time_s();
+        let system = driven(&self.model, &self.excitation, self.governor, self.engine_speed_rad_per_s);
+        let inputs = system.evaluate(t, &self.state, &mut self.derivative, Some(&mut self.meshes));
+        let model = &self.model;
+        let n = model.dof_count();
+        let (q, v, a) = (&self.state[..n], &self.state[n..2 * n], &self.derivative[n..2 * n]);
+        block.time_s.push(t - warmup_s);
+        let mut columns = block.columns.iter_mut();
+        let mut push = |x: f64| columns.next().expect("layout matches").push(x);
+        push(inputs.engine_torque_nm);
+        push(inputs.load_torque_nm);
+        for (id, _) in model.driveline().bodies.iter().enumerate() {
+            let dof = model.angle_dof(id);
+            push(q[dof]);
+            push(v[dof]);
+            if let Some(g) = model.gear_dofs(id) {
+                push(q[g.lateral]);
+                push(q[g.vertical]);
+                push(a[g.lateral] / GRAVITY_M_PER_S2);
+                push(a[g.vertical] / GRAVITY_M_PER_S2);
+            }
+        }
+        for m in &self.meshes {
+            push(m.force_n);
+            push(m.friction_n);
+            push(m.stiffness_n_per_m);
+        }
+    }
+}
+
+fn driven<'a, E>(
+    model: &'a DrivelineModel,
+    excitation: &'a E,
+    governor: Governor,
+    engine_speed_ref_rad_per_s: f64,
+) -> DrivenDriveline<'a, E> {
+    let d = model.driveline();
+    DrivenDriveline {
+        model,
+        excitation,
+        governor,
+        engine_speed_ref_rad_per_s,
+        engine_dof: model.angle_dof(d.engine),
+        load_dof: model.angle_dof(d.load),
+    }
+}
+
+fn signal_layout(model: &DrivelineModel) -> SignalLayout {
+    let d = model.driveline();
+    let mut names = vec!["engine_torque_nm".to_string(), "load_torque_nm".to_string()];
+    for (id, body) in d.bodies.iter().enumerate() {
+        names.push(format!("{}.angle_rad", body.name));
+        names.push(format!("{}.speed_rad_per_s", body.name));
+        if model.gear_dofs(id).is_some() {
+            for s in ["lateral_m", "vertical_m", "accel_lateral_g", "accel_vertical_g"] {
+                names.push(format!("{}.{s}", body.name));
+            }
+        }
+    }
+    for mesh in &d.meshes {
+        for s in ["force_n", "friction_n", "stiffness_n_per_m"] {
+            names.push(format!("mesh{}.{s}", mesh.name));
+        }
+    }
+    SignalLayout { names }
+}
