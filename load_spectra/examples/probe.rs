@@ -21,7 +21,7 @@ fn main() {
     let model = Arc::new(DrivelineModel::new(d).unwrap());
     let mode = table5().into_iter().find(|m| m.id == "pto1000-g06").unwrap();
     let te = mode.engine_torque_nm(ratio);
-    let exc = DriveExcitation { engine: if pulses { EngineTorque::diesel_6cyl(te) } else { EngineTorque::constant(te) }, load: LoadTorque::Constant { torque_nm: mode.pto_torque_nm } };
+    let exc = DriveExcitation::new(if pulses { EngineTorque::diesel_6cyl(te) } else { EngineTorque::constant(te) }, LoadTorque::Constant { torque_nm: mode.pto_torque_nm }).unwrap();
     let settings = SimulationSettings { duration_s: std::env::var("DUR").map(|s| s.parse().unwrap()).unwrap_or(2.0), steps_per_sample: spp, ..Default::default() };
     let t0 = std::time::Instant::now();
     let mut sim = Simulator::new("pto1000-g06", model, exc, Governor::default(), mode.engine_speed_rad_per_s(ratio), settings).unwrap();

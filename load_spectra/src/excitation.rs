@@ -1,12 +1,14 @@
 //! Engine torque with firing pulses and the load torque at the PTO, combined into the excitation
 //! the driveline model is driven by.
 
+use ptolife_stages::mesh_stiffness::fractional_part;
 use ptolife_stages::simulate::Excitation;
 
 /// One harmonic of the engine's torque in crank-angle orders.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FiringHarmonic {
-    /// Engine order (multiples of the crank speed): 3, 6, 9 for six cylinders, four strokes.
+    /// Engine order (multiples of the crank speed): 3, 6, 9 for six cylinders, four strokes. A
+    /// four-stroke cycle repeats every two revolutions, so every order is a multiple of 0.5.
     pub order: f64,
     /// Amplitude as a fraction of the mean engine torque.
     pub amplitude_ratio: f64,
@@ -43,14 +45,82 @@ impl EngineTorque {
         }
     }
 
+    /// Check the harmonics: orders positive multiples of 0.5 up to 48, finite amplitudes and
+    /// phases.
+    pub fn validate(&self) -> Result<(), String> {
+        for (i, h) in self.harmonics.iter().enumerate() {
+            let half_orders = 2.0 * h.order;
+            if !(half_orders.fract() == 0.0 && (1.0..=96.0).contains(&half_orders)) {
+                return Err(format!(
+                    "harmonics[{i}].order: must be a multiple of 0.5 between 0.5 and 48 (a four-stroke cycle spans two revolutions), got {}",
+                    h.order
+                ));
+            }
+            if !(h.amplitude_ratio.is_finite() && h.phase_rad.is_finite()) {
+                return Err(format!("harmonics[{i}]: amplitude_ratio and phase_rad must be finite"));
+            }
+        }
+        if !self.mean_nm.is_finite() {
+            return Err(format!("mean_nm: must be finite, got {}", self.mean_nm));
+        }
+        Ok(())
+    }
+
     /// Torque at crank angle `angle_rad` \[N·m\].
     pub fn at(&self, angle_rad: f64) -> f64 {
-        let pulses: f64 = self
-            .harmonics
-            .iter()
-            .map(|h| h.amplitude_ratio * (h.order * angle_rad + h.phase_rad).sin())
-            .sum();
-        self.mean_nm * (1.0 + pulses)
+        PulseTerms::new(self).torque_nm(angle_rad)
+    }
+}
+
+/// The firing pulses tabulated over one period of their base order (the greatest common divisor
+/// of the orders: 3 for a six-cylinder engine) for linear interpolation: the engine torque is
+/// evaluated four times per integration step, and a table lookup costs a fraction of the sines.
+/// With 512 points per period of the highest harmonic the interpolation error, (2π/512)²/8, is below
+/// 2e-5 of its amplitude.
+#[derive(Debug, Clone, PartialEq)]
+struct PulseTerms {
+    mean_nm: f64,
+    /// Table points per radian of crank angle.
+    points_per_rad: f64,
+    /// 1 + Σ a·sin(order·θ + φ) over one base period, with the first point repeated at the end.
+    table: Vec<f64>,
+}
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+impl PulseTerms {
+    fn new(engine: &EngineTorque) -> Self {
+        let half_orders: Vec<u32> =
+            engine.harmonics.iter().map(|h| (2.0 * h.order).round() as u32).collect();
+        let base = half_orders.iter().copied().fold(0, gcd).max(1);
+        let highest_multiple = half_orders.iter().map(|h| h / base).max().unwrap_or(1);
+        let points = (512 * highest_multiple as usize).max(1024);
+        let period_rad = std::f64::consts::TAU * 2.0 / f64::from(base);
+        let table = (0..=points)
+            .map(|i| {
+                let angle = period_rad * i as f64 / points as f64;
+                1.0 + engine
+                    .harmonics
+                    .iter()
+                    .map(|h| h.amplitude_ratio * (h.order * angle + h.phase_rad).sin())
+                    .sum::<f64>()
+            })
+            .collect();
+        Self { mean_nm: engine.mean_nm, points_per_rad: points as f64 / period_rad, table }
+    }
+
+    fn torque_nm(&self, angle_rad: f64) -> f64 {
+        let points = (self.table.len() - 1) as f64;
+        let u = points * fractional_part(angle_rad * self.points_per_rad / points);
+        let i = (u as usize).min(self.table.len() - 2);
+        let w = u - i as f64;
+        self.mean_nm * (self.table[i] + w * (self.table[i + 1] - self.table[i]))
     }
 }
 
@@ -84,15 +154,33 @@ impl LoadTorque {
 /// Engine and load together: what one drive mode applies to the driveline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DriveExcitation {
-    /// Engine torque.
-    pub engine: EngineTorque,
-    /// Load torque.
-    pub load: LoadTorque,
+    engine: EngineTorque,
+    pulses: PulseTerms,
+    load: LoadTorque,
+}
+
+impl DriveExcitation {
+    /// The excitation of `engine` against `load`; fails with the field path when the engine's
+    /// harmonics are not valid.
+    pub fn new(engine: EngineTorque, load: LoadTorque) -> Result<Self, String> {
+        engine.validate().map_err(|e| format!("excitation.engine.{e}"))?;
+        Ok(Self { pulses: PulseTerms::new(&engine), engine, load })
+    }
+
+    /// The engine torque model.
+    pub fn engine(&self) -> &EngineTorque {
+        &self.engine
+    }
+
+    /// The load torque model.
+    pub fn load(&self) -> &LoadTorque {
+        &self.load
+    }
 }
 
 impl Excitation for DriveExcitation {
     fn engine_torque_nm(&self, _time_s: f64, engine_angle_rad: f64) -> f64 {
-        self.engine.at(engine_angle_rad)
+        self.pulses.torque_nm(engine_angle_rad)
     }
 
     fn load_torque_nm(&self, time_s: f64, _load_angle_rad: f64) -> f64 {
@@ -120,6 +208,21 @@ mod tests {
         let n = 3600;
         let mean = (0..n).map(|i| t.at(TAU * i as f64 / n as f64)).sum::<f64>() / n as f64;
         assert_relative_eq!(mean, 784.0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn tabulated_harmonics_equal_direct_sines() {
+        let h = |order, amplitude_ratio, phase_rad| FiringHarmonic { order, amplitude_ratio, phase_rad };
+        let t = EngineTorque { mean_nm: 500.0, harmonics: vec![h(0.5, 0.1, 0.3), h(3.0, 0.8, -1.0), h(1.5, 0.2, 2.0)] };
+        for i in 0..50 {
+            let a = 1234.5 + 0.37 * i as f64;
+            let direct: f64 = t.harmonics.iter().map(|h| h.amplitude_ratio * (h.order * a + h.phase_rad).sin()).sum();
+            // The table's interpolation error is below 2e-5 of the largest amplitude (0.8 here).
+            assert!((t.at(a) - 500.0 * (1.0 + direct)).abs() < 500.0 * 0.8 * 2e-5);
+        }
+        assert!(t.validate().is_ok());
+        let bad = EngineTorque { mean_nm: 500.0, harmonics: vec![h(0.3, 0.1, 0.0)] };
+        assert!(bad.validate().unwrap_err().contains("harmonics[0].order"));
     }
 
     #[test]

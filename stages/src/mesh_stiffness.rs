@@ -202,6 +202,19 @@ impl ToothModel {
     }
 }
 
+/// The fractional part of `x`, in \[0, 1). `f64::floor` is a library call on the baseline x86-64
+/// target, and mesh phases are reduced several times per integration step.
+#[inline]
+pub fn fractional_part(x: f64) -> f64 {
+    let truncated = x as i64 as f64;
+    let frac = x - truncated;
+    if frac < 0.0 {
+        frac + 1.0
+    } else {
+        frac
+    }
+}
+
 /// Stiffness and friction direction of a mesh at one mesh phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshState {
@@ -294,15 +307,24 @@ impl MeshStiffness {
     }
 
     /// Stiffness and friction direction at mesh phase `phase` (any real number; its fractional
-    /// part is used).
+    /// part is used). This is evaluated four times per integration step, so it walks the pairs
+    /// in contact directly instead of through [`Self::pair_positions_m`].
     pub fn state_at(&self, phase: f64) -> MeshState {
-        let phase = phase - phase.floor();
+        let frac = fractional_part(phase);
+        let last = (PATH_TABLE_POINTS - 1) as f64;
+        let points_per_m = last / self.contact_length_m;
+        let pitch_u = (self.pitch_point_m - self.contact_start_m) * points_per_m;
+        let step_u = self.base_pitch_m * points_per_m;
+        let table = &self.pair_stiffness_n_per_m;
+        let mut u = frac * step_u;
         let mut stiffness = 0.0;
         let mut directed = 0.0;
-        for s in self.pair_positions_m(phase) {
-            let k = self.pair_stiffness_n_per_m(s);
+        while u <= last {
+            let i = (u as usize).min(PATH_TABLE_POINTS - 2);
+            let k = table[i] + (u - i as f64) * (table[i + 1] - table[i]);
             stiffness += k;
-            directed += if s < self.pitch_point_m { k } else { -k };
+            directed += if u < pitch_u { k } else { -k };
+            u += step_u;
         }
         MeshState {
             stiffness_n_per_m: stiffness,
@@ -383,6 +405,15 @@ mod tests {
         assert_relative_eq!(mesh.state_at(pitch + 1e-3).friction_direction, -1.0);
         // In double contact one pair approaches and the other recedes: partial cancellation.
         assert!(mesh.state_at(0.5 * leave).friction_direction.abs() < 0.5);
+    }
+
+    #[test]
+    fn fractional_part_matches_floor() {
+        for x in [0.0, 0.25, 1.0, 2.75, -0.25, -3.5, 12345.678, -1e-17] {
+            let f = fractional_part(x);
+            assert!((0.0..1.0).contains(&f), "{x} -> {f}");
+            assert!((f - (x - x.floor())).abs() < 1e-12 || (f - (x - x.floor())).abs() > 1.0 - 1e-12);
+        }
     }
 
     #[test]

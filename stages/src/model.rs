@@ -2,7 +2,7 @@
 //! matrix, and the generalised forces of every element (paper Eq. 12 generalised to any network).
 
 use crate::driveline::{Driveline, ParameterError};
-use crate::mesh_stiffness::MeshStiffness;
+use crate::mesh_stiffness::{fractional_part, MeshStiffness};
 use std::f64::consts::TAU;
 
 /// Standard gravity as the paper reports accelerations, g = 9.8 m/s².
@@ -265,7 +265,7 @@ impl DrivelineModel {
                     force_n: force,
                     friction_n: friction,
                     stiffness_n_per_m: k,
-                    phase: phase - phase.floor(),
+                    phase: fractional_part(phase),
                 };
             }
         }
@@ -286,7 +286,7 @@ impl DrivelineModel {
                 continue;
             }
             let phase = m.pinion_teeth * q[m.pinion.angle] / TAU;
-            let frac = phase - phase.floor();
+            let frac = fractional_part(phase);
             let ahead = m
                 .jumps
                 .iter()

@@ -405,14 +405,13 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         while t < t_end {
             let mut h = dt.min(t_end - t);
             let (q, v) = self.state[..2 * n].split_at(n);
-            if let Some(tau) = self.model.time_to_next_mesh_jump_s(q, v) {
-                if tau <= 2.0 * margin {
-                    h = h.min(tau + margin);
-                } else if tau < h {
-                    h = tau - margin;
-                }
-            }
+            let tau = self.model.time_to_next_mesh_jump_s(q, v).unwrap_or(f64::INFINITY);
             let system = driven(&self.model, &self.excitation, self.governor, self.engine_speed_rad_per_s);
+            if tau <= 2.0 * margin {
+                h = h.min(tau + margin);
+            } else if tau < h {
+                h = tau - margin;
+            }
             self.integrator.step(&system, t, h, &mut self.state);
             t = if t_end - (t + h) < 1e-3 * margin { t_end } else { t + h };
         }
