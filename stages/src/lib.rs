@@ -7,7 +7,8 @@
 //! Main types: [`gear::GearPair`], [`mesh_stiffness::MeshStiffness`], [`driveline::Driveline`]
 //! (bodies and elements as data), [`model::DrivelineModel`] (the assembled equations),
 //! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
-//! [`shao2022::Shao2022Parameters`] (the paper's driveline presets).
+//! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`]
+//! and [`statistics::welch_psd`].
 
 pub mod driveline;
 pub mod gear;
@@ -16,3 +17,4 @@ pub mod mesh_stiffness;
 pub mod model;
 pub mod shao2022;
 pub mod simulate;
+pub mod statistics;

@@ -208,10 +208,13 @@ impl ToothModel {
 pub fn fractional_part(x: f64) -> f64 {
     let truncated = x as i64 as f64;
     let frac = x - truncated;
-    if frac < 0.0 {
+    if frac >= 0.0 {
+        frac
+    } else if frac + 1.0 < 1.0 {
         frac + 1.0
     } else {
-        frac
+        // A tiny negative x: x + 1 rounds to 1, which is outside [0, 1).
+        0.0
     }
 }
 

@@ -547,3 +547,121 @@ fn signal_layout(model: &DrivelineModel) -> SignalLayout {
     }
     SignalLayout { names }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shao2022::{GearPosition, Shao2022Parameters};
+
+    struct ConstantTorques {
+        engine_nm: f64,
+        load_nm: f64,
+    }
+
+    impl Excitation for ConstantTorques {
+        fn engine_torque_nm(&self, _: f64, _: f64) -> f64 {
+            self.engine_nm
+        }
+        fn load_torque_nm(&self, _: f64, _: f64) -> f64 {
+            self.load_nm
+        }
+        fn mean_engine_torque_nm(&self) -> f64 {
+            self.engine_nm
+        }
+        fn mean_load_torque_nm(&self) -> f64 {
+            self.load_nm
+        }
+    }
+
+    /// Group 6 of the 1000 position: 1460 N·m at 1000 r/min.
+    fn group6() -> (ConstantTorques, f64) {
+        let ratio = 41.0 / 22.0;
+        (ConstantTorques { engine_nm: 1460.0 / ratio, load_nm: 1460.0 }, 1000.0 * ratio * std::f64::consts::PI / 30.0)
+    }
+
+    fn simulator(driveline: crate::driveline::Driveline, settings: SimulationSettings) -> Result<Simulator<ConstantTorques>, SimulationError> {
+        let (excitation, speed) = group6();
+        let model = Arc::new(DrivelineModel::new(driveline)?);
+        Simulator::new("pto1000-g06", model, excitation, Governor::default(), speed, settings)
+    }
+
+    fn expect_parameter(result: Result<Simulator<ConstantTorques>, SimulationError>, parameter: &str) {
+        match result {
+            Err(SimulationError::Parameter(p)) => assert_eq!(p.parameter, parameter, "{p}"),
+            Err(other) => panic!("expected a parameter error, got {other}"),
+            Ok(_) => panic!("expected a parameter error for {parameter}"),
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_rejected_by_name_before_integrating() {
+        let p = Shao2022Parameters::default();
+        let s = SimulationSettings::default();
+        let full = || p.full(GearPosition::Pto1000);
+
+        let mut d = full();
+        d.bodies[2].gear.as_mut().unwrap().mass_kg = 0.0;
+        expect_parameter(simulator(d, s), "bodies[gear2].mass_kg");
+
+        let mut d = full();
+        d.bodies[0].inertia_kg_m2 = -2.5;
+        expect_parameter(simulator(d, s), "bodies[engine].inertia_kg_m2");
+
+        let mut d = full();
+        d.torsional_couplings[0].stiffness_nm_per_rad = f64::NAN;
+        expect_parameter(simulator(d, s), "torsional_couplings[clutch].stiffness_nm_per_rad");
+
+        let mut d = full();
+        d.bodies[4].gear.as_mut().unwrap().support.lateral_stiffness_n_per_m = 0.0;
+        expect_parameter(simulator(d, s), "bodies[gear4].support.lateral_stiffness_n_per_m");
+
+        // A tip shortened to 0.2 module leaves a contact ratio below 1.
+        let mut d = full();
+        for body in [2, 4] {
+            d.bodies[body].gear.as_mut().unwrap().geometry.addendum_coefficient = 0.2;
+        }
+        expect_parameter(simulator(d, s), "meshes[2-4].contact_ratio");
+
+        // 1000 Hz does not resolve the 683 Hz mesh frequency.
+        expect_parameter(
+            simulator(full(), SimulationSettings { sample_rate_hz: 1000.0, ..s }),
+            "simulation.sample_rate_hz",
+        );
+        expect_parameter(simulator(full(), SimulationSettings { duration_s: f64::NAN, ..s }), "simulation.duration_s");
+    }
+
+    #[test]
+    fn an_unstable_step_is_a_typed_divergence_naming_mode_and_time() {
+        // One step per 6000 Hz sample is 1.7e-4 s: |λ·dt| ≈ 20 for the supports, far outside RK4's
+        // stability region.
+        let settings = SimulationSettings { steps_per_sample: 1, warmup_s: 0.0, duration_s: 1.0, ..Default::default() };
+        let mut sim = simulator(Shao2022Parameters::default().full(GearPosition::Pto1000), settings).unwrap();
+        let mut outcome = Ok(None);
+        for _ in 0..10 {
+            outcome = sim.next_block(600);
+            if outcome.is_err() {
+                break;
+            }
+        }
+        match outcome {
+            Err(SimulationError::Diverged { label, time_s, .. }) => {
+                assert_eq!(label, "pto1000-g06");
+                assert!(time_s > 0.0 && time_s < 1.0, "{time_s}");
+            }
+            other => panic!("expected divergence, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_static_state_is_in_equilibrium() {
+        // Started from the static deflected state, the mean mesh force over the first 20 ms is
+        // already within 1 % of T_engine / rb2: no start-up transient to speak of.
+        let settings = SimulationSettings { warmup_s: 0.0, duration_s: 0.02, ..Default::default() };
+        let mut sim = simulator(Shao2022Parameters::default().reduced(), settings).unwrap();
+        let block = sim.next_block(usize::MAX).unwrap().unwrap();
+        let force = block.column("mesh2-4.force_n").unwrap();
+        let mean = force.iter().sum::<f64>() / force.len() as f64;
+        let expected = (1460.0 * 22.0 / 41.0) / (0.066 * 20f64.to_radians().cos());
+        assert!((mean / expected - 1.0).abs() < 0.01, "{mean} vs {expected}");
+    }
+}
