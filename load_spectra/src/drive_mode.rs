@@ -35,7 +35,10 @@ pub struct DriveMode {
 impl DriveMode {
     /// Check that speed and torque are finite and positive.
     pub fn validate(&self) -> Result<(), DriveModeError> {
-        for (field, v) in [("pto_speed_rpm", self.pto_speed_rpm), ("pto_torque_nm", self.pto_torque_nm)] {
+        for (field, v) in [
+            ("pto_speed_rpm", self.pto_speed_rpm),
+            ("pto_torque_nm", self.pto_torque_nm),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(DriveModeError {
                     id: self.id.clone(),
@@ -94,8 +97,12 @@ pub fn table5() -> Vec<DriveMode> {
         pto_speed_rpm: speed,
         pto_torque_nm: torque,
     };
-    let p540 = TABLE5.iter().map(|&(g, s, t, _, _)| mode(GearPosition::Pto540, g, s, t));
-    let p1000 = TABLE5.iter().map(|&(g, _, _, s, t)| mode(GearPosition::Pto1000, g, s, t));
+    let p540 = TABLE5
+        .iter()
+        .map(|&(g, s, t, _, _)| mode(GearPosition::Pto540, g, s, t));
+    let p1000 = TABLE5
+        .iter()
+        .map(|&(g, _, _, s, t)| mode(GearPosition::Pto1000, g, s, t));
     p540.chain(p1000).collect()
 }
 
@@ -119,7 +126,10 @@ mod tests {
 
     #[test]
     fn group6_engine_torque_is_784_nm() {
-        let m = table5().into_iter().find(|m| m.id == "pto1000-g06").unwrap();
+        let m = table5()
+            .into_iter()
+            .find(|m| m.id == "pto1000-g06")
+            .unwrap();
         assert_relative_eq!(m.engine_torque_nm(41.0 / 22.0), 783.4, max_relative = 1e-3);
     }
 

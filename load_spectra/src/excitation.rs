@@ -28,7 +28,10 @@ pub struct EngineTorque {
 impl EngineTorque {
     /// A constant engine torque.
     pub fn constant(mean_nm: f64) -> Self {
-        Self { mean_nm, harmonics: Vec::new() }
+        Self {
+            mean_nm,
+            harmonics: Vec::new(),
+        }
     }
 
     /// The `diesel-6cyl` firing pulses: a six-cylinder four-stroke fires three times per crank
@@ -38,7 +41,11 @@ impl EngineTorque {
     /// 20 % of order 3 for the opposing reciprocating-inertia torque near rated speed. An
     /// engineering assumption: the paper gives no values.
     pub fn diesel_6cyl(mean_nm: f64) -> Self {
-        let h = |order, amplitude_ratio| FiringHarmonic { order, amplitude_ratio, phase_rad: 0.0 };
+        let h = |order, amplitude_ratio| FiringHarmonic {
+            order,
+            amplitude_ratio,
+            phase_rad: 0.0,
+        };
         Self {
             mean_nm,
             harmonics: vec![h(3.0, 0.8), h(6.0, 0.25), h(9.0, 0.08)],
@@ -57,7 +64,9 @@ impl EngineTorque {
                 ));
             }
             if !(h.amplitude_ratio.is_finite() && h.phase_rad.is_finite()) {
-                return Err(format!("harmonics[{i}]: amplitude_ratio and phase_rad must be finite"));
+                return Err(format!(
+                    "harmonics[{i}]: amplitude_ratio and phase_rad must be finite"
+                ));
             }
         }
         if !self.mean_nm.is_finite() {
@@ -96,8 +105,11 @@ fn gcd(a: u32, b: u32) -> u32 {
 
 impl PulseTerms {
     fn new(engine: &EngineTorque) -> Self {
-        let half_orders: Vec<u32> =
-            engine.harmonics.iter().map(|h| (2.0 * h.order).round() as u32).collect();
+        let half_orders: Vec<u32> = engine
+            .harmonics
+            .iter()
+            .map(|h| (2.0 * h.order).round() as u32)
+            .collect();
         let base = half_orders.iter().copied().fold(0, gcd).max(1);
         let highest_multiple = half_orders.iter().map(|h| h / base).max().unwrap_or(1);
         let points = (512 * highest_multiple as usize).max(1024);
@@ -112,7 +124,11 @@ impl PulseTerms {
                     .sum::<f64>()
             })
             .collect();
-        Self { mean_nm: engine.mean_nm, points_per_rad: points as f64 / period_rad, table }
+        Self {
+            mean_nm: engine.mean_nm,
+            points_per_rad: points as f64 / period_rad,
+            table,
+        }
     }
 
     fn torque_nm(&self, angle_rad: f64) -> f64 {
@@ -163,8 +179,14 @@ impl DriveExcitation {
     /// The excitation of `engine` against `load`; fails with the field path when the engine's
     /// harmonics are not valid.
     pub fn new(engine: EngineTorque, load: LoadTorque) -> Result<Self, String> {
-        engine.validate().map_err(|e| format!("excitation.engine.{e}"))?;
-        Ok(Self { pulses: PulseTerms::new(&engine), engine, load })
+        engine
+            .validate()
+            .map_err(|e| format!("excitation.engine.{e}"))?;
+        Ok(Self {
+            pulses: PulseTerms::new(&engine),
+            engine,
+            load,
+        })
     }
 
     /// The engine torque model.
@@ -212,16 +234,30 @@ mod tests {
 
     #[test]
     fn tabulated_harmonics_equal_direct_sines() {
-        let h = |order, amplitude_ratio, phase_rad| FiringHarmonic { order, amplitude_ratio, phase_rad };
-        let t = EngineTorque { mean_nm: 500.0, harmonics: vec![h(0.5, 0.1, 0.3), h(3.0, 0.8, -1.0), h(1.5, 0.2, 2.0)] };
+        let h = |order, amplitude_ratio, phase_rad| FiringHarmonic {
+            order,
+            amplitude_ratio,
+            phase_rad,
+        };
+        let t = EngineTorque {
+            mean_nm: 500.0,
+            harmonics: vec![h(0.5, 0.1, 0.3), h(3.0, 0.8, -1.0), h(1.5, 0.2, 2.0)],
+        };
         for i in 0..50 {
             let a = 1234.5 + 0.37 * i as f64;
-            let direct: f64 = t.harmonics.iter().map(|h| h.amplitude_ratio * (h.order * a + h.phase_rad).sin()).sum();
+            let direct: f64 = t
+                .harmonics
+                .iter()
+                .map(|h| h.amplitude_ratio * (h.order * a + h.phase_rad).sin())
+                .sum();
             // The table's interpolation error is below 2e-5 of the largest amplitude (0.8 here).
             assert!((t.at(a) - 500.0 * (1.0 + direct)).abs() < 500.0 * 0.8 * 2e-5);
         }
         assert!(t.validate().is_ok());
-        let bad = EngineTorque { mean_nm: 500.0, harmonics: vec![h(0.3, 0.1, 0.0)] };
+        let bad = EngineTorque {
+            mean_nm: 500.0,
+            harmonics: vec![h(0.3, 0.1, 0.0)],
+        };
         assert!(bad.validate().unwrap_err().contains("harmonics[0].order"));
     }
 

@@ -10,7 +10,9 @@ use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, GearPositio
 use ptolife_stages::driveline::{Driveline, ParameterError};
 use ptolife_stages::model::DrivelineModel;
 use ptolife_stages::shao2022::Shao2022Parameters;
-use ptolife_stages::simulate::{Governor, SignalBlock, SimulationError, SimulationSettings, Simulator};
+use ptolife_stages::simulate::{
+    Governor, SignalBlock, SimulationError, SimulationSettings, Simulator,
+};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -143,10 +145,20 @@ impl Default for ModeSetup {
 /// Run `mode` with a constant PTO load: engine torque = PTO torque / ratio, speed from the PTO
 /// speed, simulated in blocks of `setup.block_samples`.
 pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, ModeError> {
-    let parameter = |source: ParameterError| ModeError::Parameter { mode_id: mode.id.clone(), source };
-    mode.validate()
-        .map_err(|e| parameter(ParameterError::new(format!("drive_modes[{}].{}", e.id, e.field), e.reason)))?;
-    let driveline = setup.preset.driveline(&setup.parameters, mode.gear_position).map_err(parameter)?;
+    let parameter = |source: ParameterError| ModeError::Parameter {
+        mode_id: mode.id.clone(),
+        source,
+    };
+    mode.validate().map_err(|e| {
+        parameter(ParameterError::new(
+            format!("drive_modes[{}].{}", e.id, e.field),
+            e.reason,
+        ))
+    })?;
+    let driveline = setup
+        .preset
+        .driveline(&setup.parameters, mode.gear_position)
+        .map_err(parameter)?;
     let ratio = driveline.transmission_ratio().map_err(parameter)?;
     let engaged_pair = driveline.meshes[driveline.engaged_mesh].name.clone();
     let engaged_index = driveline.engaged_mesh;
@@ -155,13 +167,18 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
     let engine_torque = mode.engine_torque_nm(ratio);
     let excitation = DriveExcitation::new(
         setup.engine.torque(engine_torque),
-        LoadTorque::Constant { torque_nm: mode.pto_torque_nm },
+        LoadTorque::Constant {
+            torque_nm: mode.pto_torque_nm,
+        },
     )
     .map_err(|e| parameter(ParameterError::new("excitation.engine", e)))?;
     let mesh_frequency_hz = model.mesh_frequency_hz(engaged_index, engine_speed);
     let simulation = |source: SimulationError| match source {
         SimulationError::Parameter(p) => parameter(p),
-        other => ModeError::Simulation { mode_id: mode.id.clone(), source: other },
+        other => ModeError::Simulation {
+            mode_id: mode.id.clone(),
+            source: other,
+        },
     };
     let started = Instant::now();
     let mut simulator = Simulator::new(
@@ -174,9 +191,15 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
     )
     .map_err(simulation)?;
     let block = setup.block_samples.max(1);
-    let mut signals = simulator.next_block(block).map_err(simulation)?.ok_or_else(|| {
-        parameter(ParameterError::new("simulation.duration_s", "gives no output sample"))
-    })?;
+    let mut signals = simulator
+        .next_block(block)
+        .map_err(simulation)?
+        .ok_or_else(|| {
+            parameter(ParameterError::new(
+                "simulation.duration_s",
+                "gives no output sample",
+            ))
+        })?;
     while let Some(next) = simulator.next_block(block).map_err(simulation)? {
         signals.append(&next);
     }
@@ -198,14 +221,21 @@ mod tests {
 
     fn short() -> ModeSetup {
         ModeSetup {
-            settings: SimulationSettings { duration_s: 0.05, warmup_s: 0.05, ..Default::default() },
+            settings: SimulationSettings {
+                duration_s: 0.05,
+                warmup_s: 0.05,
+                ..Default::default()
+            },
             ..Default::default()
         }
     }
 
     #[test]
     fn the_reduced_preset_refuses_540_modes() {
-        let setup = ModeSetup { preset: DrivelinePreset::Shao2022Reduced, ..short() };
+        let setup = ModeSetup {
+            preset: DrivelinePreset::Shao2022Reduced,
+            ..short()
+        };
         let err = run_drive_mode(&setup, &table5()[0]).unwrap_err();
         assert!(err.to_string().contains("driveline.preset"), "{err}");
     }
@@ -221,9 +251,23 @@ mod tests {
     #[test]
     fn results_do_not_depend_on_the_block_size() {
         let mode = &table5()[17];
-        let whole = run_drive_mode(&ModeSetup { block_samples: usize::MAX, ..short() }, mode).unwrap();
+        let whole = run_drive_mode(
+            &ModeSetup {
+                block_samples: usize::MAX,
+                ..short()
+            },
+            mode,
+        )
+        .unwrap();
         for block_samples in [1, 7, 64] {
-            let pieces = run_drive_mode(&ModeSetup { block_samples, ..short() }, mode).unwrap();
+            let pieces = run_drive_mode(
+                &ModeSetup {
+                    block_samples,
+                    ..short()
+                },
+                mode,
+            )
+            .unwrap();
             assert_eq!(pieces.signals, whole.signals, "block of {block_samples}");
         }
     }

@@ -188,8 +188,14 @@ impl Driveline {
         let mesh = &self.meshes[index];
         let at = format!("meshes[{}]", mesh.name);
         Ok(GearPair {
-            pinion: self.gear(mesh.pinion, &format!("{at}.pinion"))?.geometry.clone(),
-            wheel: self.gear(mesh.wheel, &format!("{at}.wheel"))?.geometry.clone(),
+            pinion: self
+                .gear(mesh.pinion, &format!("{at}.pinion"))?
+                .geometry
+                .clone(),
+            wheel: self
+                .gear(mesh.wheel, &format!("{at}.wheel"))?
+                .geometry
+                .clone(),
         })
     }
 
@@ -207,7 +213,10 @@ impl Driveline {
             if id < n {
                 Ok(())
             } else {
-                Err(ParameterError::new(parameter, format!("no body {id}; there are {n}")))
+                Err(ParameterError::new(
+                    parameter,
+                    format!("no body {id}; there are {n}"),
+                ))
             }
         };
         body_ref("engine".into(), self.engine)?;
@@ -239,14 +248,32 @@ impl Driveline {
                     ));
                 }
                 let s = &gear.support;
-                positive(format!("{at}.support.lateral_stiffness_n_per_m"), s.lateral_stiffness_n_per_m)?;
-                positive(format!("{at}.support.vertical_stiffness_n_per_m"), s.vertical_stiffness_n_per_m)?;
-                non_negative(format!("{at}.support.lateral_damping_n_s_per_m"), s.lateral_damping_n_s_per_m)?;
-                non_negative(format!("{at}.support.vertical_damping_n_s_per_m"), s.vertical_damping_n_s_per_m)?;
+                positive(
+                    format!("{at}.support.lateral_stiffness_n_per_m"),
+                    s.lateral_stiffness_n_per_m,
+                )?;
+                positive(
+                    format!("{at}.support.vertical_stiffness_n_per_m"),
+                    s.vertical_stiffness_n_per_m,
+                )?;
+                non_negative(
+                    format!("{at}.support.lateral_damping_n_s_per_m"),
+                    s.lateral_damping_n_s_per_m,
+                )?;
+                non_negative(
+                    format!("{at}.support.vertical_damping_n_s_per_m"),
+                    s.vertical_damping_n_s_per_m,
+                )?;
             }
         }
-        positive("material.youngs_modulus_pa".into(), self.material.youngs_modulus_pa)?;
-        positive("material.density_kg_per_m3".into(), self.material.density_kg_per_m3)?;
+        positive(
+            "material.youngs_modulus_pa".into(),
+            self.material.youngs_modulus_pa,
+        )?;
+        positive(
+            "material.density_kg_per_m3".into(),
+            self.material.density_kg_per_m3,
+        )?;
         let nu = self.material.poisson_ratio;
         if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
             return Err(ParameterError::new(
@@ -271,7 +298,11 @@ impl Driveline {
         if self.engaged_mesh >= self.meshes.len() {
             return Err(ParameterError::new(
                 "engaged_mesh",
-                format!("no mesh {}; there are {}", self.engaged_mesh, self.meshes.len()),
+                format!(
+                    "no mesh {}; there are {}",
+                    self.engaged_mesh,
+                    self.meshes.len()
+                ),
             ));
         }
         for (i, m) in self.meshes.iter().enumerate() {
@@ -295,7 +326,10 @@ impl Driveline {
         }
         for d in &self.drags {
             body_ref("drags.body".into(), d.body)?;
-            non_negative(format!("drags[{}].torque_nm", self.bodies[d.body].name), d.torque_nm)?;
+            non_negative(
+                format!("drags[{}].torque_nm", self.bodies[d.body].name),
+                d.torque_nm,
+            )?;
         }
         let speeds = self.nominal_speed_ratios()?;
         if let Some(i) = speeds.iter().position(Option::is_none) {

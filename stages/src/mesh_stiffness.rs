@@ -31,7 +31,10 @@ pub struct ToothCompliance {
 impl ToothCompliance {
     /// The sum of the four compliances \[m/N\].
     pub fn total_m_per_n(&self) -> f64 {
-        self.bending_m_per_n + self.shear_m_per_n + self.axial_m_per_n + self.fillet_foundation_m_per_n
+        self.bending_m_per_n
+            + self.shear_m_per_n
+            + self.axial_m_per_n
+            + self.fillet_foundation_m_per_n
     }
 }
 
@@ -114,7 +117,9 @@ const SAINSOT_COEFFICIENTS: [[f64; 6]; 4] = [
     [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
     [60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086],
     [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236],
-    [-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904],
+    [
+        -6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904,
+    ],
 ];
 
 /// The compliance model of one gear's teeth: the tooth is a cantilever on the root circle,
@@ -259,8 +264,12 @@ impl MeshStiffness {
             .map(|i| {
                 let s = start + length * i as f64 / (PATH_TABLE_POINTS - 1) as f64;
                 let compliance = hertz
-                    + pinion.compliance_at(pair.pinion_contact_radius_m(s)).total_m_per_n()
-                    + wheel.compliance_at(pair.wheel_contact_radius_m(s)).total_m_per_n();
+                    + pinion
+                        .compliance_at(pair.pinion_contact_radius_m(s))
+                        .total_m_per_n()
+                    + wheel
+                        .compliance_at(pair.wheel_contact_radius_m(s))
+                        .total_m_per_n();
                 1.0 / compliance
             })
             .collect();
@@ -395,7 +404,10 @@ mod tests {
         assert_eq!(mesh.pair_positions_m(0.1).count(), 2);
         assert_eq!(mesh.pair_positions_m(0.9).count(), 1);
         // Two pairs in contact are much stiffer than one: between 1.4 and 2 times.
-        assert!(double > 1.4 * single && double < 2.0 * single, "{double} {single}");
+        assert!(
+            double > 1.4 * single && double < 2.0 * single,
+            "{double} {single}"
+        );
     }
 
     #[test]
@@ -415,7 +427,9 @@ mod tests {
         for x in [0.0, 0.25, 1.0, 2.75, -0.25, -3.5, 12345.678, -1e-17] {
             let f = fractional_part(x);
             assert!((0.0..1.0).contains(&f), "{x} -> {f}");
-            assert!((f - (x - x.floor())).abs() < 1e-12 || (f - (x - x.floor())).abs() > 1.0 - 1e-12);
+            assert!(
+                (f - (x - x.floor())).abs() < 1e-12 || (f - (x - x.floor())).abs() > 1.0 - 1e-12
+            );
         }
     }
 
@@ -423,8 +437,16 @@ mod tests {
     fn iso6336_reference_stiffness_of_the_22_41_pair() {
         // c′th = 1/(0.04723 + 0.15551/22 + 0.25791/41) = 16.50 N/(mm·µm); ·0.8·28 mm = 3.70e8 N/m.
         let pair = pair_22_41();
-        assert_relative_eq!(iso6336_single_stiffness_n_per_m(&pair), 3.70e8, max_relative = 0.003);
-        assert_relative_eq!(iso6336_mesh_stiffness_n_per_m(&pair), 5.50e8, max_relative = 0.005);
+        assert_relative_eq!(
+            iso6336_single_stiffness_n_per_m(&pair),
+            3.70e8,
+            max_relative = 0.003
+        );
+        assert_relative_eq!(
+            iso6336_mesh_stiffness_n_per_m(&pair),
+            5.50e8,
+            max_relative = 0.005
+        );
     }
 }
 
@@ -444,16 +466,27 @@ mod pitch_point_hand_calculation {
     /// Bending + shear + axial compliance of `g` loaded at radius `r_m` \[m/N\].
     fn tian_beam_compliance(g: &GearGeometry, r_m: f64) -> f64 {
         let m = GearMaterial::default();
-        let (e, nu, b, rb) = (m.youngs_modulus_pa, m.poisson_ratio, g.face_width_m, g.base_radius_m());
+        let (e, nu, b, rb) = (
+            m.youngs_modulus_pa,
+            m.poisson_ratio,
+            g.face_width_m,
+            g.base_radius_m(),
+        );
         let a2 = g.base_half_tooth_angle_rad();
         let a1 = (r_m * r_m - rb * rb).sqrt() / rb - a2; // load angle β = tan α_R − α2
-        // Involute part: Tian (2004) Eqs. (3)–(5), Simpson over α ∈ [−α1, α2].
+                                                         // Involute part: Tian (2004) Eqs. (3)–(5), Simpson over α ∈ [−α1, α2].
         let n = 2000;
         let step = (a2 + a1) / n as f64;
         let mut sum = 0.0;
         for i in 0..=n {
             let a = -a1 + step * i as f64;
-            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             let d = a.sin() + (a2 - a) * a.cos();
             let num = 1.0 + a1.cos() * ((a2 - a) * a.sin() - a.cos());
             let kb = 3.0 * num * num * (a2 - a) * a.cos() / (2.0 * e * b * d.powi(3));
@@ -469,7 +502,8 @@ mod pitch_point_hand_calculation {
         let hc = rb * ((a1 + a2) * a1.cos() - a1.sin());
         let moment = |x: f64| a1.cos() * (xc - x) - a1.sin() * hc;
         let len = xb - xr;
-        let bending = (moment(xr).powi(3) - moment(xb).powi(3)) / (3.0 * a1.cos())
+        let bending = (moment(xr).powi(3) - moment(xb).powi(3))
+            / (3.0 * a1.cos())
             / (e * 2.0 * hb.powi(3) * b / 3.0);
         let shear = 1.2 * a1.cos().powi(2) * len * 2.0 * (1.0 + nu) / (e * 2.0 * hb * b);
         let axial = a1.sin().powi(2) * len / (e * 2.0 * hb * b);
@@ -478,7 +512,10 @@ mod pitch_point_hand_calculation {
 
     #[test]
     fn beam_compliances_match_tian_and_the_closed_form_root_segment() {
-        let pair = GearPair { pinion: gear(22, 25e-3), wheel: gear(41, 35e-3) };
+        let pair = GearPair {
+            pinion: gear(22, 25e-3),
+            wheel: gear(41, 35e-3),
+        };
         let s = pair.pitch_point_m();
         for (g, r) in [
             (&pair.pinion, pair.pinion_contact_radius_m(s)),
@@ -500,7 +537,8 @@ mod pitch_point_hand_calculation {
         // bracket = 6.897·0.582² + 1.190·0.582 + 3.140·(1 + 0.4634·tan²β) = 6.287;
         // 1/kf = cos²β/(E·b)·6.287 = 0.9250/(206.8e9·0.028)·6.287 = 1.004e-9 m/N.
         let g = gear(22, 25e-3);
-        let c = ToothModel::new(g.clone(), GearMaterial::default()).compliance_at(g.pitch_radius_m());
+        let c =
+            ToothModel::new(g.clone(), GearMaterial::default()).compliance_at(g.pitch_radius_m());
         // 0.5 %: the hand calculation carries four significant figures.
         assert_relative_eq!(c.fillet_foundation_m_per_n, 1.004e-9, max_relative = 5e-3);
     }
@@ -508,12 +546,20 @@ mod pitch_point_hand_calculation {
     #[test]
     fn single_pair_stiffness_at_the_pitch_point_by_hand() {
         // 1/k = 1/kh + Σ(beam + fillet) with 1/kh = 4(1 − 0.09)/(π·206.8e9·0.028) = 2.001e-10.
-        let pair = GearPair { pinion: gear(22, 25e-3), wheel: gear(41, 35e-3) };
+        let pair = GearPair {
+            pinion: gear(22, 25e-3),
+            wheel: gear(41, 35e-3),
+        };
         let s = pair.pitch_point_m();
         let fillet = |g: &GearGeometry, r| {
-            ToothModel::new(g.clone(), GearMaterial::default()).compliance_at(r).fillet_foundation_m_per_n
+            ToothModel::new(g.clone(), GearMaterial::default())
+                .compliance_at(r)
+                .fillet_foundation_m_per_n
         };
-        let (rp, rw) = (pair.pinion_contact_radius_m(s), pair.wheel_contact_radius_m(s));
+        let (rp, rw) = (
+            pair.pinion_contact_radius_m(s),
+            pair.wheel_contact_radius_m(s),
+        );
         let hand = 1.0
             / (2.001e-10
                 + tian_beam_compliance(&pair.pinion, rp)
@@ -524,12 +570,19 @@ mod pitch_point_hand_calculation {
         // 0.2 %: the table interpolates linearly between 513 points and kh carries 4 figures.
         assert_relative_eq!(mesh.pair_stiffness_n_per_m(s), hand, max_relative = 2e-3);
         // ISO 6336-1's c′ is the maximum single-pair stiffness, 3.70e8 N/m here: within 20 %.
-        assert_relative_eq!(hand, iso6336_single_stiffness_n_per_m(&pair), max_relative = 0.2);
+        assert_relative_eq!(
+            hand,
+            iso6336_single_stiffness_n_per_m(&pair),
+            max_relative = 0.2
+        );
     }
 
     #[test]
     fn mesh_stiffness_over_one_period_against_iso6336() {
-        let pair = GearPair { pinion: gear(22, 25e-3), wheel: gear(41, 35e-3) };
+        let pair = GearPair {
+            pinion: gear(22, 25e-3),
+            wheel: gear(41, 35e-3),
+        };
         let mesh = MeshStiffness::new(&pair, &GearMaterial::default());
         let table = mesh.tabulate(400);
         let min = table.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);

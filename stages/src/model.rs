@@ -99,7 +99,11 @@ impl DrivelineModel {
             body_dofs.push(angle);
             mass.push(body.inertia_kg_m2);
             gear_dofs.push(body.gear.as_ref().map(|g| {
-                let dofs = GearDofs { angle, lateral: angle + 1, vertical: angle + 2 };
+                let dofs = GearDofs {
+                    angle,
+                    lateral: angle + 1,
+                    vertical: angle + 2,
+                };
                 mass.extend([g.mass_kg, g.mass_kg]);
                 let s = &g.support;
                 supports.push(CompiledSupport {
@@ -130,7 +134,10 @@ impl DrivelineModel {
             .radial_couplings
             .iter()
             .flat_map(|c| {
-                let (a, b) = (gear_dofs[c.bodies.0].unwrap(), gear_dofs[c.bodies.1].unwrap());
+                let (a, b) = (
+                    gear_dofs[c.bodies.0].unwrap(),
+                    gear_dofs[c.bodies.1].unwrap(),
+                );
                 [(a.lateral, b.lateral), (a.vertical, b.vertical)].map(|(a, b)| CompiledCoupling {
                     a,
                     b,
@@ -156,7 +163,9 @@ impl DrivelineModel {
                     pinion_teeth: f64::from(pair.pinion.teeth),
                     pinion_base_radius_m: pair.pinion.base_radius_m(),
                     wheel_base_radius_m: pair.wheel.base_radius_m(),
-                    damping_per_sqrt_stiffness: 2.0 * m.damping_ratio * (mp * mw / (mp + mw)).sqrt(),
+                    damping_per_sqrt_stiffness: 2.0
+                        * m.damping_ratio
+                        * (mp * mw / (mp + mw)).sqrt(),
                     friction_coefficient: m.friction_coefficient,
                     jumps: stiffness.discontinuity_phases(),
                     stiffness,
@@ -209,8 +218,8 @@ impl DrivelineModel {
     /// Mesh frequency of mesh `index` when the engine turns at `engine_speed_rad_per_s` \[Hz\].
     pub fn mesh_frequency_hz(&self, index: usize, engine_speed_rad_per_s: f64) -> f64 {
         let pinion = self.driveline.meshes[index].pinion;
-        let ratio = self.driveline.nominal_speed_ratios().expect("validated")[pinion]
-            .expect("validated");
+        let ratio =
+            self.driveline.nominal_speed_ratios().expect("validated")[pinion].expect("validated");
         self.meshes[index].pinion_teeth * engine_speed_rad_per_s * ratio / TAU
     }
 
@@ -246,7 +255,8 @@ impl DrivelineModel {
             let state = m.stiffness.state_at(phase);
             let k = state.stiffness_n_per_m;
             // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
-            let deflection = m.pinion_base_radius_m * q[p.angle] - m.wheel_base_radius_m * q[w.angle]
+            let deflection = m.pinion_base_radius_m * q[p.angle]
+                - m.wheel_base_radius_m * q[w.angle]
                 + q[p.lateral]
                 - q[w.lateral];
             let rate = m.pinion_base_radius_m * v[p.angle] - m.wheel_base_radius_m * v[w.angle]
@@ -290,7 +300,13 @@ impl DrivelineModel {
             let ahead = m
                 .jumps
                 .iter()
-                .map(|&d| if d > frac + 1e-12 { d - frac } else { d + 1.0 - frac })
+                .map(|&d| {
+                    if d > frac + 1e-12 {
+                        d - frac
+                    } else {
+                        d + 1.0 - frac
+                    }
+                })
                 .fold(f64::INFINITY, f64::min);
             let tau = ahead / rate;
             soonest = Some(soonest.map_or(tau, |s: f64| s.min(tau)));

@@ -127,10 +127,18 @@ pub struct Shao2022Parameters {
 impl Default for Shao2022Parameters {
     fn default() -> Self {
         let alpha = 20f64.to_radians();
-        let gear = |teeth, module_mm: f64, width_mm: f64, bore_mm: f64, lumped_kg, lumped_j| GearParameters {
-            geometry: GearGeometry::standard(teeth, module_mm * 1e-3, width_mm * 1e-3, alpha, bore_mm * 1e-3),
-            lumped_mass_kg: lumped_kg,
-            lumped_inertia_kg_m2: lumped_j,
+        let gear = |teeth, module_mm: f64, width_mm: f64, bore_mm: f64, lumped_kg, lumped_j| {
+            GearParameters {
+                geometry: GearGeometry::standard(
+                    teeth,
+                    module_mm * 1e-3,
+                    width_mm * 1e-3,
+                    alpha,
+                    bore_mm * 1e-3,
+                ),
+                lumped_mass_kg: lumped_kg,
+                lumped_inertia_kg_m2: lumped_j,
+            }
         };
         Self {
             material: GearMaterial::default(),
@@ -161,7 +169,11 @@ impl Default for Shao2022Parameters {
 
 impl Shao2022Parameters {
     fn rotor(name: &str, inertia_kg_m2: f64) -> Body {
-        Body { name: name.into(), inertia_kg_m2, gear: None }
+        Body {
+            name: name.into(),
+            inertia_kg_m2,
+            gear: None,
+        }
     }
 
     fn gear_body(&self, name: &str, g: &GearParameters) -> Body {
@@ -177,7 +189,12 @@ impl Shao2022Parameters {
     }
 
     fn torsion(name: &str, a: usize, b: usize, k: f64, c: f64) -> TorsionalCoupling {
-        TorsionalCoupling { name: name.into(), bodies: (a, b), stiffness_nm_per_rad: k, damping_nm_s_per_rad: c }
+        TorsionalCoupling {
+            name: name.into(),
+            bodies: (a, b),
+            stiffness_nm_per_rad: k,
+            damping_nm_s_per_rad: c,
+        }
     }
 
     fn mesh(&self, name: &str, pinion: usize, wheel: usize) -> GearMeshDefinition {
@@ -219,10 +236,34 @@ impl Shao2022Parameters {
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
             torsional_couplings: vec![
-                Self::torsion("clutch", ENGINE, GEAR1, self.clutch_stiffness_nm_per_rad, self.clutch_damping_nm_s_per_rad),
-                Self::torsion("driving-shaft", GEAR1, GEAR2, self.shaft_stiffness_nm_per_rad, self.shaft_damping_nm_s_per_rad),
-                Self::torsion("spline", engaged, GEAR5, self.spline_stiffness_nm_per_rad, self.spline_damping_nm_s_per_rad),
-                Self::torsion("coupling", GEAR5, LOAD, self.coupling_stiffness_nm_per_rad, self.coupling_damping_nm_s_per_rad),
+                Self::torsion(
+                    "clutch",
+                    ENGINE,
+                    GEAR1,
+                    self.clutch_stiffness_nm_per_rad,
+                    self.clutch_damping_nm_s_per_rad,
+                ),
+                Self::torsion(
+                    "driving-shaft",
+                    GEAR1,
+                    GEAR2,
+                    self.shaft_stiffness_nm_per_rad,
+                    self.shaft_damping_nm_s_per_rad,
+                ),
+                Self::torsion(
+                    "spline",
+                    engaged,
+                    GEAR5,
+                    self.spline_stiffness_nm_per_rad,
+                    self.spline_damping_nm_s_per_rad,
+                ),
+                Self::torsion(
+                    "coupling",
+                    GEAR5,
+                    LOAD,
+                    self.coupling_stiffness_nm_per_rad,
+                    self.coupling_damping_nm_s_per_rad,
+                ),
             ],
             radial_couplings: vec![RadialCoupling {
                 name: "spline-radial".into(),
@@ -230,8 +271,14 @@ impl Shao2022Parameters {
                 stiffness_n_per_m: self.spline_radial_stiffness_n_per_m,
                 damping_n_s_per_m: self.spline_radial_damping_n_s_per_m,
             }],
-            meshes: vec![self.mesh("1-3", GEAR1, GEAR3), self.mesh("2-4", GEAR2, GEAR4)],
-            drags: vec![DragTorque { body: idle, torque_nm: self.idle_drag_torque_nm }],
+            meshes: vec![
+                self.mesh("1-3", GEAR1, GEAR3),
+                self.mesh("2-4", GEAR2, GEAR4),
+            ],
+            drags: vec![DragTorque {
+                body: idle,
+                torque_nm: self.idle_drag_torque_nm,
+            }],
             engine: ENGINE,
             load: LOAD,
             engaged_mesh,
@@ -263,8 +310,20 @@ impl Shao2022Parameters {
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
             torsional_couplings: vec![
-                Self::torsion("clutch", 0, 1, self.clutch_stiffness_nm_per_rad, self.clutch_damping_nm_s_per_rad),
-                Self::torsion("coupling", 2, 3, self.coupling_stiffness_nm_per_rad, self.coupling_damping_nm_s_per_rad),
+                Self::torsion(
+                    "clutch",
+                    0,
+                    1,
+                    self.clutch_stiffness_nm_per_rad,
+                    self.clutch_damping_nm_s_per_rad,
+                ),
+                Self::torsion(
+                    "coupling",
+                    2,
+                    3,
+                    self.coupling_stiffness_nm_per_rad,
+                    self.coupling_damping_nm_s_per_rad,
+                ),
             ],
             radial_couplings: vec![],
             meshes: vec![self.mesh("2-4", 1, 2)],
@@ -286,12 +345,20 @@ mod tests {
         for position in GearPosition::ALL {
             let d = p.full(position);
             d.validate().unwrap();
-            let dof: usize = d.bodies.iter().map(|b| if b.gear.is_some() { 3 } else { 1 }).sum();
+            let dof: usize = d
+                .bodies
+                .iter()
+                .map(|b| if b.gear.is_some() { 3 } else { 1 })
+                .sum();
             assert_eq!(dof, 17);
         }
         let r = p.reduced();
         r.validate().unwrap();
-        let dof: usize = r.bodies.iter().map(|b| if b.gear.is_some() { 3 } else { 1 }).sum();
+        let dof: usize = r
+            .bodies
+            .iter()
+            .map(|b| if b.gear.is_some() { 3 } else { 1 })
+            .sum();
         assert_eq!(dof, 8);
     }
 

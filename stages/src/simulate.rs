@@ -92,7 +92,10 @@ impl SimulationSettings {
         if !(self.warmup_s.is_finite() && self.warmup_s >= 0.0) {
             return Err(ParameterError::new(
                 "simulation.warmup_s",
-                format!("must be a finite number of zero or more, got {}", self.warmup_s),
+                format!(
+                    "must be a finite number of zero or more, got {}",
+                    self.warmup_s
+                ),
             ));
         }
         if self.steps_per_sample == 0 {
@@ -197,19 +200,27 @@ impl<E: Excitation> DrivenDriveline<'_, E> {
         let correction = self.governor.proportional_nm_s_per_rad * error
             + self.governor.integral_nm_per_rad * y[2 * n];
         Inputs {
-            engine_torque_nm: self.excitation.engine_torque_nm(t_s, y[self.engine_dof]) + correction,
+            engine_torque_nm: self.excitation.engine_torque_nm(t_s, y[self.engine_dof])
+                + correction,
             load_torque_nm: self.excitation.load_torque_nm(t_s, y[self.load_dof]),
         }
     }
 
-    fn evaluate(&self, t_s: f64, y: &[f64], dydt: &mut [f64], meshes: Option<&mut [MeshSample]>) -> Inputs {
+    fn evaluate(
+        &self,
+        t_s: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+        meshes: Option<&mut [MeshSample]>,
+    ) -> Inputs {
         let n = self.model.dof_count();
         let inputs = self.inputs(t_s, y);
         let (q, rest) = y.split_at(n);
         let v = &rest[..n];
         let (dq, rest) = dydt.split_at_mut(n);
         dq.copy_from_slice(v);
-        self.model.accelerations(q, v, inputs, &mut rest[..n], meshes);
+        self.model
+            .accelerations(q, v, inputs, &mut rest[..n], meshes);
         rest[n] = self.engine_speed_ref_rad_per_s - v[self.engine_dof];
         inputs
     }
@@ -264,7 +275,15 @@ impl<E: Excitation> Simulator<E, Rk4> {
         engine_speed_rad_per_s: f64,
         settings: SimulationSettings,
     ) -> Result<Self, SimulationError> {
-        Self::with_integrator(label, model, excitation, governor, engine_speed_rad_per_s, settings, Rk4::default())
+        Self::with_integrator(
+            label,
+            model,
+            excitation,
+            governor,
+            engine_speed_rad_per_s,
+            settings,
+            Rk4::default(),
+        )
     }
 }
 
@@ -405,15 +424,27 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         while t < t_end {
             let mut h = dt.min(t_end - t);
             let (q, v) = self.state[..2 * n].split_at(n);
-            let tau = self.model.time_to_next_mesh_jump_s(q, v).unwrap_or(f64::INFINITY);
-            let system = driven(&self.model, &self.excitation, self.governor, self.engine_speed_rad_per_s);
+            let tau = self
+                .model
+                .time_to_next_mesh_jump_s(q, v)
+                .unwrap_or(f64::INFINITY);
+            let system = driven(
+                &self.model,
+                &self.excitation,
+                self.governor,
+                self.engine_speed_rad_per_s,
+            );
             if tau <= 2.0 * margin {
                 h = h.min(tau + margin);
             } else if tau < h {
                 h = tau - margin;
             }
             self.integrator.step(&system, t, h, &mut self.state);
-            t = if t_end - (t + h) < 1e-3 * margin { t_end } else { t + h };
+            t = if t_end - (t + h) < 1e-3 * margin {
+                t_end
+            } else {
+                t + h
+            };
         }
         self.sample_index += 1;
         self.check_state()
@@ -430,10 +461,21 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         }
         let model = &self.model;
         for mesh in &model.driveline().meshes {
-            let (p, w) = (model.gear_dofs(mesh.pinion).unwrap(), model.gear_dofs(mesh.wheel).unwrap());
+            let (p, w) = (
+                model.gear_dofs(mesh.pinion).unwrap(),
+                model.gear_dofs(mesh.wheel).unwrap(),
+            );
             let (gp, gw) = (
-                &model.driveline().bodies[mesh.pinion].gear.as_ref().unwrap().geometry,
-                &model.driveline().bodies[mesh.wheel].gear.as_ref().unwrap().geometry,
+                &model.driveline().bodies[mesh.pinion]
+                    .gear
+                    .as_ref()
+                    .unwrap()
+                    .geometry,
+                &model.driveline().bodies[mesh.wheel]
+                    .gear
+                    .as_ref()
+                    .unwrap()
+                    .geometry,
             );
             let q = &self.state;
             let deflection = gp.base_radius_m() * q[p.angle] - gw.base_radius_m() * q[w.angle]
@@ -451,9 +493,13 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
 
     /// Simulate up to `max_samples` further output samples; `None` once the analysed duration is
     /// complete. The first call integrates through the warm-up.
-    pub fn next_block(&mut self, max_samples: usize) -> Result<Option<SignalBlock>, SimulationError> {
+    pub fn next_block(
+        &mut self,
+        max_samples: usize,
+    ) -> Result<Option<SignalBlock>, SimulationError> {
         if !self.warmed_up {
-            let warmup_samples = (self.settings.warmup_s * self.settings.sample_rate_hz).round() as usize;
+            let warmup_samples =
+                (self.settings.warmup_s * self.settings.sample_rate_hz).round() as usize;
             for _ in 0..warmup_samples {
                 self.advance_one_sample()?;
             }
@@ -468,7 +514,8 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
             time_s: Vec::with_capacity(count),
             columns: vec![Vec::with_capacity(count); self.layout.names().len()],
         };
-        let warmup_s = (self.settings.warmup_s * self.settings.sample_rate_hz).round() / self.settings.sample_rate_hz;
+        let warmup_s = (self.settings.warmup_s * self.settings.sample_rate_hz).round()
+            / self.settings.sample_rate_hz;
         for _ in 0..count {
             // Sample 0 is the state at the end of the warm-up; each later one is a sample period on.
             if self.emitted > 0 {
@@ -482,11 +529,20 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
 
     fn record(&mut self, block: &mut SignalBlock, warmup_s: f64) {
         let t = self.time_s();
-        let system = driven(&self.model, &self.excitation, self.governor, self.engine_speed_rad_per_s);
+        let system = driven(
+            &self.model,
+            &self.excitation,
+            self.governor,
+            self.engine_speed_rad_per_s,
+        );
         let inputs = system.evaluate(t, &self.state, &mut self.derivative, Some(&mut self.meshes));
         let model = &self.model;
         let n = model.dof_count();
-        let (q, v, a) = (&self.state[..n], &self.state[n..2 * n], &self.derivative[n..2 * n]);
+        let (q, v, a) = (
+            &self.state[..n],
+            &self.state[n..2 * n],
+            &self.derivative[n..2 * n],
+        );
         block.time_s.push(t - warmup_s);
         let mut columns = block.columns.iter_mut();
         let mut push = |x: f64| columns.next().expect("layout matches").push(x);
@@ -535,7 +591,12 @@ fn signal_layout(model: &DrivelineModel) -> SignalLayout {
         names.push(format!("{}.angle_rad", body.name));
         names.push(format!("{}.speed_rad_per_s", body.name));
         if model.gear_dofs(id).is_some() {
-            for s in ["lateral_m", "vertical_m", "accel_lateral_g", "accel_vertical_g"] {
+            for s in [
+                "lateral_m",
+                "vertical_m",
+                "accel_lateral_g",
+                "accel_vertical_g",
+            ] {
                 names.push(format!("{}.{s}", body.name));
             }
         }
@@ -576,16 +637,35 @@ mod tests {
     /// Group 6 of the 1000 position: 1460 N·m at 1000 r/min.
     fn group6() -> (ConstantTorques, f64) {
         let ratio = 41.0 / 22.0;
-        (ConstantTorques { engine_nm: 1460.0 / ratio, load_nm: 1460.0 }, 1000.0 * ratio * std::f64::consts::PI / 30.0)
+        (
+            ConstantTorques {
+                engine_nm: 1460.0 / ratio,
+                load_nm: 1460.0,
+            },
+            1000.0 * ratio * std::f64::consts::PI / 30.0,
+        )
     }
 
-    fn simulator(driveline: crate::driveline::Driveline, settings: SimulationSettings) -> Result<Simulator<ConstantTorques>, SimulationError> {
+    fn simulator(
+        driveline: crate::driveline::Driveline,
+        settings: SimulationSettings,
+    ) -> Result<Simulator<ConstantTorques>, SimulationError> {
         let (excitation, speed) = group6();
         let model = Arc::new(DrivelineModel::new(driveline)?);
-        Simulator::new("pto1000-g06", model, excitation, Governor::default(), speed, settings)
+        Simulator::new(
+            "pto1000-g06",
+            model,
+            excitation,
+            Governor::default(),
+            speed,
+            settings,
+        )
     }
 
-    fn expect_parameter(result: Result<Simulator<ConstantTorques>, SimulationError>, parameter: &str) {
+    fn expect_parameter(
+        result: Result<Simulator<ConstantTorques>, SimulationError>,
+        parameter: &str,
+    ) {
         match result {
             Err(SimulationError::Parameter(p)) => assert_eq!(p.parameter, parameter, "{p}"),
             Err(other) => panic!("expected a parameter error, got {other}"),
@@ -609,33 +689,73 @@ mod tests {
 
         let mut d = full();
         d.torsional_couplings[0].stiffness_nm_per_rad = f64::NAN;
-        expect_parameter(simulator(d, s), "torsional_couplings[clutch].stiffness_nm_per_rad");
+        expect_parameter(
+            simulator(d, s),
+            "torsional_couplings[clutch].stiffness_nm_per_rad",
+        );
 
         let mut d = full();
-        d.bodies[4].gear.as_mut().unwrap().support.lateral_stiffness_n_per_m = 0.0;
-        expect_parameter(simulator(d, s), "bodies[gear4].support.lateral_stiffness_n_per_m");
+        d.bodies[4]
+            .gear
+            .as_mut()
+            .unwrap()
+            .support
+            .lateral_stiffness_n_per_m = 0.0;
+        expect_parameter(
+            simulator(d, s),
+            "bodies[gear4].support.lateral_stiffness_n_per_m",
+        );
 
         // A tip shortened to 0.2 module leaves a contact ratio below 1.
         let mut d = full();
         for body in [2, 4] {
-            d.bodies[body].gear.as_mut().unwrap().geometry.addendum_coefficient = 0.2;
+            d.bodies[body]
+                .gear
+                .as_mut()
+                .unwrap()
+                .geometry
+                .addendum_coefficient = 0.2;
         }
         expect_parameter(simulator(d, s), "meshes[2-4].contact_ratio");
 
         // 1000 Hz does not resolve the 683 Hz mesh frequency.
         expect_parameter(
-            simulator(full(), SimulationSettings { sample_rate_hz: 1000.0, ..s }),
+            simulator(
+                full(),
+                SimulationSettings {
+                    sample_rate_hz: 1000.0,
+                    ..s
+                },
+            ),
             "simulation.sample_rate_hz",
         );
-        expect_parameter(simulator(full(), SimulationSettings { duration_s: f64::NAN, ..s }), "simulation.duration_s");
+        expect_parameter(
+            simulator(
+                full(),
+                SimulationSettings {
+                    duration_s: f64::NAN,
+                    ..s
+                },
+            ),
+            "simulation.duration_s",
+        );
     }
 
     #[test]
     fn an_unstable_step_is_a_typed_divergence_naming_mode_and_time() {
         // One step per 6000 Hz sample is 1.7e-4 s: |λ·dt| ≈ 20 for the supports, far outside RK4's
         // stability region.
-        let settings = SimulationSettings { steps_per_sample: 1, warmup_s: 0.0, duration_s: 1.0, ..Default::default() };
-        let mut sim = simulator(Shao2022Parameters::default().full(GearPosition::Pto1000), settings).unwrap();
+        let settings = SimulationSettings {
+            steps_per_sample: 1,
+            warmup_s: 0.0,
+            duration_s: 1.0,
+            ..Default::default()
+        };
+        let mut sim = simulator(
+            Shao2022Parameters::default().full(GearPosition::Pto1000),
+            settings,
+        )
+        .unwrap();
         let mut outcome = Ok(None);
         for _ in 0..10 {
             outcome = sim.next_block(600);
@@ -656,7 +776,11 @@ mod tests {
     fn the_static_state_is_in_equilibrium() {
         // Started from the static deflected state, the mean mesh force over the first 20 ms is
         // already within 1 % of T_engine / rb2: no start-up transient to speak of.
-        let settings = SimulationSettings { warmup_s: 0.0, duration_s: 0.02, ..Default::default() };
+        let settings = SimulationSettings {
+            warmup_s: 0.0,
+            duration_s: 0.02,
+            ..Default::default()
+        };
         let mut sim = simulator(Shao2022Parameters::default().reduced(), settings).unwrap();
         let block = sim.next_block(usize::MAX).unwrap().unwrap();
         let force = block.column("mesh2-4.force_n").unwrap();

@@ -121,11 +121,17 @@ pub fn welch_psd(x: &[f64], sample_rate_hz: f64, segment_len: usize) -> Option<P
     let scale = 1.0 / (sample_rate_hz * window_power * segments as f64);
     for (i, d) in density.iter_mut().enumerate() {
         // One-sided: double every bin but DC and (for even lengths) Nyquist.
-        let one_sided = if i == 0 || (segment_len % 2 == 0 && i == bins - 1) { 1.0 } else { 2.0 };
+        let one_sided = if i == 0 || (segment_len.is_multiple_of(2) && i == bins - 1) {
+            1.0
+        } else {
+            2.0
+        };
         *d *= scale * one_sided;
     }
     Some(PowerSpectrum {
-        frequency_hz: (0..bins).map(|i| i as f64 * sample_rate_hz / segment_len as f64).collect(),
+        frequency_hz: (0..bins)
+            .map(|i| i as f64 * sample_rate_hz / segment_len as f64)
+            .collect(),
         density,
     })
 }
@@ -151,9 +157,15 @@ mod tests {
     #[test]
     fn welch_psd_finds_a_sine_and_keeps_its_power() {
         let fs = 6000.0;
-        let x: Vec<f64> = (0..60000).map(|i| 3.0 * (2.0 * PI * 683.0 * i as f64 / fs).sin()).collect();
+        let x: Vec<f64> = (0..60000)
+            .map(|i| 3.0 * (2.0 * PI * 683.0 * i as f64 / fs).sin())
+            .collect();
         let psd = welch_psd(&x, fs, 6000).unwrap();
-        assert_relative_eq!(psd.peak_in(100.0, 2900.0).unwrap(), 683.0, max_relative = 1e-9);
+        assert_relative_eq!(
+            psd.peak_in(100.0, 2900.0).unwrap(),
+            683.0,
+            max_relative = 1e-9
+        );
         // Parseval: the density integrates to the variance 3²/2 (Hann leakage stays in-band).
         let df = fs / 6000.0;
         let power: f64 = psd.density.iter().sum::<f64>() * df;

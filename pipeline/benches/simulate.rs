@@ -1,0 +1,28 @@
+//! One drive mode of the 17-DOF `shao2022` model (1000 position, group 6, `diesel-6cyl` firing
+//! pulses): 1 s warm-up plus 10 s analysed at 6000 Hz output, 10 RK4 steps per sample, on one
+//! thread. Target of issue 2: ≤ 0.5 s.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ptolife_load_spectra::table5;
+use ptolife_pipeline::{run_drive_mode, ModeSetup};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn simulate_group6(c: &mut Criterion) {
+    let mode = table5()
+        .into_iter()
+        .find(|m| m.id == "pto1000-g06")
+        .unwrap();
+    let setup = ModeSetup::default();
+    let mut group = c.benchmark_group("simulate");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
+    group.bench_function("shao2022_pto1000_g06_1s_warmup_10s", |b| {
+        b.iter(|| black_box(run_drive_mode(&setup, &mode).unwrap().signals.len()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, simulate_group6);
+criterion_main!(benches);

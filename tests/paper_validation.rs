@@ -1,0 +1,310 @@
+//! The model against Shao et al. (2022): the 1000 position at group 6 (PTO 1000 r/min, 1460 N·m,
+//! constant load) for Tables 3 and 4, and the Table 5 sweep for the trends of Figs. 9–11.
+
+use ptolife::load_spectra::{table5, DriveMode, GearPosition};
+use ptolife::pipeline::{run_drive_mode, DrivelinePreset, ModeRun, ModeSetup};
+use ptolife::reports::ComparisonTable;
+use ptolife::stages::simulate::SimulationSettings;
+use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
+use std::sync::OnceLock;
+
+fn mode(id: &str) -> DriveMode {
+    table5()
+        .into_iter()
+        .find(|m| m.id == id)
+        .expect("a Table 5 mode")
+}
+
+/// Group 6 of the 1000 position, 17-DOF model, the paper's 10 s at 6000 Hz after a 1 s warm-up;
+/// shared by the tests that read it.
+fn group6() -> &'static ModeRun {
+    static RUN: OnceLock<ModeRun> = OnceLock::new();
+    RUN.get_or_init(|| {
+        run_drive_mode(&ModeSetup::default(), &mode("pto1000-g06")).expect("group 6 runs")
+    })
+}
+
+fn stats(run: &ModeRun, column: &str) -> SummaryStatistics {
+    SummaryStatistics::of(run.signals.column(column).expect(column)).expect("samples")
+}
+
+#[test]
+fn table4_acceleration_spectrum_peaks_at_the_mesh_frequency_and_its_multiples() {
+    // Sampled at 60 kHz (one output per integration step): the stiffness jumps put strong content
+    // at 5fm … 10fm, above the 3 kHz Nyquist frequency of a 6000 Hz output, which would fold
+    // back onto the band of Table 4 (see the aliasing test below and docs/validation.md).
+    let setup = ModeSetup {
+        settings: SimulationSettings {
+            duration_s: 2.0,
+            sample_rate_hz: 60_000.0,
+            steps_per_sample: 1,
+            ..Default::default()
+        },
+        ..ModeSetup::default()
+    };
+    let run = run_drive_mode(&setup, &mode("pto1000-g06")).unwrap();
+    let fm = run.mesh_frequency_hz;
+    // fm = z2·n2/60 = 22·1863.6/60 = 683.3 Hz (Table 4).
+    assert!((fm - 683.33).abs() < 0.01, "{fm}");
+    for column in ["gear2.accel_lateral_g", "gear2.accel_vertical_g"] {
+        // 12 000-sample segments: 5 Hz bins (0.7 % of fm), 19 averages over the 2 s.
+        let psd = welch_psd(run.signals.column(column).unwrap(), 60_000.0, 12_000).unwrap();
+        for n in 1..=4 {
+            let harmonic = n as f64 * fm;
+            let peak = psd
+                .peak_in(harmonic - 0.5 * fm, harmonic + 0.5 * fm)
+                .unwrap();
+            // 1 %: the tolerance; the nearest bin is within 0.4 % of each harmonic.
+            assert!(
+                (peak / harmonic - 1.0).abs() < 0.01,
+                "{column}: {n}fm = {harmonic:.1} Hz, peak at {peak} Hz"
+            );
+        }
+    }
+}
+
+#[test]
+fn at_6000_hz_the_tenth_mesh_harmonic_aliases_into_the_fm_band() {
+    // The explained disagreement: instantaneous samples at 6000 Hz without an anti-aliasing
+    // filter show 10·fm − 6000 = 833 Hz, not fm, as the strongest line between fm/2 and 3fm/2.
+    let run = group6();
+    let fm = run.mesh_frequency_hz;
+    let psd = welch_psd(
+        run.signals.column("gear2.accel_lateral_g").unwrap(),
+        6000.0,
+        6000,
+    )
+    .unwrap();
+    let peak = psd.peak_in(0.5 * fm, 1.5 * fm).unwrap();
+    let alias = 10.0 * fm - 6000.0;
+    assert!(
+        (peak / alias - 1.0).abs() < 0.01,
+        "peak {peak} Hz, 10fm − fs = {alias:.1} Hz"
+    );
+}
+
+#[test]
+fn mean_mesh_force_is_engine_torque_over_the_pinion_base_radius() {
+    let run = group6();
+    let rb2 = 0.066 * 20f64.to_radians().cos();
+    let expected = run.engine_torque_nm / rb2;
+    let mean = stats(run, "mesh2-4.force_n").mean;
+    // 1 %: the idle pair's 2 N·m drag and the firing pulses' nonlinear effects are far smaller.
+    assert!(
+        (mean / expected - 1.0).abs() < 0.01,
+        "mean {mean:.1} N, T_e/rb2 = {expected:.1} N"
+    );
+}
+
+#[test]
+fn table3_lateral_vibration_exceeds_vertical_and_the_comparison_is_printed() {
+    let run = group6();
+    // Table 3, simulated columns: (gear, lateral max, vertical max, lateral std, vertical std) in g.
+    let paper = [
+        ("gear2", 49.18, 24.66, 4.55, 2.73),
+        ("gear4", 40.33, 20.20, 5.76, 3.45),
+    ];
+    let mut table = ComparisonTable::new();
+    for (gear, lat_max, vert_max, lat_std, vert_std) in paper {
+        let lateral = stats(run, &format!("{gear}.accel_lateral_g"));
+        let vertical = stats(run, &format!("{gear}.accel_vertical_g"));
+        table
+            .row(
+                format!("{gear} lateral max amplitude (g)"),
+                lat_max,
+                lateral.max_abs,
+            )
+            .row(
+                format!("{gear} vertical max amplitude (g)"),
+                vert_max,
+                vertical.max_abs,
+            )
+            .row(format!("{gear} lateral std (g)"), lat_std, lateral.std)
+            .row(format!("{gear} vertical std (g)"), vert_std, vertical.std);
+        // The paper's finding: the mesh force drives x, only friction drives y.
+        assert!(
+            lateral.std > vertical.std,
+            "{gear}: {} vs {}",
+            lateral.std,
+            vertical.std
+        );
+        assert!(
+            lateral.max_abs > vertical.max_abs,
+            "{gear}: {} vs {}",
+            lateral.max_abs,
+            vertical.max_abs
+        );
+    }
+    println!(
+        "Table 3, 1000 position, group 6 (simulated values):\n{}",
+        table.to_markdown()
+    );
+}
+
+fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    let rank = |v: &[f64]| {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+        let mut r = vec![0.0; v.len()];
+        for (k, &i) in idx.iter().enumerate() {
+            r[i] = k as f64;
+        }
+        r
+    };
+    let (rx, ry) = (rank(x), rank(y));
+    let n = x.len() as f64;
+    let d2: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - b).powi(2)).sum();
+    1.0 - 6.0 * d2 / (n * (n * n - 1.0))
+}
+
+/// Table 5 sweep: per mode (id, mean, p95 − p05 of the engaged mesh force, RMS lateral
+/// acceleration of the pinion). 3 s after a 1 s warm-up: the constant-load response is periodic
+/// within a few hundred milliseconds, so 3 s give the same statistics as 10 s to well under 1 %.
+fn table5_sweep() -> &'static Vec<(DriveMode, f64, f64, f64)> {
+    static SWEEP: OnceLock<Vec<(DriveMode, f64, f64, f64)>> = OnceLock::new();
+    SWEEP.get_or_init(|| {
+        let setup = ModeSetup {
+            settings: SimulationSettings {
+                duration_s: 3.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let modes = table5();
+        let summarise = |m: &DriveMode| {
+            let run = run_drive_mode(&setup, m).expect("mode runs");
+            let pinion = match m.gear_position {
+                GearPosition::Pto540 => "gear1",
+                GearPosition::Pto1000 => "gear2",
+            };
+            let force = stats(&run, &format!("mesh{}.force_n", run.engaged_pair));
+            let accel = stats(&run, &format!("{pinion}.accel_lateral_g"));
+            (m.clone(), force.mean, force.p95 - force.p05, accel.rms)
+        };
+        std::thread::scope(|s| {
+            let (a, b) = modes.split_at(12);
+            let first = s.spawn(|| a.iter().map(summarise).collect::<Vec<_>>());
+            let mut out: Vec<_> = b.iter().map(summarise).collect();
+            let mut all = first.join().expect("540 sweep");
+            all.append(&mut out);
+            all
+        })
+    })
+}
+
+#[test]
+fn figs9_to_11_mesh_force_and_vibration_decrease_from_group_1_to_12() {
+    let sweep = table5_sweep();
+    for position in GearPosition::ALL {
+        let rows: Vec<_> = sweep
+            .iter()
+            .filter(|r| r.0.gear_position == position)
+            .collect();
+        println!("{position:?}: group, mean mesh force (N), p95 − p05 (N), RMS lateral accel (g)");
+        for r in &rows {
+            println!(
+                "  {:2} {:9.1} {:9.1} {:7.3}",
+                r.0.group.unwrap(),
+                r.1,
+                r.2,
+                r.3
+            );
+        }
+        for pair in rows.windows(2) {
+            assert!(
+                pair[1].1 < pair[0].1,
+                "{}: mean force must decrease to {}",
+                pair[0].0.id,
+                pair[1].0.id
+            );
+        }
+        let groups: Vec<f64> = rows.iter().map(|r| f64::from(r.0.group.unwrap())).collect();
+        let spread: Vec<f64> = rows.iter().map(|r| r.2).collect();
+        let rms: Vec<f64> = rows.iter().map(|r| r.3).collect();
+        let (rho_spread, rho_rms) = (spearman(&groups, &spread), spearman(&groups, &rms));
+        let relative: Vec<f64> = rows.iter().map(|r| r.2 / r.1).collect();
+        let rho_relative = spearman(&groups, &relative);
+        println!("  Spearman ρ: spread {rho_spread:.3}, RMS lateral {rho_rms:.3}, spread/mean {rho_relative:.3}");
+        match position {
+            GearPosition::Pto1000 => {
+                assert!(rho_spread <= -0.8, "spread ρ = {rho_spread}");
+                assert!(rho_rms <= -0.8, "RMS lateral ρ = {rho_rms}");
+            }
+            GearPosition::Pto540 => {
+                // The explained disagreement (docs/validation.md): over 490–600 r/min the torque
+                // falls only 18 % while the 1-3 mesh frequency rises from 539 to 660 Hz towards
+                // the pair's mesh resonance; the dynamic share of the force grows (ρ ≥ 0.8) and
+                // cancels the fall in torque, so spread and RMS stay within ±10 % of their mean.
+                assert!(rho_relative >= 0.8, "spread/mean ρ = {rho_relative}");
+                for series in [&spread, &rms] {
+                    let mean = series.iter().sum::<f64>() / series.len() as f64;
+                    assert!(
+                        series.iter().all(|v| (v / mean - 1.0).abs() < 0.1),
+                        "{series:?}"
+                    );
+                }
+            }
+        }
+    }
+    let mean_at = |id: &str| sweep.iter().find(|r| r.0.id == id).unwrap().1;
+    // Fig. 9: at group 6 the 540 pair carries more force than the 1000 pair.
+    assert!(mean_at("pto540-g06") > mean_at("pto1000-g06"));
+}
+
+#[test]
+fn full_and_reduced_models_agree_at_group6() {
+    let full = group6();
+    let reduced = run_drive_mode(
+        &ModeSetup {
+            preset: DrivelinePreset::Shao2022Reduced,
+            ..ModeSetup::default()
+        },
+        &mode("pto1000-g06"),
+    )
+    .unwrap();
+    let (f, r) = (
+        stats(full, "mesh2-4.force_n"),
+        stats(&reduced, "mesh2-4.force_n"),
+    );
+    println!(
+        "mesh force 2-4: full mean {:.1} std {:.1}; reduced mean {:.1} std {:.1}",
+        f.mean, f.std, r.mean, r.std
+    );
+    assert!((f.mean / r.mean - 1.0).abs() < 0.01);
+    // 10 %: the full model adds the idle 1-3 pair and the spline, which the reduced one lacks.
+    assert!(
+        (f.std / r.std - 1.0).abs() < 0.10,
+        "std {} vs {}",
+        f.std,
+        r.std
+    );
+}
+
+#[test]
+fn halving_the_integration_step_changes_rms_acceleration_and_peak_force_by_under_half_a_percent() {
+    let run = |steps_per_sample| {
+        let setup = ModeSetup {
+            settings: SimulationSettings {
+                duration_s: 2.0,
+                steps_per_sample,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        run_drive_mode(&setup, &mode("pto1000-g06")).unwrap()
+    };
+    let (coarse, fine) = (run(10), run(20));
+    for column in [
+        "gear2.accel_lateral_g",
+        "gear2.accel_vertical_g",
+        "gear4.accel_lateral_g",
+    ] {
+        let (a, b) = (stats(&coarse, column).rms, stats(&fine, column).rms);
+        assert!((a / b - 1.0).abs() < 0.005, "{column}: RMS {a} vs {b}");
+    }
+    let (a, b) = (
+        stats(&coarse, "mesh2-4.force_n").max,
+        stats(&fine, "mesh2-4.force_n").max,
+    );
+    assert!((a / b - 1.0).abs() < 0.005, "peak mesh force {a} vs {b}");
+}

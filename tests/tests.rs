@@ -1,0 +1,4 @@
+//! ptolife's integration tests, in one binary (every extra test binary is another link of the
+//! whole dependency tree).
+
+mod paper_validation;
