@@ -302,11 +302,15 @@ impl MeshStiffness {
         if !(0.0..=1.0).contains(&u) {
             return 0.0;
         }
-        let pos = u * (PATH_TABLE_POINTS - 1) as f64;
+        self.interpolate(u * (PATH_TABLE_POINTS - 1) as f64)
+    }
+
+    /// The pair-stiffness table at fractional index `pos` in \[0, PATH_TABLE_POINTS − 1\].
+    #[inline]
+    fn interpolate(&self, pos: f64) -> f64 {
         let i = (pos as usize).min(PATH_TABLE_POINTS - 2);
-        let w = pos - i as f64;
         let t = &self.pair_stiffness_n_per_m;
-        t[i] + w * (t[i + 1] - t[i])
+        t[i] + (pos - i as f64) * (t[i + 1] - t[i])
     }
 
     /// Line-of-action positions of the tooth pairs in contact at mesh phase `phase` (in \[0, 1)),
@@ -327,13 +331,11 @@ impl MeshStiffness {
         let points_per_m = last / self.contact_length_m;
         let pitch_u = (self.pitch_point_m - self.contact_start_m) * points_per_m;
         let step_u = self.base_pitch_m * points_per_m;
-        let table = &self.pair_stiffness_n_per_m;
         let mut u = frac * step_u;
         let mut stiffness = 0.0;
         let mut directed = 0.0;
         while u <= last {
-            let i = (u as usize).min(PATH_TABLE_POINTS - 2);
-            let k = table[i] + (u - i as f64) * (table[i + 1] - table[i]);
+            let k = self.interpolate(u);
             stiffness += k;
             directed += if u < pitch_u { k } else { -k };
             u += step_u;

@@ -49,6 +49,17 @@ struct CompiledMesh {
     jumps: [f64; 3],
 }
 
+impl CompiledMesh {
+    /// rb1·θ1 − rb2·θ2 + x1 − x2 for coordinates (or, given velocities, its rate).
+    #[inline]
+    fn relative_displacement(&self, q: &[f64]) -> f64 {
+        self.pinion_base_radius_m * q[self.pinion.angle]
+            - self.wheel_base_radius_m * q[self.wheel.angle]
+            + q[self.pinion.lateral]
+            - q[self.wheel.lateral]
+    }
+}
+
 /// The instantaneous state of one mesh.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MeshSample {
@@ -255,13 +266,8 @@ impl DrivelineModel {
             let state = m.stiffness.state_at(phase);
             let k = state.stiffness_n_per_m;
             // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
-            let deflection = m.pinion_base_radius_m * q[p.angle]
-                - m.wheel_base_radius_m * q[w.angle]
-                + q[p.lateral]
-                - q[w.lateral];
-            let rate = m.pinion_base_radius_m * v[p.angle] - m.wheel_base_radius_m * v[w.angle]
-                + v[p.lateral]
-                - v[w.lateral];
+            let deflection = m.relative_displacement(q);
+            let rate = m.relative_displacement(v);
             let force = k * deflection + m.damping_per_sqrt_stiffness * k.sqrt() * rate;
             let friction = m.friction_coefficient * state.friction_direction * force;
             acc[p.angle] -= m.pinion_base_radius_m * force;
@@ -282,6 +288,11 @@ impl DrivelineModel {
         for (a, inv_m) in acc.iter_mut().zip(&self.inverse_mass) {
             *a *= inv_m;
         }
+    }
+
+    /// Deflection of mesh `index` along the line of action, rb1·θ1 − rb2·θ2 + x1 − x2 \[m\].
+    pub fn mesh_deflection_m(&self, index: usize, q: &[f64]) -> f64 {
+        self.meshes[index].relative_displacement(q)
     }
 
     /// Time until the next jump of a mesh stiffness or friction direction, extrapolating the

@@ -338,28 +338,16 @@ impl Shao2022Parameters {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::DrivelineModel;
 
     #[test]
     fn full_model_has_17_dof_and_reduced_8() {
         let p = Shao2022Parameters::default();
+        let dof = |d| DrivelineModel::new(d).expect("a valid preset").dof_count();
         for position in GearPosition::ALL {
-            let d = p.full(position);
-            d.validate().unwrap();
-            let dof: usize = d
-                .bodies
-                .iter()
-                .map(|b| if b.gear.is_some() { 3 } else { 1 })
-                .sum();
-            assert_eq!(dof, 17);
+            assert_eq!(dof(p.full(position)), 17);
         }
-        let r = p.reduced();
-        r.validate().unwrap();
-        let dof: usize = r
-            .bodies
-            .iter()
-            .map(|b| if b.gear.is_some() { 3 } else { 1 })
-            .sum();
-        assert_eq!(dof, 8);
+        assert_eq!(dof(p.reduced()), 8);
     }
 
     #[test]

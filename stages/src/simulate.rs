@@ -459,28 +459,8 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         if let Some(i) = self.state.iter().position(|x| !x.is_finite()) {
             return Err(diverged(format!("state component {i} is not finite")));
         }
-        let model = &self.model;
-        for mesh in &model.driveline().meshes {
-            let (p, w) = (
-                model.gear_dofs(mesh.pinion).unwrap(),
-                model.gear_dofs(mesh.wheel).unwrap(),
-            );
-            let (gp, gw) = (
-                &model.driveline().bodies[mesh.pinion]
-                    .gear
-                    .as_ref()
-                    .unwrap()
-                    .geometry,
-                &model.driveline().bodies[mesh.wheel]
-                    .gear
-                    .as_ref()
-                    .unwrap()
-                    .geometry,
-            );
-            let q = &self.state;
-            let deflection = gp.base_radius_m() * q[p.angle] - gw.base_radius_m() * q[w.angle]
-                + q[p.lateral]
-                - q[w.lateral];
+        for (i, mesh) in self.model.driveline().meshes.iter().enumerate() {
+            let deflection = self.model.mesh_deflection_m(i, &self.state);
             if deflection.abs() > DIVERGED_DEFLECTION_M {
                 return Err(diverged(format!(
                     "mesh {} deflection {deflection:.3e} m exceeds {DIVERGED_DEFLECTION_M} m",
