@@ -89,8 +89,10 @@ impl EngineTorque {
 #[derive(Debug, Clone, PartialEq)]
 struct PulseTerms {
     mean_nm: f64,
-    /// Table points per radian of crank angle.
-    points_per_rad: f64,
+    /// Base periods per radian of crank angle.
+    periods_per_rad: f64,
+    /// Table intervals per base period, `table.len() − 1`.
+    points: f64,
     /// 1 + Σ a·sin(order·θ + φ) over one base period, with the first point repeated at the end.
     table: Vec<f64>,
 }
@@ -126,14 +128,15 @@ impl PulseTerms {
             .collect();
         Self {
             mean_nm: engine.mean_nm,
-            points_per_rad: points as f64 / period_rad,
+            periods_per_rad: 1.0 / period_rad,
+            points: points as f64,
             table,
         }
     }
 
+    #[inline]
     fn torque_nm(&self, angle_rad: f64) -> f64 {
-        let points = (self.table.len() - 1) as f64;
-        let u = points * fractional_part(angle_rad * self.points_per_rad / points);
+        let u = self.points * fractional_part(angle_rad * self.periods_per_rad);
         let i = (u as usize).min(self.table.len() - 2);
         let w = u - i as f64;
         self.mean_nm * (self.table[i] + w * (self.table[i + 1] - self.table[i]))
@@ -153,6 +156,7 @@ pub enum LoadTorque {
 
 impl LoadTorque {
     /// Torque at time `time_s` \[N·m\].
+    #[inline]
     pub fn at(&self, _time_s: f64) -> f64 {
         match self {
             LoadTorque::Constant { torque_nm } => *torque_nm,
@@ -200,11 +204,14 @@ impl DriveExcitation {
     }
 }
 
+// Inlined into the integrator's inner loop, which lives in another crate.
 impl Excitation for DriveExcitation {
+    #[inline]
     fn engine_torque_nm(&self, _time_s: f64, engine_angle_rad: f64) -> f64 {
         self.pulses.torque_nm(engine_angle_rad)
     }
 
+    #[inline]
     fn load_torque_nm(&self, time_s: f64, _load_angle_rad: f64) -> f64 {
         self.load.at(time_s)
     }

@@ -16,39 +16,57 @@ pub trait Integrator {
 }
 
 /// Classic fourth-order Runge–Kutta. With the Table 2 supports (ζ ≈ 5) the fastest eigenvalues are
-/// near −c/m ≈ −1.5e5 s⁻¹ for a 2.6 kg gear; RK4 is stable for |λ·dt| < 2.78 on the negative real
-/// axis, so dt must stay below about 1.8e-5 s for the lightest body.
+/// near −c/m ≈ −1.2e5 s⁻¹ for the 3.5 kg gear 5; RK4 is stable for |λ·dt| < 2.78 on the negative
+/// real axis, so dt must stay below about 2.3e-5 s, and is inaccurate for that decay well below.
 #[derive(Debug, Clone, Default)]
 pub struct Rk4 {
     k: [Vec<f64>; 4],
     stage: Vec<f64>,
 }
 
-impl Integrator for Rk4 {
-    fn step<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]) {
-        let n = y.len();
+impl Rk4 {
+    fn resize(&mut self, n: usize) {
         if self.stage.len() != n {
             self.stage = vec![0.0; n];
             self.k = std::array::from_fn(|_| vec![0.0; n]);
         }
-        let [k1, k2, k3, k4] = &mut self.k;
-        let stage = &mut self.stage;
-        system.derivative(t_s, y, k1);
-        for i in 0..n {
-            stage[i] = y[i] + 0.5 * dt_s * k1[i];
-        }
-        system.derivative(t_s + 0.5 * dt_s, stage, k2);
-        for i in 0..n {
-            stage[i] = y[i] + 0.5 * dt_s * k2[i];
-        }
-        system.derivative(t_s + 0.5 * dt_s, stage, k3);
-        for i in 0..n {
-            stage[i] = y[i] + dt_s * k3[i];
-        }
-        system.derivative(t_s + dt_s, stage, k4);
-        for i in 0..n {
-            y[i] += dt_s / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
+    }
+}
+
+/// `stage` = `y` + `h`·`k`, every slice cut to one length so that the loop has no bounds checks.
+#[inline]
+fn advance(stage: &mut [f64], y: &[f64], k: &[f64], h: f64) {
+    let n = stage.len();
+    let (y, k) = (&y[..n], &k[..n]);
+    for i in 0..n {
+        stage[i] = y[i] + h * k[i];
+    }
+}
+
+/// `y` += `h`/6·(k1 + 2·k2 + 2·k3 + k4).
+#[inline]
+fn combine(y: &mut [f64], [k1, k2, k3, k4]: &[Vec<f64>; 4], h: f64) {
+    let n = y.len();
+    let (k1, k2, k3, k4) = (&k1[..n], &k2[..n], &k3[..n], &k4[..n]);
+    let sixth = h / 6.0;
+    for i in 0..n {
+        y[i] += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+}
+
+impl Integrator for Rk4 {
+    fn step<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]) {
+        self.resize(y.len());
+        let (k, stage) = (&mut self.k, &mut self.stage);
+        let half_t = t_s + 0.5 * dt_s;
+        system.derivative(t_s, y, &mut k[0]);
+        advance(stage, y, &k[0], 0.5 * dt_s);
+        system.derivative(half_t, stage, &mut k[1]);
+        advance(stage, y, &k[1], 0.5 * dt_s);
+        system.derivative(half_t, stage, &mut k[2]);
+        advance(stage, y, &k[2], dt_s);
+        system.derivative(t_s + dt_s, stage, &mut k[3]);
+        combine(y, k, dt_s);
     }
 }
 

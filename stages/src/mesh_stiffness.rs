@@ -7,9 +7,10 @@ use crate::gear::{GearGeometry, GearMaterial, GearPair};
 /// Shear correction factor of a rectangular section in the shear energy (Tian 2004).
 const SHEAR_CORRECTION: f64 = 1.2;
 
-/// Simpson intervals per tooth segment: the integrands are smooth, so 256 intervals resolve the
-/// compliances to far better than 1e-6.
-const SIMPSON_INTERVALS: usize = 256;
+/// Simpson intervals per tooth segment. The integrands are smooth: the 22/41 pair's mesh stiffness
+/// changes by 5e-7 from 64 to 256 intervals (and by 7e-6 from 32 to 64), and the tabulation is a
+/// sizeable part of a drive mode's set-up.
+const SIMPSON_INTERVALS: usize = 64;
 
 /// Points of the single-pair stiffness table along the contact path.
 const PATH_TABLE_POINTS: usize = 513;
@@ -245,6 +246,10 @@ pub struct MeshStiffness {
     base_pitch_m: f64,
     pitch_point_m: f64,
     contact_ratio: f64,
+    /// The base pitch and the pitch point in table index units, so that [`Self::state_at`], which
+    /// runs four times per integration step and mesh, needs no division to find its table entries.
+    base_pitch_points: f64,
+    pitch_point_points: f64,
     /// Single-pair stiffness at equally spaced points from contact start to end \[N/m\].
     pair_stiffness_n_per_m: Vec<f64>,
 }
@@ -273,12 +278,15 @@ impl MeshStiffness {
                 1.0 / compliance
             })
             .collect();
+        let points_per_m = (PATH_TABLE_POINTS - 1) as f64 / length;
         Self {
             contact_start_m: start,
             contact_length_m: length,
             base_pitch_m: pair.pinion.base_pitch_m(),
             pitch_point_m: pair.pitch_point_m(),
             contact_ratio: pair.contact_ratio(),
+            base_pitch_points: pair.pinion.base_pitch_m() * points_per_m,
+            pitch_point_points: (pair.pitch_point_m() - start) * points_per_m,
             pair_stiffness_n_per_m,
         }
     }
@@ -325,20 +333,17 @@ impl MeshStiffness {
     /// Stiffness and friction direction at mesh phase `phase` (any real number; its fractional
     /// part is used). This is evaluated four times per integration step, so it walks the pairs
     /// in contact directly instead of through [`Self::pair_positions_m`].
+    #[inline]
     pub fn state_at(&self, phase: f64) -> MeshState {
-        let frac = fractional_part(phase);
         let last = (PATH_TABLE_POINTS - 1) as f64;
-        let points_per_m = last / self.contact_length_m;
-        let pitch_u = (self.pitch_point_m - self.contact_start_m) * points_per_m;
-        let step_u = self.base_pitch_m * points_per_m;
-        let mut u = frac * step_u;
+        let mut u = fractional_part(phase) * self.base_pitch_points;
         let mut stiffness = 0.0;
         let mut directed = 0.0;
         while u <= last {
             let k = self.interpolate(u);
             stiffness += k;
-            directed += if u < pitch_u { k } else { -k };
-            u += step_u;
+            directed += if u < self.pitch_point_points { k } else { -k };
+            u += self.base_pitch_points;
         }
         MeshState {
             stiffness_n_per_m: stiffness,
@@ -364,6 +369,84 @@ impl MeshStiffness {
     pub fn mean_n_per_m(&self) -> f64 {
         let table = self.tabulate(4096);
         table.iter().map(|(_, k)| k).sum::<f64>() / table.len() as f64
+    }
+}
+
+/// Table points per segment of a [`MeshPhaseTable`]. A segment spans at most one mesh period, a
+/// third of the 311 path-table intervals it reads; 256 intervals per segment keep the second
+/// interpolation's error below 1e-5 of k.
+const PHASE_TABLE_INTERVALS: usize = 256;
+
+/// k(φ) and the friction direction over one mesh period, for the integrator's inner loop, where
+/// [`MeshStiffness::state_at`] is too slow: the period is cut at its jumps into up to three
+/// segments, each sampled uniformly from `state_at` and interpolated linearly, so a lookup is two
+/// comparisons and one interpolation and every jump stays sharp.
+#[derive(Debug, Clone)]
+pub struct MeshPhaseTable {
+    /// Start phase of each segment, ascending from 0; unused segments start at +∞.
+    start: [f64; 3],
+    /// Table intervals per unit phase in each segment.
+    scale: [f64; 3],
+    /// `PHASE_TABLE_INTERVALS + 1` nodes per segment, segment after segment.
+    stiffness_n_per_m: Vec<f64>,
+    friction_direction: Vec<f64>,
+    jumps: [f64; 3],
+}
+
+impl MeshPhaseTable {
+    /// Sample `mesh` segment by segment. The end nodes sit a billionth of the segment inside it, so
+    /// that each takes the one-sided limit of its own segment at a jump.
+    pub fn new(mesh: &MeshStiffness) -> Self {
+        let jumps = mesh.discontinuity_phases();
+        let mut breaks: Vec<f64> = jumps.to_vec();
+        breaks.push(1.0);
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        let mut start = [f64::INFINITY; 3];
+        let mut scale = [0.0; 3];
+        let mut stiffness_n_per_m = Vec::new();
+        let mut friction_direction = Vec::new();
+        for (i, w) in breaks.windows(2).enumerate() {
+            let (a, b) = (w[0], w[1]);
+            start[i] = a;
+            scale[i] = PHASE_TABLE_INTERVALS as f64 / (b - a);
+            let inset = 1e-9 * (b - a);
+            for j in 0..=PHASE_TABLE_INTERVALS {
+                let phase = (a + (b - a) * j as f64 / PHASE_TABLE_INTERVALS as f64)
+                    .clamp(a + inset, b - inset);
+                let state = mesh.state_at(phase);
+                stiffness_n_per_m.push(state.stiffness_n_per_m);
+                friction_direction.push(state.friction_direction);
+            }
+        }
+        Self {
+            start,
+            scale,
+            stiffness_n_per_m,
+            friction_direction,
+            jumps,
+        }
+    }
+
+    /// The state at mesh phase `phase` (any real number; its fractional part is used).
+    #[inline]
+    pub fn state_at(&self, phase: f64) -> MeshState {
+        let f = fractional_part(phase);
+        let segment = usize::from(f >= self.start[1]) + usize::from(f >= self.start[2]);
+        let u = (f - self.start[segment]) * self.scale[segment];
+        let i = (u as usize).min(PHASE_TABLE_INTERVALS - 1);
+        let w = u - i as f64;
+        let node = segment * (PHASE_TABLE_INTERVALS + 1) + i;
+        let lerp = |t: &[f64]| t[node] + w * (t[node + 1] - t[node]);
+        MeshState {
+            stiffness_n_per_m: lerp(&self.stiffness_n_per_m),
+            friction_direction: lerp(&self.friction_direction),
+        }
+    }
+
+    /// The jump phases of the mesh, as [`MeshStiffness::discontinuity_phases`].
+    pub fn discontinuity_phases(&self) -> [f64; 3] {
+        self.jumps
     }
 }
 
@@ -394,6 +477,37 @@ mod tests {
         GearPair {
             pinion: GearGeometry::standard(22, 6e-3, 28e-3, a, 25e-3),
             wheel: GearGeometry::standard(41, 6e-3, 28e-3, a, 35e-3),
+        }
+    }
+
+    #[test]
+    fn phase_table_matches_the_exact_sum_and_keeps_the_jumps_sharp() {
+        let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
+        let table = MeshPhaseTable::new(&mesh);
+        // Away from the jumps the two agree to the second interpolation's error, 1e-5 of k.
+        let mut worst: f64 = 0.0;
+        for i in 0..997 {
+            let phase = (i as f64 + 0.5) / 997.0;
+            let (a, b) = (table.state_at(phase), mesh.state_at(phase));
+            worst = worst.max((a.stiffness_n_per_m / b.stiffness_n_per_m - 1.0).abs());
+            assert!(
+                (a.friction_direction - b.friction_direction).abs() < 1e-4,
+                "{phase}"
+            );
+        }
+        assert!(worst < 1e-5, "{worst}");
+        // A millionth of a period either side of each jump, each side has its own value.
+        for jump in mesh.discontinuity_phases() {
+            for side in [-1e-6, 1e-6] {
+                let phase = jump + side;
+                let (a, b) = (table.state_at(phase), mesh.state_at(phase));
+                assert_relative_eq!(
+                    a.stiffness_n_per_m,
+                    b.stiffness_n_per_m,
+                    max_relative = 1e-4
+                );
+                assert!((a.friction_direction - b.friction_direction).abs() < 1e-3);
+            }
         }
     }
 

@@ -2,7 +2,7 @@
 //! matrix, and the generalised forces of every element (paper Eq. 12 generalised to any network).
 
 use crate::driveline::{Driveline, ParameterError};
-use crate::mesh_stiffness::{fractional_part, MeshStiffness};
+use crate::mesh_stiffness::{fractional_part, MeshPhaseTable, MeshStiffness};
 use std::f64::consts::TAU;
 
 /// Standard gravity as the paper reports accelerations, g = 9.8 m/s².
@@ -27,11 +27,13 @@ struct CompiledCoupling {
     damping: f64,
 }
 
-#[derive(Debug, Clone)]
-struct CompiledSupport {
-    dof: usize,
-    stiffness: f64,
-    damping: f64,
+/// The supports of every gear to ground, on the contiguous block of translational coordinates
+/// starting at `first_dof`, in layout order.
+#[derive(Debug, Clone, Default)]
+struct SupportBlock {
+    first_dof: usize,
+    stiffness: Vec<f64>,
+    damping: Vec<f64>,
 }
 
 #[derive(Debug, Clone)]
@@ -39,14 +41,15 @@ struct CompiledMesh {
     pinion: GearDofs,
     wheel: GearDofs,
     pinion_teeth: f64,
+    /// Mesh periods per radian of pinion rotation, z1/2π.
+    phase_per_rad: f64,
     pinion_base_radius_m: f64,
     wheel_base_radius_m: f64,
     /// 2ξ·sqrt(m1·m2/(m1 + m2)): the damping is this times sqrt(k).
     damping_per_sqrt_stiffness: f64,
     friction_coefficient: f64,
     stiffness: MeshStiffness,
-    /// Mesh phases of the jumps in one period.
-    jumps: [f64; 3],
+    table: MeshPhaseTable,
 }
 
 impl CompiledMesh {
@@ -80,6 +83,11 @@ pub struct Inputs {
     pub engine_torque_nm: f64,
     /// Torque resisting the load body \[N·m\].
     pub load_torque_nm: f64,
+    /// Time by which the mesh phases are read ahead of the pinion angles, φ = z·(θ + lead·θ̇)/2π
+    /// \[s\]. Zero but for an integration step that starts a hair short of a stiffness jump: it
+    /// reads the far side of the jump in every stage (see
+    /// [`DrivelineModel::time_to_next_mesh_jump_s`]).
+    pub mesh_lead_s: f64,
 }
 
 /// The assembled equations of motion M·q̈ = f(t, q, q̇) with a diagonal M.
@@ -89,9 +97,9 @@ pub struct DrivelineModel {
     body_dofs: Vec<usize>,
     gear_dofs: Vec<Option<GearDofs>>,
     inverse_mass: Vec<f64>,
-    torsional: Vec<CompiledCoupling>,
-    radial: Vec<CompiledCoupling>,
-    supports: Vec<CompiledSupport>,
+    /// Torsional couplings, then each radial coupling as two one-dimensional ones (x and y).
+    couplings: Vec<CompiledCoupling>,
+    supports: SupportBlock,
     meshes: Vec<CompiledMesh>,
     drags: Vec<(usize, f64)>,
 }
@@ -101,36 +109,34 @@ impl DrivelineModel {
     /// tabulated here, once.
     pub fn new(driveline: Driveline) -> Result<Self, ParameterError> {
         driveline.validate()?;
-        let mut mass = Vec::new();
-        let mut body_dofs = Vec::new();
+        // Layout: every body's angle in body order, then x and y of every gear in body order. The
+        // supports then act on one contiguous block, which `accelerations` runs through as
+        // slices.
+        let mut mass: Vec<f64> = driveline.bodies.iter().map(|b| b.inertia_kg_m2).collect();
+        let body_dofs: Vec<usize> = (0..driveline.bodies.len()).collect();
+        let first_translation = mass.len();
         let mut gear_dofs = Vec::new();
-        let mut supports = Vec::new();
-        for body in &driveline.bodies {
-            let angle = mass.len();
-            body_dofs.push(angle);
-            mass.push(body.inertia_kg_m2);
+        let mut supports = SupportBlock::default();
+        for (angle, body) in driveline.bodies.iter().enumerate() {
             gear_dofs.push(body.gear.as_ref().map(|g| {
                 let dofs = GearDofs {
                     angle,
-                    lateral: angle + 1,
-                    vertical: angle + 2,
+                    lateral: mass.len(),
+                    vertical: mass.len() + 1,
                 };
                 mass.extend([g.mass_kg, g.mass_kg]);
                 let s = &g.support;
-                supports.push(CompiledSupport {
-                    dof: dofs.lateral,
-                    stiffness: s.lateral_stiffness_n_per_m,
-                    damping: s.lateral_damping_n_s_per_m,
-                });
-                supports.push(CompiledSupport {
-                    dof: dofs.vertical,
-                    stiffness: s.vertical_stiffness_n_per_m,
-                    damping: s.vertical_damping_n_s_per_m,
-                });
+                supports
+                    .stiffness
+                    .extend([s.lateral_stiffness_n_per_m, s.vertical_stiffness_n_per_m]);
+                supports
+                    .damping
+                    .extend([s.lateral_damping_n_s_per_m, s.vertical_damping_n_s_per_m]);
                 dofs
             }));
         }
-        let torsional = driveline
+        supports.first_dof = first_translation;
+        let mut couplings: Vec<CompiledCoupling> = driveline
             .torsional_couplings
             .iter()
             .map(|c| CompiledCoupling {
@@ -141,22 +147,18 @@ impl DrivelineModel {
             })
             .collect();
         // A radial coupling acts on x and y alike: compile it as two one-dimensional couplings.
-        let radial = driveline
-            .radial_couplings
-            .iter()
-            .flat_map(|c| {
-                let (a, b) = (
-                    gear_dofs[c.bodies.0].unwrap(),
-                    gear_dofs[c.bodies.1].unwrap(),
-                );
-                [(a.lateral, b.lateral), (a.vertical, b.vertical)].map(|(a, b)| CompiledCoupling {
-                    a,
-                    b,
-                    stiffness: c.stiffness_n_per_m,
-                    damping: c.damping_n_s_per_m,
-                })
+        couplings.extend(driveline.radial_couplings.iter().flat_map(|c| {
+            let (a, b) = (
+                gear_dofs[c.bodies.0].unwrap(),
+                gear_dofs[c.bodies.1].unwrap(),
+            );
+            [(a.lateral, b.lateral), (a.vertical, b.vertical)].map(|(a, b)| CompiledCoupling {
+                a,
+                b,
+                stiffness: c.stiffness_n_per_m,
+                damping: c.damping_n_s_per_m,
             })
-            .collect();
+        }));
         let meshes = driveline
             .meshes
             .iter()
@@ -172,13 +174,14 @@ impl DrivelineModel {
                     pinion: gear_dofs[m.pinion].unwrap(),
                     wheel: gear_dofs[m.wheel].unwrap(),
                     pinion_teeth: f64::from(pair.pinion.teeth),
+                    phase_per_rad: f64::from(pair.pinion.teeth) / TAU,
                     pinion_base_radius_m: pair.pinion.base_radius_m(),
                     wheel_base_radius_m: pair.wheel.base_radius_m(),
                     damping_per_sqrt_stiffness: 2.0
                         * m.damping_ratio
                         * (mp * mw / (mp + mw)).sqrt(),
                     friction_coefficient: m.friction_coefficient,
-                    jumps: stiffness.discontinuity_phases(),
+                    table: MeshPhaseTable::new(&stiffness),
                     stiffness,
                 })
             })
@@ -192,8 +195,7 @@ impl DrivelineModel {
             inverse_mass: mass.iter().map(|m| 1.0 / m).collect(),
             body_dofs,
             gear_dofs,
-            torsional,
-            radial,
+            couplings,
             supports,
             meshes,
             drags,
@@ -249,21 +251,28 @@ impl DrivelineModel {
         let load = self.body_dofs[self.driveline.load];
         acc[engine] += inputs.engine_torque_nm;
         acc[load] -= inputs.load_torque_nm;
-        for c in self.torsional.iter().chain(&self.radial) {
+        for c in &self.couplings {
             let f = c.stiffness * (q[c.a] - q[c.b]) + c.damping * (v[c.a] - v[c.b]);
             acc[c.a] -= f;
             acc[c.b] += f;
         }
-        for s in &self.supports {
-            acc[s.dof] -= s.stiffness * q[s.dof] + s.damping * v[s.dof];
+        let s = &self.supports;
+        let block = s.first_dof..s.first_dof + s.stiffness.len();
+        for (((a, &x), &dx), (&k, &c)) in acc[block.clone()]
+            .iter_mut()
+            .zip(&q[block.clone()])
+            .zip(&v[block])
+            .zip(s.stiffness.iter().zip(&s.damping))
+        {
+            *a -= k * x + c * dx;
         }
         for &(dof, torque) in &self.drags {
             acc[dof] -= torque.copysign(v[dof]);
         }
         for (i, m) in self.meshes.iter().enumerate() {
             let (p, w) = (m.pinion, m.wheel);
-            let phase = m.pinion_teeth * q[p.angle] / TAU;
-            let state = m.stiffness.state_at(phase);
+            let phase = m.phase_per_rad * (q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
+            let state = m.table.state_at(phase);
             let k = state.stiffness_n_per_m;
             // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
             let deflection = m.relative_displacement(q);
@@ -296,20 +305,22 @@ impl DrivelineModel {
     }
 
     /// Time until the next jump of a mesh stiffness or friction direction, extrapolating the
-    /// pinion angles linearly from `q` and `v` \[s\]; `None` when no pinion turns forward.
-    /// The integrator ends its steps here, so that no step straddles a jump: RK4 across a jump
-    /// is only first-order accurate.
-    pub fn time_to_next_mesh_jump_s(&self, q: &[f64], v: &[f64]) -> Option<f64> {
+    /// pinion angles linearly from `q` and `v` with the phases read `lead_s` ahead (as
+    /// [`Inputs::mesh_lead_s`]) \[s\]; `None` when no pinion turns forward. The integrator ends
+    /// its steps here, so that no step straddles a jump: RK4 across a jump is only first-order
+    /// accurate.
+    pub fn time_to_next_mesh_jump_s(&self, q: &[f64], v: &[f64], lead_s: f64) -> Option<f64> {
         let mut soonest: Option<f64> = None;
         for m in &self.meshes {
-            let rate = m.pinion_teeth * v[m.pinion.angle] / TAU;
+            let rate = m.phase_per_rad * v[m.pinion.angle];
             if rate <= 0.0 {
                 continue;
             }
-            let phase = m.pinion_teeth * q[m.pinion.angle] / TAU;
+            let phase = m.phase_per_rad * (q[m.pinion.angle] + lead_s * v[m.pinion.angle]);
             let frac = fractional_part(phase);
             let ahead = m
-                .jumps
+                .table
+                .discontinuity_phases()
                 .iter()
                 .map(|&d| {
                     if d > frac + 1e-12 {

@@ -191,6 +191,8 @@ struct DrivenDriveline<'a, E> {
     engine_speed_ref_rad_per_s: f64,
     engine_dof: usize,
     load_dof: usize,
+    /// Passed on as [`Inputs::mesh_lead_s`].
+    mesh_lead_s: f64,
 }
 
 impl<E: Excitation> DrivenDriveline<'_, E> {
@@ -203,6 +205,7 @@ impl<E: Excitation> DrivenDriveline<'_, E> {
             engine_torque_nm: self.excitation.engine_torque_nm(t_s, y[self.engine_dof])
                 + correction,
             load_torque_nm: self.excitation.load_torque_nm(t_s, y[self.load_dof]),
+            mesh_lead_s: self.mesh_lead_s,
         }
     }
 
@@ -373,6 +376,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         let inputs = Inputs {
             engine_torque_nm: self.excitation.mean_engine_torque_nm(),
             load_torque_nm: self.excitation.mean_load_torque_nm(),
+            mesh_lead_s: 0.0,
         };
         let pinned = model.angle_dof(d.engine);
         let free: Vec<usize> = (0..n).filter(|&i| i != pinned).collect();
@@ -413,8 +417,11 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         self.sample_index as f64 / self.settings.sample_rate_hz
     }
 
-    /// Integrate over one sample period in steps of at most `step_s`, ending a step just before
-    /// each predicted mesh jump and crossing it with a step of twice [`JUMP_MARGIN`] steps.
+    /// Integrate over one sample period in steps of at most `step_s`, ending a step a
+    /// [`JUMP_MARGIN`] short of each predicted mesh jump. The step that follows reads the mesh
+    /// phases just past the jump (a lead of about one margin), so it sees the far side in every
+    /// stage; the error of that is the margin's share of one step, a thousandth, and a jump costs
+    /// one extra step instead of a separate step across it.
     fn advance_one_sample(&mut self) -> Result<(), SimulationError> {
         let dt = self.settings.step_s();
         let margin = JUMP_MARGIN * dt;
@@ -424,21 +431,29 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         while t < t_end {
             let mut h = dt.min(t_end - t);
             let (q, v) = self.state[..2 * n].split_at(n);
-            let tau = self
-                .model
-                .time_to_next_mesh_jump_s(q, v)
-                .unwrap_or(f64::INFINITY);
-            let system = driven(
+            let next_jump = |lead| {
+                self.model
+                    .time_to_next_mesh_jump_s(q, v, lead)
+                    .unwrap_or(f64::INFINITY)
+            };
+            let mut lead = 0.0;
+            let mut tau = next_jump(lead);
+            // Several jumps can fall within a few margins (both meshes, or friction and
+            // stiffness together): step over each of them.
+            while tau <= 2.0 * margin {
+                lead += tau + margin;
+                tau = next_jump(lead);
+            }
+            if tau < h {
+                h = tau - margin;
+            }
+            let mut system = driven(
                 &self.model,
                 &self.excitation,
                 self.governor,
                 self.engine_speed_rad_per_s,
             );
-            if tau <= 2.0 * margin {
-                h = h.min(tau + margin);
-            } else if tau < h {
-                h = tau - margin;
-            }
+            system.mesh_lead_s = lead;
             self.integrator.step(&system, t, h, &mut self.state);
             t = if t_end - (t + h) < 1e-3 * margin {
                 t_end
@@ -561,6 +576,7 @@ fn driven<'a, E>(
         engine_speed_ref_rad_per_s,
         engine_dof: model.angle_dof(d.engine),
         load_dof: model.angle_dof(d.load),
+        mesh_lead_s: 0.0,
     }
 }
 
