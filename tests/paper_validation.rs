@@ -15,7 +15,7 @@ fn mode(id: &str) -> DriveMode {
         .expect("a Table 5 mode")
 }
 
-/// Group 6 of the 1000 position, 17-DOF model, the paper's 10 s at 6000 Hz after a 1 s warm-up;
+/// Group 6 of the 1000 position, 17-DOF model, the paper's 10 s at 6000 Hz after the default 3 s warm-up;
 /// shared by the tests that read it.
 fn group6() -> &'static ModeRun {
     static RUN: OnceLock<ModeRun> = OnceLock::new();
@@ -30,13 +30,16 @@ fn stats(run: &ModeRun, column: &str) -> SummaryStatistics {
 
 #[test]
 fn table4_acceleration_spectrum_peaks_at_the_mesh_frequency_and_its_multiples() {
-    // Sampled at 60 kHz (one output per integration step): the stiffness jumps put strong content
+    // Sampled at 120 kHz (one output per integration step): the stiffness jumps put strong content
     // at 5fm … 10fm, above the 3 kHz Nyquist frequency of a 6000 Hz output, which would fold
-    // back onto the band of Table 4 (see the aliasing test below and docs/validation.md).
+    // back onto the band of Table 4 (see the aliasing test below and docs/validation.md). Even at
+    // 60 kHz the 90th harmonic folds to 1500 Hz (90·fm = 61.5 kHz) with its firing sidebands at
+    // 1407 and 1593 Hz, as strong as the 2fm line; at 120 kHz the nearest folded lines to the
+    // Table 4 band are 20 % of fm or more away from each harmonic.
     let setup = ModeSetup {
         settings: SimulationSettings {
             duration_s: 2.0,
-            sample_rate_hz: 60_000.0,
+            sample_rate_hz: 120_000.0,
             steps_per_sample: 1,
             ..Default::default()
         },
@@ -47,12 +50,12 @@ fn table4_acceleration_spectrum_peaks_at_the_mesh_frequency_and_its_multiples() 
     // fm = z2·n2/60 = 22·1863.6/60 = 683.3 Hz (Table 4).
     assert!((fm - 683.33).abs() < 0.01, "{fm}");
     for column in ["gear2.accel_lateral_g", "gear2.accel_vertical_g"] {
-        // 12 000-sample segments: 5 Hz bins (0.7 % of fm), 19 averages over the 2 s.
-        let psd = welch_psd(run.signals.column(column).unwrap(), 60_000.0, 12_000).unwrap();
+        // 24 000-sample segments: 5 Hz bins (0.7 % of fm), 19 averages over the 2 s.
+        let psd = welch_psd(run.signals.column(column).unwrap(), 120_000.0, 24_000).unwrap();
         for n in 1..=4 {
             let harmonic = n as f64 * fm;
             let peak = psd
-                .peak_in(harmonic - 0.5 * fm, harmonic + 0.5 * fm)
+                .peak_in(harmonic - 0.2 * fm, harmonic + 0.2 * fm)
                 .unwrap();
             // 1 %: the tolerance; the nearest bin is within 0.4 % of each harmonic.
             assert!(
@@ -157,72 +160,52 @@ fn spearman(x: &[f64], y: &[f64]) -> f64 {
     1.0 - 6.0 * d2 / (n * (n * n - 1.0))
 }
 
-/// Table 5 sweep: per mode (id, mean, p95 − p05 of the engaged mesh force, RMS lateral
-/// acceleration of the pinion). 3 s after a 1 s warm-up: the constant-load response is periodic
-/// within a few hundred milliseconds, so 3 s give the same statistics as 10 s to well under 1 %.
-fn table5_sweep() -> &'static Vec<(DriveMode, f64, f64, f64)> {
-    static SWEEP: OnceLock<Vec<(DriveMode, f64, f64, f64)>> = OnceLock::new();
-    SWEEP.get_or_init(|| {
-        let setup = ModeSetup {
-            settings: SimulationSettings {
-                duration_s: 3.0,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        let modes = table5();
-        let summarise = |m: &DriveMode| {
-            let run = run_drive_mode(&setup, m).expect("mode runs");
-            let pinion = match m.gear_position {
-                GearPosition::Pto540 => "gear1",
-                GearPosition::Pto1000 => "gear2",
-            };
-            let force = stats(&run, &format!("mesh{}.force_n", run.engaged_pair));
-            let accel = stats(&run, &format!("{pinion}.accel_lateral_g"));
-            (m.clone(), force.mean, force.p95 - force.p05, accel.rms)
-        };
-        std::thread::scope(|s| {
-            let (a, b) = modes.split_at(12);
-            let first = s.spawn(|| a.iter().map(summarise).collect::<Vec<_>>());
-            let mut out: Vec<_> = b.iter().map(summarise).collect();
-            let mut all = first.join().expect("540 sweep");
-            all.append(&mut out);
-            all
-        })
-    })
+/// One drive mode of a Table 5 sweep as the Figs. 9–11 checks read it.
+pub struct TrendRow {
+    /// Mode id.
+    pub id: String,
+    /// Gear position.
+    pub position: GearPosition,
+    /// Table 5 group.
+    pub group: u32,
+    /// Mean mesh force of the engaged pair \[N\].
+    pub mean_n: f64,
+    /// Its p95 − p05 \[N\].
+    pub spread_n: f64,
+    /// RMS lateral acceleration of the pinion \[g\].
+    pub lateral_rms_g: f64,
 }
 
-#[test]
-fn figs9_to_11_mesh_force_and_vibration_decrease_from_group_1_to_12() {
-    let sweep = table5_sweep();
+/// Figs 9–11 over groups 1 → 12 of each position: the mean mesh force strictly decreases; in the
+/// 1000 position the spread and the RMS lateral acceleration decrease in trend (Spearman
+/// ρ ≤ −0.8); in the 540 position the explained resonance behaviour (docs/validation.md), where
+/// the RMS lateral acceleration is not asserted; at group 6 the 540 pair carries more force than
+/// the 1000 pair.
+pub fn assert_figs9_to_11(sweep: &[TrendRow]) {
     for position in GearPosition::ALL {
-        let rows: Vec<_> = sweep
-            .iter()
-            .filter(|r| r.0.gear_position == position)
-            .collect();
+        let mut rows: Vec<&TrendRow> = sweep.iter().filter(|r| r.position == position).collect();
+        rows.sort_by_key(|r| r.group);
+        assert_eq!(rows.len(), 12, "{position:?}");
         println!("{position:?}: group, mean mesh force (N), p95 − p05 (N), RMS lateral accel (g)");
         for r in &rows {
             println!(
                 "  {:2} {:9.1} {:9.1} {:7.3}",
-                r.0.group.unwrap(),
-                r.1,
-                r.2,
-                r.3
+                r.group, r.mean_n, r.spread_n, r.lateral_rms_g
             );
         }
         for pair in rows.windows(2) {
             assert!(
-                pair[1].1 < pair[0].1,
+                pair[1].mean_n < pair[0].mean_n,
                 "{}: mean force must decrease to {}",
-                pair[0].0.id,
-                pair[1].0.id
+                pair[0].id,
+                pair[1].id
             );
         }
-        let groups: Vec<f64> = rows.iter().map(|r| f64::from(r.0.group.unwrap())).collect();
-        let spread: Vec<f64> = rows.iter().map(|r| r.2).collect();
-        let rms: Vec<f64> = rows.iter().map(|r| r.3).collect();
+        let groups: Vec<f64> = rows.iter().map(|r| f64::from(r.group)).collect();
+        let spread: Vec<f64> = rows.iter().map(|r| r.spread_n).collect();
+        let rms: Vec<f64> = rows.iter().map(|r| r.lateral_rms_g).collect();
         let (rho_spread, rho_rms) = (spearman(&groups, &spread), spearman(&groups, &rms));
-        let relative: Vec<f64> = rows.iter().map(|r| r.2 / r.1).collect();
+        let relative: Vec<f64> = rows.iter().map(|r| r.spread_n / r.mean_n).collect();
         let rho_relative = spearman(&groups, &relative);
         println!("  Spearman ρ: spread {rho_spread:.3}, RMS lateral {rho_rms:.3}, spread/mean {rho_relative:.3}");
         match position {
@@ -232,21 +215,18 @@ fn figs9_to_11_mesh_force_and_vibration_decrease_from_group_1_to_12() {
             }
             GearPosition::Pto540 => {
                 // The explained disagreement (docs/validation.md): over 490–600 r/min the torque
-                // falls only 18 % while the 1-3 mesh frequency rises from 539 to 660 Hz towards
-                // the pair's mesh resonance; the dynamic share of the force grows (ρ ≥ 0.8) and
-                // cancels the fall in torque, so spread and RMS stay within ±10 % of their mean.
+                // falls only 18 % while the 1-3 mesh frequency rises from 539 to 660 Hz, its
+                // fifth harmonic towards the pair's mesh mode near 3.4 kHz. The dynamic share of
+                // the force grows with the group (ρ ≥ 0.8); below that band, groups 1–6 (5fm at
+                // most 2.97 kHz), the spread falls with the torque as the paper's does.
                 assert!(rho_relative >= 0.8, "spread/mean ρ = {rho_relative}");
-                for series in [&spread, &rms] {
-                    let mean = series.iter().sum::<f64>() / series.len() as f64;
-                    assert!(
-                        series.iter().all(|v| (v / mean - 1.0).abs() < 0.1),
-                        "{series:?}"
-                    );
-                }
+                let below = spearman(&groups[..6], &spread[..6]);
+                println!("  Spearman ρ of the spread over groups 1–6: {below:.3}");
+                assert!(below <= -0.8, "spread ρ over groups 1–6 = {below}");
             }
         }
     }
-    let mean_at = |id: &str| sweep.iter().find(|r| r.0.id == id).unwrap().1;
+    let mean_at = |id: &str| sweep.iter().find(|r| r.id == id).unwrap().mean_n;
     // Fig. 9: at group 6 the 540 pair carries more force than the 1000 pair.
     assert!(mean_at("pto540-g06") > mean_at("pto1000-g06"));
 }

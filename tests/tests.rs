@@ -1,4 +1,5 @@
 //! ptolife's integration tests, in one binary (every extra test binary is another link of the
 //! whole dependency tree).
 
+mod cli;
 mod paper_validation;

@@ -5,6 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use ptolife_load_spectra::table5;
 use ptolife_pipeline::{run_drive_mode, ModeSetup};
+use ptolife_stages::simulate::SimulationSettings;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -13,7 +14,13 @@ fn simulate_group6(c: &mut Criterion) {
         .into_iter()
         .find(|m| m.id == "pto1000-g06")
         .unwrap();
-    let setup = ModeSetup::default();
+    let setup = ModeSetup {
+        settings: SimulationSettings {
+            warmup_s: 1.0,
+            ..SimulationSettings::default()
+        },
+        ..ModeSetup::default()
+    };
     let mut group = c.benchmark_group("simulate");
     group
         .sample_size(10)

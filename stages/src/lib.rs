@@ -7,12 +7,14 @@
 //! Main types: [`gear::GearPair`], [`mesh_stiffness::MeshStiffness`], [`driveline::Driveline`]
 //! (bodies and elements as data), [`model::DrivelineModel`] (the assembled equations),
 //! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
+//! [`mesh_force::MeshForceStage`] (the `mesh_force` stage: the engaged pair's force and vibration),
 //! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`]
 //! and [`statistics::welch_psd`].
 
 pub mod driveline;
 pub mod gear;
 pub mod integrator;
+pub mod mesh_force;
 pub mod mesh_stiffness;
 pub mod model;
 pub mod shao2022;

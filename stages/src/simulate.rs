@@ -46,7 +46,9 @@ impl Default for Governor {
 pub struct SimulationSettings {
     /// Analysed duration after the warm-up \[s\] (default 10, as in the paper's RMS values).
     pub duration_s: f64,
-    /// Discarded warm-up \[s\] (default 1).
+    /// Discarded warm-up \[s\] (default 3). The slowest start-up transient found, gear 1's lateral
+    /// vibration in the 540 position at group 2, leaves the RMS over the next 6 s 6 % high after
+    /// 1 s, 2 % after 2 s, and within 0.2 % of the settled value after 3 s.
     pub warmup_s: f64,
     /// Output sample rate \[Hz\] (default 6000, as the paper's simulation and bench).
     pub sample_rate_hz: f64,
@@ -58,7 +60,7 @@ impl Default for SimulationSettings {
     fn default() -> Self {
         Self {
             duration_s: 10.0,
-            warmup_s: 1.0,
+            warmup_s: 3.0,
             sample_rate_hz: 6000.0,
             steps_per_sample: 10,
         }

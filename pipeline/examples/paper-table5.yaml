@@ -1,0 +1,11 @@
+# The default run (`ptolife run` with no file): the paper's Table 5 sweep, both gear positions,
+# the 17-DOF model with six-cylinder firing pulses, 3 s warm-up + 10 s analysed at 6000 Hz.
+name: paper-table5
+output: out/paper-table5
+driveline: { preset: shao2022 }
+drive_modes: { preset: table5 }
+excitation:
+  engine: { preset: diesel-6cyl }
+  load: { kind: constant }
+simulation: { duration_s: 10, warmup_s: 3, sample_rate_hz: 6000, steps_per_sample: 10 }
+stages: [simulate, mesh_force]

@@ -1,0 +1,281 @@
+//! One drive mode end to end, for the validation tests and the benchmark: the driveline for the
+//! mode's gear position, its excitation, and the `simulate` stage streamed block by block into the
+//! whole signal record.
+
+use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, GearPosition, LoadTorque};
+use ptolife_stages::driveline::{Driveline, ParameterError};
+use ptolife_stages::model::DrivelineModel;
+use ptolife_stages::shao2022::Shao2022Parameters;
+use ptolife_stages::simulate::{
+    Excitation, Governor, SignalBlock, SimulationError, SimulationSettings, Simulator,
+};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// A driveline preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrivelinePreset {
+    /// `shao2022`: 17 DOF, both gear positions, the idle pair against a drag.
+    Shao2022,
+    /// `shao2022-reduced`: the paper's Eq. (12), 8 DOF, 1000 position only.
+    Shao2022Reduced,
+}
+
+impl DrivelinePreset {
+    /// The preset's name as written in a pipeline file.
+    pub fn name(self) -> &'static str {
+        match self {
+            DrivelinePreset::Shao2022 => "shao2022",
+            DrivelinePreset::Shao2022Reduced => "shao2022-reduced",
+        }
+    }
+
+    /// The driveline for `position` with `parameters`.
+    pub fn driveline(
+        self,
+        parameters: &Shao2022Parameters,
+        position: GearPosition,
+    ) -> Result<Driveline, ParameterError> {
+        match (self, position) {
+            (DrivelinePreset::Shao2022, p) => Ok(parameters.full(p)),
+            (DrivelinePreset::Shao2022Reduced, GearPosition::Pto1000) => Ok(parameters.reduced()),
+            (DrivelinePreset::Shao2022Reduced, GearPosition::Pto540) => Err(ParameterError::new(
+                "driveline.preset",
+                "shao2022-reduced models the 1000 position only (paper Eq. 12); use shao2022 for 540 modes",
+            )),
+        }
+    }
+}
+
+/// How the engine torque is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineModel {
+    /// Constant torque.
+    Constant,
+    /// `diesel-6cyl`: firing pulses of orders 3, 6, 9 ([`EngineTorque::diesel_6cyl`]).
+    Diesel6Cyl,
+}
+
+impl EngineModel {
+    /// The engine torque with mean `mean_nm`.
+    pub fn torque(self, mean_nm: f64) -> EngineTorque {
+        match self {
+            EngineModel::Constant => EngineTorque::constant(mean_nm),
+            EngineModel::Diesel6Cyl => EngineTorque::diesel_6cyl(mean_nm),
+        }
+    }
+}
+
+/// Why a mode could not be run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModeError {
+    /// A bad parameter, found before integrating.
+    #[error("drive mode {mode_id}: {source}")]
+    Parameter {
+        /// The mode.
+        mode_id: String,
+        /// What is wrong.
+        source: ParameterError,
+    },
+    /// The simulation failed (diverged).
+    #[error("drive mode {mode_id}: {source}")]
+    Simulation {
+        /// The mode.
+        mode_id: String,
+        /// What happened.
+        source: SimulationError,
+    },
+}
+
+/// The simulated signals of one drive mode and what it took.
+#[derive(Debug, Clone)]
+pub struct ModeRun {
+    /// The drive mode.
+    pub mode: DriveMode,
+    /// Engine speed at the nominal PTO speed \[rad/s\].
+    pub engine_speed_rad_per_s: f64,
+    /// Mean engine torque \[N·m\].
+    pub engine_torque_nm: f64,
+    /// Mesh frequency of the engaged pair \[Hz\].
+    pub mesh_frequency_hz: f64,
+    /// Name of the engaged pair, `2-4` or `1-3`.
+    pub engaged_pair: String,
+    /// All samples of the analysed window.
+    pub signals: SignalBlock,
+    /// Wall time of the `simulate` stage (warm-up included).
+    pub simulate_time: Duration,
+}
+
+/// Everything needed to run one drive mode.
+#[derive(Debug, Clone)]
+pub struct ModeSetup {
+    /// Driveline preset.
+    pub preset: DrivelinePreset,
+    /// Its parameters.
+    pub parameters: Shao2022Parameters,
+    /// Engine torque model.
+    pub engine: EngineModel,
+    /// Simulation settings.
+    pub settings: SimulationSettings,
+    /// Governor gains.
+    pub governor: Governor,
+    /// Samples per streamed block (default: one second of samples).
+    pub block_samples: usize,
+}
+
+impl Default for ModeSetup {
+    fn default() -> Self {
+        let settings = SimulationSettings::default();
+        Self {
+            preset: DrivelinePreset::Shao2022,
+            parameters: Shao2022Parameters::default(),
+            engine: EngineModel::Diesel6Cyl,
+            block_samples: settings.sample_rate_hz as usize,
+            settings,
+            governor: Governor::default(),
+        }
+    }
+}
+
+/// Pull every block out of `simulator`, handing each to `on_block` as it is made.
+pub fn stream_blocks<E: Excitation>(
+    mut simulator: Simulator<E>,
+    block_samples: usize,
+    mut on_block: impl FnMut(&SignalBlock),
+) -> Result<(), SimulationError> {
+    while let Some(block) = simulator.next_block(block_samples.max(1))? {
+        on_block(&block);
+    }
+    Ok(())
+}
+
+/// Run `mode` with a constant PTO load: engine torque = PTO torque / ratio, speed from the PTO
+/// speed, simulated in blocks of `setup.block_samples`.
+pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, ModeError> {
+    let parameter = |source: ParameterError| ModeError::Parameter {
+        mode_id: mode.id.clone(),
+        source,
+    };
+    mode.validate().map_err(|e| {
+        parameter(ParameterError::new(
+            format!("drive_modes[{}].{}", e.id, e.field),
+            e.reason,
+        ))
+    })?;
+    let driveline = setup
+        .preset
+        .driveline(&setup.parameters, mode.gear_position)
+        .map_err(parameter)?;
+    let ratio = driveline.transmission_ratio().map_err(parameter)?;
+    let engaged_pair = driveline.meshes[driveline.engaged_mesh].name.clone();
+    let engaged_index = driveline.engaged_mesh;
+    let model = Arc::new(DrivelineModel::new(driveline).map_err(parameter)?);
+    let engine_speed = mode.engine_speed_rad_per_s(ratio);
+    let engine_torque = mode.engine_torque_nm(ratio);
+    let excitation = DriveExcitation::new(
+        setup.engine.torque(engine_torque),
+        LoadTorque::Constant {
+            torque_nm: mode.pto_torque_nm,
+        },
+    )
+    .map_err(|e| parameter(ParameterError::new("excitation.engine", e)))?;
+    let mesh_frequency_hz = model.mesh_frequency_hz(engaged_index, engine_speed);
+    let simulation = |source: SimulationError| match source {
+        SimulationError::Parameter(p) => parameter(p),
+        other => ModeError::Simulation {
+            mode_id: mode.id.clone(),
+            source: other,
+        },
+    };
+    let started = Instant::now();
+    let mut signals: Option<SignalBlock> = None;
+    let simulator = Simulator::new(
+        mode.id.clone(),
+        model,
+        excitation,
+        setup.governor,
+        engine_speed,
+        setup.settings,
+    )
+    .map_err(simulation)?;
+    stream_blocks(simulator, setup.block_samples, |block| match &mut signals {
+        Some(all) => all.append(block),
+        None => signals = Some(block.clone()),
+    })
+    .map_err(simulation)?;
+    let signals = signals.ok_or_else(|| {
+        parameter(ParameterError::new(
+            "simulation.duration_s",
+            "gives no output sample",
+        ))
+    })?;
+    Ok(ModeRun {
+        mode: mode.clone(),
+        engine_speed_rad_per_s: engine_speed,
+        engine_torque_nm: engine_torque,
+        mesh_frequency_hz,
+        engaged_pair,
+        signals,
+        simulate_time: started.elapsed(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ptolife_load_spectra::table5;
+
+    fn short() -> ModeSetup {
+        ModeSetup {
+            settings: SimulationSettings {
+                duration_s: 0.05,
+                warmup_s: 0.05,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn the_reduced_preset_refuses_540_modes() {
+        let setup = ModeSetup {
+            preset: DrivelinePreset::Shao2022Reduced,
+            ..short()
+        };
+        let err = run_drive_mode(&setup, &table5()[0]).unwrap_err();
+        assert!(err.to_string().contains("driveline.preset"), "{err}");
+    }
+
+    #[test]
+    fn a_run_has_the_requested_samples_and_the_engaged_pair() {
+        let run = run_drive_mode(&short(), &table5()[17]).unwrap();
+        assert_eq!(run.signals.len(), 300);
+        assert_eq!(run.engaged_pair, "2-4");
+        assert!((run.mesh_frequency_hz - 683.33).abs() < 0.01);
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_block_size() {
+        let mode = &table5()[17];
+        let whole = run_drive_mode(
+            &ModeSetup {
+                block_samples: usize::MAX,
+                ..short()
+            },
+            mode,
+        )
+        .unwrap();
+        for block_samples in [1, 7, 64] {
+            let pieces = run_drive_mode(
+                &ModeSetup {
+                    block_samples,
+                    ..short()
+                },
+                mode,
+            )
+            .unwrap();
+            assert_eq!(pieces.signals, whole.signals, "block of {block_samples}");
+        }
+    }
+}

@@ -1,0 +1,712 @@
+//! The resolved plan: a pipeline file with its presets filled in, every parameter explicit and
+//! checked, and the driveline models assembled, before any simulation starts. A plan writes
+//! itself back as a pipeline file (`resolved.yaml`) that resolves to the same plan.
+
+use crate::locate::{FieldLocations, Location};
+use crate::presets::{self, PresetKind};
+use crate::spec::{
+    DriveModeSpec, DriveModesSpec, DrivelineSpec, GearPositionSpec, GearSpec, HarmonicSpec,
+    LoadKind, Network, PipelineFile, SignalsOutput,
+};
+use ptolife_load_spectra::{DriveMode, FiringHarmonic, GearPosition};
+use ptolife_stages::driveline::{Driveline, Support};
+use ptolife_stages::gear::{GearGeometry, GearMaterial};
+use ptolife_stages::model::DrivelineModel;
+use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
+use ptolife_stages::simulate::{Governor, SimulationSettings};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A pipeline that cannot be run as written: which file, which field, where, and what was
+/// expected.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlanError {
+    /// The file (or preset) the pipeline came from.
+    pub file: String,
+    /// Field path, `driveline.gears[2].module_mm`; empty for the file as a whole.
+    pub path: String,
+    /// Where the field is in the file, when it is written there.
+    pub location: Option<Location>,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(l) = self.location {
+            write!(f, ":{}:{}", l.line, l.column)?;
+        }
+        if !self.path.is_empty() {
+            write!(f, ": {}", self.path)?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for PlanError {}
+
+/// The stages of the chain, in order (DESIGN.md §2).
+pub const STAGE_CHAIN: [&str; 6] = [
+    "simulate",
+    "mesh_force",
+    "tooth_stress",
+    "rainflow",
+    "damage",
+    "report",
+];
+
+/// How many of [`STAGE_CHAIN`] this version runs.
+const IMPLEMENTED_STAGES: usize = 2;
+
+/// The stages a plan runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stages {
+    /// `mesh_force` after `simulate`.
+    pub mesh_force: bool,
+}
+
+/// A drive mode with what the plan derived for it.
+#[derive(Debug, Clone)]
+pub struct PlannedMode {
+    /// The mode.
+    pub mode: DriveMode,
+    /// The model of its network and gear position, shared by every mode with both.
+    pub model: Arc<DrivelineModel>,
+    /// Engine speed \[rad/s\].
+    pub engine_speed_rad_per_s: f64,
+    /// Mean engine torque \[N·m\].
+    pub engine_torque_nm: f64,
+    /// Engaged mesh index in the model.
+    pub engaged_mesh: usize,
+}
+
+/// A resolved, checked pipeline.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Name of the run.
+    pub name: String,
+    /// Output folder.
+    pub output: PathBuf,
+    /// The driveline parameters (SI).
+    pub parameters: Shao2022Parameters,
+    /// The network they build.
+    pub network: Network,
+    /// The drive modes, in the file's order.
+    pub modes: Vec<PlannedMode>,
+    /// Firing harmonics of the engine torque (empty: constant).
+    pub harmonics: Vec<FiringHarmonic>,
+    /// The load.
+    pub load: LoadKind,
+    /// Integration and sampling.
+    pub settings: SimulationSettings,
+    /// Governor gains.
+    pub governor: Governor,
+    /// Samples per streamed block.
+    pub block_samples: usize,
+    /// Stages after `simulate`.
+    pub stages: Stages,
+    /// Whether `signals/<mode_id>.parquet` are written.
+    pub signals: SignalsOutput,
+    /// The pipeline file with every parameter written out.
+    pub resolved: PipelineFile,
+}
+
+impl Plan {
+    /// Parse and resolve the pipeline `text` read from `file`.
+    pub fn from_yaml(file: &str, text: &str) -> Result<Self, PlanError> {
+        let deserializer = serde_yaml::Deserializer::from_str(text);
+        let spec: PipelineFile = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let location = e.inner().location().map(|l| Location {
+                line: l.line(),
+                column: l.column(),
+            });
+            let message = e.inner().to_string();
+            // serde_yaml appends the location, which the error already carries.
+            let mut message = match message.rfind(" at line ") {
+                Some(i) => message[..i].to_string(),
+                None => message,
+            };
+            let path = e.path().to_string().trim_start_matches('.').to_string();
+            // It may also start with the path of the enclosing field.
+            if let Some((prefix, rest)) = message.split_once(": ") {
+                if !prefix.contains(' ') && path.starts_with(prefix) {
+                    message = rest.to_string();
+                }
+            }
+            PlanError {
+                file: file.into(),
+                path,
+                location,
+                message,
+            }
+        })?;
+        let locations = FieldLocations::of(text);
+        Resolver {
+            file,
+            locations: &locations,
+        }
+        .resolve(spec)
+    }
+
+    /// The plan as a pipeline file, every parameter explicit.
+    pub fn resolved_yaml(&self) -> String {
+        format!(
+            "# Resolved by ptolife {}: every parameter explicit. `ptolife run` on this file\n\
+             # reproduces the run.\n{}",
+            env!("CARGO_PKG_VERSION"),
+            serde_yaml::to_string(&self.resolved).expect("the resolved plan serialises")
+        )
+    }
+}
+
+struct Resolver<'a> {
+    file: &'a str,
+    locations: &'a FieldLocations,
+}
+
+/// `base.field = over.field` where the override gives one.
+macro_rules! overlay {
+    ($base:expr, $over:expr; $($field:ident),* $(,)?) => {
+        $( if $over.$field.is_some() { $base.$field = $over.$field; } )*
+    };
+}
+
+impl Resolver<'_> {
+    fn error(&self, path: impl Into<String>, message: impl Into<String>) -> PlanError {
+        let path = path.into();
+        PlanError {
+            file: self.file.into(),
+            location: self.locations.find(&path),
+            path,
+            message: message.into(),
+        }
+    }
+
+    fn resolve(&self, spec: PipelineFile) -> Result<Plan, PlanError> {
+        let stages = self.stages(&spec.stages)?;
+        let driveline = self.driveline(&spec.driveline)?;
+        let parameters = self.parameters(&driveline)?;
+        let network = driveline.network.expect("resolved");
+        let mode_specs = self.drive_modes(&spec.drive_modes)?;
+        let harmonics = self.harmonics(&spec.excitation.engine)?;
+        let sim = &spec.simulation;
+        if sim.steps_per_sample == 0 {
+            return Err(self.error("simulation.steps_per_sample", "expected at least 1"));
+        }
+        let settings = SimulationSettings {
+            duration_s: sim.duration_s.0,
+            warmup_s: sim.warmup_s.0,
+            sample_rate_hz: sim.sample_rate_hz.0,
+            steps_per_sample: sim.steps_per_sample,
+        };
+        let block_samples = (sim.block_s.0 * settings.sample_rate_hz).round().max(1.0) as usize;
+        let governor = Governor {
+            proportional_nm_s_per_rad: sim.governor.proportional_nm_s_per_rad.0,
+            integral_nm_per_rad: sim.governor.integral_nm_per_rad.0,
+        };
+        let modes = self.plan_modes(&mode_specs, &parameters, network, &settings)?;
+        let mut resolved = spec.clone();
+        resolved.driveline = driveline;
+        resolved.drive_modes = DriveModesSpec::List(mode_specs);
+        resolved.excitation.engine = crate::spec::EngineSpec {
+            preset: None,
+            harmonics: Some(
+                harmonics
+                    .iter()
+                    .map(|h| HarmonicSpec {
+                        order: crate::spec::Positive(h.order),
+                        amplitude_ratio: crate::spec::NonNegative(h.amplitude_ratio),
+                        phase_rad: h.phase_rad,
+                    })
+                    .collect(),
+            ),
+        };
+        let output = PathBuf::from(
+            spec.output
+                .clone()
+                .unwrap_or_else(|| format!("out/{}", spec.name)),
+        );
+        resolved.output = Some(output.display().to_string());
+        Ok(Plan {
+            name: spec.name.clone(),
+            output,
+            parameters,
+            network,
+            modes,
+            harmonics,
+            load: spec.excitation.load.kind,
+            settings,
+            governor,
+            block_samples,
+            stages,
+            signals: spec.outputs.signals,
+            resolved,
+        })
+    }
+
+    fn stages(&self, names: &[String]) -> Result<Stages, PlanError> {
+        for (i, name) in names.iter().enumerate() {
+            let path = format!("stages[{i}]");
+            let Some(position) = STAGE_CHAIN.iter().position(|s| s == name) else {
+                return Err(self.error(
+                    path,
+                    format!(
+                        "unknown stage `{name}`; the stages are {}",
+                        STAGE_CHAIN.join(", ")
+                    ),
+                ));
+            };
+            if position >= IMPLEMENTED_STAGES {
+                return Err(self.error(
+                    path,
+                    format!(
+                        "stage `{name}` does not exist yet in ptolife {}; this version runs {}",
+                        env!("CARGO_PKG_VERSION"),
+                        STAGE_CHAIN[..IMPLEMENTED_STAGES].join(", ")
+                    ),
+                ));
+            }
+            if position != i {
+                return Err(self.error(
+                    path,
+                    format!(
+                        "expected `{}` here: the stages are a prefix of the chain {}",
+                        STAGE_CHAIN[i],
+                        STAGE_CHAIN.join(", ")
+                    ),
+                ));
+            }
+        }
+        if names.is_empty() {
+            return Err(self.error("stages", "expected at least `simulate`"));
+        }
+        Ok(Stages {
+            mesh_force: names.len() >= 2,
+        })
+    }
+
+    /// The preset (if any) with the file's fields laid over it.
+    fn driveline(&self, spec: &DrivelineSpec) -> Result<DrivelineSpec, PlanError> {
+        let mut base = match &spec.preset {
+            Some(name) => presets::driveline(name).ok_or_else(|| {
+                self.error(
+                    "driveline.preset",
+                    format!(
+                        "unknown driveline preset `{name}`; expected one of {}",
+                        presets::names(PresetKind::Driveline).join(", ")
+                    ),
+                )
+            })?,
+            None => DrivelineSpec::default(),
+        };
+        overlay!(base, spec;
+            network, engine_inertia_kg_m2, load_inertia_kg_m2, clutch_stiffness_nm_per_rad,
+            clutch_damping_nm_s_per_rad, coupling_stiffness_nm_per_rad,
+            coupling_damping_nm_s_per_rad, shaft_stiffness_nm_per_rad, shaft_damping_nm_s_per_rad,
+            spline_stiffness_nm_per_rad, spline_damping_nm_s_per_rad,
+            spline_radial_stiffness_n_per_m, spline_radial_damping_n_s_per_m, mesh_damping_ratio,
+            friction_coefficient, idle_drag_torque_nm);
+        if let Some(over) = &spec.material {
+            let m = base.material.get_or_insert_with(Default::default);
+            overlay!(m, over; youngs_modulus_gpa, poisson_ratio, density_kg_per_m3);
+        }
+        if let Some(over) = &spec.support {
+            let s = base.support.get_or_insert_with(Default::default);
+            overlay!(s, over; lateral_stiffness_n_per_m, vertical_stiffness_n_per_m,
+                lateral_damping_n_s_per_m, vertical_damping_n_s_per_m);
+        }
+        if let Some(over) = &spec.gears {
+            if over.len() > 5 {
+                return Err(self.error(
+                    "driveline.gears",
+                    format!("expected gears 1 to 5, got {} gears", over.len()),
+                ));
+            }
+            let gears = base.gears.get_or_insert_with(Vec::new);
+            gears.resize(gears.len().max(over.len()), GearSpec::default());
+            for (g, o) in gears.iter_mut().zip(over) {
+                overlay!(g, o; teeth, module_mm, face_width_mm, pressure_angle_deg,
+                    bore_mm, lumped_mass_kg, lumped_inertia_kg_m2);
+            }
+        }
+        base.preset = None;
+        Ok(base)
+    }
+
+    fn parameters(&self, d: &DrivelineSpec) -> Result<Shao2022Parameters, PlanError> {
+        let need = |path: &str| {
+            self.error(
+                format!("driveline.{path}"),
+                "missing: give it, or a `preset` that does",
+            )
+        };
+        // The value of `$owner.$field`, a missing one reported at `$prefix` + the field's name.
+        macro_rules! get {
+            ($owner:expr, $prefix:literal, $field:ident) => {
+                $owner
+                    .$field
+                    .ok_or_else(|| need(concat!($prefix, stringify!($field))))?
+                    .0
+            };
+        }
+        if d.network.is_none() {
+            return Err(need("network"));
+        }
+        let m = d.material.as_ref().ok_or_else(|| need("material"))?;
+        let material = GearMaterial {
+            youngs_modulus_pa: get!(m, "material.", youngs_modulus_gpa) * 1e9,
+            poisson_ratio: get!(m, "material.", poisson_ratio),
+            density_kg_per_m3: get!(m, "material.", density_kg_per_m3),
+        };
+        if material.poisson_ratio >= 0.5 {
+            return Err(self.error(
+                "driveline.material.poisson_ratio",
+                format!("expected less than 0.5, got {}", material.poisson_ratio),
+            ));
+        }
+        let gears = d.gears.as_ref().ok_or_else(|| need("gears"))?;
+        if gears.len() != 5 {
+            return Err(self.error(
+                "driveline.gears",
+                format!("expected gears 1 to 5, got {} gears", gears.len()),
+            ));
+        }
+        let gear = |i: usize| -> Result<GearParameters, PlanError> {
+            let g = &gears[i];
+            let at = |f: &str| format!("gears[{i}].{f}");
+            let teeth = g.teeth.ok_or_else(|| need(&at("teeth")))?;
+            if teeth < 8 {
+                return Err(self.error(
+                    format!("driveline.{}", at("teeth")),
+                    format!(
+                        "expected at least 8 teeth (a standard rack undercuts below), got {teeth}"
+                    ),
+                ));
+            }
+            let module_mm = g.module_mm.ok_or_else(|| need(&at("module_mm")))?.0;
+            let bore_mm = g.bore_mm.ok_or_else(|| need(&at("bore_mm")))?.0;
+            let geometry = GearGeometry::standard(
+                teeth,
+                module_mm * 1e-3,
+                g.face_width_mm.ok_or_else(|| need(&at("face_width_mm")))?.0 * 1e-3,
+                g.pressure_angle_deg
+                    .ok_or_else(|| need(&at("pressure_angle_deg")))?
+                    .0
+                    .to_radians(),
+                bore_mm * 0.5e-3,
+            );
+            if geometry.bore_radius_m >= geometry.root_radius_m() {
+                return Err(self.error(
+                    format!("driveline.{}", at("bore_mm")),
+                    format!(
+                        "expected less than the root diameter {:.1} mm, got {bore_mm}",
+                        2e3 * geometry.root_radius_m()
+                    ),
+                ));
+            }
+            Ok(GearParameters {
+                geometry,
+                lumped_mass_kg: g
+                    .lumped_mass_kg
+                    .ok_or_else(|| need(&at("lumped_mass_kg")))?
+                    .0,
+                lumped_inertia_kg_m2: g
+                    .lumped_inertia_kg_m2
+                    .ok_or_else(|| need(&at("lumped_inertia_kg_m2")))?
+                    .0,
+            })
+        };
+        let s = d.support.as_ref().ok_or_else(|| need("support"))?;
+        Ok(Shao2022Parameters {
+            material,
+            gear1: gear(0)?,
+            gear2: gear(1)?,
+            gear3: gear(2)?,
+            gear4: gear(3)?,
+            gear5: gear(4)?,
+            support: Support {
+                lateral_stiffness_n_per_m: get!(s, "support.", lateral_stiffness_n_per_m),
+                vertical_stiffness_n_per_m: get!(s, "support.", vertical_stiffness_n_per_m),
+                lateral_damping_n_s_per_m: get!(s, "support.", lateral_damping_n_s_per_m),
+                vertical_damping_n_s_per_m: get!(s, "support.", vertical_damping_n_s_per_m),
+            },
+            engine_inertia_kg_m2: get!(d, "", engine_inertia_kg_m2),
+            load_inertia_kg_m2: get!(d, "", load_inertia_kg_m2),
+            clutch_stiffness_nm_per_rad: get!(d, "", clutch_stiffness_nm_per_rad),
+            clutch_damping_nm_s_per_rad: get!(d, "", clutch_damping_nm_s_per_rad),
+            coupling_stiffness_nm_per_rad: get!(d, "", coupling_stiffness_nm_per_rad),
+            coupling_damping_nm_s_per_rad: get!(d, "", coupling_damping_nm_s_per_rad),
+            shaft_stiffness_nm_per_rad: get!(d, "", shaft_stiffness_nm_per_rad),
+            shaft_damping_nm_s_per_rad: get!(d, "", shaft_damping_nm_s_per_rad),
+            spline_stiffness_nm_per_rad: get!(d, "", spline_stiffness_nm_per_rad),
+            spline_damping_nm_s_per_rad: get!(d, "", spline_damping_nm_s_per_rad),
+            spline_radial_stiffness_n_per_m: get!(d, "", spline_radial_stiffness_n_per_m),
+            spline_radial_damping_n_s_per_m: get!(d, "", spline_radial_damping_n_s_per_m),
+            mesh_damping_ratio: get!(d, "", mesh_damping_ratio),
+            friction_coefficient: get!(d, "", friction_coefficient),
+            idle_drag_torque_nm: get!(d, "", idle_drag_torque_nm),
+        })
+    }
+
+    fn drive_modes(&self, spec: &DriveModesSpec) -> Result<Vec<DriveModeSpec>, PlanError> {
+        let modes = match spec {
+            DriveModesSpec::List(list) => list.clone(),
+            DriveModesSpec::Preset(p) => {
+                let all = presets::drive_modes(&p.preset).ok_or_else(|| {
+                    self.error(
+                        "drive_modes.preset",
+                        format!(
+                            "unknown drive-mode preset `{}`; expected one of {}",
+                            p.preset,
+                            presets::names(PresetKind::DriveModes).join(", ")
+                        ),
+                    )
+                })?;
+                match &p.only {
+                    None => all,
+                    Some(only) => {
+                        for (i, id) in only.iter().enumerate() {
+                            if !all.iter().any(|m| &m.id == id) {
+                                return Err(self.error(
+                                    format!("drive_modes.only[{i}]"),
+                                    format!("no mode `{id}` in preset {}", p.preset),
+                                ));
+                            }
+                        }
+                        all.into_iter().filter(|m| only.contains(&m.id)).collect()
+                    }
+                }
+            }
+        };
+        if modes.is_empty() {
+            return Err(self.error("drive_modes", "expected at least one drive mode"));
+        }
+        let mut seen = BTreeMap::new();
+        for (i, m) in modes.iter().enumerate() {
+            let valid = !m.id.is_empty()
+                && m.id
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+            if !valid {
+                return Err(self.error(
+                    format!("drive_modes[{i}].id"),
+                    format!(
+                        "expected letters, digits, `-` and `_` (it names files), got `{}`",
+                        m.id
+                    ),
+                ));
+            }
+            if let Some(first) = seen.insert(m.id.clone(), i) {
+                return Err(self.error(
+                    format!("drive_modes[{i}].id"),
+                    format!("`{}` is already the id of drive_modes[{first}]", m.id),
+                ));
+            }
+        }
+        Ok(modes)
+    }
+
+    fn harmonics(&self, spec: &crate::spec::EngineSpec) -> Result<Vec<FiringHarmonic>, PlanError> {
+        let list = match (&spec.harmonics, &spec.preset) {
+            (Some(h), _) => h.clone(),
+            (None, Some(name)) => presets::engine(name).ok_or_else(|| {
+                self.error(
+                    "excitation.engine.preset",
+                    format!(
+                        "unknown engine preset `{name}`; expected one of {}",
+                        presets::names(PresetKind::Engine).join(", ")
+                    ),
+                )
+            })?,
+            (None, None) => Vec::new(),
+        };
+        list.iter()
+            .enumerate()
+            .map(|(i, h)| {
+                let order = h.order.0;
+                if (2.0 * order - (2.0 * order).round()).abs() > 1e-9 {
+                    return Err(self.error(
+                        format!("excitation.engine.harmonics[{i}].order"),
+                        format!("expected a multiple of 0.5 (a four-stroke cycle is two revolutions), got {order}"),
+                    ));
+                }
+                Ok(FiringHarmonic {
+                    order,
+                    amplitude_ratio: h.amplitude_ratio.0,
+                    phase_rad: h.phase_rad,
+                })
+            })
+            .collect()
+    }
+
+    /// Assemble one model per gear position in use and derive each mode's operating point;
+    /// checks the sample rate against every mode's mesh frequencies.
+    fn plan_modes(
+        &self,
+        specs: &[DriveModeSpec],
+        parameters: &Shao2022Parameters,
+        network: Network,
+        settings: &SimulationSettings,
+    ) -> Result<Vec<PlannedMode>, PlanError> {
+        type ModelKey = (Network, GearPosition);
+        let mut models: BTreeMap<ModelKey, (Arc<DrivelineModel>, f64)> = BTreeMap::new();
+        specs
+            .iter()
+            .enumerate()
+            .map(|(i, spec)| {
+                let position = match spec.gear_position {
+                    GearPositionSpec::Pto540 => GearPosition::Pto540,
+                    GearPositionSpec::Pto1000 => GearPosition::Pto1000,
+                };
+                let network = spec.network.unwrap_or(network);
+                if network == Network::Shao2022Reduced && position == GearPosition::Pto540 {
+                    return Err(self.error(
+                        format!("drive_modes[{i}].gear_position"),
+                        "the shao2022-reduced network models the 1000 position only (paper Eq. 12); use shao2022 for pto540 modes",
+                    ));
+                }
+                let (model, ratio) = match models.get(&(network, position)) {
+                    Some(m) => m.clone(),
+                    None => {
+                        let driveline: Driveline = match network {
+                            Network::Shao2022 => parameters.full(position),
+                            Network::Shao2022Reduced => parameters.reduced(),
+                        };
+                        let wrap = |e: ptolife_stages::driveline::ParameterError| {
+                            self.error("driveline", format!("{}: {}", e.parameter, e.reason))
+                        };
+                        let ratio = driveline.transmission_ratio().map_err(wrap)?;
+                        let model = Arc::new(DrivelineModel::new(driveline).map_err(wrap)?);
+                        models.insert((network, position), (model.clone(), ratio));
+                        (model, ratio)
+                    }
+                };
+                let mode = DriveMode {
+                    id: spec.id.clone(),
+                    gear_position: position,
+                    group: spec.group,
+                    pto_speed_rpm: spec.pto_speed_rpm.0,
+                    pto_torque_nm: spec.pto_torque_nm.0,
+                };
+                let engine_speed = mode.engine_speed_rad_per_s(ratio);
+                for (m, mesh) in model.driveline().meshes.iter().enumerate() {
+                    let fm = model.mesh_frequency_hz(m, engine_speed);
+                    if settings.sample_rate_hz <= 2.0 * fm {
+                        return Err(self.error(
+                            "simulation.sample_rate_hz",
+                            format!(
+                                "expected more than twice the mesh frequency of pair {} in mode {} ({fm:.1} Hz), got {}",
+                                mesh.name, mode.id, settings.sample_rate_hz
+                            ),
+                        ));
+                    }
+                }
+                Ok(PlannedMode {
+                    engine_torque_nm: mode.engine_torque_nm(ratio),
+                    engaged_mesh: model.driveline().engaged_mesh,
+                    engine_speed_rad_per_s: engine_speed,
+                    model,
+                    mode,
+                })
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(text: &str) -> Result<Plan, PlanError> {
+        Plan::from_yaml("test.yaml", text)
+    }
+
+    /// The preset is written in mm, GPa and degrees and read back into SI, which can change the
+    /// last bit of a value: equal to 1e-14.
+    fn assert_gear_close(a: &GearParameters, b: &GearParameters) {
+        let (ga, gb) = (&a.geometry, &b.geometry);
+        assert_eq!(ga.teeth, gb.teeth);
+        for (x, y) in [
+            (ga.module_m, gb.module_m),
+            (ga.face_width_m, gb.face_width_m),
+            (ga.pressure_angle_rad, gb.pressure_angle_rad),
+            (ga.bore_radius_m, gb.bore_radius_m),
+            (a.lumped_mass_kg, b.lumped_mass_kg),
+            (a.lumped_inertia_kg_m2, b.lumped_inertia_kg_m2),
+        ] {
+            assert!((x - y).abs() <= 1e-14 * y.abs(), "{x} vs {y}");
+        }
+    }
+
+    const MINIMAL: &str = "name: t\ndriveline: {preset: shao2022}\ndrive_modes: {preset: table5, only: [pto1000-g06]}\nstages: [simulate, mesh_force]\n";
+
+    #[test]
+    fn a_preset_pipeline_resolves_and_its_resolved_file_resolves_to_the_same_plan() {
+        let first = plan(MINIMAL).unwrap();
+        assert_eq!(first.modes.len(), 1);
+        assert!(first.stages.mesh_force);
+        let preset = Shao2022Parameters::default();
+        assert_gear_close(&first.parameters.gear2, &preset.gear2);
+        assert!((first.parameters.material.youngs_modulus_pa / 206.8e9 - 1.0).abs() < 1e-14);
+        assert_eq!(
+            first.parameters.clutch_stiffness_nm_per_rad,
+            preset.clutch_stiffness_nm_per_rad
+        );
+        let again = plan(&first.resolved_yaml()).unwrap();
+        assert_eq!(again.resolved, first.resolved);
+        assert_eq!(again.parameters, first.parameters);
+        assert_eq!(again.harmonics, first.harmonics);
+    }
+
+    #[test]
+    fn an_override_changes_one_gear_and_keeps_the_rest() {
+        let text = MINIMAL.replace(
+            "{preset: shao2022}",
+            "\n  preset: shao2022\n  gears:\n    - {}\n    - {face_width_mm: 30}\n",
+        );
+        let p = plan(&text).unwrap();
+        assert!((p.parameters.gear2.geometry.face_width_m - 0.030).abs() < 1e-15);
+        assert_gear_close(&p.parameters.gear1, &Shao2022Parameters::default().gear1);
+        assert_gear_close(&p.parameters.gear4, &Shao2022Parameters::default().gear4);
+    }
+
+    #[test]
+    fn errors_name_the_field_the_line_and_what_was_expected() {
+        let text = "name: t\ndriveline:\n  preset: shao2022\n  gears:\n    - {}\n    - {}\n    - {module_mm: -4}\ndrive_modes: {preset: table5}\nstages: [simulate]\n";
+        let e = plan(text).unwrap_err();
+        assert_eq!(e.path, "driveline.gears[2].module_mm");
+        assert_eq!(e.location.map(|l| l.line), Some(7));
+        assert!(e.message.contains("greater than zero"), "{e}");
+
+        let e = plan(&MINIMAL.replace("name: t", "name: t\nnmae: u")).unwrap_err();
+        assert_eq!(e.location.map(|l| l.line), Some(2));
+        assert!(e.message.contains("unknown field `nmae`"), "{e}");
+    }
+
+    #[test]
+    fn stages_that_do_not_exist_yet_or_out_of_order_are_refused() {
+        let e = plan(&MINIMAL.replace("mesh_force]", "mesh_force, tooth_stress]")).unwrap_err();
+        assert_eq!(e.path, "stages[2]");
+        assert!(e.message.contains("does not exist yet"), "{e}");
+        let e = plan(&MINIMAL.replace("[simulate, mesh_force]", "[mesh_force]")).unwrap_err();
+        assert!(e.message.contains("expected `simulate`"), "{e}");
+        let e = plan(&MINIMAL.replace("mesh_force]", "mesh_farce]")).unwrap_err();
+        assert!(e.message.contains("unknown stage"), "{e}");
+    }
+
+    #[test]
+    fn cross_field_checks_point_at_the_field() {
+        let text = MINIMAL.replace("stages:", "simulation: {sample_rate_hz: 1000}\nstages:");
+        let e = plan(&text).unwrap_err();
+        assert_eq!(e.path, "simulation.sample_rate_hz");
+        assert_eq!(e.location.map(|l| l.line), Some(4));
+        let text = MINIMAL
+            .replace("preset: shao2022}", "preset: shao2022-reduced}")
+            .replace("only: [pto1000-g06]", "only: [pto540-g06]");
+        let e = plan(&text).unwrap_err();
+        assert!(e.message.contains("1000 position only"), "{e}");
+    }
+}

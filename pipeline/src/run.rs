@@ -1,0 +1,386 @@
+//! Running a plan: one rayon task per drive mode, each streaming its blocks through the stages,
+//! with a progress bar, per-stage timings, and every output written into a staging folder that
+//! replaces the output folder only when the whole run has succeeded.
+
+use crate::mode::stream_blocks;
+use crate::plan::{Plan, PlannedMode};
+use crate::spec::{LoadKind, SignalsOutput};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ptolife_load_spectra::{DriveExcitation, EngineTorque, GearPosition, LoadTorque};
+use ptolife_reports::{
+    mesh_stiffness_frame, signals_frame, summary_frame, timings_frame, write_csv, write_parquet,
+    MeshColumns, StageTimings, SummaryRow, TableError, VibrationColumns,
+};
+use ptolife_stages::mesh_force::{EngagedPair, GearVibration, MeshForceStage};
+use ptolife_stages::simulate::{SignalBlock, SimulationError, Simulator};
+use rayon::prelude::*;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// Points per mesh period in `mesh_stiffness.csv` (DESIGN.md §7 asks for at least 200).
+const MESH_STIFFNESS_POINTS: usize = 256;
+
+/// How to run a plan.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output folder instead of the plan's.
+    pub output: Option<PathBuf>,
+    /// Worker threads (default: one per core).
+    pub threads: Option<usize>,
+    /// Draw the progress bar (only when stderr is a terminal).
+    pub progress: bool,
+}
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// A drive mode's simulation failed (it diverged).
+    #[error("{0}")]
+    Simulation(#[from] SimulationError),
+    /// An output could not be written.
+    #[error("writing the outputs: {0}")]
+    Table(#[from] TableError),
+    /// A file or folder operation failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or folder.
+        path: String,
+        /// What happened.
+        source: std::io::Error,
+    },
+    /// The thread pool could not be built.
+    #[error("--threads: {0}")]
+    Threads(String),
+}
+
+/// What a finished run produced.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// The output folder.
+    pub output: PathBuf,
+    /// One summary row per drive mode, in the plan's order.
+    pub rows: Vec<SummaryRow>,
+    /// Wall time of each stage per mode, in the plan's order.
+    pub timings: Vec<StageTimings>,
+    /// Wall time of the whole run.
+    pub elapsed: Duration,
+}
+
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+    move |source| RunError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// Run `plan`, writing its outputs (DESIGN.md §7) into the output folder.
+pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
+    let started = Instant::now();
+    let output = options
+        .output
+        .clone()
+        .unwrap_or_else(|| plan.output.clone());
+    let staging = Staging::new(&output)?;
+    let (rows, timings) = write_everything(plan, options, staging.path())?;
+    staging.commit()?;
+    Ok(RunReport {
+        output,
+        rows,
+        timings,
+        elapsed: started.elapsed(),
+    })
+}
+
+fn write_everything(
+    plan: &Plan,
+    options: &RunOptions,
+    dir: &Path,
+) -> Result<(Vec<SummaryRow>, Vec<StageTimings>), RunError> {
+    let resolved = dir.join("resolved.yaml");
+    std::fs::write(&resolved, plan.resolved_yaml()).map_err(io_error(&resolved))?;
+    write_mesh_stiffness(plan, &dir.join("mesh_stiffness.csv"))?;
+    if plan.signals == SignalsOutput::Full {
+        let signals = dir.join("signals");
+        std::fs::create_dir_all(&signals).map_err(io_error(&signals))?;
+    }
+    let progress = Progress::new(plan, options.progress);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| RunError::Threads(e.to_string()))?;
+    let results: Vec<Result<(SummaryRow, StageTimings), RunError>> = pool.install(|| {
+        plan.modes
+            .par_iter()
+            .map(|m| run_mode(plan, m, dir, &progress))
+            .collect()
+    });
+    progress.finish();
+    let (rows, timings): (Vec<_>, Vec<_>) = results
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
+    let mut summary = summary_frame(&rows)?;
+    write_parquet(&mut summary, &dir.join("summary.parquet"))?;
+    write_csv(&mut summary, &dir.join("summary.csv"))?;
+    write_csv(&mut timings_frame(&timings)?, &dir.join("timings.csv"))?;
+    Ok((rows, timings))
+}
+
+fn write_mesh_stiffness(plan: &Plan, path: &Path) -> Result<(), RunError> {
+    let mut pairs: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for m in &plan.modes {
+        let model = &m.model;
+        for (i, mesh) in model.driveline().meshes.iter().enumerate() {
+            if !pairs.iter().any(|(name, _)| name == &mesh.name) {
+                let table = model.mesh_stiffness(i).tabulate(MESH_STIFFNESS_POINTS);
+                pairs.push((mesh.name.clone(), table));
+            }
+        }
+    }
+    write_csv(&mut mesh_stiffness_frame(&pairs)?, path)?;
+    Ok(())
+}
+
+/// Simulate one mode, stream it through `mesh_force`, write its signals.
+fn run_mode(
+    plan: &Plan,
+    planned: &PlannedMode,
+    dir: &Path,
+    progress: &Progress,
+) -> Result<(SummaryRow, StageTimings), RunError> {
+    let mode = &planned.mode;
+    let model = planned.model.clone();
+    let driveline = model.driveline();
+    let engaged = &driveline.meshes[planned.engaged_mesh];
+    let pair = EngagedPair {
+        mesh: engaged.name.clone(),
+        pinion: driveline.bodies[engaged.pinion].name.clone(),
+        wheel: driveline.bodies[engaged.wheel].name.clone(),
+    };
+    let load = match plan.load {
+        LoadKind::Constant => LoadTorque::Constant {
+            torque_nm: mode.pto_torque_nm,
+        },
+    };
+    let engine = EngineTorque {
+        mean_nm: planned.engine_torque_nm,
+        harmonics: plan.harmonics.clone(),
+    };
+    let excitation =
+        DriveExcitation::new(engine, load).expect("the plan checked the harmonic orders");
+    let mesh_frequency_hz =
+        model.mesh_frequency_hz(planned.engaged_mesh, planned.engine_speed_rad_per_s);
+    let simulator = Simulator::new(
+        mode.id.clone(),
+        model,
+        excitation,
+        plan.governor,
+        planned.engine_speed_rad_per_s,
+        plan.settings,
+    )?;
+    let mut stage = plan.stages.mesh_force.then(|| {
+        MeshForceStage::new(simulator.layout(), &pair).expect("simulate names the pair's signals")
+    });
+    let mut signals: Option<SignalBlock> = None;
+    let keep_signals = plan.signals == SignalsOutput::Full;
+    let mut timings = StageTimings {
+        mode_id: mode.id.clone(),
+        ..StageTimings::default()
+    };
+    let mut warmed_up = false;
+    let mut block_started = Instant::now();
+    stream_blocks(simulator, plan.block_samples, |block| {
+        timings.simulate_s += block_started.elapsed().as_secs_f64();
+        let t = Instant::now();
+        if let Some(stage) = &mut stage {
+            stage.push(block);
+        }
+        timings.mesh_force_s += t.elapsed().as_secs_f64();
+        if keep_signals {
+            match &mut signals {
+                Some(all) => all.append(block),
+                None => signals = Some(block.clone()),
+            }
+        }
+        let warmup = if warmed_up {
+            0.0
+        } else {
+            plan.settings.warmup_s
+        };
+        warmed_up = true;
+        progress.simulated(warmup + block.len() as f64 / plan.settings.sample_rate_hz);
+        block_started = Instant::now();
+    })?;
+    if let Some(signals) = signals {
+        let t = Instant::now();
+        let named: Vec<(&str, &[f64])> = signals
+            .layout
+            .names()
+            .iter()
+            .map(String::as_str)
+            .zip(signals.columns.iter().map(Vec::as_slice))
+            .collect();
+        let path = dir.join("signals").join(format!("{}.parquet", mode.id));
+        write_parquet(&mut signals_frame(&signals.time_s, &named)?, &path)?;
+        timings.signals_write_s = t.elapsed().as_secs_f64();
+    }
+    progress.mode_done();
+    let vibration = |v: &GearVibration| {
+        [&v.lateral_g, &v.vertical_g].map(|m| VibrationColumns {
+            rms: m.rms(),
+            std: m.std(),
+            max: m.max_abs(),
+        })
+    };
+    let mesh = stage.and_then(MeshForceStage::finish).map(|s| {
+        let f = s.force_n;
+        MeshColumns {
+            force_n: [
+                f.mean, f.std, f.min, f.p05, f.p25, f.median, f.p75, f.p95, f.max,
+            ],
+            pinion: vibration(&s.pinion),
+            wheel: vibration(&s.wheel),
+        }
+    });
+    let row = SummaryRow {
+        mode_id: mode.id.clone(),
+        gear_position: match mode.gear_position {
+            GearPosition::Pto540 => "pto540",
+            GearPosition::Pto1000 => "pto1000",
+        }
+        .into(),
+        group: mode.group,
+        pto_speed_rpm: mode.pto_speed_rpm,
+        pto_torque_nm: mode.pto_torque_nm,
+        engine_speed_rpm: planned.engine_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+        engine_torque_nm: planned.engine_torque_nm,
+        pair: pair.mesh,
+        mesh_frequency_hz,
+        mesh,
+    };
+    Ok((row, timings))
+}
+
+/// The progress bar: simulated seconds over all modes, and modes done.
+struct Progress {
+    bar: ProgressBar,
+    modes: usize,
+    done: AtomicUsize,
+    total_s: f64,
+}
+
+impl Progress {
+    /// Resolution of the bar: a millisecond of simulated time.
+    const UNITS_PER_S: f64 = 1000.0;
+
+    fn new(plan: &Plan, wanted: bool) -> Self {
+        let total_s = plan.modes.len() as f64 * (plan.settings.warmup_s + plan.settings.duration_s);
+        let bar = ProgressBar::with_draw_target(
+            Some((total_s * Self::UNITS_PER_S) as u64),
+            if wanted && std::io::stderr().is_terminal() {
+                ProgressDrawTarget::stderr()
+            } else {
+                ProgressDrawTarget::hidden()
+            },
+        );
+        bar.set_style(
+            ProgressStyle::with_template("{elapsed_precise} {bar:30} {msg}")
+                .expect("the template is valid"),
+        );
+        let progress = Self {
+            bar,
+            modes: plan.modes.len(),
+            done: AtomicUsize::new(0),
+            total_s,
+        };
+        progress.show();
+        progress
+    }
+
+    fn show(&self) {
+        self.bar.set_message(format!(
+            "{}/{} modes, {:.1}/{:.0} s simulated",
+            self.done.load(Ordering::Relaxed),
+            self.modes,
+            self.bar.position() as f64 / Self::UNITS_PER_S,
+            self.total_s
+        ));
+    }
+
+    fn simulated(&self, seconds: f64) {
+        self.bar.inc((seconds * Self::UNITS_PER_S) as u64);
+        self.show();
+    }
+
+    fn mode_done(&self) {
+        self.done.fetch_add(1, Ordering::Relaxed);
+        self.show();
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+/// A folder beside the output folder that receives every file of the run; [`Staging::commit`]
+/// puts it in the output folder's place, and dropping it uncommitted deletes it, so a failed run
+/// leaves neither partial files nor a changed output folder.
+struct Staging {
+    path: PathBuf,
+    output: PathBuf,
+    committed: bool,
+}
+
+impl Staging {
+    fn new(output: &Path) -> Result<Self, RunError> {
+        let name = output
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
+        let parent = output
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(io_error(parent))?;
+        let path = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        if path.exists() {
+            std::fs::remove_dir_all(&path).map_err(io_error(&path))?;
+        }
+        std::fs::create_dir_all(&path).map_err(io_error(&path))?;
+        Ok(Self {
+            path,
+            output: output.to_path_buf(),
+            committed: false,
+        })
+    }
+
+    fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Swap the staging folder in for the output folder.
+    fn commit(mut self) -> Result<(), RunError> {
+        let old = self.path.with_extension("old");
+        if self.output.exists() {
+            std::fs::rename(&self.output, &old).map_err(io_error(&self.output))?;
+        }
+        std::fs::rename(&self.path, &self.output).map_err(io_error(&self.output))?;
+        self.committed = true;
+        if old.exists() {
+            std::fs::remove_dir_all(&old).map_err(io_error(&old))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.committed {
+            // Best effort: the run has already failed, and its error is what the user needs.
+            let _ = std::fs::remove_dir_all(&self.path);
+        }
+    }
+}

@@ -1,0 +1,431 @@
+//! The pipeline file (DESIGN.md §5) as serde types: what a user writes, with every section that a
+//! preset can fill given as optional fields. Numbers are checked as they are read, so a bad value
+//! is reported with the line and column of the value itself.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// A finite number greater than zero.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Serialize, JsonSchema)]
+#[serde(transparent)]
+pub struct Positive(pub f64);
+
+/// A finite number of zero or more.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Serialize, JsonSchema)]
+#[serde(transparent)]
+pub struct NonNegative(pub f64);
+
+impl<'de> Deserialize<'de> for Positive {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
+        if v.is_finite() && v > 0.0 {
+            Ok(Self(v))
+        } else {
+            Err(serde::de::Error::custom(format!(
+                "expected a finite number greater than zero, got {v}"
+            )))
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for NonNegative {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
+        if v.is_finite() && v >= 0.0 {
+            Ok(Self(v))
+        } else {
+            Err(serde::de::Error::custom(format!(
+                "expected a finite number of zero or more, got {v}"
+            )))
+        }
+    }
+}
+
+/// The whole pipeline file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PipelineFile {
+    /// Name of the run; the default output folder is `out/<name>`.
+    pub name: String,
+    /// Output folder, relative to the working directory (`--out` overrides).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<String>,
+    /// The driveline: `{preset: shao2022}`, a preset with overrides, or every field.
+    pub driveline: DrivelineSpec,
+    /// The drive modes: `{preset: table5}` (optionally `only: [ids]`) or a list of modes.
+    pub drive_modes: DriveModesSpec,
+    /// Engine and load.
+    #[serde(default)]
+    pub excitation: ExcitationSpec,
+    /// Integration and sampling.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    /// Which optional outputs to write.
+    #[serde(default)]
+    pub outputs: OutputsSpec,
+    /// The stages to run, a prefix of `simulate, mesh_force, tooth_stress, rainflow, damage,
+    /// report`.
+    pub stages: Vec<String>,
+}
+
+/// Which lumped-parameter network the driveline parameters build.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Network {
+    /// 17 DOF, both gear positions, the idle pair against a drag.
+    Shao2022,
+    /// The paper's Eq. (12): 8 DOF, gears 4 and 5 merged, 1000 position only.
+    Shao2022Reduced,
+}
+
+/// The driveline. With `preset`, every field left out comes from the preset; without, every field
+/// must be given.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DrivelineSpec {
+    /// `shao2022` or `shao2022-reduced`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
+    /// The network the parameters build.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub network: Option<Network>,
+    /// Gear material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<MaterialSpec>,
+    /// Gears 1 to 5, in order: gear 1 and 3 the 540 pair, 2 and 4 the 1000 pair, 5 the sliding
+    /// sleeve. An override list replaces gears by position; fields left out keep their values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gears: Option<Vec<GearSpec>>,
+    /// Bearing supports of every gear (paper Table 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub support: Option<SupportSpec>,
+    /// Engine inertia Je \[kg·m²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_inertia_kg_m2: Option<Positive>,
+    /// Load inertia JL \[kg·m²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_inertia_kg_m2: Option<Positive>,
+    /// Clutch torsional stiffness \[N·m/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clutch_stiffness_nm_per_rad: Option<Positive>,
+    /// Clutch damping \[N·m·s/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clutch_damping_nm_s_per_rad: Option<NonNegative>,
+    /// Coupling torsional stiffness \[N·m/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupling_stiffness_nm_per_rad: Option<Positive>,
+    /// Coupling damping \[N·m·s/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupling_damping_nm_s_per_rad: Option<NonNegative>,
+    /// Driving-shaft stiffness between gears 1 and 2 \[N·m/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaft_stiffness_nm_per_rad: Option<Positive>,
+    /// Its damping \[N·m·s/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaft_damping_nm_s_per_rad: Option<NonNegative>,
+    /// Spline torsional stiffness of gear 5 in the engaged gear \[N·m/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spline_stiffness_nm_per_rad: Option<Positive>,
+    /// Its damping \[N·m·s/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spline_damping_nm_s_per_rad: Option<NonNegative>,
+    /// Spline radial stiffness \[N/m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spline_radial_stiffness_n_per_m: Option<Positive>,
+    /// Its damping \[N·s/m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spline_radial_damping_n_s_per_m: Option<NonNegative>,
+    /// Mesh damping ratio ξ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh_damping_ratio: Option<NonNegative>,
+    /// Tooth friction coefficient.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_coefficient: Option<NonNegative>,
+    /// Drag on the idle driven gear \[N·m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub idle_drag_torque_nm: Option<NonNegative>,
+}
+
+/// Gear material.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Young's modulus \[GPa\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_gpa: Option<Positive>,
+    /// Poisson's ratio.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<Positive>,
+    /// Density \[kg/m³\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_kg_per_m3: Option<Positive>,
+}
+
+/// One standard spur gear (full-depth basic rack) and what is lumped onto it.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GearSpec {
+    /// Number of teeth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub teeth: Option<u32>,
+    /// Module \[mm\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub module_mm: Option<Positive>,
+    /// Face width \[mm\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_width_mm: Option<Positive>,
+    /// Pressure angle \[degrees\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_angle_deg: Option<Positive>,
+    /// Bore diameter \[mm\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bore_mm: Option<Positive>,
+    /// Shaft and bearing mass lumped onto the gear's translation \[kg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lumped_mass_kg: Option<NonNegative>,
+    /// Shaft inertia turning with the gear \[kg·m²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lumped_inertia_kg_m2: Option<NonNegative>,
+}
+
+/// Bearing support of a gear, lateral (along the line of action) and vertical.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SupportSpec {
+    /// \[N/m\]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral_stiffness_n_per_m: Option<Positive>,
+    /// \[N/m\]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_stiffness_n_per_m: Option<Positive>,
+    /// \[N·s/m\]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral_damping_n_s_per_m: Option<NonNegative>,
+    /// \[N·s/m\]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_damping_n_s_per_m: Option<NonNegative>,
+}
+
+/// The drive modes: a preset (`table5`) with an optional selection, or an explicit list.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum DriveModesSpec {
+    /// `{preset: table5, only: [pto1000-g06]}`.
+    Preset(DriveModesPreset),
+    /// `[{id, gear_position, pto_speed_rpm, pto_torque_nm}, …]`.
+    List(Vec<DriveModeSpec>),
+}
+
+/// A drive-mode preset and which of its modes to run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DriveModesPreset {
+    /// `table5`: the 24 modes of the paper's Table 5.
+    pub preset: String,
+    /// Mode ids to keep, in the preset's order; all when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub only: Option<Vec<String>>,
+}
+
+// By hand rather than `untagged`, whose error says only that no variant matched: a mapping is a
+// preset, a sequence a list, and each reports its own errors with their locations.
+impl<'de> Deserialize<'de> for DriveModesSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = DriveModesSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a mapping {preset: table5} or a list of drive modes")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<Self::Value, A::Error> {
+                DriveModesPreset::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(DriveModesSpec::Preset)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> Result<Self::Value, A::Error> {
+                Vec::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+                    .map(DriveModesSpec::List)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// The gear position, as in the mode ids.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum GearPositionSpec {
+    /// Power through the 540 pair 1–3.
+    Pto540,
+    /// Power through the 1000 pair 2–4.
+    Pto1000,
+}
+
+/// One drive mode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DriveModeSpec {
+    /// Identifier, used in file names: letters, digits, `-` and `_`.
+    pub id: String,
+    /// Gear position.
+    pub gear_position: GearPositionSpec,
+    /// Table 5 group, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group: Option<u32>,
+    /// PTO speed \[r/min\].
+    pub pto_speed_rpm: Positive,
+    /// PTO torque \[N·m\].
+    pub pto_torque_nm: Positive,
+    /// The network for this mode, when it differs from the driveline's (to compare the full and
+    /// reduced models at one operating point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub network: Option<Network>,
+}
+
+/// Engine and load.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExcitationSpec {
+    /// Engine torque (default `{preset: diesel-6cyl}`).
+    #[serde(default)]
+    pub engine: EngineSpec,
+    /// PTO load (default constant at the mode's torque).
+    #[serde(default)]
+    pub load: LoadSpec,
+}
+
+/// Engine torque T = T_mean·(1 + Σ a·sin(order·θ + φ)), T_mean = PTO torque / ratio.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EngineSpec {
+    /// `diesel-6cyl` (orders 3, 6, 9 at 0.8, 0.25, 0.08) or `constant` (no harmonics).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
+    /// Firing harmonics; replaces the preset's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonics: Option<Vec<HarmonicSpec>>,
+}
+
+impl Default for EngineSpec {
+    fn default() -> Self {
+        Self {
+            preset: Some("diesel-6cyl".into()),
+            harmonics: None,
+        }
+    }
+}
+
+/// One firing harmonic.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicSpec {
+    /// Engine order, a multiple of 0.5.
+    pub order: Positive,
+    /// Amplitude as a fraction of the mean torque.
+    pub amplitude_ratio: NonNegative,
+    /// Phase at crank angle zero \[rad\].
+    #[serde(default)]
+    pub phase_rad: f64,
+}
+
+/// The PTO load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    /// `constant`: the mode's PTO torque, as the paper's test bench.
+    pub kind: LoadKind,
+}
+
+/// Kinds of PTO load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadKind {
+    /// The mode's PTO torque, constant.
+    #[default]
+    Constant,
+}
+
+/// Integration and sampling; every field has a default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationSpec {
+    /// Analysed duration \[s\] (default 10).
+    pub duration_s: Positive,
+    /// Discarded warm-up \[s\] (default 3: the slowest start-up transient has settled).
+    pub warmup_s: NonNegative,
+    /// Output sample rate \[Hz\] (default 6000).
+    pub sample_rate_hz: Positive,
+    /// RK4 steps per output sample (default 10).
+    pub steps_per_sample: u32,
+    /// Samples streamed through the stages at a time, as a duration \[s\] (default 1).
+    pub block_s: Positive,
+    /// Engine speed governor.
+    pub governor: GovernorSpec,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        let s = ptolife_stages::simulate::SimulationSettings::default();
+        Self {
+            duration_s: Positive(s.duration_s),
+            warmup_s: NonNegative(s.warmup_s),
+            sample_rate_hz: Positive(s.sample_rate_hz),
+            steps_per_sample: s.steps_per_sample,
+            block_s: Positive(1.0),
+            governor: GovernorSpec::default(),
+        }
+    }
+}
+
+/// PI governor on engine speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct GovernorSpec {
+    /// Proportional gain \[N·m·s/rad\] (default 20).
+    pub proportional_nm_s_per_rad: NonNegative,
+    /// Integral gain \[N·m/rad\] (default 40).
+    pub integral_nm_per_rad: Positive,
+}
+
+impl Default for GovernorSpec {
+    fn default() -> Self {
+        let g = ptolife_stages::simulate::Governor::default();
+        Self {
+            proportional_nm_s_per_rad: NonNegative(g.proportional_nm_s_per_rad),
+            integral_nm_per_rad: Positive(g.integral_nm_per_rad),
+        }
+    }
+}
+
+/// Optional outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputsSpec {
+    /// `full`: `signals/<mode_id>.parquet` with every sample; `off`: none.
+    pub signals: SignalsOutput,
+}
+
+impl Default for OutputsSpec {
+    fn default() -> Self {
+        Self {
+            signals: SignalsOutput::Full,
+        }
+    }
+}
+
+/// Whether the sampled signals are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SignalsOutput {
+    /// Every sample of every signal.
+    Full,
+    /// No signal files.
+    Off,
+}

@@ -1,0 +1,317 @@
+//! Tables as polars DataFrames and their Parquet and CSV files. Column names carry their units
+//! (DESIGN.md §7); the README explains each.
+
+use polars::prelude::*;
+use std::fs::File;
+use std::path::Path;
+
+/// Why a table could not be built or written.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    /// Building the DataFrame or encoding it failed.
+    #[error("table {table}: {source}")]
+    Polars {
+        /// Which table.
+        table: String,
+        /// The polars error.
+        source: PolarsError,
+    },
+    /// The file could not be created.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+/// Acceleration statistics of one gear in one direction \[g\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VibrationColumns {
+    /// Root mean square.
+    pub rms: f64,
+    /// Population standard deviation.
+    pub std: f64,
+    /// Largest absolute value.
+    pub max: f64,
+}
+
+/// What the `mesh_force` stage adds to a summary row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshColumns {
+    /// Mesh force of the engaged pair: mean, std, min, p05, p25, median, p75, p95, max \[N\].
+    pub force_n: [f64; 9],
+    /// Lateral and vertical acceleration of the pinion.
+    pub pinion: [VibrationColumns; 2],
+    /// Lateral and vertical acceleration of the wheel.
+    pub wheel: [VibrationColumns; 2],
+}
+
+/// One row of `summary.parquet` / `summary.csv`: one drive mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryRow {
+    /// `pto540-g01` … `pto1000-g12`, or a user's id.
+    pub mode_id: String,
+    /// `540` or `1000`.
+    pub gear_position: String,
+    /// Table 5 group, if the mode is from Table 5.
+    pub group: Option<u32>,
+    /// PTO speed \[r/min\].
+    pub pto_speed_rpm: f64,
+    /// PTO torque \[N·m\].
+    pub pto_torque_nm: f64,
+    /// Engine speed \[r/min\].
+    pub engine_speed_rpm: f64,
+    /// Mean engine torque \[N·m\].
+    pub engine_torque_nm: f64,
+    /// Engaged pair, `2-4` or `1-3`.
+    pub pair: String,
+    /// Mesh frequency of the engaged pair \[Hz\].
+    pub mesh_frequency_hz: f64,
+    /// Present when the `mesh_force` stage ran.
+    pub mesh: Option<MeshColumns>,
+}
+
+const FORCE_STATISTICS: [&str; 9] = [
+    "mean", "std", "min", "p05", "p25", "median", "p75", "p95", "max",
+];
+
+fn polars_error(table: &str) -> impl FnOnce(PolarsError) -> TableError + '_ {
+    move |source| TableError::Polars {
+        table: table.into(),
+        source,
+    }
+}
+
+/// The summary table, rows in the given order. The mesh-force and acceleration columns are there
+/// when every row has them.
+pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
+    let f64_column = |name: &str, value: &dyn Fn(&SummaryRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(value).collect::<Vec<f64>>())
+    };
+    let mut columns = vec![
+        Column::new(
+            "mode_id".into(),
+            rows.iter().map(|r| r.mode_id.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "gear_position".into(),
+            rows.iter()
+                .map(|r| r.gear_position.as_str())
+                .collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "group".into(),
+            rows.iter().map(|r| r.group).collect::<Vec<Option<u32>>>(),
+        ),
+        f64_column("pto_speed_rpm", &|r| r.pto_speed_rpm),
+        f64_column("pto_torque_nm", &|r| r.pto_torque_nm),
+        f64_column("engine_speed_rpm", &|r| r.engine_speed_rpm),
+        f64_column("engine_torque_nm", &|r| r.engine_torque_nm),
+        Column::new(
+            "pair".into(),
+            rows.iter().map(|r| r.pair.as_str()).collect::<Vec<_>>(),
+        ),
+        f64_column("mesh_frequency_hz", &|r| r.mesh_frequency_hz),
+    ];
+    let mesh: Option<Vec<&MeshColumns>> = rows.iter().map(|r| r.mesh.as_ref()).collect();
+    if let Some(mesh) = mesh.filter(|m| !m.is_empty()) {
+        for (i, statistic) in FORCE_STATISTICS.iter().enumerate() {
+            columns.push(Column::new(
+                format!("mesh_force_{statistic}_n").into(),
+                mesh.iter().map(|m| m.force_n[i]).collect::<Vec<f64>>(),
+            ));
+        }
+        for (d, direction) in ["lateral", "vertical"].iter().enumerate() {
+            for (statistic, pick) in [
+                (
+                    "rms",
+                    (|v: &VibrationColumns| v.rms) as fn(&VibrationColumns) -> f64,
+                ),
+                ("std", |v| v.std),
+                ("max", |v| v.max),
+            ] {
+                for (gear, of) in [
+                    (
+                        "pinion",
+                        (|m: &MeshColumns| m.pinion) as fn(&MeshColumns) -> _,
+                    ),
+                    ("wheel", |m| m.wheel),
+                ] {
+                    columns.push(Column::new(
+                        format!("accel_{direction}_{statistic}_g_{gear}").into(),
+                        mesh.iter().map(|m| pick(&of(m)[d])).collect::<Vec<f64>>(),
+                    ));
+                }
+            }
+        }
+    }
+    DataFrame::new_infer_height(columns).map_err(polars_error("summary"))
+}
+
+/// The sampled signals of one drive mode: `time_s`, then one column per signal.
+pub fn signals_frame(time_s: &[f64], signals: &[(&str, &[f64])]) -> Result<DataFrame, TableError> {
+    let mut columns = vec![Column::new("time_s".into(), time_s)];
+    columns.extend(
+        signals
+            .iter()
+            .map(|(name, values)| Column::new((*name).into(), *values)),
+    );
+    DataFrame::new_infer_height(columns).map_err(polars_error("signals"))
+}
+
+/// `pair,mesh_phase,stiffness_n_per_m` for every pair, each tabulated over one mesh period.
+pub fn mesh_stiffness_frame(pairs: &[(String, Vec<(f64, f64)>)]) -> Result<DataFrame, TableError> {
+    let rows = pairs.iter().flat_map(|(name, table)| {
+        table
+            .iter()
+            .map(move |&(phase, k)| (name.as_str(), phase, k))
+    });
+    let (mut pair, mut phase, mut stiffness) = (Vec::new(), Vec::new(), Vec::new());
+    for (name, p, k) in rows {
+        pair.push(name);
+        phase.push(p);
+        stiffness.push(k);
+    }
+    DataFrame::new_infer_height(vec![
+        Column::new("pair".into(), pair),
+        Column::new("mesh_phase".into(), phase),
+        Column::new("stiffness_n_per_m".into(), stiffness),
+    ])
+    .map_err(polars_error("mesh_stiffness"))
+}
+
+/// Wall time of each stage for one drive mode \[s\]: `timings.csv`, apart from the summary
+/// because it differs from run to run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StageTimings {
+    /// The mode.
+    pub mode_id: String,
+    /// `simulate`, warm-up included.
+    pub simulate_s: f64,
+    /// `mesh_force`.
+    pub mesh_force_s: f64,
+    /// Writing `signals/<mode_id>.parquet`.
+    pub signals_write_s: f64,
+}
+
+/// `mode_id,simulate_s,mesh_force_s,signals_write_s`.
+pub fn timings_frame(rows: &[StageTimings]) -> Result<DataFrame, TableError> {
+    let column = |name: &str, value: fn(&StageTimings) -> f64| {
+        Column::new(name.into(), rows.iter().map(value).collect::<Vec<f64>>())
+    };
+    DataFrame::new_infer_height(vec![
+        Column::new(
+            "mode_id".into(),
+            rows.iter().map(|r| r.mode_id.as_str()).collect::<Vec<_>>(),
+        ),
+        column("simulate_s", |r| r.simulate_s),
+        column("mesh_force_s", |r| r.mesh_force_s),
+        column("signals_write_s", |r| r.signals_write_s),
+    ])
+    .map_err(polars_error("timings"))
+}
+
+/// The summary as a text table for the terminal: the quantities of the paper's Figs. 9–11.
+pub fn summary_text(rows: &[SummaryRow]) -> String {
+    let mut out = String::from(
+        "mode         pair  fm [Hz]  Fm mean [N]  Fm p05–p95 [N]   a_lat RMS pinion [g]\n",
+    );
+    for r in rows {
+        let mesh = r.mesh.as_ref().map_or_else(
+            || "           –                –                 –".to_string(),
+            |m| {
+                format!(
+                    "{:>12.1} {:>8.0}–{:<8.0} {:>12.2}",
+                    m.force_n[0], m.force_n[3], m.force_n[7], m.pinion[0].rms
+                )
+            },
+        );
+        out.push_str(&format!(
+            "{:<12} {:<4} {:>8.1} {mesh}\n",
+            r.mode_id, r.pair, r.mesh_frequency_hz
+        ));
+    }
+    out
+}
+
+fn create(path: &Path) -> Result<File, TableError> {
+    File::create(path).map_err(|source| TableError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// Write `frame` to `path` as Parquet, on the calling thread: the pipeline already runs one
+/// drive mode per core, and handing each file to polars' own pool made the writes queue behind
+/// one another.
+pub fn write_parquet(frame: &mut DataFrame, path: &Path) -> Result<(), TableError> {
+    let file = create(path)?;
+    ParquetWriter::new(file)
+        .set_parallel(false)
+        .finish(frame)
+        .map(|_| ())
+        .map_err(polars_error(&path.display().to_string()))
+}
+
+/// Write `frame` to `path` as CSV with a header. Floats are written in their shortest exact form,
+/// so the same numbers give the same bytes.
+pub fn write_csv(frame: &mut DataFrame, path: &Path) -> Result<(), TableError> {
+    let mut file = create(path)?;
+    CsvWriter::new(&mut file)
+        .include_header(true)
+        .finish(frame)
+        .map_err(polars_error(&path.display().to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(id: &str, mesh: bool) -> SummaryRow {
+        let v = VibrationColumns {
+            rms: 1.0,
+            std: 0.9,
+            max: 4.0,
+        };
+        SummaryRow {
+            mode_id: id.into(),
+            gear_position: "1000".into(),
+            group: Some(6),
+            pto_speed_rpm: 1000.0,
+            pto_torque_nm: 1460.0,
+            engine_speed_rpm: 1863.6,
+            engine_torque_nm: 783.4,
+            pair: "2-4".into(),
+            mesh_frequency_hz: 683.3,
+            mesh: mesh.then_some(MeshColumns {
+                force_n: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+                pinion: [v, v],
+                wheel: [v, v],
+            }),
+        }
+    }
+
+    #[test]
+    fn the_summary_has_the_design_columns_and_round_trips_through_parquet() {
+        let mut frame = summary_frame(&[row("a", true), row("b", true)]).unwrap();
+        // 9 mode columns + 9 force statistics + 2 directions × 3 statistics × 2 gears.
+        assert_eq!(frame.width(), 9 + 9 + 12);
+        assert!(frame.column("accel_vertical_max_g_wheel").is_ok());
+        assert!(frame.column("mesh_force_p95_n").is_ok());
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("summary.parquet");
+        write_parquet(&mut frame, &path).unwrap();
+        let back = ParquetReader::new(File::open(&path).unwrap())
+            .finish()
+            .unwrap();
+        assert!(back.equals_missing(&frame));
+    }
+
+    #[test]
+    fn without_the_mesh_force_stage_only_the_mode_columns_remain() {
+        let frame = summary_frame(&[row("a", false)]).unwrap();
+        assert_eq!(frame.width(), 9);
+    }
+}

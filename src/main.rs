@@ -1,0 +1,170 @@
+//! The `ptolife` command line: a thin layer over `ptolife-pipeline` (DESIGN.md §6). Exit status 0
+//! on success, 1 when a run fails, 2 for bad input.
+
+use clap::{Parser, Subcommand};
+use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
+use ptolife_pipeline::{run, Plan, RunOptions};
+use ptolife_reports::summary_text;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Fatigue life of the gears of a tractor's PTO driveline, from simulated mesh forces.
+#[derive(Parser)]
+#[command(name = "ptolife", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a pipeline; without a file, the embedded `paper-table5` (the paper's Table 5 sweep).
+    Run {
+        /// The pipeline file (YAML).
+        pipeline: Option<PathBuf>,
+        /// Output folder, instead of the pipeline's `output`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: one per core). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Resolve and check a pipeline without running it; print the resolved plan.
+    Validate {
+        /// The pipeline file (YAML).
+        pipeline: PathBuf,
+    },
+    /// Print the JSON Schema of the pipeline file, for editor completion.
+    Schema,
+    /// List the embedded presets, or print one.
+    Presets {
+        #[command(subcommand)]
+        action: Option<PresetsAction>,
+    },
+}
+
+#[derive(Subcommand)]
+enum PresetsAction {
+    /// Print preset NAME as the YAML it stands for.
+    Show {
+        /// The preset's name.
+        name: String,
+    },
+}
+
+/// A failure and the exit status it maps to.
+enum Failure {
+    /// Bad input: usage, pipeline, data file (2).
+    Input(String),
+    /// The run failed (1).
+    Run(String),
+}
+
+fn load(pipeline: Option<&PathBuf>) -> Result<Plan, Failure> {
+    let (label, text) = match pipeline {
+        Some(path) => (
+            path.display().to_string(),
+            std::fs::read_to_string(path)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?,
+        ),
+        None => (
+            "preset paper-table5".to_string(),
+            presets::pipeline_text("paper-table5")
+                .expect("the default pipeline is embedded")
+                .to_string(),
+        ),
+    };
+    Plan::from_yaml(&label, &text).map_err(|e| Failure::Input(e.to_string()))
+}
+
+fn execute(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Run {
+            pipeline,
+            out,
+            threads,
+        } => {
+            if threads == Some(0) {
+                return Err(Failure::Input("--threads: expected at least 1".into()));
+            }
+            let plan = load(pipeline.as_ref())?;
+            let options = RunOptions {
+                output: out,
+                threads,
+                progress: true,
+            };
+            let report = run(&plan, &options).map_err(|e| Failure::Run(e.to_string()))?;
+            print!("{}", summary_text(&report.rows));
+            let total = |f: fn(&ptolife_reports::StageTimings) -> f64| {
+                report.timings.iter().map(f).sum::<f64>()
+            };
+            println!(
+                "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, mesh_force {:.2} s, writing signals {:.1} s)\nwrote {}",
+                report.rows.len(),
+                report.elapsed.as_secs_f64(),
+                total(|t| t.simulate_s),
+                total(|t| t.mesh_force_s),
+                total(|t| t.signals_write_s),
+                report.output.display()
+            );
+            Ok(())
+        }
+        Command::Validate { pipeline } => {
+            let plan = load(Some(&pipeline))?;
+            print!("{}", plan.resolved_yaml());
+            Ok(())
+        }
+        Command::Schema => {
+            let schema = schemars::schema_for!(ptolife_pipeline::spec::PipelineFile);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&schema).expect("the schema serialises")
+            );
+            Ok(())
+        }
+        Command::Presets { action: None } => {
+            for kind in [
+                PresetKind::Pipeline,
+                PresetKind::Driveline,
+                PresetKind::DriveModes,
+                PresetKind::Engine,
+            ] {
+                for p in PRESETS.iter().filter(|p| p.kind == kind) {
+                    println!(
+                        "{:<18} {:<12} {}",
+                        p.name,
+                        format!("{kind:?}").to_lowercase(),
+                        p.description
+                    );
+                }
+            }
+            Ok(())
+        }
+        Command::Presets {
+            action: Some(PresetsAction::Show { name }),
+        } => match presets::show(&name) {
+            Some(text) => {
+                print!("{text}");
+                Ok(())
+            }
+            None => Err(Failure::Input(format!(
+                "no preset `{name}`; `ptolife presets` lists them"
+            ))),
+        },
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! The `mesh_force` stage: reads the simulated blocks and keeps what the summary reports of the
+//! engaged pair — its mesh-force history and the vibration of its pinion and wheel.
+
+use crate::simulate::{SignalBlock, SignalLayout};
+use crate::statistics::SummaryStatistics;
+
+/// Running mean, standard deviation, RMS and extremes of a signal, sample by sample (Welford), so
+/// that any split into blocks gives bit-identical values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunningMoments {
+    count: u64,
+    mean: f64,
+    /// Σ (x − mean)², updated by Welford's recurrence.
+    squared_deviation: f64,
+    sum_of_squares: f64,
+    min: f64,
+    max: f64,
+}
+
+impl Default for RunningMoments {
+    fn default() -> Self {
+        Self {
+            count: 0,
+            mean: 0.0,
+            squared_deviation: 0.0,
+            sum_of_squares: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl RunningMoments {
+    /// Add one sample.
+    pub fn push(&mut self, x: f64) {
+        self.count += 1;
+        let delta = x - self.mean;
+        self.mean += delta / self.count as f64;
+        self.squared_deviation += delta * (x - self.mean);
+        self.sum_of_squares += x * x;
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+    }
+
+    /// Number of samples.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// Mean.
+    pub fn mean(&self) -> f64 {
+        self.mean
+    }
+
+    /// Population standard deviation (divided by n).
+    pub fn std(&self) -> f64 {
+        (self.squared_deviation / self.count as f64).sqrt()
+    }
+
+    /// Root mean square.
+    pub fn rms(&self) -> f64 {
+        (self.sum_of_squares / self.count as f64).sqrt()
+    }
+
+    /// Smallest sample.
+    pub fn min(&self) -> f64 {
+        self.min
+    }
+
+    /// Largest sample.
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+
+    /// Largest absolute sample (Table 3's "maximum amplitude").
+    pub fn max_abs(&self) -> f64 {
+        self.min.abs().max(self.max.abs())
+    }
+}
+
+/// The engaged pair the stage watches, by the names the `simulate` stage gives its signals.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct EngagedPair {
+    /// Mesh name, `2-4` or `1-3`.
+    pub mesh: String,
+    /// Body name of the driving gear, `gear2`.
+    pub pinion: String,
+    /// Body name of the driven gear, `gear4`.
+    pub wheel: String,
+}
+
+/// Vibration of one gear: lateral (along the line of action) and vertical accelerations \[g\].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GearVibration {
+    /// Lateral acceleration.
+    pub lateral_g: RunningMoments,
+    /// Vertical acceleration.
+    pub vertical_g: RunningMoments,
+}
+
+/// What the stage found over the analysed window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshForceSummary {
+    /// Mesh force of the engaged pair \[N\], exact percentiles from every sample.
+    pub force_n: SummaryStatistics,
+    /// Pinion vibration.
+    pub pinion: GearVibration,
+    /// Wheel vibration.
+    pub wheel: GearVibration,
+}
+
+/// Why the stage cannot read the blocks it is given.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("mesh_force: the simulated signals have no column {0}")]
+pub struct MissingSignal(pub String);
+
+/// The `mesh_force` stage: [`MeshForceStage::push`] every block of one drive mode, then
+/// [`MeshForceStage::finish`]. The mesh-force samples are kept for exact percentiles (8 bytes per
+/// sample: 0.5 MB for 10 s at 6000 Hz); the accelerations only as running moments.
+#[derive(Debug, Clone)]
+pub struct MeshForceStage {
+    /// Column indices: force, pinion lateral, pinion vertical, wheel lateral, wheel vertical.
+    columns: [usize; 5],
+    force_n: Vec<f64>,
+    pinion: GearVibration,
+    wheel: GearVibration,
+}
+
+impl MeshForceStage {
+    /// A stage reading blocks of `layout` for `pair`.
+    pub fn new(layout: &SignalLayout, pair: &EngagedPair) -> Result<Self, MissingSignal> {
+        let column = |name: String| layout.index(&name).ok_or(MissingSignal(name));
+        Ok(Self {
+            columns: [
+                column(format!("mesh{}.force_n", pair.mesh))?,
+                column(format!("{}.accel_lateral_g", pair.pinion))?,
+                column(format!("{}.accel_vertical_g", pair.pinion))?,
+                column(format!("{}.accel_lateral_g", pair.wheel))?,
+                column(format!("{}.accel_vertical_g", pair.wheel))?,
+            ],
+            force_n: Vec::new(),
+            pinion: GearVibration::default(),
+            wheel: GearVibration::default(),
+        })
+    }
+
+    /// Take in one block.
+    pub fn push(&mut self, block: &SignalBlock) {
+        let [force, pl, pv, wl, wv] = self.columns.map(|c| block.columns[c].as_slice());
+        self.force_n.extend_from_slice(force);
+        for (moments, samples) in [
+            (&mut self.pinion.lateral_g, pl),
+            (&mut self.pinion.vertical_g, pv),
+            (&mut self.wheel.lateral_g, wl),
+            (&mut self.wheel.vertical_g, wv),
+        ] {
+            samples.iter().for_each(|&x| moments.push(x));
+        }
+    }
+
+    /// The summary; `None` if no sample was pushed.
+    pub fn finish(self) -> Option<MeshForceSummary> {
+        Some(MeshForceSummary {
+            force_n: SummaryStatistics::of(&self.force_n)?,
+            pinion: self.pinion,
+            wheel: self.wheel,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn running_moments_match_the_batch_statistics() {
+        let x: Vec<f64> = (0..1000)
+            .map(|i| (i as f64 * 0.37).sin() * 3.0 + 1.5)
+            .collect();
+        let mut m = RunningMoments::default();
+        x.iter().for_each(|&v| m.push(v));
+        let s = SummaryStatistics::of(&x).unwrap();
+        assert_eq!(m.count(), 1000);
+        assert_relative_eq!(m.mean(), s.mean, max_relative = 1e-12);
+        assert_relative_eq!(m.std(), s.std, max_relative = 1e-12);
+        assert_relative_eq!(m.rms(), s.rms, max_relative = 1e-12);
+        assert_eq!((m.min(), m.max(), m.max_abs()), (s.min, s.max, s.max_abs));
+    }
+}

@@ -1,0 +1,350 @@
+//! End-to-end tests of the `ptolife` binary: the default Table 5 sweep and what it writes, its
+//! reproducibility (resolved.yaml, thread count), and how bad input is refused.
+
+use crate::paper_validation::{assert_figs9_to_11, TrendRow};
+use polars::prelude::*;
+use ptolife::load_spectra::GearPosition;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+fn ptolife(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ptolife"))
+        .args(args)
+        .output()
+        .expect("the binary starts")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ptolife-cli-{}-{name}", std::process::id()));
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn read_csv(path: &Path) -> DataFrame {
+    CsvReadOptions::default()
+        .with_has_header(true)
+        .try_into_reader_with_file_path(Some(path.into()))
+        .unwrap()
+        .finish()
+        .unwrap()
+}
+
+fn f64s(frame: &DataFrame, name: &str) -> Vec<f64> {
+    frame
+        .column(name)
+        .unwrap()
+        .f64()
+        .unwrap()
+        .into_no_null_iter()
+        .collect()
+}
+
+fn strings(frame: &DataFrame, name: &str) -> Vec<String> {
+    let column = frame.column(name).unwrap();
+    (0..column.len())
+        .map(|i| column.get(i).unwrap().get_str().unwrap().to_string())
+        .collect()
+}
+
+/// `ptolife run --out … --threads 2` with no file: the embedded paper-table5 sweep, run once and
+/// shared by the tests that read it.
+fn default_sweep() -> &'static Path {
+    static OUT: OnceLock<PathBuf> = OnceLock::new();
+    OUT.get_or_init(|| {
+        let out = scratch("default").join("paper-table5");
+        let result = ptolife(&["run", "--out", out.to_str().unwrap(), "--threads", "2"]);
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        out
+    })
+}
+
+#[test]
+fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
+    let out = default_sweep();
+    for file in [
+        "resolved.yaml",
+        "summary.parquet",
+        "summary.csv",
+        "mesh_stiffness.csv",
+        "timings.csv",
+        "signals/pto1000-g06.parquet",
+        "signals/pto540-g12.parquet",
+    ] {
+        assert!(out.join(file).is_file(), "{file}");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(out.parent().unwrap())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().contains(".partial-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+
+    let summary = read_csv(&out.join("summary.csv"));
+    assert_eq!(summary.height(), 24);
+    let ids = strings(&summary, "mode_id");
+    assert_eq!(
+        (ids[0].as_str(), ids[23].as_str()),
+        ("pto540-g01", "pto1000-g12")
+    );
+    let pairs = strings(&summary, "pair");
+    let (fm, engine_rpm, engine_torque, mean) = (
+        f64s(&summary, "mesh_frequency_hz"),
+        f64s(&summary, "engine_speed_rpm"),
+        f64s(&summary, "engine_torque_nm"),
+        f64s(&summary, "mesh_force_mean_n"),
+    );
+    for i in 0..24 {
+        // The pinion turns with the engine: fm = z·n/60 (z = 22 for 2-4, 18 for 1-3), and the
+        // mean force is the engine torque over the pinion's base radius, rb = z·m/2·cos 20°.
+        let (z, module_m) = if pairs[i] == "2-4" {
+            (22.0, 6e-3)
+        } else {
+            (18.0, 4.5e-3)
+        };
+        assert!(
+            (fm[i] / (z * engine_rpm[i] / 60.0) - 1.0).abs() < 1e-9,
+            "{}",
+            ids[i]
+        );
+        let rb = z * module_m / 2.0 * 20f64.to_radians().cos();
+        // Within 1 %: the idle pair's drag and the governor's correction are a few N·m.
+        assert!(
+            (mean[i] / (engine_torque[i] / rb) - 1.0).abs() < 0.01,
+            "{}: {} N against {} N",
+            ids[i],
+            mean[i],
+            engine_torque[i] / rb
+        );
+    }
+    // Group 6 of the 1000 position: fm = 683 Hz (paper Table 4).
+    let g6 = ids.iter().position(|id| id == "pto1000-g06").unwrap();
+    assert!((fm[g6] - 683.3).abs() < 0.1);
+
+    let (p05, p95, rms) = (
+        f64s(&summary, "mesh_force_p05_n"),
+        f64s(&summary, "mesh_force_p95_n"),
+        f64s(&summary, "accel_lateral_rms_g_pinion"),
+    );
+    let groups: Vec<u32> = summary
+        .column("group")
+        .unwrap()
+        .cast(&DataType::UInt32)
+        .unwrap()
+        .u32()
+        .unwrap()
+        .into_no_null_iter()
+        .collect();
+    let rows: Vec<TrendRow> = (0..24)
+        .map(|i| TrendRow {
+            id: ids[i].clone(),
+            position: if ids[i].starts_with("pto540") {
+                GearPosition::Pto540
+            } else {
+                GearPosition::Pto1000
+            },
+            group: groups[i],
+            mean_n: mean[i],
+            spread_n: p95[i] - p05[i],
+            lateral_rms_g: rms[i],
+        })
+        .collect();
+    assert_figs9_to_11(&rows);
+
+    let stiffness = read_csv(&out.join("mesh_stiffness.csv"));
+    for pair in ["2-4", "1-3"] {
+        let n = strings(&stiffness, "pair")
+            .iter()
+            .filter(|p| *p == pair)
+            .count();
+        assert!(n >= 200, "{pair}: {n} points");
+    }
+    let signals =
+        ParquetReader::new(std::fs::File::open(out.join("signals/pto1000-g06.parquet")).unwrap())
+            .finish()
+            .unwrap();
+    assert_eq!(signals.get_column_names()[0].as_str(), "time_s");
+    assert_eq!(signals.height(), 60_000);
+    assert!(signals.column("mesh2-4.force_n").is_ok());
+}
+
+#[test]
+fn the_resolved_plan_reruns_to_identical_tables() {
+    let out = default_sweep();
+    let again = scratch("resolved").join("again");
+    let result = ptolife(&[
+        "run",
+        out.join("resolved.yaml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    for file in ["summary.csv", "mesh_stiffness.csv", "resolved.yaml"] {
+        assert_eq!(
+            std::fs::read(out.join(file)).unwrap(),
+            std::fs::read(again.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+}
+
+#[test]
+fn one_and_two_threads_give_identical_summary_bytes() {
+    let out = default_sweep();
+    let single = scratch("threads").join("one");
+    let result = ptolife(&["run", "--out", single.to_str().unwrap(), "--threads", "1"]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    assert_eq!(
+        std::fs::read(out.join("summary.csv")).unwrap(),
+        std::fs::read(single.join("summary.csv")).unwrap()
+    );
+}
+
+/// Write `text` as a pipeline in a fresh folder; its output would go to `<folder>/out`.
+fn pipeline_file(name: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = scratch(name);
+    let file = dir.join(format!("{name}.yaml"));
+    std::fs::write(
+        &file,
+        text.replace("OUT", dir.join("out").to_str().unwrap()),
+    )
+    .unwrap();
+    (file, dir.join("out"))
+}
+
+const SHORT: &str = "name: short\noutput: OUT\ndriveline: { preset: shao2022 }\ndrive_modes: { preset: table5, only: [pto1000-g06] }\nsimulation: { duration_s: 0.2, warmup_s: 0.1 }\nstages: [simulate, mesh_force]\n";
+
+#[test]
+fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
+    let cases = [
+        (
+            "negative-module",
+            SHORT.replace(
+                "{ preset: shao2022 }",
+                "\n  preset: shao2022\n  gears: [{}, {}, {module_mm: -4}]",
+            ),
+            vec![
+                "negative-module.yaml:5:",
+                "driveline.gears[2].module_mm",
+                "greater than zero",
+            ],
+        ),
+        (
+            "unknown-key",
+            SHORT.replace("stages:", "simulaton: {}\nstages:"),
+            vec![
+                "unknown-key.yaml:6:",
+                "unknown field `simulaton`",
+                "expected one of",
+            ],
+        ),
+        (
+            "future-stage",
+            SHORT.replace("mesh_force]", "mesh_force, tooth_stress]"),
+            vec!["future-stage.yaml:6:", "stages[2]", "does not exist yet"],
+        ),
+        (
+            "low-rate",
+            SHORT.replace("warmup_s: 0.1", "warmup_s: 0.1, sample_rate_hz: 1200"),
+            vec!["simulation.sample_rate_hz", "twice the mesh frequency"],
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let (file, out) = pipeline_file(name, &text);
+        let result = ptolife(&["run", file.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{name}: {stderr}");
+        for e in expected {
+            assert!(stderr.contains(e), "{name}: `{e}` not in {stderr}");
+        }
+        assert!(!out.exists(), "{name} wrote {out:?}");
+        let parent = out.parent().unwrap();
+        assert!(
+            std::fs::read_dir(parent).unwrap().count() == 1,
+            "{name}: only the pipeline file is left"
+        );
+    }
+}
+
+#[test]
+fn a_diverging_run_exits_1_naming_the_mode_and_time_and_writes_nothing() {
+    // One RK4 step per sample, 1.7e-4 s: far beyond the stability limit of the supports' decay.
+    let (file, out) = pipeline_file(
+        "diverging",
+        &SHORT.replace("warmup_s: 0.1", "warmup_s: 0.1, steps_per_sample: 1"),
+    );
+    let result = ptolife(&["run", file.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("pto1000-g06") && stderr.contains("diverged at t ="),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn validate_schema_and_presets_describe_the_pipeline_file() {
+    let (file, _) = pipeline_file("validate", SHORT);
+    let result = ptolife(&["validate", file.to_str().unwrap()]);
+    assert!(result.status.success());
+    let resolved = String::from_utf8(result.stdout).unwrap();
+    assert!(
+        resolved.contains("clutch_stiffness_nm_per_rad: 20000.0"),
+        "{resolved}"
+    );
+
+    let schema = ptolife(&["schema"]);
+    let schema: serde_json::Value = serde_json::from_slice(&schema.stdout).unwrap();
+    assert!(schema["properties"]["driveline"].is_object(), "{schema}");
+
+    let list = String::from_utf8(ptolife(&["presets"]).stdout).unwrap();
+    for name in [
+        "paper-table5",
+        "shao2022",
+        "shao2022-reduced",
+        "table5",
+        "diesel-6cyl",
+    ] {
+        assert!(list.contains(name), "{list}");
+    }
+    let shown = ptolife(&["presets", "show", "table5"]);
+    let modes: Vec<serde_yaml::Value> = serde_yaml::from_slice(&shown.stdout).unwrap();
+    assert_eq!(modes.len(), 24);
+    assert_eq!(
+        ptolife(&["presets", "show", "nothing"]).status.code(),
+        Some(2)
+    );
+    for command in [&["--help"][..], &["run", "--help"], &["validate", "--help"]] {
+        assert!(ptolife(command).status.success());
+    }
+}
+
+#[test]
+fn the_example_pipelines_validate() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline/examples");
+    for name in ["paper-table5", "paper-validation", "stiffer-clutch"] {
+        let file = examples.join(format!("{name}.yaml"));
+        let result = ptolife(&["validate", file.to_str().unwrap()]);
+        assert!(
+            result.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+    }
+}
