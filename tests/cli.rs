@@ -231,27 +231,53 @@ const SHORT: &str = "name: short\noutput: OUT\ndriveline: { preset: shao2022 }\n
 
 #[test]
 fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
+    let only = "only: [pto1000-g06] }";
     let cases = [
+        (
+            "unknown-key",
+            SHORT.replace("stages:", "simulaton: {}\nstages:"),
+            vec!["unknown-key.yaml:6:", "unknown field `simulaton`", "expected one of"],
+        ),
+        (
+            "wrong-type",
+            SHORT.replace("duration_s: 0.2", "duration_s: ten"),
+            vec!["wrong-type.yaml:5:", "simulation.duration_s", "invalid type"],
+        ),
         (
             "negative-module",
             SHORT.replace(
                 "{ preset: shao2022 }",
                 "\n  preset: shao2022\n  gears: [{}, {}, {module_mm: -4}]",
             ),
-            vec![
-                "negative-module.yaml:5:",
-                "driveline.gears[2].module_mm",
-                "greater than zero",
-            ],
+            vec!["negative-module.yaml:5:", "driveline.gears[2].module_mm", "greater than zero"],
         ),
         (
-            "unknown-key",
-            SHORT.replace("stages:", "simulaton: {}\nstages:"),
-            vec![
-                "unknown-key.yaml:6:",
-                "unknown field `simulaton`",
-                "expected one of",
-            ],
+            "nan",
+            SHORT.replace("duration_s: 0.2", "duration_s: .nan"),
+            vec!["nan.yaml:5:", "simulation.duration_s", "got NaN"],
+        ),
+        (
+            "unknown-preset",
+            SHORT.replace("preset: shao2022 }", "preset: shao2023 }"),
+            vec!["unknown-preset.yaml:3:", "driveline.preset", "shao2022, shao2022-reduced"],
+        ),
+        (
+            "empty",
+            "\n".to_string(),
+            vec!["empty.yaml:1:1", "the file is empty"],
+        ),
+        (
+            "duplicate-ids",
+            SHORT.replace(
+                "{ preset: table5, only: [pto1000-g06] }",
+                "\n  - { id: a, gear_position: pto1000, pto_speed_rpm: 1000, pto_torque_nm: 1460 }\n  - { id: a, gear_position: pto540, pto_speed_rpm: 540, pto_torque_nm: 2704 }",
+            ),
+            vec!["duplicate-ids.yaml:6:", "drive_modes[1].id", "already the id of drive_modes[0]"],
+        ),
+        (
+            "long-warmup",
+            SHORT.replace("warmup_s: 0.1", "warmup_s: 5"),
+            vec!["long-warmup.yaml:5:", "simulation.warmup_s", "no longer than the analysed duration"],
         ),
         (
             "future-stage",
@@ -259,9 +285,19 @@ fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
             vec!["future-stage.yaml:6:", "stages[2]", "does not exist yet"],
         ),
         (
+            "unknown-stage",
+            SHORT.replace("mesh_force]", "mesh_farce]"),
+            vec!["unknown-stage.yaml:6:", "stages[1]", "unknown stage `mesh_farce`"],
+        ),
+        (
             "low-rate",
             SHORT.replace("warmup_s: 0.1", "warmup_s: 0.1, sample_rate_hz: 1200"),
-            vec!["simulation.sample_rate_hz", "twice the mesh frequency"],
+            vec!["low-rate.yaml:5:", "simulation.sample_rate_hz", "twice the mesh frequency"],
+        ),
+        (
+            "unknown-mode",
+            SHORT.replace(only, "only: [pto1000-g13] }"),
+            vec!["unknown-mode.yaml:4:", "drive_modes.only[0]", "no mode `pto1000-g13`"],
         ),
     ];
     for (name, text, expected) in cases {
@@ -279,6 +315,14 @@ fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
             "{name}: only the pipeline file is left"
         );
     }
+    let missing = scratch("missing").join("no-such.yaml");
+    let result = ptolife(&["run", missing.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no-such.yaml") && stderr.contains("No such file"),
+        "{stderr}"
+    );
 }
 
 #[test]

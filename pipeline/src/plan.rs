@@ -117,6 +117,16 @@ pub struct Plan {
 impl Plan {
     /// Parse and resolve the pipeline `text` read from `file`.
     pub fn from_yaml(file: &str, text: &str) -> Result<Self, PlanError> {
+        if text.trim().is_empty() {
+            return Err(PlanError {
+                file: file.into(),
+                path: String::new(),
+                location: Some(Location { line: 1, column: 1 }),
+                message: "the file is empty; expected a pipeline: name, driveline, drive_modes, \
+                          stages (`ptolife presets show paper-table5` prints one)"
+                    .into(),
+            });
+        }
         let deserializer = serde_yaml::Deserializer::from_str(text);
         let spec: PipelineFile = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let location = e.inner().location().map(|l| Location {
@@ -195,6 +205,16 @@ impl Resolver<'_> {
         let sim = &spec.simulation;
         if sim.steps_per_sample == 0 {
             return Err(self.error("simulation.steps_per_sample", "expected at least 1"));
+        }
+        if sim.warmup_s.0 > sim.duration_s.0 {
+            return Err(self.error(
+                "simulation.warmup_s",
+                format!(
+                    "expected a warm-up no longer than the analysed duration ({} s), got {} s: \
+                     the discarded part would be most of the run",
+                    sim.duration_s.0, sim.warmup_s.0
+                ),
+            ));
         }
         let settings = SimulationSettings {
             duration_s: sim.duration_s.0,
