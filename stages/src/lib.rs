@@ -8,6 +8,8 @@
 //! (bodies and elements as data), [`model::DrivelineModel`] (the assembled equations),
 //! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
 //! [`mesh_force::MeshForceStage`] (the `mesh_force` stage: the engaged pair's force and vibration),
+//! [`rainflow::RainflowCounter`] (streaming ASTM E1049 counting with residue policies) and
+//! [`rainflow::RainflowMatrix`],
 //! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`]
 //! and [`statistics::welch_psd`].
 
@@ -17,6 +19,7 @@ pub mod integrator;
 pub mod mesh_force;
 pub mod mesh_stiffness;
 pub mod model;
+pub mod rainflow;
 pub mod shao2022;
 pub mod simulate;
 pub mod statistics;

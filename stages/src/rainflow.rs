@@ -1,0 +1,551 @@
+//! Rainflow counting (ASTM E1049-85 §5.4.4), split as pyLife splits it: [`TurningPoints`] finds
+//! the reversals of a streamed signal, a detector ([`RainflowMethod`]) closes cycles from them,
+//! and [`RainflowCounter::finish`] applies the [`ResiduePolicy`] to what stays open. Cycles carry a
+//! range (peak to valley, not an amplitude), a mean, a count and where they start and end.
+
+/// A reversal of the signal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurningPoint {
+    /// Value at the reversal.
+    pub value: f64,
+    /// Sample index, counted from the first sample pushed.
+    pub index: u64,
+}
+
+/// Finds the turning points of a signal pushed sample by sample or block by block. A plateau
+/// (equal successive samples) counts once, at its first sample; with a hysteresis gate h > 0 a
+/// reversal is kept only once the signal has moved more than h away from it, which drops the
+/// small wiggles that cost time and no damage. The first sample is a turning point, and
+/// [`TurningPoints::finish`] gives the last.
+#[derive(Debug, Clone)]
+pub struct TurningPoints {
+    hysteresis: f64,
+    next_index: u64,
+    /// The last confirmed turning point.
+    last: Option<TurningPoint>,
+    /// The extreme since then that may become the next turning point, and its direction (+1 a
+    /// peak candidate, −1 a valley candidate, 0 not known yet).
+    candidate: Option<(TurningPoint, i8)>,
+}
+
+impl TurningPoints {
+    /// A finder with hysteresis gate `hysteresis` (in the signal's unit; 0 keeps every
+    /// reversal).
+    pub fn new(hysteresis: f64) -> Self {
+        Self {
+            hysteresis: hysteresis.max(0.0),
+            next_index: 0,
+            last: None,
+            candidate: None,
+        }
+    }
+
+    /// Take in `samples`; every turning point confirmed by them goes to `out`.
+    pub fn push(&mut self, samples: &[f64], out: &mut impl FnMut(TurningPoint)) {
+        for &value in samples {
+            let here = TurningPoint {
+                value,
+                index: self.next_index,
+            };
+            self.next_index += 1;
+            let Some(last) = self.last else {
+                self.last = Some(here);
+                out(here);
+                continue;
+            };
+            match self.candidate {
+                None => {
+                    if (value - last.value).abs() > self.hysteresis {
+                        let direction = if value > last.value { 1 } else { -1 };
+                        self.candidate = Some((here, direction));
+                    }
+                }
+                Some((extreme, direction)) => {
+                    let further = f64::from(direction) * (value - extreme.value) > 0.0;
+                    if further {
+                        self.candidate = Some((here, direction));
+                    } else if f64::from(direction) * (extreme.value - value) > self.hysteresis {
+                        // The signal has turned back by more than the gate: the extreme is a
+                        // turning point, and this sample starts the move the other way.
+                        self.last = Some(extreme);
+                        out(extreme);
+                        self.candidate = Some((here, -direction));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The last turning point: the pending extreme, if any.
+    pub fn finish(self) -> Option<TurningPoint> {
+        self.candidate.map(|(extreme, _)| extreme)
+    }
+}
+
+/// How cycles are closed from the turning points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RainflowMethod {
+    /// ASTM E1049-85 §5.4.4: three points X, Y; Y closes when |X| ≥ |Y|. A range that holds the
+    /// starting point is not counted at once (ASTM counts it as a half cycle) but passed on to the
+    /// residue, so that the [`ResiduePolicy`] decides; with [`ResiduePolicy::Half`] the result is
+    /// ASTM's.
+    ThreePoint,
+    /// Four points A, B, C, D: the inner range B–C closes when it is no larger than either
+    /// neighbour. The full cycles are those of the three-point method; the residue is the same
+    /// sequence.
+    FourPoint,
+}
+
+/// What is done with the residue, the reversals left unclosed at the end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResiduePolicy {
+    /// Dropped.
+    Discard,
+    /// Each range between successive residue points is a half cycle (ASTM E1049).
+    Half,
+    /// Each such range is a full cycle (conservative).
+    Full,
+    /// The residue followed by itself is counted again with the four-point method, and its full
+    /// cycles kept (ISO 12110-2: the load history repeats).
+    Repeated,
+}
+
+/// One counted cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RainflowCycle {
+    /// Range, |from − to| (twice the amplitude).
+    pub range: f64,
+    /// Mean, (from + to)/2.
+    pub mean: f64,
+    /// Where the cycle starts (the first of its two reversals) and its value there.
+    pub from: TurningPoint,
+    /// Where it ends.
+    pub to: TurningPoint,
+    /// 1 for a full cycle, 0.5 for a half cycle.
+    pub count: f64,
+    /// Whether the cycle comes from the residue.
+    pub from_residue: bool,
+}
+
+impl RainflowCycle {
+    fn between(from: TurningPoint, to: TurningPoint, count: f64, from_residue: bool) -> Self {
+        Self {
+            range: (from.value - to.value).abs(),
+            mean: 0.5 * (from.value + to.value),
+            from,
+            to,
+            count,
+            from_residue,
+        }
+    }
+}
+
+/// The outcome of a count: every cycle, and the residue that the policy was applied to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RainflowCount {
+    /// Closed cycles, then the residue's cycles (marked [`RainflowCycle::from_residue`]).
+    pub cycles: Vec<RainflowCycle>,
+    /// The unclosed reversals, in signal order.
+    pub residue: Vec<TurningPoint>,
+    /// The policy that was applied.
+    pub policy: ResiduePolicy,
+}
+
+/// A streaming rainflow counter: [`RainflowCounter::push`] blocks of any size, then
+/// [`RainflowCounter::finish`]. Any split of a signal into blocks gives the same cycles.
+#[derive(Debug, Clone)]
+pub struct RainflowCounter {
+    method: RainflowMethod,
+    turning_points: TurningPoints,
+    /// Reversals not yet closed.
+    stack: Vec<TurningPoint>,
+    /// Reversals the three-point method retired from the front of the stack (in order): with the
+    /// stack, the residue.
+    retired: Vec<TurningPoint>,
+    closed: Vec<RainflowCycle>,
+}
+
+impl RainflowCounter {
+    /// A counter with `method` and a turning-point hysteresis gate `hysteresis`.
+    pub fn new(method: RainflowMethod, hysteresis: f64) -> Self {
+        Self {
+            method,
+            turning_points: TurningPoints::new(hysteresis),
+            stack: Vec::new(),
+            retired: Vec::new(),
+            closed: Vec::new(),
+        }
+    }
+
+    /// Take in one block of samples.
+    pub fn push(&mut self, samples: &[f64]) {
+        let mut points = Vec::new();
+        self.turning_points.push(samples, &mut |p| points.push(p));
+        for p in points {
+            self.reversal(p);
+        }
+    }
+
+    fn reversal(&mut self, p: TurningPoint) {
+        self.stack.push(p);
+        match self.method {
+            RainflowMethod::FourPoint => close_four_point(&mut self.stack, &mut self.closed),
+            RainflowMethod::ThreePoint => loop {
+                let n = self.stack.len();
+                if n < 3 {
+                    break;
+                }
+                let x = (self.stack[n - 1].value - self.stack[n - 2].value).abs();
+                let y = (self.stack[n - 2].value - self.stack[n - 3].value).abs();
+                if x < y {
+                    break;
+                }
+                if n == 3 {
+                    // Y holds the starting point: ASTM's half cycle, left to the residue.
+                    self.retired.push(self.stack.remove(0));
+                } else {
+                    let (a, b) = (self.stack[n - 3], self.stack[n - 2]);
+                    self.closed.push(RainflowCycle::between(a, b, 1.0, false));
+                    self.stack.drain(n - 3..n - 1);
+                }
+            },
+        }
+    }
+
+    /// The cycles, the residue counted by `policy`.
+    pub fn finish(mut self, policy: ResiduePolicy) -> RainflowCount {
+        let finder = std::mem::replace(&mut self.turning_points, TurningPoints::new(0.0));
+        if let Some(last) = finder.finish() {
+            self.reversal(last);
+        }
+        let mut residue = std::mem::take(&mut self.retired);
+        residue.extend_from_slice(&self.stack);
+        let mut cycles = self.closed;
+        let halves = residue
+            .windows(2)
+            .map(|w| RainflowCycle::between(w[0], w[1], 0.5, true));
+        match policy {
+            ResiduePolicy::Discard => {}
+            ResiduePolicy::Half => cycles.extend(halves),
+            ResiduePolicy::Full => cycles.extend(halves.map(|c| RainflowCycle { count: 1.0, ..c })),
+            ResiduePolicy::Repeated => {
+                // Where the residue meets its repetition the junction need not be a reversal:
+                // find the turning points of the doubled sequence afresh.
+                let doubled: Vec<TurningPoint> = residue.iter().chain(&residue).copied().collect();
+                let values: Vec<f64> = doubled.iter().map(|p| p.value).collect();
+                let mut finder = TurningPoints::new(0.0);
+                let mut reversals = Vec::new();
+                finder.push(&values, &mut |p| reversals.push(doubled[p.index as usize]));
+                reversals.extend(finder.finish().map(|p| doubled[p.index as usize]));
+                let mut stack = Vec::new();
+                let mut repeated = Vec::new();
+                for p in reversals {
+                    stack.push(p);
+                    close_four_point(&mut stack, &mut repeated);
+                }
+                cycles.extend(repeated.into_iter().map(|c| RainflowCycle {
+                    from_residue: true,
+                    ..c
+                }));
+            }
+        }
+        RainflowCount {
+            cycles,
+            residue,
+            policy,
+        }
+    }
+}
+
+/// Close every cycle the four-point rule allows at the top of `stack`.
+fn close_four_point(stack: &mut Vec<TurningPoint>, closed: &mut Vec<RainflowCycle>) {
+    while stack.len() >= 4 {
+        let n = stack.len();
+        let [a, b, c, d] = [stack[n - 4], stack[n - 3], stack[n - 2], stack[n - 1]];
+        let inner = (b.value - c.value).abs();
+        if inner <= (a.value - b.value).abs() && inner <= (c.value - d.value).abs() {
+            closed.push(RainflowCycle::between(b, c, 1.0, false));
+            stack.drain(n - 3..n - 1);
+        } else {
+            break;
+        }
+    }
+}
+
+/// A rainflow matrix: counts of cycles over explicit bin edges in two quantities. A bin is
+/// \[lower, upper), the last also holding its upper edge; cycles outside every bin are summed in
+/// [`RainflowMatrix::outside`] rather than silently dropped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RainflowMatrix {
+    /// Edges of the rows (ascending, at least two).
+    pub row_edges: Vec<f64>,
+    /// Edges of the columns.
+    pub column_edges: Vec<f64>,
+    /// Cycle counts, `counts[row][column]`.
+    pub counts: Vec<Vec<f64>>,
+    /// Count of the cycles that fall outside the edges.
+    pub outside: f64,
+}
+
+impl RainflowMatrix {
+    fn build(
+        row_edges: &[f64],
+        column_edges: &[f64],
+        cycles: &[RainflowCycle],
+        key: impl Fn(&RainflowCycle) -> (f64, f64),
+    ) -> Self {
+        let mut m = Self {
+            row_edges: row_edges.to_vec(),
+            column_edges: column_edges.to_vec(),
+            counts: vec![
+                vec![0.0; column_edges.len().saturating_sub(1)];
+                row_edges.len().saturating_sub(1)
+            ],
+            outside: 0.0,
+        };
+        for c in cycles {
+            let (r, k) = key(c);
+            match (bin(row_edges, r), bin(column_edges, k)) {
+                (Some(i), Some(j)) => m.counts[i][j] += c.count,
+                _ => m.outside += c.count,
+            }
+        }
+        m
+    }
+
+    /// Range (rows) × mean (columns).
+    pub fn range_mean(cycles: &[RainflowCycle], range_edges: &[f64], mean_edges: &[f64]) -> Self {
+        Self::build(range_edges, mean_edges, cycles, |c| (c.range, c.mean))
+    }
+
+    /// From (rows) × to (columns): where each cycle starts and where it turns.
+    pub fn from_to(cycles: &[RainflowCycle], edges: &[f64]) -> Self {
+        Self::build(edges, edges, cycles, |c| (c.from.value, c.to.value))
+    }
+
+    /// The total count in the bins.
+    pub fn total(&self) -> f64 {
+        self.counts.iter().flatten().sum()
+    }
+}
+
+/// The bin of `x` among ascending `edges`.
+fn bin(edges: &[f64], x: f64) -> Option<usize> {
+    let (first, last) = (*edges.first()?, *edges.last()?);
+    if edges.len() < 2 || !(first..=last).contains(&x) {
+        return None;
+    }
+    Some(
+        edges
+            .partition_point(|&e| e <= x)
+            .saturating_sub(1)
+            .min(edges.len() - 2),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn count(signal: &[f64], method: RainflowMethod, policy: ResiduePolicy) -> RainflowCount {
+        let mut counter = RainflowCounter::new(method, 0.0);
+        counter.push(signal);
+        counter.finish(policy)
+    }
+
+    /// (range, count) totals, ranges rounded to 1e-9 so that equal ranges merge.
+    fn histogram(cycles: &[RainflowCycle]) -> Vec<(f64, f64)> {
+        let mut h: Vec<(f64, f64)> = Vec::new();
+        for c in cycles {
+            let r = (c.range * 1e9).round() / 1e9;
+            match h.iter_mut().find(|(x, _)| *x == r) {
+                Some((_, n)) => *n += c.count,
+                None => h.push((r, c.count)),
+            }
+        }
+        h.sort_by(|a, b| a.0.total_cmp(&b.0));
+        h
+    }
+
+    const ASTM_SERIES: [f64; 9] = [-2.0, 1.0, -3.0, 5.0, -1.0, 3.0, -4.0, 4.0, -2.0];
+
+    fn astm_expected() -> Vec<(f64, f64)> {
+        include_str!("../testdata/astm_e1049_rainflow_examples.csv")
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("range"))
+            .map(|l| {
+                let (r, n) = l.split_once(',').unwrap();
+                (r.parse().unwrap(), n.parse().unwrap())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn both_methods_reproduce_the_astm_example_with_half_residue() {
+        for method in [RainflowMethod::ThreePoint, RainflowMethod::FourPoint] {
+            let result = count(&ASTM_SERIES, method, ResiduePolicy::Half);
+            assert_eq!(histogram(&result.cycles), astm_expected(), "{method:?}");
+        }
+    }
+
+    #[test]
+    fn the_residue_policies_count_the_astm_residue_as_stated() {
+        let full_cycles = |policy| {
+            let r = count(&ASTM_SERIES, RainflowMethod::FourPoint, policy);
+            (
+                r.cycles.iter().map(|c| c.count).sum::<f64>(),
+                r.residue.len(),
+            )
+        };
+        // One closed cycle (range 4 at −1 → 3) and a residue of 7 points, 6 ranges.
+        assert_eq!(full_cycles(ResiduePolicy::Discard), (1.0, 7));
+        assert_eq!(full_cycles(ResiduePolicy::Half), (4.0, 7));
+        assert_eq!(full_cycles(ResiduePolicy::Full), (7.0, 7));
+        // The residue −2 1 −3 5 −4 4 −2, twice: it closes into the cycles of one repetition.
+        let repeated = count(
+            &ASTM_SERIES,
+            RainflowMethod::FourPoint,
+            ResiduePolicy::Repeated,
+        );
+        let residue_cycles: Vec<_> = repeated.cycles.iter().filter(|c| c.from_residue).collect();
+        assert!(residue_cycles.iter().all(|c| c.count == 1.0));
+        // 9 (−4 ↔ 5) is the largest, and every range of it is one of the residue's.
+        assert_eq!(
+            residue_cycles.iter().map(|c| c.range).fold(0.0, f64::max),
+            9.0
+        );
+    }
+
+    #[test]
+    fn plateaus_and_the_hysteresis_gate_drop_what_they_should() {
+        let mut points = Vec::new();
+        let mut tp = TurningPoints::new(0.5);
+        tp.push(
+            &[0.0, 2.0, 2.0, 1.8, 2.1, 3.0, 3.0, -1.0, -0.8, -1.0, 4.0],
+            &mut |p| points.push(p),
+        );
+        points.extend(tp.finish());
+        let values: Vec<f64> = points.iter().map(|p| p.value).collect();
+        // The dip 2.0 → 1.8 is within the gate; the plateau at 3.0 counts at its first sample.
+        assert_eq!(values, [0.0, 3.0, -1.0, 4.0]);
+        assert_eq!(points[1].index, 5);
+        assert_eq!(points[2].index, 7);
+    }
+
+    /// A deterministic pseudo-random signal (xorshift), a random walk with jumps.
+    fn random_signal(seed: u64, n: usize) -> Vec<f64> {
+        let mut s = seed.max(1);
+        let mut x = 0.0;
+        (0..n)
+            .map(|_| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                x += (s % 2001) as f64 / 1000.0 - 1.0;
+                (x * 8.0).round() / 8.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn any_split_into_blocks_gives_the_same_cycles() {
+        for seed in 1..20 {
+            let signal = random_signal(seed, 3000);
+            for method in [RainflowMethod::ThreePoint, RainflowMethod::FourPoint] {
+                let whole = count(&signal, method, ResiduePolicy::Half);
+                for block in [1, 7, 100, 2999] {
+                    let mut counter = RainflowCounter::new(method, 0.0);
+                    signal.chunks(block).for_each(|b| counter.push(b));
+                    assert_eq!(
+                        counter.finish(ResiduePolicy::Half),
+                        whole,
+                        "seed {seed}, block {block}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The textbook ASTM E1049 §5.4.4 procedure on a whole, already reduced sequence of peaks and
+    /// valleys, counting half cycles on the spot: the reference the streaming counter is checked
+    /// against.
+    fn reference_astm(points: &[f64]) -> Vec<(f64, f64)> {
+        let mut stack: Vec<f64> = Vec::new();
+        let mut out = Vec::new();
+        for &p in points {
+            stack.push(p);
+            while stack.len() >= 3 {
+                let n = stack.len();
+                let x = (stack[n - 1] - stack[n - 2]).abs();
+                let y = (stack[n - 2] - stack[n - 3]).abs();
+                if x < y {
+                    break;
+                }
+                if n == 3 {
+                    out.push((y, 0.5));
+                    stack.remove(0);
+                } else {
+                    out.push((y, 1.0));
+                    stack.drain(n - 3..n - 1);
+                }
+            }
+        }
+        out.extend(stack.windows(2).map(|w| ((w[0] - w[1]).abs(), 0.5)));
+        out
+    }
+
+    #[test]
+    fn the_streaming_counter_agrees_with_the_textbook_procedure_on_random_signals() {
+        for seed in 1..50 {
+            let signal = random_signal(seed, 500);
+            let mut points = Vec::new();
+            let mut tp = TurningPoints::new(0.0);
+            tp.push(&signal, &mut |p| points.push(p.value));
+            points.extend(tp.finish().map(|p| p.value));
+            let mut expected: Vec<RainflowCycle> = Vec::new();
+            for (range, count) in reference_astm(&points) {
+                let p = TurningPoint {
+                    value: 0.0,
+                    index: 0,
+                };
+                expected.push(RainflowCycle {
+                    range,
+                    count,
+                    ..RainflowCycle::between(p, p, count, false)
+                });
+            }
+            for method in [RainflowMethod::ThreePoint, RainflowMethod::FourPoint] {
+                let got = count(&signal, method, ResiduePolicy::Half);
+                assert_eq!(
+                    histogram(&got.cycles),
+                    histogram(&expected),
+                    "seed {seed} {method:?}"
+                );
+                // Half counts only on the residue; every cycle's range matches its reversals.
+                for c in &got.cycles {
+                    assert_eq!(c.count == 0.5, c.from_residue);
+                    assert_eq!(c.range, (c.from.value - c.to.value).abs());
+                    assert!(c.from.index < c.to.index);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn matrices_bin_every_cycle_once_with_the_stated_edges() {
+        let result = count(&ASTM_SERIES, RainflowMethod::FourPoint, ResiduePolicy::Half);
+        let edges: Vec<f64> = (0..=10).map(f64::from).collect();
+        let m = RainflowMatrix::range_mean(&result.cycles, &edges, &[-5.0, 0.0, 5.0]);
+        assert_eq!(m.total() + m.outside, 4.0);
+        assert_eq!(m.outside, 0.0);
+        // The full cycle −1 → 3: range 4, mean 1 → row [4, 5), column [0, 5].
+        assert_eq!(m.counts[4][1], 1.0);
+        // The half cycle 1 → −3: range 4, mean −1 → row [4, 5), column [−5, 0).
+        assert_eq!(m.counts[4][0], 0.5);
+        let ft = RainflowMatrix::from_to(&result.cycles, &[-4.0, 0.0, 4.0]);
+        assert_eq!(
+            ft.outside, 1.0,
+            "the two half cycles to and from 5 are outside [−4, 4]"
+        );
+    }
+}
