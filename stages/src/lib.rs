@@ -9,7 +9,8 @@
 //! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
 //! [`mesh_force::MeshForceStage`] (the `mesh_force` stage: the engaged pair's force and vibration),
 //! [`rainflow::RainflowCounter`] (streaming ASTM E1049 counting with residue policies) and
-//! [`rainflow::RainflowMatrix`],
+//! [`rainflow::RainflowMatrix`], [`sn_curve::SnCurve`] with [`sn_curve::MinerRule`] (damage and the
+//! safety factor on stress),
 //! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`]
 //! and [`statistics::welch_psd`].
 
@@ -22,4 +23,5 @@ pub mod model;
 pub mod rainflow;
 pub mod shao2022;
 pub mod simulate;
+pub mod sn_curve;
 pub mod statistics;

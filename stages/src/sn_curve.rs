@@ -1,0 +1,215 @@
+//! S-N curves of gear teeth and Palmgren-Miner damage: a power law N = N_D·(S_D/S)^k above the
+//! knee (N_D, S_D), what a [`MinerRule`] makes of the stresses below it, the damage of counted
+//! cycles, and the safety factor on stress that makes a required life come out at damage 1.
+//! Stresses are the ranges of pulsating (0 → σ) cycles, as ISO 6336 rates gear teeth.
+
+/// How stresses below the knee stress count (Haibach's modifications of Miner's rule).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MinerRule {
+    /// Miner's original rule: no damage below the knee (slope ∞, an endurance limit).
+    Original,
+    /// Elementary Miner: the slope k continues below the knee.
+    Elementary,
+    /// Haibach: slope 2k − 1 below the knee.
+    Haibach,
+}
+
+/// A single-slope S-N curve with a knee, capped at its static strength.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SnCurve {
+    /// Cycles at the knee N_D.
+    pub knee_cycles: f64,
+    /// Stress range at the knee S_D \[Pa\].
+    pub knee_stress_pa: f64,
+    /// Slope k above the knee (N ∝ S^−k).
+    pub slope: f64,
+    /// Stress range the tooth bears for at most `static_cycles` (the curve's upper plateau) \[Pa\].
+    pub static_stress_pa: f64,
+    /// Cycles at which the power law meets the static plateau.
+    pub static_cycles: f64,
+}
+
+impl SnCurve {
+    /// The curve through the static point (N_st, S_st) and the knee (N_D, S_D): the slope is
+    /// k = lg(N_D/N_st)/lg(S_st/S_D).
+    pub fn through(
+        static_cycles: f64,
+        static_stress_pa: f64,
+        knee_cycles: f64,
+        knee_stress_pa: f64,
+    ) -> Self {
+        Self {
+            knee_cycles,
+            knee_stress_pa,
+            slope: (knee_cycles / static_cycles).ln() / (static_stress_pa / knee_stress_pa).ln(),
+            static_stress_pa,
+            static_cycles,
+        }
+    }
+
+    /// Tooth-root bending of case-carburized 18CrNiMo7-6 (ISO 6336-5, quality MQ): σFlim = 430 MPa
+    /// with the stress correction factor YST = 2 gives σFE = 860 MPa at the knee, 3e6 cycles; the
+    /// life factor YNT rises to 2.5 at 1e3 cycles and stays there below (ISO 6336-3, Fig. for
+    /// case-hardened steels). Slope k = lg(3e6/1e3)/lg 2.5 = 8.74.
+    pub fn bending_18crnimo7_6() -> Self {
+        let knee = 430e6 * 2.0;
+        Self::through(1e3, 2.5 * knee, 3e6, knee)
+    }
+
+    /// Flank contact of case-carburized 18CrNiMo7-6 (ISO 6336-5, MQ): σHlim = 1500 MPa at the knee,
+    /// 5e7 cycles; the life factor ZNT rises to 1.6 at 1e5 cycles (ISO 6336-2, case-hardened,
+    /// some pitting permitted). Slope k = lg(5e7/1e5)/lg 1.6 = 13.2.
+    pub fn contact_18crnimo7_6() -> Self {
+        Self::through(1e5, 1.6 * 1500e6, 5e7, 1500e6)
+    }
+
+    /// Cycles to failure at stress range `stress_pa` under `rule`; infinite when the range does no
+    /// damage. Above the static strength ISO 6336 allows no stress at all; the power law is
+    /// extended there, and [`SnCurve::exceeds_static`] says when a stress is in that range.
+    pub fn cycles_to_failure(&self, stress_pa: f64, rule: MinerRule) -> f64 {
+        if stress_pa <= 0.0 {
+            return f64::INFINITY;
+        }
+        if stress_pa >= self.knee_stress_pa {
+            return self.knee_cycles * (self.knee_stress_pa / stress_pa).powf(self.slope);
+        }
+        match rule {
+            MinerRule::Original => f64::INFINITY,
+            MinerRule::Elementary => {
+                self.knee_cycles * (self.knee_stress_pa / stress_pa).powf(self.slope)
+            }
+            MinerRule::Haibach => {
+                self.knee_cycles * (self.knee_stress_pa / stress_pa).powf(2.0 * self.slope - 1.0)
+            }
+        }
+    }
+
+    /// Whether `stress_pa` is above the static strength, where the tooth would break at once.
+    pub fn exceeds_static(&self, stress_pa: f64) -> bool {
+        stress_pa > self.static_stress_pa
+    }
+
+    /// Palmgren-Miner damage of `cycles`, each `(stress range [Pa], count)`.
+    pub fn damage(&self, cycles: impl IntoIterator<Item = (f64, f64)>, rule: MinerRule) -> f64 {
+        cycles
+            .into_iter()
+            .map(|(s, n)| n / self.cycles_to_failure(s, rule))
+            .sum()
+    }
+
+    /// The safety factor on stress S_F: dividing every stress range by S_F makes the damage of
+    /// `cycles` repeated `repetitions` times exactly 1 (for a required life, `repetitions` = the
+    /// required hours over the hours `cycles` stand for). Solved by bisection on lg S_F to 1e-12;
+    /// `None` when no stress does damage (every range below an endurance limit, or none at all).
+    pub fn safety_factor(
+        &self,
+        cycles: &[(f64, f64)],
+        rule: MinerRule,
+        repetitions: f64,
+    ) -> Option<f64> {
+        let damage_at = |factor: f64| {
+            repetitions * self.damage(cycles.iter().map(|&(s, n)| (s / factor, n)), rule)
+        };
+        // Damage falls as the factor grows; bracket the root in factors of ten.
+        let (mut low, mut high) = (1.0f64, 1.0f64);
+        for _ in 0..64 {
+            if damage_at(low) >= 1.0 {
+                break;
+            }
+            low /= 10.0;
+        }
+        for _ in 0..64 {
+            if damage_at(high) <= 1.0 {
+                break;
+            }
+            high *= 10.0;
+        }
+        if damage_at(low) < 1.0 || damage_at(high) > 1.0 {
+            return None;
+        }
+        let (mut a, mut b) = (low.ln(), high.ln());
+        while b - a > 1e-12 {
+            let mid = 0.5 * (a + b);
+            if damage_at(mid.exp()) > 1.0 {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        Some((0.5 * (a + b)).exp())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn the_preset_curves_have_the_iso_slopes_and_knees() {
+        let b = SnCurve::bending_18crnimo7_6();
+        assert_relative_eq!(b.slope, 8.738, max_relative = 1e-3);
+        assert_relative_eq!(
+            b.cycles_to_failure(860e6, MinerRule::Original),
+            3e6,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            b.cycles_to_failure(2150e6, MinerRule::Original),
+            1e3,
+            max_relative = 1e-9
+        );
+        let c = SnCurve::contact_18crnimo7_6();
+        assert_relative_eq!(c.slope, 13.22, max_relative = 1e-3);
+        assert_relative_eq!(
+            c.cycles_to_failure(2400e6, MinerRule::Original),
+            1e5,
+            max_relative = 1e-9
+        );
+    }
+
+    #[test]
+    fn the_miner_rules_differ_only_below_the_knee() {
+        let c = SnCurve::bending_18crnimo7_6();
+        let above = 1000e6;
+        let n = c.cycles_to_failure(above, MinerRule::Original);
+        for rule in [MinerRule::Elementary, MinerRule::Haibach] {
+            assert_eq!(c.cycles_to_failure(above, rule), n);
+        }
+        let below = 0.5 * c.knee_stress_pa;
+        assert!(c
+            .cycles_to_failure(below, MinerRule::Original)
+            .is_infinite());
+        assert!(c.exceeds_static(2200e6) && !c.exceeds_static(2100e6));
+        // Half the knee stress: 2^k and 2^(2k − 1) times the knee cycles.
+        assert_relative_eq!(
+            c.cycles_to_failure(below, MinerRule::Elementary),
+            3e6 * 2f64.powf(c.slope),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            c.cycles_to_failure(below, MinerRule::Haibach),
+            3e6 * 2f64.powf(2.0 * c.slope - 1.0),
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn the_safety_factor_matches_the_closed_form_of_one_level() {
+        // One level above the knee: D = r·n·(S/S_F)^k/(N_D·S_D^k) = 1 gives
+        // S_F = S·(r·n/(N_D·S_D^k))^(1/k).
+        let c = SnCurve::bending_18crnimo7_6();
+        let (s, n, r) = (1200e6, 1000.0, 500.0);
+        let exact =
+            s * (r * n / (c.knee_cycles * c.knee_stress_pa.powf(c.slope))).powf(1.0 / c.slope);
+        let solved = c
+            .safety_factor(&[(s, n)], MinerRule::Elementary, r)
+            .unwrap();
+        assert_relative_eq!(solved, exact, max_relative = 1e-10);
+        // At S_F the damage is 1.
+        let d = r * c.damage([(s / solved, n)], MinerRule::Elementary);
+        assert_relative_eq!(d, 1.0, max_relative = 1e-9);
+        // Nothing above an endurance limit can fail under Miner's original rule.
+        assert!(c.safety_factor(&[], MinerRule::Original, r).is_none());
+    }
+}
