@@ -21,11 +21,13 @@ pub struct TurningPoint {
 pub struct TurningPoints {
     hysteresis: f64,
     next_index: u64,
-    /// The last confirmed turning point.
-    last: Option<TurningPoint>,
-    /// The extreme since then that may become the next turning point, and its direction (+1 a
-    /// peak candidate, −1 a valley candidate, 0 not known yet).
-    candidate: Option<(TurningPoint, i8)>,
+    /// Value of the last confirmed turning point; `None` before the first sample.
+    last: Option<f64>,
+    /// The extreme since then that may become the next turning point.
+    extreme: TurningPoint,
+    /// +1 while the extreme is a peak candidate, −1 a valley candidate, 0 before the signal has
+    /// left the last turning point by more than the gate.
+    direction: f64,
 }
 
 impl TurningPoints {
@@ -36,11 +38,16 @@ impl TurningPoints {
             hysteresis: hysteresis.max(0.0),
             next_index: 0,
             last: None,
-            candidate: None,
+            extreme: TurningPoint {
+                value: 0.0,
+                index: 0,
+            },
+            direction: 0.0,
         }
     }
 
     /// Take in `samples`; every turning point confirmed by them goes to `out`.
+    #[inline]
     pub fn push(&mut self, samples: &[f64], out: &mut impl FnMut(TurningPoint)) {
         for &value in samples {
             let here = TurningPoint {
@@ -49,36 +56,34 @@ impl TurningPoints {
             };
             self.next_index += 1;
             let Some(last) = self.last else {
-                self.last = Some(here);
+                self.last = Some(value);
                 out(here);
                 continue;
             };
-            match self.candidate {
-                None => {
-                    if (value - last.value).abs() > self.hysteresis {
-                        let direction = if value > last.value { 1 } else { -1 };
-                        self.candidate = Some((here, direction));
-                    }
+            if self.direction == 0.0 {
+                if (value - last).abs() > self.hysteresis {
+                    self.direction = if value > last { 1.0 } else { -1.0 };
+                    self.extreme = here;
                 }
-                Some((extreme, direction)) => {
-                    let further = f64::from(direction) * (value - extreme.value) > 0.0;
-                    if further {
-                        self.candidate = Some((here, direction));
-                    } else if f64::from(direction) * (extreme.value - value) > self.hysteresis {
-                        // The signal has turned back by more than the gate: the extreme is a
-                        // turning point, and this sample starts the move the other way.
-                        self.last = Some(extreme);
-                        out(extreme);
-                        self.candidate = Some((here, -direction));
-                    }
-                }
+                continue;
+            }
+            let beyond = self.direction * (value - self.extreme.value);
+            if beyond > 0.0 {
+                self.extreme = here;
+            } else if -beyond > self.hysteresis {
+                // The signal has turned back by more than the gate: the extreme is a turning
+                // point, and this sample starts the move the other way.
+                out(self.extreme);
+                self.last = Some(self.extreme.value);
+                self.extreme = here;
+                self.direction = -self.direction;
             }
         }
     }
 
     /// The last turning point: the pending extreme, if any.
     pub fn finish(self) -> Option<TurningPoint> {
-        self.candidate.map(|(extreme, _)| extreme)
+        (self.direction != 0.0).then_some(self.extreme)
     }
 }
 
@@ -152,7 +157,9 @@ pub struct RainflowCount {
 }
 
 /// A streaming rainflow counter: [`RainflowCounter::push`] blocks of any size, then
-/// [`RainflowCounter::finish`]. Any split of a signal into blocks gives the same cycles.
+/// [`RainflowCounter::finish`]; each cycle goes to a recorder as it closes, so the counter holds
+/// only the unclosed reversals, whatever the length of the signal. Any split of a signal into
+/// blocks gives the same cycles.
 #[derive(Debug, Clone)]
 pub struct RainflowCounter {
     method: RainflowMethod,
@@ -162,7 +169,6 @@ pub struct RainflowCounter {
     /// Reversals the three-point method retired from the front of the stack (in order): with the
     /// stack, the residue.
     retired: Vec<TurningPoint>,
-    closed: Vec<RainflowCycle>,
 }
 
 impl RainflowCounter {
@@ -173,61 +179,48 @@ impl RainflowCounter {
             turning_points: TurningPoints::new(hysteresis),
             stack: Vec::new(),
             retired: Vec::new(),
-            closed: Vec::new(),
         }
     }
 
-    /// Take in one block of samples.
-    pub fn push(&mut self, samples: &[f64]) {
-        let mut points = Vec::new();
-        self.turning_points.push(samples, &mut |p| points.push(p));
-        for p in points {
-            self.reversal(p);
-        }
+    /// Take in one block of samples; every cycle it closes goes to `record`.
+    pub fn push(&mut self, samples: &[f64], record: &mut impl FnMut(RainflowCycle)) {
+        let Self {
+            method,
+            turning_points,
+            stack,
+            retired,
+        } = self;
+        turning_points.push(samples, &mut |p| {
+            reversal(*method, stack, retired, p, record)
+        });
     }
 
-    fn reversal(&mut self, p: TurningPoint) {
-        self.stack.push(p);
-        match self.method {
-            RainflowMethod::FourPoint => close_four_point(&mut self.stack, &mut self.closed),
-            RainflowMethod::ThreePoint => loop {
-                let n = self.stack.len();
-                if n < 3 {
-                    break;
-                }
-                let x = (self.stack[n - 1].value - self.stack[n - 2].value).abs();
-                let y = (self.stack[n - 2].value - self.stack[n - 3].value).abs();
-                if x < y {
-                    break;
-                }
-                if n == 3 {
-                    // Y holds the starting point: ASTM's half cycle, left to the residue.
-                    self.retired.push(self.stack.remove(0));
-                } else {
-                    let (a, b) = (self.stack[n - 3], self.stack[n - 2]);
-                    self.closed.push(RainflowCycle::between(a, b, 1.0, false));
-                    self.stack.drain(n - 3..n - 1);
-                }
-            },
-        }
-    }
-
-    /// The cycles, the residue counted by `policy`.
-    pub fn finish(mut self, policy: ResiduePolicy) -> RainflowCount {
+    /// Count the residue by `policy` into `record`; returns the residue, the unclosed reversals
+    /// in signal order.
+    pub fn finish(
+        mut self,
+        policy: ResiduePolicy,
+        record: &mut impl FnMut(RainflowCycle),
+    ) -> Vec<TurningPoint> {
         let finder = std::mem::replace(&mut self.turning_points, TurningPoints::new(0.0));
         if let Some(last) = finder.finish() {
-            self.reversal(last);
+            reversal(
+                self.method,
+                &mut self.stack,
+                &mut self.retired,
+                last,
+                record,
+            );
         }
-        let mut residue = std::mem::take(&mut self.retired);
+        let mut residue = self.retired;
         residue.extend_from_slice(&self.stack);
-        let mut cycles = self.closed;
         let halves = residue
             .windows(2)
             .map(|w| RainflowCycle::between(w[0], w[1], 0.5, true));
         match policy {
             ResiduePolicy::Discard => {}
-            ResiduePolicy::Half => cycles.extend(halves),
-            ResiduePolicy::Full => cycles.extend(halves.map(|c| RainflowCycle { count: 1.0, ..c })),
+            ResiduePolicy::Half => halves.for_each(&mut *record),
+            ResiduePolicy::Full => halves.for_each(|c| record(RainflowCycle { count: 1.0, ..c })),
             ResiduePolicy::Repeated => {
                 // Where the residue meets its repetition the junction need not be a reversal:
                 // find the turning points of the doubled sequence afresh.
@@ -238,34 +231,90 @@ impl RainflowCounter {
                 finder.push(&values, &mut |p| reversals.push(doubled[p.index as usize]));
                 reversals.extend(finder.finish().map(|p| doubled[p.index as usize]));
                 let mut stack = Vec::new();
-                let mut repeated = Vec::new();
                 for p in reversals {
                     stack.push(p);
-                    close_four_point(&mut stack, &mut repeated);
+                    close_four_point(&mut stack, &mut |c| {
+                        record(RainflowCycle {
+                            from_residue: true,
+                            ..c
+                        })
+                    });
                 }
-                cycles.extend(repeated.into_iter().map(|c| RainflowCycle {
-                    from_residue: true,
-                    ..c
-                }));
             }
         }
-        RainflowCount {
-            cycles,
-            residue,
-            policy,
-        }
+        residue
+    }
+}
+
+/// Count `samples` in one go, keeping every cycle: for short signals and tests. Long signals
+/// stream through [`RainflowCounter`] into a recorder instead.
+pub fn count_cycles(
+    samples: &[f64],
+    method: RainflowMethod,
+    hysteresis: f64,
+    policy: ResiduePolicy,
+) -> RainflowCount {
+    let mut cycles = Vec::new();
+    let mut counter = RainflowCounter::new(method, hysteresis);
+    counter.push(samples, &mut |c| cycles.push(c));
+    let residue = counter.finish(policy, &mut |c| cycles.push(c));
+    RainflowCount {
+        cycles,
+        residue,
+        policy,
+    }
+}
+
+/// One more reversal `p` for the detector.
+#[inline]
+fn reversal(
+    method: RainflowMethod,
+    stack: &mut Vec<TurningPoint>,
+    retired: &mut Vec<TurningPoint>,
+    p: TurningPoint,
+    record: &mut impl FnMut(RainflowCycle),
+) {
+    stack.push(p);
+    match method {
+        RainflowMethod::FourPoint => close_four_point(stack, record),
+        RainflowMethod::ThreePoint => loop {
+            let n = stack.len();
+            if n < 3 {
+                break;
+            }
+            let x = (stack[n - 1].value - stack[n - 2].value).abs();
+            let y = (stack[n - 2].value - stack[n - 3].value).abs();
+            if x < y {
+                break;
+            }
+            if n == 3 {
+                // Y holds the starting point: ASTM's half cycle, left to the residue.
+                retired.push(stack.remove(0));
+            } else {
+                record(RainflowCycle::between(
+                    stack[n - 3],
+                    stack[n - 2],
+                    1.0,
+                    false,
+                ));
+                stack[n - 3] = stack[n - 1];
+                stack.truncate(n - 2);
+            }
+        },
     }
 }
 
 /// Close every cycle the four-point rule allows at the top of `stack`.
-fn close_four_point(stack: &mut Vec<TurningPoint>, closed: &mut Vec<RainflowCycle>) {
+#[inline]
+fn close_four_point(stack: &mut Vec<TurningPoint>, record: &mut impl FnMut(RainflowCycle)) {
     while stack.len() >= 4 {
         let n = stack.len();
         let [a, b, c, d] = [stack[n - 4], stack[n - 3], stack[n - 2], stack[n - 1]];
         let inner = (b.value - c.value).abs();
         if inner <= (a.value - b.value).abs() && inner <= (c.value - d.value).abs() {
-            closed.push(RainflowCycle::between(b, c, 1.0, false));
-            stack.drain(n - 3..n - 1);
+            record(RainflowCycle::between(b, c, 1.0, false));
+            stack[n - 3] = d;
+            stack.truncate(n - 2);
         } else {
             break;
         }
@@ -348,9 +397,7 @@ mod tests {
     use super::*;
 
     fn count(signal: &[f64], method: RainflowMethod, policy: ResiduePolicy) -> RainflowCount {
-        let mut counter = RainflowCounter::new(method, 0.0);
-        counter.push(signal);
-        counter.finish(policy)
+        count_cycles(signal, method, 0.0, policy)
     }
 
     /// (range, count) totals, ranges rounded to 1e-9 so that equal ranges merge.
@@ -455,10 +502,14 @@ mod tests {
                 let whole = count(&signal, method, ResiduePolicy::Half);
                 for block in [1, 7, 100, 2999] {
                     let mut counter = RainflowCounter::new(method, 0.0);
-                    signal.chunks(block).for_each(|b| counter.push(b));
+                    let mut cycles = Vec::new();
+                    signal
+                        .chunks(block)
+                        .for_each(|b| counter.push(b, &mut |c| cycles.push(c)));
+                    let residue = counter.finish(ResiduePolicy::Half, &mut |c| cycles.push(c));
                     assert_eq!(
-                        counter.finish(ResiduePolicy::Half),
-                        whole,
+                        (cycles, residue),
+                        (whole.cycles.clone(), whole.residue.clone()),
                         "seed {seed}, block {block}"
                     );
                 }
