@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
 use ptolife_pipeline::{run, Plan, RunOptions};
 use ptolife_reports::summary_text;
+use ptolife_stages::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -41,6 +42,44 @@ enum Command {
         #[command(subcommand)]
         action: Option<PresetsAction>,
     },
+    /// Rainflow-count one column of a CSV (with a header) or Parquet file; the cycles go to stdout
+    /// as CSV `range,mean,count,start,end` (start and end are row indices from 0).
+    Rainflow {
+        /// The data file; `.parquet` is read as Parquet, anything else as CSV.
+        file: PathBuf,
+        /// The column to count.
+        #[arg(long)]
+        column: String,
+        /// Cycle detection: ASTM E1049 three-point, or four-point.
+        #[arg(long, value_enum, default_value_t = Method::Astm)]
+        method: Method,
+        /// What to do with the residue.
+        #[arg(long, value_enum, default_value_t = Residue::Half)]
+        residue: Residue,
+        /// Reversals smaller than this are ignored (in the column's unit).
+        #[arg(long, default_value_t = 0.0)]
+        hysteresis: f64,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Method {
+    /// ASTM E1049-85 §5.4.4, three points.
+    Astm,
+    /// Four points.
+    FourPoint,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Residue {
+    /// Dropped.
+    Discard,
+    /// Half cycles (ASTM).
+    Half,
+    /// Full cycles.
+    Full,
+    /// The residue repeated once and counted again.
+    Repeated,
 }
 
 #[derive(Subcommand)]
@@ -120,6 +159,43 @@ fn execute(command: Command) -> Result<(), Failure> {
                 "{}",
                 serde_json::to_string_pretty(&schema).expect("the schema serialises")
             );
+            Ok(())
+        }
+        Command::Rainflow {
+            file,
+            column,
+            method,
+            residue,
+            hysteresis,
+        } => {
+            if !(hysteresis.is_finite() && hysteresis >= 0.0) {
+                return Err(Failure::Input(format!(
+                    "--hysteresis: expected a finite number of zero or more, got {hysteresis}"
+                )));
+            }
+            let values = ptolife_reports::read_column(&file, &column)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let method = match method {
+                Method::Astm => RainflowMethod::ThreePoint,
+                Method::FourPoint => RainflowMethod::FourPoint,
+            };
+            let policy = match residue {
+                Residue::Discard => ResiduePolicy::Discard,
+                Residue::Half => ResiduePolicy::Half,
+                Residue::Full => ResiduePolicy::Full,
+                Residue::Repeated => ResiduePolicy::Repeated,
+            };
+            let mut out = String::from("range,mean,count,start,end\n");
+            let mut record = |c: RainflowCycle| {
+                out.push_str(&format!(
+                    "{},{},{},{},{}\n",
+                    c.range, c.mean, c.count, c.from.index, c.to.index
+                ));
+            };
+            let mut counter = RainflowCounter::new(method, hysteresis);
+            counter.push(&values, &mut record);
+            counter.finish(policy, &mut record);
+            print!("{out}");
             Ok(())
         }
         Command::Presets { action: None } => {

@@ -392,3 +392,65 @@ fn the_example_pipelines_validate() {
         );
     }
 }
+
+#[test]
+fn the_rainflow_command_counts_the_astm_example_and_refuses_bad_columns() {
+    let dir = scratch("rainflow");
+    let csv = dir.join("series.csv");
+    std::fs::write(
+        &csv,
+        "t,load\n0,-2\n1,1\n2,-3\n3,5\n4,-1\n5,3\n6,-4\n7,4\n8,-2\n",
+    )
+    .unwrap();
+    for method in ["astm", "four-point"] {
+        let result = ptolife(&[
+            "rainflow",
+            csv.to_str().unwrap(),
+            "--column",
+            "load",
+            "--method",
+            method,
+        ]);
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        let text = String::from_utf8(result.stdout).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("range,mean,count,start,end"));
+        // ASTM E1049 §5.4.4: ranges 3, 4, 6, 8, 9 with counts 0.5, 1.5, 0.5, 1.0, 0.5.
+        let mut totals = std::collections::BTreeMap::new();
+        for line in lines {
+            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            *totals.entry(f[0] as i64).or_insert(0.0) += f[2];
+            assert!(f[3] < f[4], "{line}");
+        }
+        let expected: std::collections::BTreeMap<i64, f64> =
+            [(3, 0.5), (4, 1.5), (6, 0.5), (8, 1.0), (9, 0.5)]
+                .into_iter()
+                .collect();
+        assert_eq!(totals, expected, "{method}");
+    }
+    std::fs::write(dir.join("bad.csv"), "load\n1\nNaN\n2\n").unwrap();
+    for (file, column, expected) in [
+        (
+            "series.csv",
+            "force",
+            "no column `force`; the columns are t, load",
+        ),
+        ("bad.csv", "load", "row 2"),
+        ("none.csv", "load", "none.csv"),
+    ] {
+        let result = ptolife(&[
+            "rainflow",
+            dir.join(file).to_str().unwrap(),
+            "--column",
+            column,
+        ]);
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{file}: {stderr}");
+        assert!(stderr.contains(expected), "{file}: {stderr}");
+        assert!(result.stdout.is_empty());
+    }
+}

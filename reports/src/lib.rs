@@ -5,13 +5,14 @@
 //!
 //! Main types: [`SummaryRow`] with [`summary_frame`] and [`summary_text`], [`signals_frame`],
 //! [`mesh_stiffness_frame`], [`StageTimings`] with [`timings_frame`], [`write_parquet`],
-//! [`write_csv`], [`ComparisonTable`].
+//! [`write_csv`], [`read_column`] (one column of a CSV or Parquet file), [`ComparisonTable`].
 
 mod comparison;
 mod tables;
 
 pub use comparison::ComparisonTable;
 pub use tables::{
-    mesh_stiffness_frame, signals_frame, summary_frame, summary_text, timings_frame, write_csv,
-    write_parquet, MeshColumns, StageTimings, SummaryRow, TableError, VibrationColumns,
+    mesh_stiffness_frame, read_column, signals_frame, summary_frame, summary_text, timings_frame,
+    write_csv, write_parquet, ColumnError, MeshColumns, StageTimings, SummaryRow, TableError,
+    VibrationColumns,
 };

@@ -265,6 +265,93 @@ pub fn write_csv(frame: &mut DataFrame, path: &Path) -> Result<(), TableError> {
         .map_err(polars_error(&path.display().to_string()))
 }
 
+/// Why a column could not be read from a data file.
+#[derive(Debug, thiserror::Error)]
+pub enum ColumnError {
+    /// The file could not be read as a table.
+    #[error("{path}: {message}")]
+    Unreadable {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// No such column.
+    #[error("{path}: no column `{column}`; the columns are {available}")]
+    Missing {
+        /// The file.
+        path: String,
+        /// The column asked for.
+        column: String,
+        /// The columns there are.
+        available: String,
+    },
+    /// A value is missing, not a number, or not finite.
+    #[error("{path}: column `{column}`, row {row}: {what}")]
+    BadValue {
+        /// The file.
+        path: String,
+        /// The column.
+        column: String,
+        /// The data row, counted from 1.
+        row: usize,
+        /// What is wrong.
+        what: String,
+    },
+}
+
+/// The numbers of column `column` of a CSV (with a header) or Parquet file, by extension.
+pub fn read_column(path: &Path, column: &str) -> Result<Vec<f64>, ColumnError> {
+    let name = path.display().to_string();
+    let unreadable = |e: PolarsError| ColumnError::Unreadable {
+        path: name.clone(),
+        message: e.to_string(),
+    };
+    let is_parquet = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
+    let frame = if is_parquet {
+        let file = File::open(path).map_err(|e| ColumnError::Unreadable {
+            path: name.clone(),
+            message: e.to_string(),
+        })?;
+        ParquetReader::new(file).finish().map_err(unreadable)?
+    } else {
+        CsvReadOptions::default()
+            .with_has_header(true)
+            .try_into_reader_with_file_path(Some(path.into()))
+            .and_then(|r| r.finish())
+            .map_err(unreadable)?
+    };
+    let values = frame.column(column).map_err(|_| ColumnError::Missing {
+        path: name.clone(),
+        column: column.into(),
+        available: frame
+            .get_column_names()
+            .iter()
+            .map(|c| c.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+    })?;
+    let values = values.cast(&DataType::Float64).map_err(unreadable)?;
+    let values = values.f64().map_err(unreadable)?;
+    (0..values.len())
+        .map(|i| (i, values.get(i)))
+        .map(|(i, v)| match v {
+            Some(x) if x.is_finite() => Ok(x),
+            other => Err(ColumnError::BadValue {
+                path: name.clone(),
+                column: column.into(),
+                row: i + 1,
+                what: match other {
+                    None => "missing or not a number".into(),
+                    Some(x) => format!("{x} is not a finite number"),
+                },
+            }),
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

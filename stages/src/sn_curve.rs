@@ -195,6 +195,38 @@ mod tests {
     }
 
     #[test]
+    fn a_counted_constant_amplitude_signal_gives_n_over_n_of_s_for_every_rule() {
+        use crate::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
+        let c = SnCurve::bending_18crnimo7_6();
+        let n = 1000;
+        for stress in [1200e6, 0.7 * c.knee_stress_pa] {
+            // Pulsating 0 → S → 0, n times: n − 1 closed cycles and two residue halves.
+            let signal: Vec<f64> = (0..=2 * n)
+                .map(|i| if i % 2 == 1 { stress } else { 0.0 })
+                .collect();
+            let counted =
+                count_cycles(&signal, RainflowMethod::FourPoint, 0.0, ResiduePolicy::Half);
+            assert_eq!(
+                counted.cycles.iter().map(|x| x.count).sum::<f64>(),
+                n as f64
+            );
+            for rule in [
+                MinerRule::Original,
+                MinerRule::Elementary,
+                MinerRule::Haibach,
+            ] {
+                let d = c.damage(counted.cycles.iter().map(|x| (x.range, x.count)), rule);
+                let exact = n as f64 / c.cycles_to_failure(stress, rule);
+                // 1e-12: the sum of 1001 terms against one division.
+                assert!(
+                    (d - exact).abs() <= 1e-12 * exact.max(f64::MIN_POSITIVE),
+                    "{rule:?} {stress}: {d} vs {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn the_safety_factor_matches_the_closed_form_of_one_level() {
         // One level above the knee: D = r·n·(S/S_F)^k/(N_D·S_D^k) = 1 gives
         // S_F = S·(r·n/(N_D·S_D^k))^(1/k).
