@@ -15,8 +15,10 @@ fn ptolife(args: &[&str]) -> Output {
         .expect("the binary starts")
 }
 
+/// A fresh folder for one test. It lives under cargo's target tmp dir with a fixed name, so each
+/// run replaces the last one's (the default sweep alone writes 384 MB of signals).
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ptolife-cli-{}-{name}", std::process::id()));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
     if dir.exists() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -197,6 +199,7 @@ fn the_resolved_plan_reruns_to_identical_tables() {
             "{file}"
         );
     }
+    std::fs::remove_dir_all(&again).unwrap();
 }
 
 #[test]
@@ -213,6 +216,7 @@ fn one_and_two_threads_give_identical_summary_bytes() {
         std::fs::read(out.join("summary.csv")).unwrap(),
         std::fs::read(single.join("summary.csv")).unwrap()
     );
+    std::fs::remove_dir_all(&single).unwrap();
 }
 
 /// Write `text` as a pipeline in a fresh folder; its output would go to `<folder>/out`.
