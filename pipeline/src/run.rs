@@ -363,7 +363,13 @@ impl Staging {
 
     /// Swap the staging folder in for the output folder.
     fn commit(mut self) -> Result<(), RunError> {
-        let old = self.path.with_extension("old");
+        let old = self.path.with_file_name(format!(
+            "{}.replaced",
+            self.path
+                .file_name()
+                .expect("named above")
+                .to_string_lossy()
+        ));
         if self.output.exists() {
             std::fs::rename(&self.output, &old).map_err(io_error(&self.output))?;
         }
