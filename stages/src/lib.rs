@@ -10,7 +10,7 @@
 //! [`mesh_force::MeshForceStage`] (the `mesh_force` stage: the engaged pair's force and vibration),
 //! [`rainflow::RainflowCounter`] (streaming ASTM E1049 counting with residue policies) and
 //! [`rainflow::RainflowMatrix`], [`sn_curve::SnCurve`] with [`sn_curve::MinerRule`] (damage and the
-//! safety factor on stress),
+//! safety factor on stress) and [`sn_curve::DamageScatter`] (failure probability),
 //! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`]
 //! and [`statistics::welch_psd`].
 

@@ -2,6 +2,9 @@
 //! knee (N_D, S_D), what a [`MinerRule`] makes of the stresses below it, the damage of counted
 //! cycles, and the safety factor on stress that makes a required life come out at damage 1.
 //! Stresses are the ranges of pulsating (0 → σ) cycles, as ISO 6336 rates gear teeth.
+//! [`DamageScatter`] turns a computed damage into a probability of failure.
+
+use statrs::distribution::{ContinuousCDF, Normal};
 
 /// How stresses below the knee stress count (Haibach's modifications of Miner's rule).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -140,10 +143,78 @@ impl SnCurve {
     }
 }
 
+/// Scatter of the damage at failure, log-normal: a computed damage D fails with probability
+/// P = Φ(ln D / s + Φ⁻¹(p_curve)), where s is the standard deviation of ln(life) and p_curve the
+/// failure probability the S-N curve stands for (ISO 6336-5 material values: 1 %), so that D = 1
+/// fails with probability p_curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DamageScatter {
+    /// Standard deviation s of ln(life) (and of ln(damage at failure)).
+    log_std: f64,
+    /// Φ⁻¹(p_curve).
+    curve_quantile: f64,
+}
+
+impl DamageScatter {
+    /// From the life scatter T_N = N(10 %)/N(90 %) (greater than 1) and the curve's failure
+    /// probability (between 0 and 1): s = ln T_N / (2·Φ⁻¹(0.9)).
+    pub fn new(life_scatter_ratio: f64, curve_probability: f64) -> Result<Self, String> {
+        if !(life_scatter_ratio.is_finite() && life_scatter_ratio > 1.0) {
+            return Err(format!(
+                "life scatter N10/N90: expected a number greater than 1, got {life_scatter_ratio}"
+            ));
+        }
+        if !(curve_probability > 0.0 && curve_probability < 1.0) {
+            return Err(format!(
+                "failure probability of the S-N curve: expected between 0 and 1, got {curve_probability}"
+            ));
+        }
+        let z = Normal::standard();
+        Ok(Self {
+            log_std: life_scatter_ratio.ln() / (2.0 * z.inverse_cdf(0.9)),
+            curve_quantile: z.inverse_cdf(curve_probability),
+        })
+    }
+
+    /// Probability that a tooth with computed damage `damage` has failed.
+    pub fn failure_probability(&self, damage: f64) -> f64 {
+        if damage <= 0.0 {
+            return 0.0;
+        }
+        Normal::standard().cdf(damage.ln() / self.log_std + self.curve_quantile)
+    }
+
+    /// The computed damage at which the failure probability is `probability`.
+    pub fn damage_at(&self, probability: f64) -> f64 {
+        (self.log_std * (Normal::standard().inverse_cdf(probability) - self.curve_quantile)).exp()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn the_scatter_puts_the_curve_at_its_probability_and_spans_the_life_ratio() {
+        let scatter = DamageScatter::new(3.0, 0.01).unwrap();
+        // D = 1 on a 1 % curve fails with probability 1 %.
+        assert_relative_eq!(scatter.failure_probability(1.0), 0.01, max_relative = 1e-9);
+        // The damages at 90 % and 10 % failure probability are T_N = 3 apart.
+        assert_relative_eq!(
+            scatter.damage_at(0.9) / scatter.damage_at(0.1),
+            3.0,
+            max_relative = 1e-9
+        );
+        assert_relative_eq!(
+            scatter.failure_probability(scatter.damage_at(0.5)),
+            0.5,
+            max_relative = 1e-9
+        );
+        assert_eq!(scatter.failure_probability(0.0), 0.0);
+        assert!(DamageScatter::new(1.0, 0.01).is_err());
+        assert!(DamageScatter::new(3.0, 1.0).is_err());
+    }
 
     #[test]
     fn the_preset_curves_have_the_iso_slopes_and_knees() {
