@@ -1,5 +1,5 @@
-//! S-N curves of gear teeth and Palmgren-Miner damage: a power law N = N_D·(S_D/S)^k above the
-//! knee (N_D, S_D), what a [`MinerRule`] makes of the stresses below it, the damage of counted
+//! S-N curves of gear teeth and Palmgren-Miner damage: a piecewise power law N = N_i·(S_i/S)^k_i
+//! down to the knee (N_D, S_D), what a [`MinerRule`] makes of the stresses below it, the damage of counted
 //! cycles, and the safety factor on stress that makes a required life come out at damage 1.
 //! Stresses are the ranges of pulsating (0 → σ) cycles, as ISO 6336 rates gear teeth.
 //! [`DamageScatter`] turns a computed damage into a probability of failure.
@@ -17,37 +17,66 @@ pub enum MinerRule {
     Haibach,
 }
 
-/// A single-slope S-N curve with a knee, capped at its static strength.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A bad S-N curve: which point, and what is wrong.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("S-N curve point {point}: {reason}")]
+pub struct SnCurveError {
+    /// Index of the offending point.
+    pub point: usize,
+    /// What is wrong and what was expected.
+    pub reason: String,
+}
+
+/// A piecewise power-law S-N curve through points (N_i, S_i), cycles rising and stress falling:
+/// the first is the static point (the curve's upper end), the last the knee (N_D, S_D), below which
+/// the [`MinerRule`] decides, with the slope of the last segment.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SnCurve {
-    /// Cycles at the knee N_D.
-    pub knee_cycles: f64,
-    /// Stress range at the knee S_D \[Pa\].
-    pub knee_stress_pa: f64,
-    /// Slope k above the knee (N ∝ S^−k).
-    pub slope: f64,
-    /// Stress range the tooth bears for at most `static_cycles` (the curve's upper plateau) \[Pa\].
-    pub static_stress_pa: f64,
-    /// Cycles at which the power law meets the static plateau.
-    pub static_cycles: f64,
+    /// (cycles, stress range \[Pa\]) of every point.
+    points: Vec<(f64, f64)>,
+    /// Slope k of each segment, N ∝ S^−k.
+    slopes: Vec<f64>,
 }
 
 impl SnCurve {
-    /// The curve through the static point (N_st, S_st) and the knee (N_D, S_D): the slope is
-    /// k = lg(N_D/N_st)/lg(S_st/S_D).
-    pub fn through(
-        static_cycles: f64,
-        static_stress_pa: f64,
-        knee_cycles: f64,
-        knee_stress_pa: f64,
-    ) -> Self {
-        Self {
-            knee_cycles,
-            knee_stress_pa,
-            slope: (knee_cycles / static_cycles).ln() / (static_stress_pa / knee_stress_pa).ln(),
-            static_stress_pa,
-            static_cycles,
+    /// The curve through `points`, (cycles, stress range \[Pa\]): at least two, cycles strictly
+    /// rising, stresses strictly falling, all finite and positive.
+    pub fn new(points: Vec<(f64, f64)>) -> Result<Self, SnCurveError> {
+        let bad = |point, reason: String| Err(SnCurveError { point, reason });
+        if points.len() < 2 {
+            return bad(
+                points.len(),
+                "expected at least two points (static point and knee)".into(),
+            );
         }
+        for (i, &(n, s)) in points.iter().enumerate() {
+            if !(n.is_finite() && n > 0.0 && s.is_finite() && s > 0.0) {
+                return bad(
+                    i,
+                    format!("expected finite positive cycles and stress, got ({n}, {s})"),
+                );
+            }
+            if i > 0 {
+                let (n0, s0) = points[i - 1];
+                if n <= n0 {
+                    return bad(
+                        i,
+                        format!("cycles must rise from point to point: {n} after {n0}"),
+                    );
+                }
+                if s >= s0 {
+                    return bad(
+                        i,
+                        format!("stress must fall from point to point: {s} after {s0}"),
+                    );
+                }
+            }
+        }
+        let slopes = points
+            .windows(2)
+            .map(|w| (w[1].0 / w[0].0).ln() / (w[0].1 / w[1].1).ln())
+            .collect();
+        Ok(Self { points, slopes })
     }
 
     /// Tooth-root bending of case-carburized 18CrNiMo7-6 (ISO 6336-5, quality MQ): σFlim = 430 MPa
@@ -56,40 +85,55 @@ impl SnCurve {
     /// case-hardened steels). Slope k = lg(3e6/1e3)/lg 2.5 = 8.74.
     pub fn bending_18crnimo7_6() -> Self {
         let knee = 430e6 * 2.0;
-        Self::through(1e3, 2.5 * knee, 3e6, knee)
+        Self::new(vec![(1e3, 2.5 * knee), (3e6, knee)]).expect("a valid curve")
     }
 
     /// Flank contact of case-carburized 18CrNiMo7-6 (ISO 6336-5, MQ): σHlim = 1500 MPa at the knee,
     /// 5e7 cycles; the life factor ZNT rises to 1.6 at 1e5 cycles (ISO 6336-2, case-hardened,
     /// some pitting permitted). Slope k = lg(5e7/1e5)/lg 1.6 = 13.2.
     pub fn contact_18crnimo7_6() -> Self {
-        Self::through(1e5, 1.6 * 1500e6, 5e7, 1500e6)
+        Self::new(vec![(1e5, 1.6 * 1500e6), (5e7, 1500e6)]).expect("a valid curve")
+    }
+
+    /// The knee (N_D, S_D): the last point.
+    pub fn knee(&self) -> (f64, f64) {
+        *self.points.last().expect("at least two points")
+    }
+
+    /// Slope k of the last segment, which continues below the knee.
+    pub fn knee_slope(&self) -> f64 {
+        *self.slopes.last().expect("at least one segment")
     }
 
     /// Cycles to failure at stress range `stress_pa` under `rule`; infinite when the range does no
-    /// damage. Above the static strength ISO 6336 allows no stress at all; the power law is
+    /// damage. Above the static strength ISO 6336 allows no stress at all; the first segment is
     /// extended there, and [`SnCurve::exceeds_static`] says when a stress is in that range.
     pub fn cycles_to_failure(&self, stress_pa: f64, rule: MinerRule) -> f64 {
         if stress_pa <= 0.0 {
             return f64::INFINITY;
         }
-        if stress_pa >= self.knee_stress_pa {
-            return self.knee_cycles * (self.knee_stress_pa / stress_pa).powf(self.slope);
+        let (knee_cycles, knee_stress) = self.knee();
+        if stress_pa >= knee_stress {
+            // The segment whose lower stress is at or below the stress (the first if above all).
+            let i = self
+                .points
+                .windows(2)
+                .position(|w| stress_pa >= w[1].1)
+                .expect("at or above the knee");
+            let (n, s) = self.points[i];
+            return n * (s / stress_pa).powf(self.slopes[i]);
         }
+        let k = self.knee_slope();
         match rule {
             MinerRule::Original => f64::INFINITY,
-            MinerRule::Elementary => {
-                self.knee_cycles * (self.knee_stress_pa / stress_pa).powf(self.slope)
-            }
-            MinerRule::Haibach => {
-                self.knee_cycles * (self.knee_stress_pa / stress_pa).powf(2.0 * self.slope - 1.0)
-            }
+            MinerRule::Elementary => knee_cycles * (knee_stress / stress_pa).powf(k),
+            MinerRule::Haibach => knee_cycles * (knee_stress / stress_pa).powf(2.0 * k - 1.0),
         }
     }
 
     /// Whether `stress_pa` is above the static strength, where the tooth would break at once.
     pub fn exceeds_static(&self, stress_pa: f64) -> bool {
-        stress_pa > self.static_stress_pa
+        stress_pa > self.points[0].1
     }
 
     /// Palmgren-Miner damage of `cycles`, each `(stress range [Pa], count)`.
@@ -219,7 +263,7 @@ mod tests {
     #[test]
     fn the_preset_curves_have_the_iso_slopes_and_knees() {
         let b = SnCurve::bending_18crnimo7_6();
-        assert_relative_eq!(b.slope, 8.738, max_relative = 1e-3);
+        assert_relative_eq!(b.knee_slope(), 8.738, max_relative = 1e-3);
         assert_relative_eq!(
             b.cycles_to_failure(860e6, MinerRule::Original),
             3e6,
@@ -231,12 +275,44 @@ mod tests {
             max_relative = 1e-9
         );
         let c = SnCurve::contact_18crnimo7_6();
-        assert_relative_eq!(c.slope, 13.22, max_relative = 1e-3);
+        assert_relative_eq!(c.knee_slope(), 13.22, max_relative = 1e-3);
         assert_relative_eq!(
             c.cycles_to_failure(2400e6, MinerRule::Original),
             1e5,
             max_relative = 1e-9
         );
+    }
+
+    #[test]
+    fn a_curve_with_two_knees_is_continuous_and_keeps_each_slope() {
+        let c = SnCurve::new(vec![(1e3, 2000e6), (1e6, 1000e6), (1e8, 800e6)]).unwrap();
+        // At the middle point both segments give its cycles.
+        assert_relative_eq!(
+            c.cycles_to_failure(1000e6, MinerRule::Original),
+            1e6,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            c.cycles_to_failure(1000e6 * (1.0 + 1e-9), MinerRule::Original),
+            1e6,
+            max_relative = 1e-7
+        );
+        // First segment: k = 3 / lg 2 = 9.97; last: k = 2 / lg 1.25 = 20.6.
+        let k1 = 3.0 / 2f64.log10();
+        assert_relative_eq!(
+            c.cycles_to_failure(1414e6, MinerRule::Original),
+            1e3 * (2000.0 / 1414.0f64).powf(k1),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(c.knee_slope(), 2.0 / 1.25f64.log10(), max_relative = 1e-12);
+        for (points, point) in [
+            (vec![(1e3, 2000e6)], 1),
+            (vec![(1e3, 2000e6), (1e3, 1000e6)], 1),
+            (vec![(1e3, 2000e6), (1e6, 2000e6)], 1),
+            (vec![(1e3, -1.0), (1e6, 1000e6)], 0),
+        ] {
+            assert_eq!(SnCurve::new(points).unwrap_err().point, point);
+        }
     }
 
     #[test]
@@ -247,7 +323,7 @@ mod tests {
         for rule in [MinerRule::Elementary, MinerRule::Haibach] {
             assert_eq!(c.cycles_to_failure(above, rule), n);
         }
-        let below = 0.5 * c.knee_stress_pa;
+        let below = 0.5 * c.knee().1;
         assert!(c
             .cycles_to_failure(below, MinerRule::Original)
             .is_infinite());
@@ -255,12 +331,12 @@ mod tests {
         // Half the knee stress: 2^k and 2^(2k − 1) times the knee cycles.
         assert_relative_eq!(
             c.cycles_to_failure(below, MinerRule::Elementary),
-            3e6 * 2f64.powf(c.slope),
+            3e6 * 2f64.powf(c.knee_slope()),
             max_relative = 1e-12
         );
         assert_relative_eq!(
             c.cycles_to_failure(below, MinerRule::Haibach),
-            3e6 * 2f64.powf(2.0 * c.slope - 1.0),
+            3e6 * 2f64.powf(2.0 * c.knee_slope() - 1.0),
             max_relative = 1e-12
         );
     }
@@ -270,7 +346,7 @@ mod tests {
         use crate::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
         let c = SnCurve::bending_18crnimo7_6();
         let n = 1000;
-        for stress in [1200e6, 0.7 * c.knee_stress_pa] {
+        for stress in [1200e6, 0.7 * c.knee().1] {
             // Pulsating 0 → S → 0, n times: n − 1 closed cycles and two residue halves.
             let signal: Vec<f64> = (0..=2 * n)
                 .map(|i| if i % 2 == 1 { stress } else { 0.0 })
@@ -304,7 +380,7 @@ mod tests {
         let c = SnCurve::bending_18crnimo7_6();
         let (s, n, r) = (1200e6, 1000.0, 500.0);
         let exact =
-            s * (r * n / (c.knee_cycles * c.knee_stress_pa.powf(c.slope))).powf(1.0 / c.slope);
+            s * (r * n / (c.knee().0 * c.knee().1.powf(c.knee_slope()))).powf(1.0 / c.knee_slope());
         let solved = c
             .safety_factor(&[(s, n)], MinerRule::Elementary, r)
             .unwrap();
