@@ -11,6 +11,7 @@
 //! [`rainflow::RainflowCounter`] (streaming ASTM E1049 counting with residue policies) and
 //! [`rainflow::RainflowMatrix`], [`sn_curve::SnCurve`] with [`sn_curve::MinerRule`] (damage and the
 //! safety factor on stress) and [`sn_curve::DamageScatter`] (failure probability),
+//! [`tooth_stress::ContactStressFactors`] (ISO 6336-2 nominal contact stress),
 //! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`]
 //! and [`statistics::welch_psd`].
 
@@ -25,3 +26,4 @@ pub mod shao2022;
 pub mod simulate;
 pub mod sn_curve;
 pub mod statistics;
+pub mod tooth_stress;
