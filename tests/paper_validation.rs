@@ -2,7 +2,8 @@
 //! constant load) for Tables 3 and 4, and the Table 5 sweep for the trends of Figs. 9–11.
 
 use ptolife::load_spectra::{table5, DriveMode, GearPosition};
-use ptolife::pipeline::{run_drive_mode, DrivelinePreset, ModeRun, ModeSetup};
+use ptolife::pipeline::spec::Network;
+use ptolife::pipeline::{run_drive_mode, ModeRun, ModeSetup};
 use ptolife::reports::ComparisonTable;
 use ptolife::stages::simulate::SimulationSettings;
 use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
@@ -236,7 +237,7 @@ fn full_and_reduced_models_agree_at_group6() {
     let full = group6();
     let reduced = run_drive_mode(
         &ModeSetup {
-            preset: DrivelinePreset::Shao2022Reduced,
+            network: Network::Shao2022Reduced,
             ..ModeSetup::default()
         },
         &mode("pto1000-g06"),

@@ -14,8 +14,6 @@ pub mod presets;
 pub mod run;
 pub mod spec;
 
-pub use mode::{
-    run_drive_mode, stream_blocks, DrivelinePreset, EngineModel, ModeError, ModeRun, ModeSetup,
-};
+pub use mode::{run_drive_mode, stream_blocks, EngineModel, ModeError, ModeRun, ModeSetup};
 pub use plan::{Plan, PlanError};
 pub use run::{run, RunError, RunOptions, RunReport};

@@ -2,8 +2,9 @@
 //! mode's gear position, its excitation, and the `simulate` stage streamed block by block into the
 //! whole signal record.
 
-use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, GearPosition, LoadTorque};
-use ptolife_stages::driveline::{Driveline, ParameterError};
+use crate::spec::Network;
+use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, LoadTorque};
+use ptolife_stages::driveline::ParameterError;
 use ptolife_stages::model::DrivelineModel;
 use ptolife_stages::shao2022::Shao2022Parameters;
 use ptolife_stages::simulate::{
@@ -11,41 +12,6 @@ use ptolife_stages::simulate::{
 };
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-/// A driveline preset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DrivelinePreset {
-    /// `shao2022`: 17 DOF, both gear positions, the idle pair against a drag.
-    Shao2022,
-    /// `shao2022-reduced`: the paper's Eq. (12), 8 DOF, 1000 position only.
-    Shao2022Reduced,
-}
-
-impl DrivelinePreset {
-    /// The preset's name as written in a pipeline file.
-    pub fn name(self) -> &'static str {
-        match self {
-            DrivelinePreset::Shao2022 => "shao2022",
-            DrivelinePreset::Shao2022Reduced => "shao2022-reduced",
-        }
-    }
-
-    /// The driveline for `position` with `parameters`.
-    pub fn driveline(
-        self,
-        parameters: &Shao2022Parameters,
-        position: GearPosition,
-    ) -> Result<Driveline, ParameterError> {
-        match (self, position) {
-            (DrivelinePreset::Shao2022, p) => Ok(parameters.full(p)),
-            (DrivelinePreset::Shao2022Reduced, GearPosition::Pto1000) => Ok(parameters.reduced()),
-            (DrivelinePreset::Shao2022Reduced, GearPosition::Pto540) => Err(ParameterError::new(
-                "driveline.preset",
-                "shao2022-reduced models the 1000 position only (paper Eq. 12); use shao2022 for 540 modes",
-            )),
-        }
-    }
-}
 
 /// How the engine torque is modelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,8 +76,8 @@ pub struct ModeRun {
 /// Everything needed to run one drive mode.
 #[derive(Debug, Clone)]
 pub struct ModeSetup {
-    /// Driveline preset.
-    pub preset: DrivelinePreset,
+    /// The network the parameters build.
+    pub network: Network,
     /// Its parameters.
     pub parameters: Shao2022Parameters,
     /// Engine torque model.
@@ -128,7 +94,7 @@ impl Default for ModeSetup {
     fn default() -> Self {
         let settings = SimulationSettings::default();
         Self {
-            preset: DrivelinePreset::Shao2022,
+            network: Network::Shao2022,
             parameters: Shao2022Parameters::default(),
             engine: EngineModel::Diesel6Cyl,
             block_samples: settings.sample_rate_hz as usize,
@@ -164,9 +130,14 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
         ))
     })?;
     let driveline = setup
-        .preset
+        .network
         .driveline(&setup.parameters, mode.gear_position)
-        .map_err(parameter)?;
+        .ok_or_else(|| {
+            parameter(ParameterError::new(
+                "driveline.preset",
+                "shao2022-reduced models the 1000 position only (paper Eq. 12); use shao2022 for 540 modes",
+            ))
+        })?;
     let ratio = driveline.transmission_ratio().map_err(parameter)?;
     let engaged_pair = driveline.meshes[driveline.engaged_mesh].name.clone();
     let engaged_index = driveline.engaged_mesh;
@@ -240,7 +211,7 @@ mod tests {
     #[test]
     fn the_reduced_preset_refuses_540_modes() {
         let setup = ModeSetup {
-            preset: DrivelinePreset::Shao2022Reduced,
+            network: Network::Shao2022Reduced,
             ..short()
         };
         let err = run_drive_mode(&setup, &table5()[0]).unwrap_err();

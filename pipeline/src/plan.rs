@@ -5,11 +5,11 @@
 use crate::locate::{FieldLocations, Location};
 use crate::presets::{self, PresetKind};
 use crate::spec::{
-    DriveModeSpec, DriveModesSpec, DrivelineSpec, GearPositionSpec, GearSpec, HarmonicSpec,
-    LoadKind, Network, PipelineFile, SignalsOutput,
+    DriveModeSpec, DriveModesSpec, DrivelineSpec, GearSpec, HarmonicSpec, LoadKind, Network,
+    PipelineFile, SignalsOutput,
 };
 use ptolife_load_spectra::{DriveMode, FiringHarmonic, GearPosition};
-use ptolife_stages::driveline::{Driveline, Support};
+use ptolife_stages::driveline::Support;
 use ptolife_stages::gear::{GearGeometry, GearMaterial};
 use ptolife_stages::model::DrivelineModel;
 use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
@@ -233,16 +233,7 @@ impl Resolver<'_> {
         resolved.drive_modes = DriveModesSpec::List(mode_specs);
         resolved.excitation.engine = crate::spec::EngineSpec {
             preset: None,
-            harmonics: Some(
-                harmonics
-                    .iter()
-                    .map(|h| HarmonicSpec {
-                        order: crate::spec::Positive(h.order),
-                        amplitude_ratio: crate::spec::NonNegative(h.amplitude_ratio),
-                        phase_rad: h.phase_rad,
-                    })
-                    .collect(),
-            ),
+            harmonics: Some(harmonics.iter().map(HarmonicSpec::from).collect()),
         };
         let output = PathBuf::from(
             spec.output
@@ -577,24 +568,17 @@ impl Resolver<'_> {
             .iter()
             .enumerate()
             .map(|(i, spec)| {
-                let position = match spec.gear_position {
-                    GearPositionSpec::Pto540 => GearPosition::Pto540,
-                    GearPositionSpec::Pto1000 => GearPosition::Pto1000,
-                };
+                let position = GearPosition::from(spec.gear_position);
                 let network = spec.network.unwrap_or(network);
-                if network == Network::Shao2022Reduced && position == GearPosition::Pto540 {
-                    return Err(self.error(
-                        format!("drive_modes[{i}].gear_position"),
-                        "the shao2022-reduced network models the 1000 position only (paper Eq. 12); use shao2022 for pto540 modes",
-                    ));
-                }
                 let (model, ratio) = match models.get(&(network, position)) {
                     Some(m) => m.clone(),
                     None => {
-                        let driveline: Driveline = match network {
-                            Network::Shao2022 => parameters.full(position),
-                            Network::Shao2022Reduced => parameters.reduced(),
-                        };
+                        let driveline = network.driveline(parameters, position).ok_or_else(|| {
+                            self.error(
+                                format!("drive_modes[{i}].gear_position"),
+                                "the shao2022-reduced network models the 1000 position only (paper Eq. 12); use shao2022 for pto540 modes",
+                            )
+                        })?;
                         let wrap = |e: ptolife_stages::driveline::ParameterError| {
                             self.error("driveline", format!("{}: {}", e.parameter, e.reason))
                         };

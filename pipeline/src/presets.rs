@@ -4,10 +4,10 @@
 //! `include_str!`. `ptolife presets show NAME` prints exactly what runs.
 
 use crate::spec::{
-    DriveModeSpec, DrivelineSpec, GearPositionSpec, GearSpec, HarmonicSpec, MaterialSpec, Network,
-    NonNegative, Positive, SupportSpec,
+    DriveModeSpec, DrivelineSpec, GearSpec, HarmonicSpec, MaterialSpec, Network, NonNegative,
+    Positive, SupportSpec,
 };
-use ptolife_load_spectra::{table5, EngineTorque, GearPosition};
+use ptolife_load_spectra::{table5, EngineTorque};
 use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
 
 /// What kind of section a preset fills.
@@ -145,10 +145,7 @@ pub fn drive_modes(name: &str) -> Option<Vec<DriveModeSpec>> {
             .into_iter()
             .map(|m| DriveModeSpec {
                 id: m.id,
-                gear_position: match m.gear_position {
-                    GearPosition::Pto540 => GearPositionSpec::Pto540,
-                    GearPosition::Pto1000 => GearPositionSpec::Pto1000,
-                },
+                gear_position: m.gear_position.into(),
                 group: m.group,
                 pto_speed_rpm: Positive(m.pto_speed_rpm),
                 pto_torque_nm: Positive(m.pto_torque_nm),
@@ -165,17 +162,7 @@ pub fn engine(name: &str) -> Option<Vec<HarmonicSpec>> {
         "constant" => EngineTorque::constant(1.0),
         _ => return None,
     };
-    Some(
-        torque
-            .harmonics
-            .iter()
-            .map(|h| HarmonicSpec {
-                order: Positive(h.order),
-                amplitude_ratio: NonNegative(h.amplitude_ratio),
-                phase_rad: h.phase_rad,
-            })
-            .collect(),
-    )
+    Some(torque.harmonics.iter().map(HarmonicSpec::from).collect())
 }
 
 /// The YAML that preset `name` stands for.

@@ -4,9 +4,9 @@
 
 use crate::mode::stream_blocks;
 use crate::plan::{Plan, PlannedMode};
-use crate::spec::{LoadKind, SignalsOutput};
+use crate::spec::{GearPositionSpec, LoadKind, SignalsOutput};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use ptolife_load_spectra::{DriveExcitation, EngineTorque, GearPosition, LoadTorque};
+use ptolife_load_spectra::{DriveExcitation, EngineTorque, LoadTorque};
 use ptolife_reports::{
     mesh_stiffness_frame, signals_frame, summary_frame, timings_frame, write_csv, write_parquet,
     MeshColumns, StageTimings, SummaryRow, TableError, VibrationColumns,
@@ -247,11 +247,7 @@ fn run_mode(
     });
     let row = SummaryRow {
         mode_id: mode.id.clone(),
-        gear_position: match mode.gear_position {
-            GearPosition::Pto540 => "pto540",
-            GearPosition::Pto1000 => "pto1000",
-        }
-        .into(),
+        gear_position: GearPositionSpec::from(mode.gear_position).name().into(),
         group: mode.group,
         pto_speed_rpm: mode.pto_speed_rpm,
         pto_torque_nm: mode.pto_torque_nm,

@@ -2,6 +2,9 @@
 //! preset can fill given as optional fields. Numbers are checked as they are read, so a bad value
 //! is reported with the line and column of the value itself.
 
+use ptolife_load_spectra::{FiringHarmonic, GearPosition};
+use ptolife_stages::driveline::Driveline;
+use ptolife_stages::shao2022::Shao2022Parameters;
 use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 
@@ -78,6 +81,22 @@ pub enum Network {
     Shao2022,
     /// The paper's Eq. (12): 8 DOF, gears 4 and 5 merged, 1000 position only.
     Shao2022Reduced,
+}
+
+impl Network {
+    /// The driveline `parameters` build in this network for `position`; `None` for the reduced
+    /// network in the 540 position, which it does not model.
+    pub fn driveline(
+        self,
+        parameters: &Shao2022Parameters,
+        position: GearPosition,
+    ) -> Option<Driveline> {
+        match (self, position) {
+            (Network::Shao2022, p) => Some(parameters.full(p)),
+            (Network::Shao2022Reduced, GearPosition::Pto1000) => Some(parameters.reduced()),
+            (Network::Shao2022Reduced, GearPosition::Pto540) => None,
+        }
+    }
 }
 
 /// The driveline. With `preset`, every field left out comes from the preset; without, every field
@@ -268,6 +287,34 @@ pub enum GearPositionSpec {
     Pto1000,
 }
 
+impl GearPositionSpec {
+    /// The name as written in the file and in the summary's `gear_position` column.
+    pub fn name(self) -> &'static str {
+        match self {
+            GearPositionSpec::Pto540 => "pto540",
+            GearPositionSpec::Pto1000 => "pto1000",
+        }
+    }
+}
+
+impl From<GearPosition> for GearPositionSpec {
+    fn from(p: GearPosition) -> Self {
+        match p {
+            GearPosition::Pto540 => GearPositionSpec::Pto540,
+            GearPosition::Pto1000 => GearPositionSpec::Pto1000,
+        }
+    }
+}
+
+impl From<GearPositionSpec> for GearPosition {
+    fn from(p: GearPositionSpec) -> Self {
+        match p {
+            GearPositionSpec::Pto540 => GearPosition::Pto540,
+            GearPositionSpec::Pto1000 => GearPosition::Pto1000,
+        }
+    }
+}
+
 /// One drive mode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -333,6 +380,16 @@ pub struct HarmonicSpec {
     /// Phase at crank angle zero \[rad\].
     #[serde(default)]
     pub phase_rad: f64,
+}
+
+impl From<&FiringHarmonic> for HarmonicSpec {
+    fn from(h: &FiringHarmonic) -> Self {
+        Self {
+            order: Positive(h.order),
+            amplitude_ratio: NonNegative(h.amplitude_ratio),
+            phase_rad: h.phase_rad,
+        }
+    }
 }
 
 /// The PTO load.

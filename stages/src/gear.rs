@@ -201,18 +201,21 @@ impl GearPair {
     }
 }
 
+/// The paper's 1000 pair (Table 2: 22/41 teeth, module 6, width 28 mm), for the tests of every
+/// module that computes something of it.
+#[cfg(test)]
+pub(crate) fn pair_22_41() -> GearPair {
+    let a = 20f64.to_radians();
+    GearPair {
+        pinion: GearGeometry::standard(22, 6e-3, 28e-3, a, 25e-3),
+        wheel: GearGeometry::standard(41, 6e-3, 28e-3, a, 35e-3),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
-
-    fn pair_22_41() -> GearPair {
-        let a = 20f64.to_radians();
-        GearPair {
-            pinion: GearGeometry::standard(22, 6e-3, 28e-3, a, 25e-3),
-            wheel: GearGeometry::standard(41, 6e-3, 28e-3, a, 35e-3),
-        }
-    }
 
     #[test]
     fn table2_base_radii_follow_from_module_and_teeth() {

@@ -470,15 +470,8 @@ pub fn iso6336_mesh_stiffness_n_per_m(pair: &GearPair) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gear::pair_22_41;
     use approx::assert_relative_eq;
-
-    fn pair_22_41() -> GearPair {
-        let a = 20f64.to_radians();
-        GearPair {
-            pinion: GearGeometry::standard(22, 6e-3, 28e-3, a, 25e-3),
-            wheel: GearGeometry::standard(41, 6e-3, 28e-3, a, 35e-3),
-        }
-    }
 
     #[test]
     fn phase_table_matches_the_exact_sum_and_keeps_the_jumps_sharp() {

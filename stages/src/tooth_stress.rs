@@ -50,16 +50,8 @@ pub fn bending_contact_ratio_factor(pair: &GearPair) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gear::GearGeometry;
+    use crate::gear::pair_22_41;
     use approx::assert_relative_eq;
-
-    fn pair_22_41() -> GearPair {
-        let a = 20f64.to_radians();
-        GearPair {
-            pinion: GearGeometry::standard(22, 6e-3, 28e-3, a, 25e-3),
-            wheel: GearGeometry::standard(41, 6e-3, 28e-3, a, 35e-3),
-        }
-    }
 
     #[test]
     fn the_22_41_pair_at_group6_torque_matches_a_hand_calculation() {
