@@ -145,7 +145,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 report.timings.iter().map(f).sum::<f64>()
             };
             println!(
-                "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, mesh_force {:.2} s, tooth_stress + rainflow {:.1} s, damage {:.1} s, writing signals {:.1} s and cycles {:.1} s)\nwrote {}",
+                "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, mesh_force {:.2} s, tooth_stress + rainflow {:.1} s, damage {:.1} s, writing signals {:.1} s and cycles {:.1} s, recording {:.1} s)\nwrote {}",
                 report.rows.len(),
                 report.elapsed.as_secs_f64(),
                 total(|t| t.simulate_s),
@@ -154,6 +154,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 total(|t| t.damage_s),
                 total(|t| t.signals_write_s),
                 total(|t| t.cycles_write_s),
+                total(|t| t.recording_s),
                 report.output.display()
             );
             Ok(())

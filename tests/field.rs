@@ -8,7 +8,7 @@ use ptolife::load_spectra::{RotaryTiller, RotaryTillerLoad};
 use ptolife::stages::statistics::welch_psd;
 use std::path::{Path, PathBuf};
 
-fn read_parquet(path: &Path) -> DataFrame {
+pub(crate) fn read_parquet(path: &Path) -> DataFrame {
     ParquetReader::new(std::fs::File::open(path).unwrap())
         .finish()
         .unwrap()

@@ -5,4 +5,5 @@ mod cli;
 mod fatigue;
 mod field;
 mod paper_validation;
+mod recording;
 mod report;

@@ -25,3 +25,4 @@ fatigue:
   duty_cycle: { hours: { tillage-540: 2000 } }
 outputs: { signals: decimated, decimation: 10 }
 stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]
+rerun: { save: recording.rrd }

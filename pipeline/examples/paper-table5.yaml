@@ -1,7 +1,8 @@
 # The default run (`ptolife run` with no file): the paper's Table 5 sweep, both gear positions,
 # the 17-DOF model with six-cylinder firing pulses, 3 s warm-up + 10 s analysed at 6000 Hz, and
 # the fatigue chain: tooth stresses, rainflow cycles, Miner damage per mode and over a uniform
-# duty cycle of the required life.
+# duty cycle of the required life; the report, and a Rerun recording of every signal (decimated to
+# stay under 150 MB).
 name: paper-table5
 output: out/paper-table5
 driveline: { preset: shao2022 }
@@ -17,3 +18,4 @@ fatigue:
   required_life_h: 2000
   duty_cycle: { preset: uniform }
 stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]
+rerun: { save: recording.rrd }

@@ -4,10 +4,15 @@
 
 use crate::locate::{FieldLocations, Location};
 use crate::presets::{self, PresetKind};
+use crate::recording::{
+    budget_decimation, recording_bytes, signal_series, RECORDING_BUDGET_BYTES,
+    RECORDING_LIMIT_BYTES,
+};
 use crate::spec::{
     CyclesOutput, DriveModeSpec, DriveModesSpec, DrivelineSpec, DutyCycleSpec, FatigueMaterialSpec,
     FatigueSpec, GearSpec, HarmonicSpec, LoadKind, LoadSpec, MinerSpec, Network, PipelineFile,
-    PlaybackSpec, Positive, RainflowMethodSpec, ResidueSpec, SignalsOutput, SnCurveSpec, SoilSpec,
+    PlaybackSpec, Positive, RainflowMethodSpec, RecordingSpec, RerunSpec, ResidueSpec,
+    SignalsOutput, SnCurveSpec, SoilSpec,
 };
 use crate::units;
 use ptolife_load_spectra::{
@@ -149,6 +154,29 @@ impl SignalsPlan {
     }
 }
 
+/// Where the Rerun recording goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RecordingSink {
+    /// An `.rrd` file: relative paths are in the output folder.
+    Save(PathBuf),
+    /// A viewer started from `PATH`; without one, the default file.
+    Spawn,
+    /// A running viewer at this URL.
+    Connect(String),
+}
+
+/// The Rerun recording, resolved.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RecordingPlan {
+    /// Where it goes.
+    pub sink: RecordingSink,
+    /// Each series keeps the smallest and largest of every this many output samples (1: all).
+    pub decimation: u32,
+}
+
+/// The default recording file, in the output folder.
+pub const DEFAULT_RECORDING_FILE: &str = "recording.rrd";
+
 /// `outputs.signals: full` is refused above this many bytes of signal values (8 bytes each) per
 /// run: the signals stream to disk, but a file this size is of no use to a reader and fills a
 /// disk. 10 s of the 24 Table 5 modes are 0.55 GB.
@@ -216,6 +244,8 @@ pub struct Plan {
     pub signals: SignalsPlan,
     /// What the rainflow stage keeps of the tooth stress cycles.
     pub cycles: CycleRecording,
+    /// The Rerun recording, unless `rerun: off`.
+    pub recording: Option<RecordingPlan>,
     /// The pipeline file with every parameter written out.
     pub resolved: PipelineFile,
 }
@@ -384,7 +414,9 @@ impl Resolver<'_> {
         // The stress grid must fall on integration steps only when the stresses are computed.
         let steps = stages.tooth_stress.then_some(sim.steps_per_sample);
         let (fatigue, fatigue_spec) = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
+        let (recording, rerun_spec) = self.recording(&spec.rerun, &settings, &modes, stages)?;
         let mut resolved = spec.clone();
+        resolved.rerun = rerun_spec;
         resolved.outputs.cycles = Some(cycles);
         resolved.excitation.load = load_spec;
         resolved.fatigue = fatigue_spec;
@@ -422,8 +454,108 @@ impl Resolver<'_> {
                     width_pa: CYCLE_BIN_WIDTH_PA,
                 },
             },
+            recording,
             resolved,
         })
+    }
+
+    /// The recording: one sink, and a decimation that keeps it under
+    /// [`RECORDING_BUDGET_BYTES`] unless given (and then under [`RECORDING_LIMIT_BYTES`]).
+    fn recording(
+        &self,
+        spec: &RerunSpec,
+        settings: &SimulationSettings,
+        modes: &[PlannedMode],
+        stages: Stages,
+    ) -> Result<(Option<RecordingPlan>, RerunSpec), PlanError> {
+        let RerunSpec::Record(spec) = spec else {
+            return Ok((None, spec.clone()));
+        };
+        let spawn = spec.spawn == Some(true);
+        let given: Vec<&str> = [
+            (spec.save.is_some(), "save"),
+            (spawn, "spawn"),
+            (spec.connect.is_some(), "connect"),
+        ]
+        .into_iter()
+        .filter_map(|(g, name)| g.then_some(name))
+        .collect();
+        if given.len() > 1 {
+            return Err(self.error(
+                "rerun",
+                format!(
+                    "expected one of `save`, `spawn` and `connect`, got {}",
+                    given.join(" and ")
+                ),
+            ));
+        }
+        let sink = if spawn {
+            RecordingSink::Spawn
+        } else if let Some(url) = &spec.connect {
+            if !url.contains("://") || url.parse::<rerun::external::re_uri::RedapUri>().is_err() {
+                return Err(self.error(
+                    "rerun.connect",
+                    format!(
+                        "expected a viewer's URL such as rerun+http://127.0.0.1:9876/proxy, \
+                         got `{url}`"
+                    ),
+                ));
+            }
+            RecordingSink::Connect(url.clone())
+        } else {
+            let file = spec.save.as_deref().unwrap_or(DEFAULT_RECORDING_FILE);
+            if file.trim().is_empty() || file.ends_with('/') {
+                return Err(self.error(
+                    "rerun.save",
+                    format!("expected a file name such as recording.rrd, got `{file}`"),
+                ));
+            }
+            RecordingSink::Save(PathBuf::from(file))
+        };
+        // Points of every series of every mode at decimation `n`, in bytes.
+        let samples = settings.sample_count();
+        let series: usize = modes
+            .iter()
+            .map(|m| {
+                let layout = ptolife_stages::simulate::SignalLayout::of(&m.model);
+                signal_series(&layout).len() + if stages.tooth_stress { 4 } else { 0 }
+            })
+            .sum();
+        let bytes = |n: u32| recording_bytes(series, samples, n);
+        let decimation = match spec.decimation {
+            Some(0) => return Err(self.error("rerun.decimation", "expected at least 1")),
+            Some(n) if bytes(n) > RECORDING_LIMIT_BYTES => {
+                return Err(self.error(
+                    "rerun.decimation",
+                    format!(
+                        "{n} would record {:.1} GB, above the limit of {:.0} GB that a viewer \
+                         loads; expected {} or more, or leave it out for a recording of at most \
+                         {:.0} MB",
+                        bytes(n) * 1e-9,
+                        RECORDING_LIMIT_BYTES * 1e-9,
+                        (n..)
+                            .find(|&m| bytes(m) <= RECORDING_LIMIT_BYTES)
+                            .unwrap_or(u32::MAX),
+                        RECORDING_BUDGET_BYTES * 1e-6
+                    ),
+                ))
+            }
+            Some(n) => n,
+            None => budget_decimation(series, samples),
+        };
+        let resolved = RecordingSpec {
+            save: match &sink {
+                RecordingSink::Save(path) => Some(path.display().to_string()),
+                _ => None,
+            },
+            spawn: spawn.then_some(true),
+            connect: spec.connect.clone().filter(|_| !spawn),
+            decimation: Some(decimation),
+        };
+        Ok((
+            Some(RecordingPlan { sink, decimation }),
+            RerunSpec::Record(resolved),
+        ))
     }
 
     /// Which signal samples are written; `full` is refused above [`FULL_SIGNALS_LIMIT_BYTES`].
@@ -1410,5 +1542,36 @@ mod tests {
             .replace("only: [pto1000-g06]", "only: [pto540-g06]");
         let e = plan(&text).unwrap_err();
         assert!(e.message.contains("1000 position only"), "{e}");
+    }
+
+    #[test]
+    fn the_recording_resolves_its_sink_and_decimation() {
+        // The default run's recording: in the output folder, decimated to the budget.
+        let default = presets::pipeline_text("paper-table5").unwrap();
+        let recording = plan(default).unwrap().recording.unwrap();
+        assert_eq!(recording.sink, RecordingSink::Save("recording.rrd".into()));
+        assert_eq!(recording.decimation, 17);
+        let off = plan(&format!("{MINIMAL}rerun: off\n")).unwrap();
+        assert!(off.recording.is_none());
+        let spawn = plan(&format!("{MINIMAL}rerun: {{spawn: true, decimation: 2}}\n")).unwrap();
+        assert_eq!(
+            spawn.recording,
+            Some(RecordingPlan {
+                sink: RecordingSink::Spawn,
+                decimation: 2
+            })
+        );
+        // Every sample of a 24-mode, 600 s sweep would be tens of GB: refused, with the
+        // smallest decimation that fits the limit.
+        let long = default.replace("duration_s: 10", "duration_s: 600")
+            + "\n"
+            + "outputs: { signals: off }\n";
+        let long = long.replace(
+            "rerun: { save: recording.rrd }",
+            "rerun: { save: recording.rrd, decimation: 1 }",
+        );
+        let e = plan(&long).unwrap_err();
+        assert_eq!(e.path, "rerun.decimation");
+        assert!(e.message.contains("above the limit of 2 GB"), "{e}");
     }
 }

@@ -4,19 +4,23 @@
 //! assembled in [`report`].
 
 mod report;
+mod session;
 
 use crate::mode::stream_blocks;
 use crate::plan::{LoadPlan, Plan, PlannedMode, SignalsPlan};
+use crate::recording::{
+    record_rainflow, record_summary, LimitingDamage, ModeRecorder, RainflowMatrix, RecordingError,
+};
 use crate::spec::GearPositionSpec;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ptolife_load_spectra::{
     derive_seed, DriveExcitation, EngineTorque, LoadTorque, MeasuredLoad, RotaryTillerLoad,
 };
 use ptolife_reports::{
-    cycles_frame, damage_frame, duty_cycle_frame, mesh_stiffness_frame, spectra_frame,
-    summary_frame, timings_frame, write_csv, write_parquet, CycleColumns, DamageColumns, DamageRow,
-    DutyCycleRow, MeshColumns, ModeTraces, ParquetStream, SignalsWriter, SpectraColumns,
-    StageTimings, StressColumns, SummaryRow, TableError, VibrationColumns,
+    cycles_frame, damage_frame, duty_cycle_frame, limiting_duty_row, mesh_stiffness_frame,
+    spectra_frame, summary_frame, timings_frame, write_csv, write_parquet, CycleColumns,
+    DamageColumns, DamageRow, DutyCycleRow, MeshColumns, ModeTraces, ParquetStream, SignalsWriter,
+    SpectraColumns, StageTimings, StressColumns, SummaryRow, TableError, VibrationColumns,
 };
 use ptolife_stages::damage::{rate_duty_cycle, rate_gears, GearDamage, ToothCycles, ToothRainflow};
 use ptolife_stages::load_spectrum::{cumulative_levels_mpa, LoadSpectra, LoadSpectrumStage};
@@ -29,6 +33,8 @@ use ptolife_stages::tooth_stress::{
 };
 use rayon::prelude::*;
 use report::{stress_from_to, write_run_report, TraceRecorder};
+use rerun::RecordingStream;
+use session::RecordingSession;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -81,6 +87,18 @@ pub enum RunError {
     /// The thread pool could not be built.
     #[error("--threads: {0}")]
     Threads(String),
+    /// The recording could not be sent.
+    #[error("{0}")]
+    Recording(#[from] RecordingError),
+    /// The recording's file cannot be written or its viewer is not there: bad input, found
+    /// before anything is simulated.
+    #[error("rerun: {target}: {message}")]
+    RecordingInput {
+        /// The file or URL.
+        target: String,
+        /// What happened.
+        message: String,
+    },
 }
 
 /// What a finished run produced.
@@ -113,8 +131,18 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
         .clone()
         .unwrap_or_else(|| plan.output.clone());
     let staging = Staging::new(&output)?;
-    let tables = write_everything(plan, options, staging.path())?;
+    let recording = RecordingSession::open(plan, &output, staging.path())?;
+    let tables = write_everything(
+        plan,
+        options,
+        staging.path(),
+        recording.as_ref().map(RecordingSession::stream),
+    )?;
+    let recording = recording.map(RecordingSession::close).transpose()?;
     staging.commit()?;
+    if let Some(recording) = recording {
+        recording.commit()?;
+    }
     Ok(RunReport {
         output,
         rows: tables.rows,
@@ -131,7 +159,12 @@ struct RunTables {
     duty_cycle: Vec<DutyCycleRow>,
 }
 
-fn write_everything(plan: &Plan, options: &RunOptions, dir: &Path) -> Result<RunTables, RunError> {
+fn write_everything(
+    plan: &Plan,
+    options: &RunOptions,
+    dir: &Path,
+    recording: Option<&RecordingStream>,
+) -> Result<RunTables, RunError> {
     let resolved = dir.join("resolved.yaml");
     std::fs::write(&resolved, plan.resolved_yaml()).map_err(io_error(&resolved))?;
     let stiffness = write_mesh_stiffness(plan, &dir.join("mesh_stiffness.csv"))?;
@@ -157,7 +190,7 @@ fn write_everything(plan: &Plan, options: &RunOptions, dir: &Path) -> Result<Run
     let results: Vec<Result<ModeResult, RunError>> = pool.install(|| {
         tasks
             .par_iter()
-            .map(|&(m, r)| run_mode(plan, &plan.modes[m], r, dir, &progress))
+            .map(|&(m, r)| run_mode(plan, &plan.modes[m], r, dir, recording, &progress))
             .collect()
     });
     progress.finish();
@@ -180,6 +213,9 @@ fn write_everything(plan: &Plan, options: &RunOptions, dir: &Path) -> Result<Run
     };
     if plan.stages.report {
         write_run_report(plan, &results, &damage, &duty_cycle, &stiffness, dir)?;
+    }
+    if let Some(stream) = recording {
+        record_run_summary(plan, stream, &damage, &duty_cycle, dir)?;
     }
     let (rows, timings): (Vec<_>, Vec<_>) = results.into_iter().map(|r| (r.row, r.timings)).unzip();
     let mut summary = summary_frame(&rows)?;
@@ -238,6 +274,47 @@ fn residue_name(policy: ResiduePolicy) -> &'static str {
         ResiduePolicy::Full => "full",
         ResiduePolicy::Repeated => "repeated",
     }
+}
+
+/// The recording's summary: the limiting gear's damage per hour in each mode, and the report.
+fn record_run_summary(
+    plan: &Plan,
+    stream: &RecordingStream,
+    damage: &[DamageRow],
+    duty_cycle: &[DutyCycleRow],
+    dir: &Path,
+) -> Result<(), RunError> {
+    let limiting = limiting_duty_row(duty_cycle).map(|i| {
+        let limit = &duty_cycle[i];
+        let per_mode = plan
+            .modes
+            .iter()
+            .map(|m| {
+                let per_hour = damage
+                    .iter()
+                    .find(|d| {
+                        d.mode_id == m.mode.id
+                            && d.gear == limit.gear
+                            && d.failure_mode == limit.failure_mode
+                    })
+                    .map_or(0.0, |d| d.damage_per_hour);
+                (m.mode.id.clone(), per_hour)
+            })
+            .collect();
+        LimitingDamage {
+            gear: &limit.gear,
+            failure: &limit.failure_mode,
+            per_mode,
+        }
+    });
+    let report = dir.join("report.md");
+    let markdown = if plan.stages.report {
+        Some(std::fs::read_to_string(&report).map_err(io_error(&report))?)
+    } else {
+        None
+    };
+    record_summary(stream, limiting, markdown.as_deref())?;
+    Ok(())
 }
 
 /// `damage.*` for every mode (realization 0's damage, and the spread of the damage per hour over
@@ -525,6 +602,7 @@ fn run_mode(
     planned: &PlannedMode,
     realization: u32,
     dir: &Path,
+    recording: Option<&RecordingStream>,
     progress: &Progress,
 ) -> Result<ModeResult, RunError> {
     let mode = &planned.mode;
@@ -622,6 +700,19 @@ fn run_mode(
         mode_id: label.clone(),
         ..StageTimings::default()
     };
+    let gears = [pair.pinion.clone(), pair.wheel.clone()];
+    let recording = recording.filter(|_| writes).zip(plan.recording.as_ref());
+    let mut recorder = match recording {
+        Some((stream, recording)) => Some(ModeRecorder::new(
+            stream.clone(),
+            &mode.id,
+            simulator.layout(),
+            plan.settings.sample_rate_hz,
+            recording.decimation,
+            plan.stages.tooth_stress.then_some((&gears, factor)),
+        )?),
+        None => None,
+    };
     let mut traces = (plan.stages.report && writes).then(|| {
         let layout = simulator.layout();
         let column = |name: String| layout.index(&name).expect("simulate names every signal");
@@ -638,6 +729,7 @@ fn run_mode(
     let mut output_samples = 0usize;
     let mut block_started = Instant::now();
     let mut write_error = None;
+    let mut record_error = None;
     stream_blocks(
         simulator,
         plan.block_samples * factor as usize,
@@ -664,12 +756,23 @@ fn run_mode(
             timings.mesh_force_s += t.elapsed().as_secs_f64();
             let t = Instant::now();
             if let Some(stage) = &mut tooth_stress {
-                match &mut tooth_rainflow {
-                    Some(counters) => stage.push(fine_block, &mut |s| counters.push(s)),
-                    None => stage.push(fine_block, &mut |_| {}),
-                }
+                stage.push(fine_block, &mut |s| {
+                    if let Some(counters) = &mut tooth_rainflow {
+                        counters.push(s);
+                    }
+                    if let Some(recorder) = &mut recorder {
+                        recorder.stress(&s);
+                    }
+                });
             }
             timings.tooth_stress_rainflow_s += t.elapsed().as_secs_f64();
+            if let Some(recorder) = &mut recorder {
+                let t = Instant::now();
+                if let Err(e) = recorder.push(block) {
+                    record_error.get_or_insert(e);
+                }
+                timings.recording_s += t.elapsed().as_secs_f64();
+            }
             if let (Some(writer), Some(n)) = (&mut signals, decimation) {
                 let t = Instant::now();
                 let kept = if n == 1 {
@@ -701,6 +804,9 @@ fn run_mode(
     if let Some(e) = write_error {
         return Err(e.into());
     }
+    if let Some(e) = record_error {
+        return Err(RunError::Recording(e));
+    }
     if let Some(writer) = signals {
         writer.finish()?;
     }
@@ -723,7 +829,6 @@ fn run_mode(
             wheel: vibration(&s.wheel),
         }
     });
-    let gears = [pair.pinion.clone(), pair.wheel.clone()];
     let stress = tooth_stress.as_ref().map(|s| {
         let peak = |failure| GearRole::BOTH.map(|r| s.peak_pa(r, failure) * 1e-6);
         StressColumns {
@@ -733,10 +838,14 @@ fn run_mode(
     });
     let t = Instant::now();
     if let Some(stage) = &mut tooth_stress {
-        match &mut tooth_rainflow {
-            Some(counters) => stage.finish(&mut |s| counters.push(s)),
-            None => stage.finish(&mut |_| {}),
-        }
+        stage.finish(&mut |s| {
+            if let Some(counters) = &mut tooth_rainflow {
+                counters.push(s);
+            }
+            if let Some(recorder) = &mut recorder {
+                recorder.stress(&s);
+            }
+        });
     }
     let cycles = tooth_rainflow.map(|counters| counters.finish(fatigue.residue));
     timings.tooth_stress_rainflow_s += t.elapsed().as_secs_f64();
@@ -752,6 +861,37 @@ fn run_mode(
         _ => Vec::new(),
     };
     timings.damage_s = t.elapsed().as_secs_f64();
+    if let Some(recorder) = recorder {
+        let t = Instant::now();
+        recorder.finish(output_samples)?;
+        if let (Some((stream, _)), Some(cycles)) = (recording, &cycles) {
+            for g in &damage {
+                let matrix = match (
+                    cycles.all(g.role, g.failure, g.worst_tooth),
+                    cycles.bins(g.role, g.failure, g.worst_tooth),
+                ) {
+                    (Some(all), _) => RainflowMatrix::FromTo(stress_from_to(all)),
+                    (None, Some(bins)) => RainflowMatrix::Ranges {
+                        bins: bins
+                            .bins()
+                            .map(|(lower, closed, residue)| (lower * 1e-6, closed + residue))
+                            .collect(),
+                        width_mpa: bins.width_pa() * 1e-6,
+                    },
+                    (None, None) => continue,
+                };
+                record_rainflow(
+                    stream,
+                    &mode.id,
+                    &gears[g.role as usize],
+                    g.failure,
+                    g.worst_tooth,
+                    &matrix,
+                )?;
+            }
+        }
+        timings.recording_s += t.elapsed().as_secs_f64();
+    }
     let mut torque_from_to = Vec::new();
     if let Some(spectra) = spectra {
         let worst: Vec<WorstTooth> = match &cycles {
@@ -959,7 +1099,10 @@ struct Staging {
 impl RunError {
     /// Whether the error is the user's input (exit status 2) rather than a failed run.
     pub fn is_input(&self) -> bool {
-        matches!(self, RunError::Output { .. } | RunError::Threads(_))
+        matches!(
+            self,
+            RunError::Output { .. } | RunError::Threads(_) | RunError::RecordingInput { .. }
+        )
     }
 }
 

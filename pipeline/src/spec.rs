@@ -73,6 +73,10 @@ pub struct PipelineFile {
     /// The stages to run, a prefix of `simulate, mesh_force, tooth_stress, rainflow, damage,
     /// report`.
     pub stages: Vec<String>,
+    /// The Rerun recording: `{save: recording.rrd}` (default, relative to the output folder),
+    /// `{spawn: true}`, `{connect: URL}` or `off`.
+    #[serde(default)]
+    pub rerun: RerunSpec,
 }
 
 /// Which lumped-parameter network the driveline parameters build.
@@ -820,4 +824,85 @@ impl Default for LoadFactorsSpec {
             kh_alpha: Positive(1.0),
         }
     }
+}
+
+/// The Rerun recording: `off`, or where it goes and how densely it is sampled.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum RerunSpec {
+    /// No recording.
+    Off(RerunOff),
+    /// A recording.
+    Record(RecordingSpec),
+}
+
+/// The word `off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
+pub enum RerunOff {
+    /// No recording.
+    #[serde(rename = "off")]
+    Off,
+}
+
+impl Default for RerunSpec {
+    fn default() -> Self {
+        RerunSpec::Record(RecordingSpec::default())
+    }
+}
+
+impl<'de> Deserialize<'de> for RerunSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = RerunSpec;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("`off`, or a map with one of `save`, `spawn`, `connect` and optionally `decimation`")
+            }
+
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RerunSpec, E> {
+                match v {
+                    "off" => Ok(RerunSpec::Off(RerunOff::Off)),
+                    other => Err(E::custom(format!(
+                        "expected `off` or a map such as `{{save: recording.rrd}}`, got `{other}`"
+                    ))),
+                }
+            }
+
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<RerunSpec, E> {
+                Err(E::custom(format!(
+                    "expected `off` or a map such as `{{save: recording.rrd}}`, got `{v}`"
+                )))
+            }
+
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<RerunSpec, A::Error> {
+                RecordingSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(RerunSpec::Record)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// Where the recording goes (one of `save`, `spawn`, `connect`; none means `save`) and how
+/// densely its series are sampled.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RecordingSpec {
+    /// The `.rrd` file, relative to the output folder unless absolute (default `recording.rrd`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub save: Option<String>,
+    /// Start the `rerun` viewer found on `PATH` and stream to it; without one, save instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spawn: Option<bool>,
+    /// Stream to a running viewer, e.g. `rerun+http://127.0.0.1:9876/proxy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub connect: Option<String>,
+    /// Each series keeps the smallest and the largest of every this many output samples (1:
+    /// every sample). By default the smallest that keeps the recording under 150 MB.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decimation: Option<u32>,
 }

@@ -259,10 +259,12 @@ pub struct StageTimings {
     pub signals_write_s: f64,
     /// Writing `cycles/<mode_id>.parquet`.
     pub cycles_write_s: f64,
+    /// Sending the mode's series to the Rerun recording.
+    pub recording_s: f64,
 }
 
 /// `mode_id,simulate_s,mesh_force_s,tooth_stress_rainflow_s,damage_s,signals_write_s,
-/// cycles_write_s`.
+/// cycles_write_s,recording_s`.
 pub fn timings_frame(rows: &[StageTimings]) -> Result<DataFrame, TableError> {
     let column = |name: &str, value: fn(&StageTimings) -> f64| {
         Column::new(name.into(), rows.iter().map(value).collect::<Vec<f64>>())
@@ -278,6 +280,7 @@ pub fn timings_frame(rows: &[StageTimings]) -> Result<DataFrame, TableError> {
         column("damage_s", |r| r.damage_s),
         column("signals_write_s", |r| r.signals_write_s),
         column("cycles_write_s", |r| r.cycles_write_s),
+        column("recording_s", |r| r.recording_s),
     ])
     .map_err(polars_error("timings"))
 }

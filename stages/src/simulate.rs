@@ -169,6 +169,34 @@ impl SignalLayout {
     pub fn index(&self, name: &str) -> Option<usize> {
         self.names.iter().position(|n| n == name)
     }
+
+    /// The signals a [`Simulator`] of `model` writes: the excitation torques, each body's angle
+    /// and speed, each gear's displacements and accelerations, each mesh's force, friction and
+    /// stiffness.
+    pub fn of(model: &DrivelineModel) -> SignalLayout {
+        let d = model.driveline();
+        let mut names = vec!["engine_torque_nm".to_string(), "load_torque_nm".to_string()];
+        for (id, body) in d.bodies.iter().enumerate() {
+            names.push(format!("{}.angle_rad", body.name));
+            names.push(format!("{}.speed_rad_per_s", body.name));
+            if model.gear_dofs(id).is_some() {
+                for s in [
+                    "lateral_m",
+                    "vertical_m",
+                    "accel_lateral_g",
+                    "accel_vertical_g",
+                ] {
+                    names.push(format!("{}.{s}", body.name));
+                }
+            }
+        }
+        for mesh in &d.meshes {
+            for s in ["force_n", "friction_n", "stiffness_n_per_m"] {
+                names.push(format!("mesh{}.{s}", mesh.name));
+            }
+        }
+        SignalLayout { names }
+    }
 }
 
 /// A block of consecutive output samples, one vector per signal.
@@ -352,7 +380,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
                 .into());
             }
         }
-        let layout = Arc::new(signal_layout(&model));
+        let layout = Arc::new(SignalLayout::of(&model));
         let meshes = vec![MeshSample::default(); model.driveline().meshes.len()];
         let mut sim = Self {
             label: label.into(),
@@ -606,31 +634,6 @@ fn driven<'a, E>(
         load_dof: model.angle_dof(d.load),
         mesh_lead_s: 0.0,
     }
-}
-
-fn signal_layout(model: &DrivelineModel) -> SignalLayout {
-    let d = model.driveline();
-    let mut names = vec!["engine_torque_nm".to_string(), "load_torque_nm".to_string()];
-    for (id, body) in d.bodies.iter().enumerate() {
-        names.push(format!("{}.angle_rad", body.name));
-        names.push(format!("{}.speed_rad_per_s", body.name));
-        if model.gear_dofs(id).is_some() {
-            for s in [
-                "lateral_m",
-                "vertical_m",
-                "accel_lateral_g",
-                "accel_vertical_g",
-            ] {
-                names.push(format!("{}.{s}", body.name));
-            }
-        }
-    }
-    for mesh in &d.meshes {
-        for s in ["force_n", "friction_n", "stiffness_n_per_m"] {
-            names.push(format!("mesh{}.{s}", mesh.name));
-        }
-    }
-    SignalLayout { names }
 }
 
 #[cfg(test)]
