@@ -22,18 +22,21 @@ struct Entity {
     text: Option<String>,
 }
 
-/// Every entity of the recording at `path`, by path (without the leading slash).
-fn read_recording(path: &Path) -> BTreeMap<String, Entity> {
+/// Every entity of the recording at `path`, by path (without the leading slash), and the number
+/// of messages of its layout (the blueprint store).
+fn read_recording_and_layout(path: &Path) -> (BTreeMap<String, Entity>, usize) {
     let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
     let scalars = rerun::Scalars::descriptor_scalars().component;
     let tensor = rerun::Tensor::descriptor_data().component;
     let text = rerun::TextDocument::descriptor_text().component;
     let mut entities: BTreeMap<String, Entity> = BTreeMap::new();
+    let mut layout = 0;
     for msg in DecoderApp::decode_lazy(file) {
         let LogMsg::ArrowMsg(store, arrow) = msg.expect("the recording decodes") else {
             continue;
         };
         if !store.is_recording() {
+            layout += 1;
             continue;
         }
         let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
@@ -70,7 +73,11 @@ fn read_recording(path: &Path) -> BTreeMap<String, Entity> {
     for e in entities.values_mut() {
         e.points.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
-    entities
+    (entities, layout)
+}
+
+fn read_recording(path: &Path) -> BTreeMap<String, Entity> {
+    read_recording_and_layout(path).0
 }
 
 const ONE_MODE: &str = "name: one-mode\noutput: OUT\ndriveline: { preset: shao2022 }\n\
@@ -121,7 +128,9 @@ fn the_recording_holds_every_entity_with_its_decimated_points_and_peaks() {
         "{}",
         String::from_utf8_lossy(&result.stderr)
     );
-    let recording = read_recording(&out.join("rec/one.rrd"));
+    let (recording, layout) = read_recording_and_layout(&out.join("rec/one.rrd"));
+    // The layout: the viewport, the tabs and their containers, and one message per plot.
+    assert!(layout > 10, "{layout} layout messages");
     let mode = "pto1000-g06";
     // 0.5 s at 6 kHz: windows of 4 give two points each.
     let samples = 3000;
