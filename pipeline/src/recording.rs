@@ -596,6 +596,8 @@ pub struct RecordedMode {
     pub mode_id: String,
     /// Its signals' series.
     pub signals: Vec<SignalSeries>,
+    /// The engaged pair, `1-3` or `2-4`.
+    pub engaged_pair: String,
     /// The engaged pinion and wheel, when their stresses are recorded.
     pub stressed_gears: Option<[String; 2]>,
     /// Whether their worst teeth's rainflow matrices are.
@@ -603,7 +605,8 @@ pub struct RecordedMode {
 }
 
 /// The recording's default layout: a summary tab (the damage bars, the bars' modes and the
-/// report), then one tab per mode with a plot per quantity and unit and the rainflow matrices.
+/// report), then one tab per mode with a plot per quantity and unit — the loads, the engaged
+/// mesh and the tooth stresses first, the idle mesh last — and the rainflow matrices.
 pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
     let mut tabs: Vec<ContainerLike> = vec![Horizontal::new([
         BarChartView::new("damage per hour")
@@ -644,6 +647,7 @@ pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
                 );
             }
         }
+        order_plots(&mut views, &mode.engaged_pair);
         let plots = views.into_iter().map(|(view, entities)| {
             TimeSeriesView::new(view)
                 .with_origin(format!("/{id}"))
@@ -660,6 +664,18 @@ pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
     Blueprint::new(Tabs::new(tabs))
         .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
         .with_auto_views(false)
+}
+
+/// Put what the fatigue result rests on first: the loads, then the engaged mesh and the tooth
+/// stresses, then the vibration, and the idle mesh last; in layout order within each.
+fn order_plots(views: &mut [(String, Vec<String>)], engaged_pair: &str) {
+    let engaged = format!("mesh {engaged_pair} ");
+    views.sort_by_key(|(view, _)| match view.as_str() {
+        v if v.starts_with("excitation") || v.starts_with("speed") => 0,
+        v if v.starts_with(&engaged) || v.starts_with("tooth stress") => 1,
+        v if v.starts_with("mesh ") => 3,
+        _ => 2,
+    });
 }
 
 #[cfg(test)]
@@ -751,6 +767,39 @@ mod tests {
         trace.push(2 * step, 4.0, &mut record);
         trace.complete_until(3, &mut record);
         assert_eq!(done, vec![(0, 7.0), (1, 0.0), (2, 4.0)]);
+    }
+
+    #[test]
+    fn a_modes_plots_start_with_its_loads_engaged_mesh_and_stresses() {
+        let names = [
+            "excitation [N·m]",
+            "speed [r/min]",
+            "displacement [µm]",
+            "acceleration [g]",
+            "mesh 1-3 force and friction [N]",
+            "mesh 1-3 stiffness [N/m]",
+            "mesh 2-4 force and friction [N]",
+            "mesh 2-4 stiffness [N/m]",
+            "tooth stress [MPa]",
+        ];
+        let mut views: Vec<(String, Vec<String>)> =
+            names.iter().map(|n| (n.to_string(), Vec::new())).collect();
+        order_plots(&mut views, "2-4");
+        let order: Vec<&str> = views.iter().map(|v| v.0.as_str()).collect();
+        assert_eq!(
+            order,
+            [
+                "excitation [N·m]",
+                "speed [r/min]",
+                "mesh 2-4 force and friction [N]",
+                "mesh 2-4 stiffness [N/m]",
+                "tooth stress [MPa]",
+                "displacement [µm]",
+                "acceleration [g]",
+                "mesh 1-3 force and friction [N]",
+                "mesh 1-3 stiffness [N/m]",
+            ]
+        );
     }
 
     #[test]

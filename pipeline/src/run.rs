@@ -1,10 +1,12 @@
 //! Running a plan: one rayon task per drive mode, each streaming its blocks through the stages,
-//! with a progress bar, per-stage timings, and every output written into a staging folder that
-//! replaces the output folder only when the whole run has succeeded. The report's input is
-//! assembled in [`report`].
+//! with a progress bar ([`progress`]), per-stage timings, and every output written into a staging
+//! folder ([`staging`]) that replaces the output folder only when the whole run has succeeded.
+//! The report's input is assembled in [`report`], the recording's stream opened in [`session`].
 
+mod progress;
 mod report;
 mod session;
+mod staging;
 
 use crate::mode::stream_blocks;
 use crate::plan::{LoadPlan, Plan, PlannedMode, SignalsPlan};
@@ -12,7 +14,7 @@ use crate::recording::{
     record_rainflow, record_summary, LimitingDamage, ModeRecorder, RainflowMatrix, RecordingError,
 };
 use crate::spec::GearPositionSpec;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use progress::Progress;
 use ptolife_load_spectra::{
     derive_seed, DriveExcitation, EngineTorque, LoadTorque, MeasuredLoad, RotaryTillerLoad,
 };
@@ -35,11 +37,8 @@ use rayon::prelude::*;
 use report::{stress_from_to, write_run_report, TraceRecorder};
 use rerun::RecordingStream;
 use session::RecordingSession;
-use std::collections::BTreeMap;
-use std::io::IsTerminal;
+use staging::Staging;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// Points per mesh period in `mesh_stiffness.csv` (DESIGN.md §7 asks for at least 200).
@@ -998,104 +997,6 @@ fn every_nth(block: &SignalBlock, n: usize, offset: usize) -> SignalBlock {
     }
 }
 
-/// The progress bar: simulated seconds over all runs, and the simulated time of each mode that
-/// is running.
-struct Progress {
-    bar: ProgressBar,
-    runs: usize,
-    done: AtomicUsize,
-    total_s: f64,
-    /// Running modes: label → (simulated, total) \[s\].
-    running: Mutex<BTreeMap<String, (f64, f64)>>,
-}
-
-impl Progress {
-    /// Resolution of the bar: a millisecond of simulated time.
-    const UNITS_PER_S: f64 = 1000.0;
-
-    fn new(plan: &Plan, wanted: bool) -> Self {
-        let runs = plan.modes.len() * plan.realizations as usize;
-        let total_s = runs as f64 * (plan.settings.warmup_s + plan.settings.duration_s);
-        let bar = ProgressBar::with_draw_target(
-            Some((total_s * Self::UNITS_PER_S) as u64),
-            if wanted && std::io::stderr().is_terminal() {
-                ProgressDrawTarget::stderr()
-            } else {
-                ProgressDrawTarget::hidden()
-            },
-        );
-        bar.set_style(
-            ProgressStyle::with_template("{elapsed_precise} {bar:30} {msg}")
-                .expect("the template is valid"),
-        );
-        let progress = Self {
-            bar,
-            runs,
-            done: AtomicUsize::new(0),
-            total_s,
-            running: Mutex::new(BTreeMap::new()),
-        };
-        progress.show(&BTreeMap::new());
-        progress
-    }
-
-    fn show(&self, running: &BTreeMap<String, (f64, f64)>) {
-        let modes: Vec<String> = running
-            .iter()
-            .map(|(label, (done, total))| format!("{label} {done:.0}/{total:.0} s"))
-            .collect();
-        self.bar.set_message(format!(
-            "{}/{} done, {:.0}/{:.0} s simulated{}{}",
-            self.done.load(Ordering::Relaxed),
-            self.runs,
-            self.bar.position() as f64 / Self::UNITS_PER_S,
-            self.total_s,
-            if modes.is_empty() { "" } else { " | " },
-            modes.join(", ")
-        ));
-    }
-
-    fn running(&self) -> std::sync::MutexGuard<'_, BTreeMap<String, (f64, f64)>> {
-        // A poisoned lock means another mode panicked; its progress entry is still usable.
-        self.running.lock().unwrap_or_else(|e| e.into_inner())
-    }
-
-    fn started(&self, label: &str, total_s: f64) {
-        let mut running = self.running();
-        running.insert(label.into(), (0.0, total_s));
-        self.show(&running);
-    }
-
-    fn simulated(&self, label: &str, seconds: f64) {
-        self.bar.inc((seconds * Self::UNITS_PER_S) as u64);
-        let mut running = self.running();
-        if let Some(entry) = running.get_mut(label) {
-            entry.0 += seconds;
-        }
-        self.show(&running);
-    }
-
-    fn mode_done(&self, label: &str) {
-        self.done.fetch_add(1, Ordering::Relaxed);
-        let mut running = self.running();
-        running.remove(label);
-        self.show(&running);
-    }
-
-    fn finish(&self) {
-        self.bar.finish_and_clear();
-    }
-}
-
-/// A folder beside the output folder that receives every file of the run; [`Staging::commit`]
-/// puts it in the output folder's place, and dropping it uncommitted deletes it, so a failed run
-/// leaves neither partial files nor a changed output folder.
-struct Staging {
-    path: PathBuf,
-    output: PathBuf,
-    committed: bool,
-}
-
 impl RunError {
     /// Whether the error is the user's input (exit status 2) rather than a failed run.
     pub fn is_input(&self) -> bool {
@@ -1103,71 +1004,5 @@ impl RunError {
             self,
             RunError::Output { .. } | RunError::Threads(_) | RunError::RecordingInput { .. }
         )
-    }
-}
-
-impl Staging {
-    /// Make the staging folder beside `output`; a folder that cannot be made or written is an
-    /// [`RunError::Output`].
-    fn new(output: &Path) -> Result<Self, RunError> {
-        Self::make(output).map_err(|e| match e {
-            RunError::Io { path, source } => RunError::Output { path, source },
-            other => other,
-        })
-    }
-
-    fn make(output: &Path) -> Result<Self, RunError> {
-        let name = output
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "out".into());
-        let parent = output
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent).map_err(io_error(parent))?;
-        let path = parent.join(format!(".{name}.partial-{}", std::process::id()));
-        if path.exists() {
-            std::fs::remove_dir_all(&path).map_err(io_error(&path))?;
-        }
-        std::fs::create_dir_all(&path).map_err(io_error(&path))?;
-        Ok(Self {
-            path,
-            output: output.to_path_buf(),
-            committed: false,
-        })
-    }
-
-    fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// Swap the staging folder in for the output folder.
-    fn commit(mut self) -> Result<(), RunError> {
-        let old = self.path.with_file_name(format!(
-            "{}.replaced",
-            self.path
-                .file_name()
-                .expect("named above")
-                .to_string_lossy()
-        ));
-        if self.output.exists() {
-            std::fs::rename(&self.output, &old).map_err(io_error(&self.output))?;
-        }
-        std::fs::rename(&self.path, &self.output).map_err(io_error(&self.output))?;
-        self.committed = true;
-        if old.exists() {
-            std::fs::remove_dir_all(&old).map_err(io_error(&old))?;
-        }
-        Ok(())
-    }
-}
-
-impl Drop for Staging {
-    fn drop(&mut self) {
-        if !self.committed {
-            // Best effort: the run has already failed, and its error is what the user needs.
-            let _ = std::fs::remove_dir_all(&self.path);
-        }
     }
 }

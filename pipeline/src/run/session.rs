@@ -200,6 +200,7 @@ fn recorded_modes(plan: &Plan) -> Vec<RecordedMode> {
             RecordedMode {
                 mode_id: m.mode.id.clone(),
                 signals: signal_series(&SignalLayout::of(&m.model)),
+                engaged_pair: engaged.name.clone(),
                 stressed_gears: plan.stages.tooth_stress.then(|| {
                     [engaged.pinion, engaged.wheel].map(|b| driveline.bodies[b].name.clone())
                 }),
