@@ -5,7 +5,7 @@
 use crate::locate::{FieldLocations, Location};
 use crate::presets::{self, PresetKind};
 use crate::recording::{
-    budget_decimation, recording_bytes, signal_series, RECORDING_BUDGET_BYTES,
+    budget_decimation, recorded_series, recording_bytes, RECORDING_BUDGET_BYTES,
     RECORDING_LIMIT_BYTES,
 };
 use crate::spec::{
@@ -518,7 +518,7 @@ impl Resolver<'_> {
             .iter()
             .map(|m| {
                 let layout = ptolife_stages::simulate::SignalLayout::of(&m.model);
-                signal_series(&layout).len() + if stages.tooth_stress { 4 } else { 0 }
+                recorded_series(&layout, stages.tooth_stress)
             })
             .sum();
         let bytes = |n: u32| recording_bytes(series, samples, n);

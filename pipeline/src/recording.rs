@@ -141,6 +141,17 @@ pub fn stress_series(gears: &[String; 2]) -> Vec<(GearRole, FailureMode, String,
         .collect()
 }
 
+/// Series a mode records: its signals' and, with the tooth stresses, one per engaged gear and
+/// failure mode.
+pub fn recorded_series(layout: &SignalLayout, tooth_stress: bool) -> usize {
+    let stresses = if tooth_stress {
+        GearRole::BOTH.len() * FailureMode::BOTH.len()
+    } else {
+        0
+    };
+    signal_series(layout).len() + stresses
+}
+
 /// Points a series of `samples` output samples keeps at `decimation`: every sample at 1, else
 /// two per window of `decimation` samples (its smallest and its largest), and the last window's
 /// one sample when it has only one.
@@ -464,10 +475,10 @@ impl ModeRecorder {
 
 /// A tooth's rainflow matrix as the recording holds it.
 #[derive(Debug, Clone, PartialEq)]
-pub enum RainflowMatrix {
+pub enum RainflowMatrix<'a> {
     /// From-to counts: (from lower edge, to lower edge, class width, count) \[MPa\] of every
     /// occupied cell, the classes from zero.
-    FromTo(Vec<(f64, f64, f64, f64)>),
+    FromTo(&'a [(f64, f64, f64, f64)]),
     /// Counts per range class, when only the ranges are kept: (lower edge, count) \[MPa\] of every
     /// occupied bin of `width_mpa`.
     Ranges {
@@ -505,7 +516,7 @@ pub fn record_rainflow(
                 .max()
                 .unwrap_or(1);
             let mut counts = Array2::<f64>::zeros((classes, classes));
-            for &(from, to, _, n) in cells {
+            for &(from, to, _, n) in *cells {
                 counts[(class(from), class(to))] += n;
             }
             let top = classes as f64 * width;

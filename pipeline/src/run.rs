@@ -210,11 +210,20 @@ fn write_everything(
     } else {
         (Vec::new(), Vec::new())
     };
-    if plan.stages.report {
-        write_run_report(plan, &results, &damage, &duty_cycle, &stiffness, dir)?;
-    }
+    let report = if plan.stages.report {
+        Some(write_run_report(
+            plan,
+            &results,
+            &damage,
+            &duty_cycle,
+            &stiffness,
+            dir,
+        )?)
+    } else {
+        None
+    };
     if let Some(stream) = recording {
-        record_run_summary(plan, stream, &damage, &duty_cycle, dir)?;
+        record_run_summary(plan, stream, &damage, &duty_cycle, report.as_deref())?;
     }
     let (rows, timings): (Vec<_>, Vec<_>) = results.into_iter().map(|r| (r.row, r.timings)).unzip();
     let mut summary = summary_frame(&rows)?;
@@ -275,13 +284,14 @@ fn residue_name(policy: ResiduePolicy) -> &'static str {
     }
 }
 
-/// The recording's summary: the limiting gear's damage per hour in each mode, and the report.
+/// The recording's summary: the limiting gear's damage per hour in each mode, and the report's
+/// Markdown.
 fn record_run_summary(
     plan: &Plan,
     stream: &RecordingStream,
     damage: &[DamageRow],
     duty_cycle: &[DutyCycleRow],
-    dir: &Path,
+    report: Option<&str>,
 ) -> Result<(), RunError> {
     let limiting = limiting_duty_row(duty_cycle).map(|i| {
         let limit = &duty_cycle[i];
@@ -306,13 +316,7 @@ fn record_run_summary(
             per_mode,
         }
     });
-    let report = dir.join("report.md");
-    let markdown = if plan.stages.report {
-        Some(std::fs::read_to_string(&report).map_err(io_error(&report))?)
-    } else {
-        None
-    };
-    record_summary(stream, limiting, markdown.as_deref())?;
+    record_summary(stream, limiting, report)?;
     Ok(())
 }
 
@@ -860,16 +864,31 @@ fn run_mode(
         _ => Vec::new(),
     };
     timings.damage_s = t.elapsed().as_secs_f64();
+    // The worst teeth's from-to matrices, for the report and the recording.
+    let tooth_from_to = match (
+        &cycles,
+        (plan.stages.report || recorder.is_some()) && writes,
+    ) {
+        (Some(cycles), true) => damage
+            .iter()
+            .filter_map(|g| {
+                cycles
+                    .all(g.role, g.failure, g.worst_tooth)
+                    .map(|all| (g.role, g.failure, stress_from_to(all)))
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
     if let Some(recorder) = recorder {
         let t = Instant::now();
         recorder.finish(output_samples)?;
         if let (Some((stream, _)), Some(cycles)) = (recording, &cycles) {
             for g in &damage {
-                let matrix = match (
-                    cycles.all(g.role, g.failure, g.worst_tooth),
-                    cycles.bins(g.role, g.failure, g.worst_tooth),
-                ) {
-                    (Some(all), _) => RainflowMatrix::FromTo(stress_from_to(all)),
+                let from_to = tooth_from_to
+                    .iter()
+                    .find(|(role, failure, _)| *role == g.role && *failure == g.failure);
+                let matrix = match (from_to, cycles.bins(g.role, g.failure, g.worst_tooth)) {
+                    (Some((_, _, cells)), _) => RainflowMatrix::FromTo(cells),
                     (None, Some(bins)) => RainflowMatrix::Ranges {
                         bins: bins
                             .bins()
@@ -953,17 +972,6 @@ fn run_mode(
         mesh,
         stress,
         damage: damage_columns,
-    };
-    let tooth_from_to = match (&cycles, plan.stages.report && writes) {
-        (Some(cycles), true) => damage
-            .iter()
-            .filter_map(|g| {
-                cycles
-                    .all(g.role, g.failure, g.worst_tooth)
-                    .map(|all| (g.role, g.failure, stress_from_to(all)))
-            })
-            .collect(),
-        _ => Vec::new(),
     };
     Ok(ModeResult {
         tooth_from_to,

@@ -465,8 +465,8 @@ table{border-collapse:collapse;margin:1em 0;font-size:11px;display:block;overflo
 th{background:#eee}td:first-child,th:first-child{text-align:left;white-space:nowrap}tr.limiting td{background:#fde0c5;font-weight:bold}\
 figure{margin:1.5em 0}figcaption{font-size:13px;color:#444}svg{max-width:100%;height:auto}h1{font-size:24px}h2{font-size:19px;margin-top:1.6em}";
 
-/// Write `report.html`, `report.md` and `figures/*.svg` into `dir`.
-pub fn write_report(input: &ReportInput, dir: &Path) -> Result<(), ReportError> {
+/// Write `report.html`, `report.md` and `figures/*.svg` into `dir`; returns the Markdown.
+pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportError> {
     let limiting = limiting_duty_row(input.duty_cycle);
     let limiting_duty = limiting.map(|i| &input.duty_cycle[i]);
     let figures = figures_of(input)?;
@@ -570,7 +570,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<(), ReportError> 
     html.push_str("</body></html>\n");
     write_file(&dir.join("report.html"), &html)?;
     write_file(&dir.join("report.md"), &md)?;
-    Ok(())
+    Ok(md)
 }
 
 fn write_file(path: &Path, text: &str) -> Result<(), TableError> {

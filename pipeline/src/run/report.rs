@@ -119,7 +119,8 @@ fn curve_points(curve: &SnCurve, rule: MinerRule) -> Vec<(f64, f64)> {
     points
 }
 
-/// `report.html` and `report.md`: the run's tables and figures for a design review.
+/// `report.html` and `report.md`: the run's tables and figures for a design review; returns the
+/// Markdown.
 pub(super) fn write_run_report(
     plan: &Plan,
     results: &[ModeResult],
@@ -127,7 +128,7 @@ pub(super) fn write_run_report(
     duty_cycle: &[DutyCycleRow],
     stiffness: &MeshStiffnessTables,
     dir: &Path,
-) -> Result<(), RunError> {
+) -> Result<String, RunError> {
     let fatigue = &plan.fatigue;
     let rows: Vec<SummaryRow> = results.iter().map(|r| r.row.clone()).collect();
     // Fig. 9 shows group 6 of each gear position (the paper's), or the first mode of each.
@@ -217,8 +218,7 @@ pub(super) fn write_run_report(
         rainflow_matrix: torque_matrix,
         validation,
     };
-    write_report(&input, dir)?;
-    Ok(())
+    Ok(write_report(&input, dir)?)
 }
 
 /// Tables 3 and 4 of the paper beside this run's values, when the run has the paper's mode.

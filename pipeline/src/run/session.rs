@@ -119,7 +119,8 @@ impl RecordingSession {
         if inside {
             let path = staging.join(file);
             if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent).map_err(|e| recording_input(file, e))?;
+                std::fs::create_dir_all(parent)
+                    .map_err(|e| recording_input(output.join(file), e))?;
             }
             let stream = builder
                 .save(&path)
