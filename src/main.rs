@@ -145,10 +145,11 @@ fn execute(command: Command) -> Result<(), Failure> {
                 report.timings.iter().map(f).sum::<f64>()
             };
             println!(
-                "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, mesh_force {:.2} s, tooth_stress + rainflow {:.1} s, damage {:.1} s, writing signals {:.1} s and cycles {:.1} s, recording {:.1} s)\nwrote {}",
+                "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, output sampling {:.2} s, mesh_force {:.2} s, tooth_stress + rainflow {:.1} s, damage {:.1} s, writing signals {:.1} s and cycles {:.1} s, recording {:.1} s)\nwrote {}",
                 report.rows.len(),
                 report.elapsed.as_secs_f64(),
                 total(|t| t.simulate_s),
+                total(|t| t.output_sampling_s),
                 total(|t| t.mesh_force_s),
                 total(|t| t.tooth_stress_rainflow_s),
                 total(|t| t.damage_s),

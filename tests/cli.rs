@@ -145,30 +145,56 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
         .unwrap()
         .into_no_null_iter()
         .collect();
+    // mesh_stiffness.csv: each pair's unloaded k(φ), and each mode's loaded k(φ) of its engaged
+    // pair, every curve at the same phases.
+    let stiffness = read_csv(&out.join("mesh_stiffness.csv"));
+    let (curve, pair_of, mode_of, k) = (
+        strings(&stiffness, "curve"),
+        strings(&stiffness, "pair"),
+        stiffness.column("mode_id").unwrap().clone(),
+        f64s(&stiffness, "stiffness_n_per_m"),
+    );
+    let points = |pair: &str, mode: Option<&str>| -> Vec<f64> {
+        (0..k.len())
+            .filter(|&i| {
+                pair_of[i] == pair
+                    && match mode {
+                        None => curve[i] == "unloaded",
+                        Some(m) => mode_of.get(i).unwrap().get_str() == Some(m),
+                    }
+            })
+            .map(|i| k[i])
+            .collect()
+    };
+    for pair in ["2-4", "1-3"] {
+        assert!(points(pair, None).len() >= 200, "{pair}");
+    }
     let rows: Vec<TrendRow> = (0..24)
-        .map(|i| TrendRow {
-            id: ids[i].clone(),
-            position: if ids[i].starts_with("pto540") {
-                GearPosition::Pto540
-            } else {
-                GearPosition::Pto1000
-            },
-            group: groups[i],
-            mean_n: mean[i],
-            spread_n: p95[i] - p05[i],
-            lateral_rms_g: rms[i],
+        .map(|i| {
+            let (unloaded, loaded) = (points(&pairs[i], None), points(&pairs[i], Some(&ids[i])));
+            assert_eq!(loaded.len(), unloaded.len(), "{}", ids[i]);
+            let changed = loaded
+                .iter()
+                .zip(&unloaded)
+                .filter(|(l, u)| (*l / *u - 1.0).abs() > 0.01)
+                .count() as f64
+                / loaded.len() as f64;
+            TrendRow {
+                id: ids[i].clone(),
+                position: if ids[i].starts_with("pto540") {
+                    GearPosition::Pto540
+                } else {
+                    GearPosition::Pto1000
+                },
+                group: groups[i],
+                mean_n: mean[i],
+                spread_n: p95[i] - p05[i],
+                lateral_rms_g: rms[i],
+                transition_s: changed / 2.0 / fm[i],
+            }
         })
         .collect();
     assert_figs9_to_11(&rows);
-
-    let stiffness = read_csv(&out.join("mesh_stiffness.csv"));
-    for pair in ["2-4", "1-3"] {
-        let n = strings(&stiffness, "pair")
-            .iter()
-            .filter(|p| *p == pair)
-            .count();
-        assert!(n >= 200, "{pair}: {n} points");
-    }
     let signals =
         ParquetReader::new(std::fs::File::open(out.join("signals/pto1000-g06.parquet")).unwrap())
             .finish()
@@ -334,6 +360,44 @@ fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
             SHORT.replace(only, "only: [pto1000-g13] }"),
             vec!["unknown-mode.yaml:4:", "drive_modes.only[0]", "no mode `pto1000-g13`"],
         ),
+        (
+            // A 66 mm bore leaves gear 1 a rim of 1.9 mm under a 10.1 mm tooth: sR/ht = 0.19,
+            // below the 0.5 ISO 6336-3 rates.
+            "thin-rim",
+            SHORT.replace(
+                "{ preset: shao2022 }",
+                "\n  preset: shao2022\n  gears: [{bore_mm: 66}]",
+            ),
+            vec![
+                "thin-rim.yaml:5:",
+                "driveline.gears[0].bore_mm",
+                "gear 1: the rim under the root circle is 1.88 mm thick",
+                "sR/ht > 0.5",
+            ],
+        ),
+        (
+            "filter-band",
+            SHORT.replace(
+                "warmup_s: 0.1",
+                "warmup_s: 0.1, anti_aliasing: {pass_band: 0.46, stop_band: 1.2, attenuation_db: 100}",
+            ),
+            vec![
+                "filter-band.yaml:5:",
+                "simulation.anti_aliasing.stop_band",
+                "less than 1",
+            ],
+        ),
+        (
+            "two-viscosities",
+            format!(
+                "{SHORT}fatigue: {{ strength: {{ lubricant: {{ iso_vg: 68, viscosity_40c_mm2_per_s: 60 }} }} }}\n"
+            ),
+            vec![
+                "two-viscosities.yaml:7:",
+                "fatigue.strength.lubricant",
+                "exactly one of",
+            ],
+        ),
     ];
     for (name, text, expected) in cases {
         let (file, out) = pipeline_file(name, &text);
@@ -365,7 +429,10 @@ fn a_diverging_run_exits_1_naming_the_mode_and_time_and_writes_nothing() {
     // One RK4 step per sample, 1.7e-4 s: far beyond the stability limit of the supports' decay.
     let (file, out) = pipeline_file(
         "diverging",
-        &SHORT.replace("warmup_s: 0.1", "warmup_s: 0.1, steps_per_sample: 1"),
+        &SHORT.replace(
+            "warmup_s: 0.1",
+            "warmup_s: 0.1, steps_per_sample: 1, anti_aliasing: off",
+        ),
     );
     let result = ptolife(&["run", file.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&result.stderr);

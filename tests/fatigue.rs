@@ -7,11 +7,27 @@ use crate::paper_validation::spearman;
 use polars::prelude::*;
 use ptolife::stages::sn_curve::DamageScatter;
 
-/// The bending S-N curve of the default material written out: 860 MPa at 3e6 cycles, slope
-/// k = lg(3e6/1e3)/lg 2.5, continued below the knee (elementary Miner, the default).
-fn bending_cycles_to_failure(range_mpa: f64) -> f64 {
-    let k = (3e6f64 / 1e3).ln() / 2.5f64.ln();
-    3e6 * (860.0 / range_mpa).powf(k)
+/// A gear's permissible bending curve written out from its two ends in `rating.csv`: σFG at the
+/// static end (1e3 cycles) and at the knee (3e6), the slope between them continued below the
+/// knee (elementary Miner, the default).
+fn bending_cycles_to_failure(range_mpa: f64, static_mpa: f64, knee_mpa: f64) -> f64 {
+    let k = (3e6f64 / 1e3).ln() / (static_mpa / knee_mpa).ln();
+    3e6 * (knee_mpa / range_mpa).powf(k)
+}
+
+/// The value of `symbol` in `rating.csv` for one mode, gear and failure mode.
+fn rating_value(out: &std::path::Path, mode: &str, gear: &str, failure: &str, symbol: &str) -> f64 {
+    let rating = read_csv(&out.join("rating.csv"));
+    let (m, g, f, s) = (
+        strings(&rating, "mode_id"),
+        strings(&rating, "gear"),
+        strings(&rating, "failure_mode"),
+        strings(&rating, "symbol"),
+    );
+    let row = (0..rating.height())
+        .find(|&i| m[i] == mode && g[i] == gear && f[i] == failure && s[i] == symbol)
+        .unwrap_or_else(|| panic!("{mode} {gear} {failure} {symbol}"));
+    f64s(&rating, "value")[row]
 }
 
 #[test]
@@ -133,6 +149,73 @@ fn the_default_sweep_rates_both_gears_of_every_mode_and_the_duty_cycle() {
 }
 
 #[test]
+fn the_default_verdict_is_pinned() {
+    // The default run's verdict (README, "Reading the result"): over the uniform duty cycle of
+    // 2000 h, gear 1 (the assumed 540 pinion) fails in pitting, life 449 h, S = 0.875; its
+    // bending holds (S = 1.134, 6703 h), and so does every other gear in both failure modes.
+    // Tolerances: 2e-4 relative on S and 0.3 % on the life (k ≈ 13 turns 2e-4 of stress into
+    // 0.26 % of life). They absorb the rounding of a reordered sum; any change of a stress, a
+    // factor or a curve moves the verdict by more and breaks this test.
+    let out = default_sweep();
+    let duty = read_csv(&out.join("duty_cycle.csv"));
+    let (gear, failure) = (strings(&duty, "gear"), strings(&duty, "failure_mode"));
+    let (life, safety) = (f64s(&duty, "life_hours"), f64s(&duty, "safety_factor"));
+    let expected = [
+        ("gear1", "bending", 6702.6, 1.13387),
+        ("gear1", "contact", 448.95, 0.87468),
+        ("gear2", "bending", 2.68068e7, 2.78758),
+        ("gear2", "contact", 32444.5, 1.27191),
+        ("gear3", "bending", 655443.0, 1.99741),
+        ("gear3", "contact", 5061.6, 1.08678),
+        ("gear4", "bending", 4.85639e7, 3.21127),
+        ("gear4", "contact", 110400.0, 1.41376),
+    ];
+    for (i, (g, f, l, s)) in expected.into_iter().enumerate() {
+        assert_eq!((gear[i].as_str(), failure[i].as_str()), (g, f));
+        assert!(
+            (life[i] / l - 1.0).abs() < 3e-3,
+            "{g} {f}: life {} h",
+            life[i]
+        );
+        assert!(
+            (safety[i] / s - 1.0).abs() < 2e-4,
+            "{g} {f}: S = {}",
+            safety[i]
+        );
+    }
+    let limiting = ptolife::reports::limiting_duty_row(
+        &(0..duty.height())
+            .map(|i| ptolife::reports::DutyCycleRow {
+                gear: gear[i].clone(),
+                failure_mode: failure[i].clone(),
+                loaded_hours: 0.0,
+                duty_cycle_hours: 0.0,
+                damage: 0.0,
+                damage_per_hour: 0.0,
+                life_hours: life[i],
+                safety_factor: Some(safety[i]),
+                failure_probability: None,
+            })
+            .collect::<Vec<_>>(),
+    );
+    assert_eq!(limiting, Some(1), "gear 1 in contact limits");
+    // The largest contact stress behind it, group 1 of the 540 position: 1506 MPa against the
+    // permissible 1372 MPa at the knee (σHlim·ZL·ZV·ZR, rating.csv).
+    let damage = read_csv(&out.join("damage.csv"));
+    let row = (0..damage.height())
+        .find(|&i| {
+            strings(&damage, "mode_id")[i] == "pto540-g01"
+                && strings(&damage, "gear")[i] == "gear1"
+                && strings(&damage, "failure_mode")[i] == "contact"
+        })
+        .unwrap();
+    let peak = f64s(&damage, "max_range_mpa")[row];
+    assert!((peak / 1506.25 - 1.0).abs() < 2e-4, "{peak} MPa");
+    let knee = rating_value(out, "pto540-g01", "gear1", "contact", "sigma_HG_reference");
+    assert!((knee / 1371.62 - 1.0).abs() < 2e-4, "{knee} MPa");
+}
+
+#[test]
 fn the_worst_tooth_damage_follows_from_its_cycles_by_hand() {
     let out = default_sweep();
     let damage = read_csv(&out.join("damage.csv"));
@@ -157,11 +240,30 @@ fn the_worst_tooth_damage_follows_from_its_cycles_by_hand() {
     let signal = strings(&cycles, "signal");
     let teeth = cycles.column("tooth").unwrap().u32().unwrap().clone();
     let (range, count) = (f64s(&cycles, "range_mpa"), f64s(&cycles, "count"));
+    // Gear 2's curve from rating.csv, and each of its factors: σFG = σFE·YNT·YδrelT·YRrelT·YX
+    // at each end, σFE = 860 MPa, YNT 2.5 static and 1 at the knee (1e-9: the same products).
+    let value = |symbol| rating_value(out, "pto1000-g06", "gear2", "bending", symbol);
+    let knee = value("sigma_FG_reference");
+    let at_static = value("sigma_FG_static");
+    assert!(
+        (knee / (860.0 * value("YdeltarelT") * value("YRrelT") * value("YX")) - 1.0).abs() < 1e-9
+    );
+    assert!(
+        (at_static
+            / (860.0
+                * 2.5
+                * value("YdeltarelT_static")
+                * value("YRrelT_static")
+                * value("YX_static"))
+            - 1.0)
+            .abs()
+            < 1e-9
+    );
     let mut by_hand = 0.0;
     let mut counted = 0.0;
     for i in 0..cycles.height() {
         if signal[i] == "gear2.bending" && teeth.get(i) == Some(tooth) && range[i] > 0.0 {
-            by_hand += count[i] / bending_cycles_to_failure(range[i]);
+            by_hand += count[i] / bending_cycles_to_failure(range[i], at_static, knee);
             counted += count[i];
         }
     }

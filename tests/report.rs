@@ -81,6 +81,38 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
             );
         }
     }
+    // Table 5's 1000 position runs the engine above its rated 2200 r/min from group 8 (2236 r/min)
+    // to group 12 (2982 r/min): the summary flags those five modes, and the report marks them.
+    let engine = header.iter().position(|h| h == "engine_speed_rpm").unwrap();
+    let above = summary
+        .column("engine_above_rated_speed")
+        .unwrap()
+        .bool()
+        .unwrap()
+        .clone();
+    let rpm = f64s(&summary, "engine_speed_rpm");
+    let flagged: Vec<&str> = (0..ids.len())
+        .filter(|&i| above.get(i) == Some(true))
+        .map(|i| ids[i].as_str())
+        .collect();
+    assert_eq!(
+        flagged,
+        [
+            "pto1000-g08",
+            "pto1000-g09",
+            "pto1000-g10",
+            "pto1000-g11",
+            "pto1000-g12"
+        ]
+    );
+    for (i, row) in table[2..].iter().enumerate() {
+        assert_eq!(
+            row[engine].contains("above rated"),
+            rpm[i] > 2200.0,
+            "{}",
+            ids[i]
+        );
+    }
     let life = header.iter().position(|h| h == "life_hours").unwrap();
     for (i, l) in f64s(&summary, "life_hours").iter().enumerate() {
         let value: f64 = table[2 + i][life].parse().unwrap();
@@ -129,7 +161,8 @@ fn the_html_damage_table_holds_the_numbers_of_damage_csv() {
     // The shares of the limiting damage add up to 100 %, and the largest is highlighted.
     let shares: Vec<f64> = rows.iter().map(|r| r[9].parse().unwrap()).collect();
     assert!((shares.iter().sum::<f64>() - 100.0).abs() < 0.1 * shares.len() as f64);
-    assert_eq!(html.matches("<tr class=\"limiting\">").count(), 2);
+    // The limiting gear is marked in the damage, duty-cycle and rating tables.
+    assert_eq!(html.matches("<tr class=\"limiting\">").count(), 3);
     // One self-contained file: no script, nothing fetched (the SVG namespace URIs are names).
     assert!(!html.contains("<script"));
     for fetch in ["src=\"http", "href=\"http", "url(http", "@import"] {

@@ -1,14 +1,15 @@
 //! One drive mode end to end, for the validation tests and the benchmark: the driveline for the
-//! mode's gear position, its excitation, and the `simulate` stage streamed block by block into the
-//! whole signal record.
+//! mode's gear position at its operating point, its excitation, and the `simulate` stage streamed
+//! block by block through the output sampling into the whole signal record.
 
 use crate::spec::Network;
 use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, LoadTorque};
 use ptolife_stages::driveline::ParameterError;
-use ptolife_stages::model::DrivelineModel;
+use ptolife_stages::model::{DrivelineModel, OperatingPoint};
+use ptolife_stages::output_sampler::{AntiAliasing, AntiAliasingFilter, OutputSampler};
 use ptolife_stages::shao2022::Shao2022Parameters;
 use ptolife_stages::simulate::{
-    Excitation, Governor, SignalBlock, SimulationError, SimulationSettings, Simulator,
+    Excitation, Governor, SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,
 };
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -88,6 +89,12 @@ pub struct ModeSetup {
     pub governor: Governor,
     /// Samples per streamed block (default: one second of samples).
     pub block_samples: usize,
+    /// The acquisition's low-pass on the accelerations (default: the sigma-delta-like filter of
+    /// the pipeline's default), or none for instantaneous samples.
+    pub anti_aliasing: Option<AntiAliasing>,
+    /// The fine grid the filter reads, as a multiple of the output rate (default 5, the
+    /// pipeline's `fatigue.oversampling`); a divisor of the steps per sample.
+    pub oversampling: u32,
 }
 
 impl Default for ModeSetup {
@@ -100,8 +107,23 @@ impl Default for ModeSetup {
             block_samples: settings.sample_rate_hz as usize,
             settings,
             governor: Governor::default(),
+            anti_aliasing: Some(AntiAliasing::default()),
+            oversampling: 5,
         }
     }
+}
+
+/// Pull every block out of `simulator` through `sampler`, handing each output block to
+/// `on_block` as it is made.
+pub fn stream_sampled<E: Excitation>(
+    simulator: Simulator<E>,
+    mut sampler: OutputSampler,
+    block_samples: usize,
+    mut on_block: impl FnMut(&SignalBlock),
+) -> Result<(), SimulationError> {
+    stream_blocks(simulator, block_samples, |fine| {
+        on_block(&sampler.push(fine))
+    })
 }
 
 /// Pull every block out of `simulator`, handing each to `on_block` as it is made.
@@ -141,9 +163,19 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
     let ratio = driveline.transmission_ratio().map_err(parameter)?;
     let engaged_pair = driveline.meshes[driveline.engaged_mesh].name.clone();
     let engaged_index = driveline.engaged_mesh;
-    let model = Arc::new(DrivelineModel::new(driveline).map_err(parameter)?);
     let engine_speed = mode.engine_speed_rad_per_s(ratio);
     let engine_torque = mode.engine_torque_nm(ratio);
+    let model = Arc::new(
+        DrivelineModel::new(driveline)
+            .and_then(|m| {
+                m.at_operating_point(&OperatingPoint {
+                    engine_speed_rad_per_s: engine_speed,
+                    engine_torque_nm: engine_torque,
+                    load_torque_nm: mode.pto_torque_nm,
+                })
+            })
+            .map_err(parameter)?,
+    );
     let excitation = DriveExcitation::new(
         setup.engine.torque(engine_torque),
         LoadTorque::Constant {
@@ -161,19 +193,43 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
     };
     let started = Instant::now();
     let mut signals: Option<SignalBlock> = None;
+    let factor = if setup.anti_aliasing.is_some() {
+        setup.oversampling.max(1)
+    } else {
+        1
+    };
+    let sampler = OutputSampler::new(
+        &Arc::new(SignalLayout::of(&model)),
+        factor as usize,
+        setup.settings.sample_count(),
+        setup
+            .anti_aliasing
+            .map(|a| AntiAliasingFilter::design(&a, factor as usize)),
+    );
+    let fine = SimulationSettings {
+        sample_rate_hz: setup.settings.sample_rate_hz * f64::from(factor),
+        steps_per_sample: (setup.settings.steps_per_sample / factor).max(1),
+        margin_samples: sampler.margin_samples(),
+        ..setup.settings
+    };
     let simulator = Simulator::new(
         mode.id.clone(),
         model,
         excitation,
         setup.governor,
         engine_speed,
-        setup.settings,
+        fine,
     )
     .map_err(simulation)?;
-    stream_blocks(simulator, setup.block_samples, |block| match &mut signals {
-        Some(all) => all.append(block),
-        None => signals = Some(block.clone()),
-    })
+    stream_sampled(
+        simulator,
+        sampler,
+        setup.block_samples * factor as usize,
+        |block| match &mut signals {
+            Some(all) => all.append(block),
+            None => signals = Some(block.clone()),
+        },
+    )
     .map_err(simulation)?;
     let signals = signals.ok_or_else(|| {
         parameter(ParameterError::new(

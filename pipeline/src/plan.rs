@@ -9,24 +9,30 @@ use crate::recording::{
     RECORDING_LIMIT_BYTES,
 };
 use crate::spec::{
-    CyclesOutput, DriveModeSpec, DriveModesSpec, DrivelineSpec, DutyCycleSpec, FatigueMaterialSpec,
-    FatigueSpec, GearSpec, HarmonicSpec, LoadKind, LoadSpec, MinerSpec, Network, PipelineFile,
+    AntiAliasingSpec, CyclesOutput, DampingMassSpec, DriveModeSpec, DriveModesSpec, DrivelineSpec,
+    DutyCycleSpec, FatigueMaterialSpec, FatigueSpec, GearSpec, HarmonicSpec, LoadKind, LoadSpec,
+    LongLifeSpec, LubricantSpec, MeshContactSpec, MinerSpec, Network, PairingSpec, PipelineFile,
     PlaybackSpec, Positive, RainflowMethodSpec, RecordingSpec, RerunSpec, ResidueSpec,
-    SignalsOutput, SnCurveSpec, SoilSpec,
+    SignalsOutput, SnCurveSpec, SoilSpec, StrengthSpec,
 };
 use crate::units;
 use ptolife_load_spectra::{
     DriveMode, FiringHarmonic, GearPosition, MeasuredRecord, Playback, RotaryTiller,
 };
-use ptolife_stages::damage::{CycleRecording, FatigueRating};
-use ptolife_stages::driveline::Support;
+use ptolife_stages::damage::CycleRecording;
+use ptolife_stages::driveline::{ContactModel, DampingMass, Support};
 use ptolife_stages::gear::{GearGeometry, GearMaterial};
-use ptolife_stages::model::DrivelineModel;
+use ptolife_stages::mesh_stiffness::FrictionLaw;
+use ptolife_stages::model::{DrivelineModel, OperatingPoint};
+use ptolife_stages::output_sampler::{AntiAliasing, AntiAliasingFilter};
 use ptolife_stages::rainflow::{RainflowMethod, ResiduePolicy};
+use ptolife_stages::rating::{
+    FatigueRating, LongLife, PairRating, StrengthConditions, WorkHardening,
+};
 use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
 use ptolife_stages::simulate::{Governor, SimulationSettings};
 use ptolife_stages::sn_curve::{DamageScatter, MinerRule, SnCurve};
-use ptolife_stages::tooth_stress::LoadFactors;
+use ptolife_stages::tooth_stress::{LoadFactors, RimThickness};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -199,7 +205,8 @@ pub const ALL_CYCLES_MAX_S: f64 = 600.0;
 pub struct PlannedMode {
     /// The mode.
     pub mode: DriveMode,
-    /// The model of its network and gear position, shared by every mode with both.
+    /// The model of its network and gear position at its operating point: the engaged mesh's
+    /// loaded k(φ) and every mesh's friction at this mode's speed.
     pub model: Arc<DrivelineModel>,
     /// Engine speed \[rad/s\].
     pub engine_speed_rad_per_s: f64,
@@ -207,6 +214,8 @@ pub struct PlannedMode {
     pub engine_torque_nm: f64,
     /// Engaged mesh index in the model.
     pub engaged_mesh: usize,
+    /// The engaged pair's ISO 6336 strength factors and permissible curves at this mode's speed.
+    pub rating: PairRating,
 }
 
 /// A resolved, checked pipeline.
@@ -232,6 +241,8 @@ pub struct Plan {
     pub realizations: u32,
     /// Integration and sampling.
     pub settings: SimulationSettings,
+    /// The acquisition's low-pass on the accelerations, unless off.
+    pub anti_aliasing: Option<AntiAliasing>,
     /// Governor gains.
     pub governor: Governor,
     /// Samples per streamed block.
@@ -386,7 +397,9 @@ impl Resolver<'_> {
             warmup_s: sim.warmup_s.0,
             sample_rate_hz: sim.sample_rate_hz.0,
             steps_per_sample: sim.steps_per_sample,
+            margin_samples: 0,
         };
+        let anti_aliasing = self.anti_aliasing(&sim.anti_aliasing, &spec.fatigue, &settings)?;
         let block_samples = (sim.block_s.0 * settings.sample_rate_hz).round().max(1.0) as usize;
         let signals = self.signals(&spec, &settings, mode_specs.len())?;
         let cycles = match spec.outputs.cycles {
@@ -410,10 +423,11 @@ impl Resolver<'_> {
             proportional_nm_s_per_rad: sim.governor.proportional_nm_s_per_rad.0,
             integral_nm_per_rad: sim.governor.integral_nm_per_rad.0,
         };
-        let modes = self.plan_modes(&mode_specs, &parameters, network, &settings)?;
-        // The stress grid must fall on integration steps only when the stresses are computed.
-        let steps = stages.tooth_stress.then_some(sim.steps_per_sample);
+        // The fine grid must fall on integration steps only when something reads it.
+        let steps =
+            (stages.tooth_stress || anti_aliasing.is_some()).then_some(sim.steps_per_sample);
         let (fatigue, fatigue_spec) = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
+        let modes = self.plan_modes(&mode_specs, &parameters, network, &settings, &fatigue)?;
         let (recording, rerun_spec) = self.recording(&spec.rerun, &settings, &modes, stages)?;
         let mut resolved = spec.clone();
         resolved.rerun = rerun_spec;
@@ -443,6 +457,7 @@ impl Resolver<'_> {
             seed: sim.seed,
             realizations: sim.realizations,
             settings,
+            anti_aliasing,
             governor,
             block_samples,
             stages,
@@ -808,6 +823,74 @@ impl Resolver<'_> {
         })
     }
 
+    /// The anti-aliasing filter, checked against the fine grid it reads and the warm-up its
+    /// lead-in comes out of.
+    fn anti_aliasing(
+        &self,
+        spec: &AntiAliasingSpec,
+        fatigue: &FatigueSpec,
+        settings: &SimulationSettings,
+    ) -> Result<Option<AntiAliasing>, PlanError> {
+        let AntiAliasingSpec::Filter(f) = spec else {
+            return Ok(None);
+        };
+        let path = "simulation.anti_aliasing";
+        let filter = AntiAliasing {
+            pass_band: f.pass_band.0,
+            stop_band: f.stop_band.0,
+            attenuation_db: f.attenuation_db.0,
+        };
+        if filter.pass_band >= filter.stop_band {
+            return Err(self.error(
+                format!("{path}.stop_band"),
+                format!(
+                    "expected more than the pass band's {}, got {}",
+                    filter.pass_band, filter.stop_band
+                ),
+            ));
+        }
+        if filter.stop_band >= 1.0 {
+            return Err(self.error(
+                format!("{path}.stop_band"),
+                format!(
+                    "expected less than 1 (a fraction of the output rate), got {}",
+                    filter.stop_band
+                ),
+            ));
+        }
+        if !(20.0..=200.0).contains(&filter.attenuation_db) {
+            return Err(self.error(
+                format!("{path}.attenuation_db"),
+                format!("expected 20 to 200 dB, got {}", filter.attenuation_db),
+            ));
+        }
+        let factor = fatigue.oversampling;
+        if factor < 2 {
+            return Err(self.error(
+                "fatigue.oversampling",
+                format!(
+                    "expected at least 2: the anti-aliasing filter reads a grid finer than the \
+                     output samples (or set {path}: off), got {factor}"
+                ),
+            ));
+        }
+        let delay_samples = AntiAliasingFilter::design(&filter, factor as usize).delay();
+        let fine_rate = settings.sample_rate_hz * f64::from(factor);
+        let lead_in_s = delay_samples as f64 / fine_rate;
+        if settings.warmup_s < lead_in_s {
+            return Err(self.error(
+                "simulation.warmup_s",
+                format!(
+                    "expected at least the anti-aliasing filter's lead-in of {:.2} ms (or set \
+                     {path}: off), got {} s",
+                    1e3 * lead_in_s,
+                    settings.warmup_s
+                ),
+            ));
+        }
+        Ok(Some(filter))
+    }
+
     /// The fatigue section resolved: the plan's part and the section with every value written
     /// out.
     fn fatigue(
@@ -836,9 +919,11 @@ impl Resolver<'_> {
             })?;
             self.sn_curve(&path, c)
         };
+        let (conditions, strength) = self.strength(&spec.strength, spec.long_life)?;
         let rating = FatigueRating {
             bending: curve("bending", &material.bending)?,
             contact: curve("contact", &material.contact)?,
+            conditions,
             rule: match spec.miner {
                 MinerSpec::Original => MinerRule::Original,
                 MinerSpec::Elementary => MinerRule::Elementary,
@@ -906,9 +991,72 @@ impl Resolver<'_> {
         let resolved = FatigueSpec {
             material,
             duty_cycle,
+            strength,
             ..spec.clone()
         };
         Ok((plan, resolved))
+    }
+
+    /// The conditions of the strength factors, and the section with the lubricant as a viscosity.
+    fn strength(
+        &self,
+        spec: &StrengthSpec,
+        long_life: LongLifeSpec,
+    ) -> Result<(StrengthConditions, StrengthSpec), PlanError> {
+        let path = "fatigue.strength";
+        let viscosity = match (
+            spec.lubricant.viscosity_40c_mm2_per_s,
+            spec.lubricant.iso_vg,
+        ) {
+            (Some(v), None) | (None, Some(v)) => v.0,
+            _ => {
+                return Err(self.error(
+                    format!("{path}.lubricant"),
+                    "expected exactly one of `viscosity_40c_mm2_per_s` and `iso_vg`",
+                ))
+            }
+        };
+        let work_hardening = match (
+            spec.work_hardening.pairing,
+            spec.work_hardening.wheel_brinell_hb,
+        ) {
+            (PairingSpec::BothSurfaceHardened, None) => WorkHardening::BothSurfaceHardened,
+            (PairingSpec::ThroughHardenedWheel, Some(hb)) => WorkHardening::ThroughHardenedWheel {
+                wheel_brinell_hb: hb.0,
+            },
+            (PairingSpec::BothSurfaceHardened, Some(_)) => {
+                return Err(self.error(
+                    format!("{path}.work_hardening.wheel_brinell_hb"),
+                    "belongs to `pairing: through_hardened_wheel`; both surface-hardened gears \
+                     have no Brinell hardness to give",
+                ))
+            }
+            (PairingSpec::ThroughHardenedWheel, None) => {
+                return Err(self.error(
+                    format!("{path}.work_hardening.wheel_brinell_hb"),
+                    "missing: a through-hardened wheel needs its Brinell hardness",
+                ))
+            }
+        };
+        let conditions = StrengthConditions {
+            viscosity_40c_mm2_per_s: viscosity,
+            flank_roughness_rz_um: spec.flank_roughness_rz_um.0,
+            root_roughness_rz_um: spec.root_roughness_rz_um.0,
+            work_hardening,
+            long_life: match long_life {
+                LongLifeSpec::MinerRule => LongLife::MinerRule,
+                LongLifeSpec::Falling => LongLife::Falling,
+                LongLifeSpec::Optimum => LongLife::Optimum,
+            },
+        };
+        let resolved = StrengthSpec {
+            lubricant: LubricantSpec {
+                viscosity_40c_mm2_per_s: Some(Positive(viscosity)),
+                iso_vg: None,
+            },
+            ..spec.clone()
+        };
+        Ok((conditions, resolved))
     }
 
     fn fatigue_material(
@@ -1073,7 +1221,8 @@ impl Resolver<'_> {
             coupling_damping_nm_s_per_rad, shaft_stiffness_nm_per_rad, shaft_damping_nm_s_per_rad,
             spline_stiffness_nm_per_rad, spline_damping_nm_s_per_rad,
             spline_radial_stiffness_n_per_m, spline_radial_damping_n_s_per_m, mesh_damping_ratio,
-            friction_coefficient, idle_drag_torque_nm);
+            friction_coefficient, idle_drag_torque_nm, mesh_damping_mass, mesh_contact,
+            friction_regularisation_m_per_s, engine_rated_speed_rpm);
         if let Some(over) = &spec.material {
             let m = base.material.get_or_insert_with(Default::default);
             overlay!(m, over; youngs_modulus_gpa, poisson_ratio, density_kg_per_m3);
@@ -1172,6 +1321,12 @@ impl Resolver<'_> {
                     ),
                 ));
             }
+            if let Err(rim) = RimThickness::of(&geometry) {
+                return Err(self.error(
+                    format!("driveline.{}", at("bore_mm")),
+                    format!("gear {}: {rim}", i + 1),
+                ));
+            }
             Ok(GearParameters {
                 geometry,
                 lumped_mass_kg: g
@@ -1213,6 +1368,22 @@ impl Resolver<'_> {
             mesh_damping_ratio: get!(d, "", mesh_damping_ratio),
             friction_coefficient: get!(d, "", friction_coefficient),
             idle_drag_torque_nm: get!(d, "", idle_drag_torque_nm),
+            mesh_damping_mass: match d
+                .mesh_damping_mass
+                .ok_or_else(|| need("mesh_damping_mass"))?
+            {
+                DampingMassSpec::Translational => DampingMass::Translational,
+                DampingMassSpec::Torsional => DampingMass::Torsional,
+            },
+            mesh_contact: match d.mesh_contact.ok_or_else(|| need("mesh_contact"))? {
+                MeshContactSpec::Loaded => ContactModel::Loaded,
+                MeshContactSpec::Unloaded => ContactModel::Unloaded,
+            },
+            friction_law: match get!(d, "", friction_regularisation_m_per_s) {
+                0.0 => FrictionLaw::Switch,
+                velocity_m_per_s => FrictionLaw::Regularised { velocity_m_per_s },
+            },
+            engine_rated_speed_rpm: get!(d, "", engine_rated_speed_rpm),
         })
     }
 
@@ -1315,6 +1486,7 @@ impl Resolver<'_> {
         parameters: &Shao2022Parameters,
         network: Network,
         settings: &SimulationSettings,
+        fatigue: &FatiguePlan,
     ) -> Result<Vec<PlannedMode>, PlanError> {
         type ModelKey = (Network, GearPosition);
         let mut models: BTreeMap<ModelKey, (Arc<DrivelineModel>, f64)> = BTreeMap::new();
@@ -1350,6 +1522,20 @@ impl Resolver<'_> {
                     pto_torque_nm: spec.pto_torque_nm.0,
                 };
                 let engine_speed = mode.engine_speed_rad_per_s(ratio);
+                let model = Arc::new(
+                    model
+                        .at_operating_point(&OperatingPoint {
+                            engine_speed_rad_per_s: engine_speed,
+                            engine_torque_nm: mode.engine_torque_nm(ratio),
+                            load_torque_nm: mode.pto_torque_nm,
+                        })
+                        .map_err(|e| {
+                            self.error(
+                                format!("drive_modes[{i}]"),
+                                format!("{}: {}", e.parameter, e.reason),
+                            )
+                        })?,
+                );
                 for (m, mesh) in model.driveline().meshes.iter().enumerate() {
                     let fm = model.mesh_frequency_hz(m, engine_speed);
                     if settings.sample_rate_hz <= 2.0 * fm {
@@ -1362,10 +1548,22 @@ impl Resolver<'_> {
                         ));
                     }
                 }
+                let driveline = model.driveline();
+                let engaged_mesh = driveline.engaged_mesh;
+                let pinion = driveline.meshes[engaged_mesh].pinion;
+                let pinion_speed = engine_speed
+                    * driveline.nominal_speed_ratios().expect("validated")[pinion]
+                        .expect("validated");
+                let pair = driveline.gear_pair(engaged_mesh).expect("validated");
+                let rating = fatigue
+                    .rating
+                    .for_pair(&pair, pinion_speed)
+                    .map_err(|e| self.error("fatigue.material", e.to_string()))?;
                 Ok(PlannedMode {
                     engine_torque_nm: mode.engine_torque_nm(ratio),
-                    engaged_mesh: model.driveline().engaged_mesh,
+                    engaged_mesh,
                     engine_speed_rad_per_s: engine_speed,
+                    rating,
                     model,
                     mode,
                 })

@@ -4,10 +4,13 @@
 //! `include_str!`. `ptolife presets show NAME` prints exactly what runs.
 
 use crate::spec::{
-    DriveModeSpec, DrivelineSpec, FatigueMaterialSpec, GearSpec, HarmonicSpec, MaterialSpec,
-    Network, NonNegative, Positive, SnCurveSpec, SnPointSpec, SupportSpec,
+    DampingMassSpec, DriveModeSpec, DrivelineSpec, FatigueMaterialSpec, GearSpec, HarmonicSpec,
+    MaterialSpec, MeshContactSpec, Network, NonNegative, Positive, SnCurveSpec, SnPointSpec,
+    SupportSpec,
 };
 use ptolife_load_spectra::{table5, EngineTorque};
+use ptolife_stages::driveline::{ContactModel, DampingMass};
+use ptolife_stages::mesh_stiffness::FrictionLaw;
 use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
 use ptolife_stages::sn_curve::SnCurve;
 
@@ -150,6 +153,19 @@ pub fn driveline(name: &str) -> Option<DrivelineSpec> {
         mesh_damping_ratio: Some(NonNegative(p.mesh_damping_ratio)),
         friction_coefficient: Some(NonNegative(p.friction_coefficient)),
         idle_drag_torque_nm: Some(NonNegative(p.idle_drag_torque_nm)),
+        mesh_damping_mass: Some(match p.mesh_damping_mass {
+            DampingMass::Translational => DampingMassSpec::Translational,
+            DampingMass::Torsional => DampingMassSpec::Torsional,
+        }),
+        mesh_contact: Some(match p.mesh_contact {
+            ContactModel::Loaded => MeshContactSpec::Loaded,
+            ContactModel::Unloaded => MeshContactSpec::Unloaded,
+        }),
+        friction_regularisation_m_per_s: Some(NonNegative(match p.friction_law {
+            FrictionLaw::Switch => 0.0,
+            FrictionLaw::Regularised { velocity_m_per_s } => velocity_m_per_s,
+        })),
+        engine_rated_speed_rpm: Some(Positive(p.engine_rated_speed_rpm)),
     })
 }
 

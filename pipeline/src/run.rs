@@ -4,6 +4,7 @@
 //! The report's input is assembled in [`report`], the recording's stream opened in [`session`].
 
 mod progress;
+mod rating;
 mod report;
 mod session;
 mod staging;
@@ -20,15 +21,22 @@ use ptolife_load_spectra::{
 };
 use ptolife_reports::{
     cycles_frame, damage_frame, duty_cycle_frame, limiting_duty_row, mesh_stiffness_frame,
-    spectra_frame, summary_frame, timings_frame, write_csv, write_parquet, CycleColumns,
-    DamageColumns, DamageRow, DutyCycleRow, MeshColumns, ModeTraces, ParquetStream, SignalsWriter,
-    SpectraColumns, StageTimings, StressColumns, SummaryRow, TableError, VibrationColumns,
+    rating_frame, spectra_frame, summary_frame, timings_frame, write_csv, write_parquet,
+    CycleColumns, DamageColumns, DamageRow, DutyCycleRow, MeshColumns, MeshStiffnessCurve,
+    ModeTraces, ParquetStream, SignalsWriter, SpectraColumns, StageTimings, StressColumns,
+    SummaryRow, TableError, VibrationColumns,
 };
-use ptolife_stages::damage::{rate_duty_cycle, rate_gears, GearDamage, ToothCycles, ToothRainflow};
+use ptolife_stages::damage::{
+    rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, ToothCycles, ToothRainflow,
+};
 use ptolife_stages::load_spectrum::{cumulative_levels_mpa, LoadSpectra, LoadSpectrumStage};
 use ptolife_stages::mesh_force::{EngagedPair, GearVibration, MeshForceStage};
+use ptolife_stages::mesh_stiffness::MeshContact;
+use ptolife_stages::output_sampler::{AntiAliasingFilter, OutputSampler};
 use ptolife_stages::rainflow::ResiduePolicy;
-use ptolife_stages::simulate::{SignalBlock, SimulationError, SimulationSettings, Simulator};
+use ptolife_stages::simulate::{
+    SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,
+};
 use ptolife_stages::statistics::SummaryStatistics;
 use ptolife_stages::tooth_stress::{
     FailureMode, GearRole, ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
@@ -39,6 +47,7 @@ use rerun::RecordingStream;
 use session::RecordingSession;
 use staging::Staging;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// Points per mesh period in `mesh_stiffness.csv` (DESIGN.md §7 asks for at least 200).
@@ -205,17 +214,25 @@ fn write_everything(
                 .collect()
         })
         .collect();
-    let (damage, duty_cycle) = if plan.stages.damage {
-        write_damage(plan, &realizations, dir)?
+    let (rating, damage, duty_cycle) = if plan.stages.damage {
+        let rating = rating::rating_rows(plan, &results);
+        let mut frame = rating_frame(&rating)?;
+        write_parquet(&mut frame, &dir.join("rating.parquet"))?;
+        write_csv(&mut frame, &dir.join("rating.csv"))?;
+        let (damage, duty_cycle) = write_damage(plan, &realizations, dir)?;
+        (rating, damage, duty_cycle)
     } else {
-        (Vec::new(), Vec::new())
+        (Vec::new(), Vec::new(), Vec::new())
     };
     let report = if plan.stages.report {
         Some(write_run_report(
             plan,
             &results,
-            &damage,
-            &duty_cycle,
+            &RunRating {
+                rows: &rating,
+                damage: &damage,
+                duty_cycle: &duty_cycle,
+            },
             &stiffness,
             dir,
         )?)
@@ -237,23 +254,70 @@ fn write_everything(
     })
 }
 
+/// `mesh_stiffness.csv`: every pair's unloaded k(φ), and the engaged pair's loaded k(φ) of every
+/// mode whose contact is loaded. Returns the curves the report's Fig. 5 shows: the unloaded ones
+/// and the loaded ones of group 6 (or each position's first mode).
 fn write_mesh_stiffness(plan: &Plan, path: &Path) -> Result<MeshStiffnessTables, RunError> {
-    let mut pairs: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut curves: Vec<MeshStiffnessCurve> = Vec::new();
     for m in &plan.modes {
         let model = &m.model;
         for (i, mesh) in model.driveline().meshes.iter().enumerate() {
-            if !pairs.iter().any(|(name, _)| name == &mesh.name) {
-                let table = model.mesh_stiffness(i).tabulate(MESH_STIFFNESS_POINTS);
-                pairs.push((mesh.name.clone(), table));
+            if !curves
+                .iter()
+                .any(|c| c.pair == mesh.name && c.mode_id.is_none())
+            {
+                curves.push(MeshStiffnessCurve {
+                    pair: mesh.name.clone(),
+                    curve: "unloaded",
+                    mode_id: None,
+                    mesh_force_n: 0.0,
+                    points: model.mesh_stiffness(i).tabulate(MESH_STIFFNESS_POINTS),
+                });
             }
         }
     }
-    write_csv(&mut mesh_stiffness_frame(&pairs)?, path)?;
-    Ok(pairs)
+    for m in &plan.modes {
+        let i = m.engaged_mesh;
+        if let MeshContact::Loaded { force_n } = m.model.mesh_conditions(i).contact {
+            curves.push(MeshStiffnessCurve {
+                pair: m.model.driveline().meshes[i].name.clone(),
+                curve: "loaded",
+                mode_id: Some(m.mode.id.clone()),
+                mesh_force_n: force_n,
+                points: m
+                    .model
+                    .mesh_stiffness(i)
+                    .tabulate_for(MESH_STIFFNESS_POINTS, MeshContact::Loaded { force_n }),
+            });
+        }
+    }
+    write_csv(&mut mesh_stiffness_frame(&curves)?, path)?;
+    let shown_mode = |pair: &str| {
+        let of_pair = plan
+            .modes
+            .iter()
+            .filter(|m| m.model.driveline().meshes[m.engaged_mesh].name == pair);
+        of_pair
+            .clone()
+            .find(|m| m.mode.group == Some(6))
+            .or_else(|| of_pair.clone().next())
+            .map(|m| m.mode.id.clone())
+    };
+    Ok(curves
+        .into_iter()
+        .filter(|c| c.mode_id.is_none() || c.mode_id == shown_mode(&c.pair))
+        .collect())
 }
 
-/// Each pair's k(φ): (pair, [(phase, stiffness \[N/m\])]).
-type MeshStiffnessTables = Vec<(String, Vec<(f64, f64)>)>;
+/// The k(φ) curves of the report's Fig. 5.
+type MeshStiffnessTables = Vec<MeshStiffnessCurve>;
+
+/// The rating a run wrote: `rating.*`, `damage.*` and `duty_cycle.*`.
+struct RunRating<'a> {
+    rows: &'a [ptolife_reports::RatingRow],
+    damage: &'a [DamageRow],
+    duty_cycle: &'a [DutyCycleRow],
+}
 
 /// What one drive mode produced in one realization.
 struct ModeResult {
@@ -352,6 +416,7 @@ fn write_damage(
                 required_life_h: fatigue.rating.required_life_h,
                 residue_policy: residue_name(fatigue.residue).into(),
                 residue_damage_share: g.residue_damage_share,
+                below_knee_damage_share: g.below_reference_damage_share,
                 exceeds_static: g.exceeds_static,
                 failure_probability: fatigue.scatter.map(|s| {
                     s.failure_probability(g.damage_per_hour * fatigue.rating.required_life_h)
@@ -366,34 +431,33 @@ fn write_damage(
     let mut frame = damage_frame(&rows)?;
     write_parquet(&mut frame, &dir.join("damage.parquet"))?;
     write_csv(&mut frame, &dir.join("damage.csv"))?;
-    let results: Vec<&ModeResult> = modes.iter().map(|r| r[0]).collect();
+    let results: Vec<(&ModeResult, &PlannedMode)> =
+        modes.iter().map(|r| r[0]).zip(&plan.modes).collect();
     let mut gears: Vec<&str> = results
         .iter()
-        .flat_map(|r| r.gears.iter().map(String::as_str))
+        .flat_map(|(r, _)| r.gears.iter().map(String::as_str))
         .collect();
     gears.sort_unstable();
     gears.dedup();
     let mut duty = Vec::new();
     for gear in gears {
         for failure in FailureMode::BOTH {
-            let entries: Vec<(f64, &GearDamage)> = results
+            let entries: Vec<DutyCycleEntry> = results
                 .iter()
                 .zip(&fatigue.duty_hours)
                 .filter(|(_, &hours)| hours > 0.0)
-                .flat_map(|(r, &hours)| {
+                .flat_map(|((r, planned), &hours)| {
                     r.damage
                         .iter()
                         .filter(move |g| r.gears[g.role as usize] == gear && g.failure == failure)
-                        .map(move |g| (hours, g))
+                        .map(move |g| DutyCycleEntry {
+                            hours,
+                            damage: g,
+                            curve: planned.rating.curve(g.role, g.failure),
+                        })
                 })
                 .collect();
-            let d = rate_duty_cycle(
-                &entries,
-                fatigue.duty_total_h,
-                fatigue.rating.curve(failure),
-                fatigue.rating.rule,
-                fatigue.rating.required_life_h,
-            );
+            let d = rate_duty_cycle(&entries, fatigue.duty_total_h, &fatigue.rating);
             duty.push(DutyCycleRow {
                 gear: gear.into(),
                 failure_mode: failure.name().into(),
@@ -625,18 +689,30 @@ fn run_mode(
     };
     let mesh_frequency_hz =
         model.mesh_frequency_hz(planned.engaged_mesh, planned.engine_speed_rad_per_s);
-    // With the tooth stresses, the simulator samples the finer stress grid; the other stages and
-    // the signals take every `factor`-th sample, the output grid.
-    let factor = if plan.stages.tooth_stress {
+    // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer grid;
+    // the output sampler takes it down to the output grid the other stages and the signals read.
+    let factor = if plan.stages.tooth_stress || plan.anti_aliasing.is_some() {
         plan.fatigue.oversampling
     } else {
         1
     };
+    let mut sampler = OutputSampler::new(
+        &Arc::new(SignalLayout::of(model)),
+        factor as usize,
+        plan.settings.sample_count(),
+        plan.anti_aliasing
+            .map(|a| AntiAliasingFilter::design(&a, factor as usize)),
+    );
     let fine = SimulationSettings {
         sample_rate_hz: plan.settings.sample_rate_hz * f64::from(factor),
         steps_per_sample: plan.settings.steps_per_sample / factor,
+        margin_samples: sampler.margin_samples(),
         ..plan.settings
     };
+    // The analysed window of the fine grid, which the tooth stresses read, without the margins
+    // the filter needs: sample times from 0 to the duration, half a fine sample of tolerance.
+    let half_sample_s = 0.5 / fine.sample_rate_hz;
+    let window_s = (-half_sample_s, plan.settings.duration_s - half_sample_s);
     let engine = EngineTorque {
         mean_nm: planned.engine_torque_nm,
         harmonics: plan.harmonics.clone(),
@@ -673,9 +749,11 @@ fn run_mode(
         let teeth = ToothStressModel::new(
             &geometry,
             &driveline.material,
-            model.mesh_stiffness(planned.engaged_mesh),
+            model.mesh_stiffness(planned.engaged_mesh).clone(),
+            model.mesh_conditions(planned.engaged_mesh).contact,
             fatigue.load_factors,
-        );
+        )
+        .expect("the plan checked the rims");
         ToothStressStage::new(simulator.layout(), &pair.mesh, &pair.pinion, teeth)
             .expect("simulate names the pair's signals")
     });
@@ -728,7 +806,6 @@ fn run_mode(
     let total_s = plan.settings.warmup_s + plan.settings.duration_s;
     progress.started(&label, total_s);
     let mut warmed_up = false;
-    let mut fine_samples = 0usize;
     let mut output_samples = 0usize;
     let mut block_started = Instant::now();
     let mut write_error = None;
@@ -738,14 +815,10 @@ fn run_mode(
         plan.block_samples * factor as usize,
         |fine_block| {
             timings.simulate_s += block_started.elapsed().as_secs_f64();
-            let decimated;
-            let block = if factor == 1 {
-                fine_block
-            } else {
-                decimated = every_nth(fine_block, factor as usize, fine_samples);
-                &decimated
-            };
-            fine_samples += fine_block.len();
+            let t = Instant::now();
+            let block = &sampler.push(fine_block);
+            let window = fine_block.within(window_s.0, window_s.1);
+            timings.output_sampling_s += t.elapsed().as_secs_f64();
             let t = Instant::now();
             if let Some(stage) = &mut stage {
                 stage.push(block);
@@ -759,7 +832,7 @@ fn run_mode(
             timings.mesh_force_s += t.elapsed().as_secs_f64();
             let t = Instant::now();
             if let Some(stage) = &mut tooth_stress {
-                stage.push(fine_block, &mut |s| {
+                stage.push(&window, &mut |s| {
                     if let Some(counters) = &mut tooth_rainflow {
                         counters.push(s);
                     }
@@ -797,10 +870,7 @@ fn run_mode(
                 plan.settings.warmup_s
             };
             warmed_up = true;
-            progress.simulated(
-                &label,
-                warmup + fine_block.len() as f64 / fine.sample_rate_hz,
-            );
+            progress.simulated(&label, warmup + window.len() as f64 / fine.sample_rate_hz);
             block_started = Instant::now();
         },
     )?;
@@ -860,7 +930,12 @@ fn run_mode(
     }
     let t = Instant::now();
     let damage = match (&cycles, plan.stages.damage) {
-        (Some(cycles), true) => rate_gears(cycles, &fatigue.rating, plan.settings.duration_s),
+        (Some(cycles), true) => rate_gears(
+            cycles,
+            &fatigue.rating,
+            |role, failure| planned.rating.curve(role, failure),
+            plan.settings.duration_s,
+        ),
         _ => Vec::new(),
     };
     timings.damage_s = t.elapsed().as_secs_f64();
@@ -967,6 +1042,8 @@ fn run_mode(
         pto_torque_nm: mode.pto_torque_nm,
         engine_speed_rpm: planned.engine_speed_rad_per_s * 30.0 / std::f64::consts::PI,
         engine_torque_nm: planned.engine_torque_nm,
+        engine_above_rated_speed: planned.engine_speed_rad_per_s * 30.0 / std::f64::consts::PI
+            > plan.parameters.engine_rated_speed_rpm,
         pair: pair.mesh,
         mesh_frequency_hz,
         mesh,

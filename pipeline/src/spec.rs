@@ -173,6 +173,41 @@ pub struct DrivelineSpec {
     /// Drag on the idle driven gear \[N·m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub idle_drag_torque_nm: Option<NonNegative>,
+    /// Masses of the mesh damping's equivalent mass: `translational` (the gear masses, as the
+    /// paper's formula writes them) or `torsional` (J1·J2/(J1·rb2² + J2·rb1²)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh_damping_mass: Option<DampingMassSpec>,
+    /// Stiffness of the pair in power flow: `loaded` (extended tooth contact under the mode's
+    /// mean mesh force) or `unloaded` (the theoretical involutes, jumps at the contact changes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh_contact: Option<MeshContactSpec>,
+    /// Regularisation velocity of the tooth friction \[m/s\]: the friction direction is the
+    /// sliding velocity over it, clamped to ±1; 0 is Coulomb's switch at the pitch point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_regularisation_m_per_s: Option<NonNegative>,
+    /// The engine's rated speed \[r/min\]; modes above it are flagged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_rated_speed_rpm: Option<Positive>,
+}
+
+/// Which masses the mesh damping's equivalent mass is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingMassSpec {
+    /// The gears' translating masses.
+    Translational,
+    /// The torsional equivalent mass of the mesh mode.
+    Torsional,
+}
+
+/// The contact the engaged pair's stiffness follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MeshContactSpec {
+    /// Extended tooth contact under the mode's mean mesh force.
+    Loaded,
+    /// The theoretical involutes.
+    Unloaded,
 }
 
 /// Gear material.
@@ -522,6 +557,78 @@ pub struct SimulationSpec {
     pub realizations: u32,
     /// Engine speed governor.
     pub governor: GovernorSpec,
+    /// The acquisition's low-pass before the output samples of the accelerations:
+    /// `{pass_band: 0.46, stop_band: 0.54, attenuation_db: 100}` (default, fractions of the
+    /// output rate, as a sigma-delta acquisition) or `off` (instantaneous samples). The filter
+    /// reads the fine grid (`fatigue.oversampling` times the output rate).
+    pub anti_aliasing: AntiAliasingSpec,
+}
+
+/// `off`, or the anti-aliasing filter's band edges and attenuation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum AntiAliasingSpec {
+    /// Instantaneous samples.
+    Off(Off),
+    /// A low-pass before sampling.
+    Filter(AntiAliasingFilterSpec),
+}
+
+/// The band edges (fractions of the output rate) and the stop-band attenuation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AntiAliasingFilterSpec {
+    /// Upper edge of the pass band over the output rate.
+    pub pass_band: Positive,
+    /// Lower edge of the stop band over the output rate.
+    pub stop_band: Positive,
+    /// Stop-band attenuation \[dB\].
+    pub attenuation_db: Positive,
+}
+
+impl Default for AntiAliasingSpec {
+    fn default() -> Self {
+        let a = ptolife_stages::output_sampler::AntiAliasing::default();
+        AntiAliasingSpec::Filter(AntiAliasingFilterSpec {
+            pass_band: Positive(a.pass_band),
+            stop_band: Positive(a.stop_band),
+            attenuation_db: Positive(a.attenuation_db),
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for AntiAliasingSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = AntiAliasingSpec;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("`off`, or a map with `pass_band`, `stop_band` and `attenuation_db`")
+            }
+
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<AntiAliasingSpec, E> {
+                match v {
+                    "off" => Ok(AntiAliasingSpec::Off(Off::Off)),
+                    other => Err(E::custom(format!(
+                        "expected `off` or a map such as `{{pass_band: 0.46, stop_band: 0.54, \
+                         attenuation_db: 100}}`, got `{other}`"
+                    ))),
+                }
+            }
+
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<AntiAliasingSpec, A::Error> {
+                AntiAliasingFilterSpec::deserialize(serde::de::value::MapAccessDeserializer::new(
+                    map,
+                ))
+                .map(AntiAliasingSpec::Filter)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 impl Default for SimulationSpec {
@@ -536,6 +643,7 @@ impl Default for SimulationSpec {
             seed: 1,
             realizations: 1,
             governor: GovernorSpec::default(),
+            anti_aliasing: AntiAliasingSpec::default(),
         }
     }
 }
@@ -638,6 +746,12 @@ pub struct FatigueSpec {
     /// (default 5: 30 kHz, which resolves the ringing of the mesh mode near 3 kHz); a divisor of
     /// `simulation.steps_per_sample`.
     pub oversampling: u32,
+    /// The conditions ISO 6336's strength factors depend on: lubricant, roughness, hardening.
+    pub strength: StrengthSpec,
+    /// The life-factor line beyond the knee: `miner_rule` (default: none, the Miner rule alone
+    /// rates the stresses below the knee), `falling` (YNT, ZNT fall to 0.85 at 1e10 cycles) or
+    /// `optimum` (they stay 1 to 1e10: optimum material, lubrication and manufacturing).
+    pub long_life: LongLifeSpec,
 }
 
 impl Default for FatigueSpec {
@@ -652,8 +766,95 @@ impl Default for FatigueSpec {
             load_factors: LoadFactorsSpec::default(),
             scatter: None,
             oversampling: 5,
+            strength: StrengthSpec::default(),
+            long_life: LongLifeSpec::MinerRule,
         }
     }
+}
+
+/// The conditions of the ISO 6336 strength factors (ZL, ZV, ZR, ZW of ISO 6336-2; YRrelT of
+/// ISO 6336-3); every field has a default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct StrengthSpec {
+    /// The oil: `{viscosity_40c_mm2_per_s: 60}` (default: a universal tractor transmission oil)
+    /// or `{iso_vg: 68}` (the grade's nominal viscosity).
+    pub lubricant: LubricantSpec,
+    /// Rz of the flanks, both gears \[µm\] (default 4: ground flanks).
+    pub flank_roughness_rz_um: Positive,
+    /// Rz of the root fillets \[µm\] (default 10: hobbed, unground roots).
+    pub root_roughness_rz_um: Positive,
+    /// How the flanks harden each other.
+    pub work_hardening: WorkHardeningSpec,
+}
+
+impl Default for StrengthSpec {
+    fn default() -> Self {
+        let c = ptolife_stages::rating::StrengthConditions::default();
+        Self {
+            lubricant: LubricantSpec {
+                viscosity_40c_mm2_per_s: Some(Positive(c.viscosity_40c_mm2_per_s)),
+                iso_vg: None,
+            },
+            flank_roughness_rz_um: Positive(c.flank_roughness_rz_um),
+            root_roughness_rz_um: Positive(c.root_roughness_rz_um),
+            work_hardening: WorkHardeningSpec::default(),
+        }
+    }
+}
+
+/// The lubricant's viscosity: exactly one of the two fields.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LubricantSpec {
+    /// Kinematic viscosity at 40 °C \[mm²/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity_40c_mm2_per_s: Option<Positive>,
+    /// ISO 3448 viscosity grade: its nominal viscosity at 40 °C is the number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iso_vg: Option<Positive>,
+}
+
+/// The hardening of the pair's flanks (ISO 6336-2's ZW).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WorkHardeningSpec {
+    /// `both_surface_hardened` (default, ZW = 1) or `through_hardened_wheel`.
+    pub pairing: PairingSpec,
+    /// With `through_hardened_wheel`: the wheel's Brinell hardness.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_brinell_hb: Option<Positive>,
+}
+
+impl Default for WorkHardeningSpec {
+    fn default() -> Self {
+        Self {
+            pairing: PairingSpec::BothSurfaceHardened,
+            wheel_brinell_hb: None,
+        }
+    }
+}
+
+/// How the two gears of a pair are hardened.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PairingSpec {
+    /// Both gears surface hardened (case-carburized): no work hardening.
+    BothSurfaceHardened,
+    /// A through-hardened wheel against a surface-hardened pinion.
+    ThroughHardenedWheel,
+}
+
+/// The life-factor line beyond the knee.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LongLifeSpec {
+    /// None: the Miner rule alone rates the stresses below the knee.
+    MinerRule,
+    /// YNT, ZNT fall from 1 at the knee to 0.85 at 1e10 cycles.
+    Falling,
+    /// YNT, ZNT stay 1 to 1e10 cycles.
+    Optimum,
 }
 
 /// The S-N curves of the gear material.
@@ -831,15 +1032,15 @@ impl Default for LoadFactorsSpec {
 #[serde(untagged)]
 pub enum RerunSpec {
     /// No recording.
-    Off(RerunOff),
+    Off(Off),
     /// A recording.
     Record(RecordingSpec),
 }
 
 /// The word `off`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
-pub enum RerunOff {
-    /// No recording.
+pub enum Off {
+    /// Nothing of the section.
     #[serde(rename = "off")]
     Off,
 }
@@ -862,7 +1063,7 @@ impl<'de> Deserialize<'de> for RerunSpec {
 
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RerunSpec, E> {
                 match v {
-                    "off" => Ok(RerunSpec::Off(RerunOff::Off)),
+                    "off" => Ok(RerunSpec::Off(Off::Off)),
                     other => Err(E::custom(format!(
                         "expected `off` or a map such as `{{save: recording.rrd}}`, got `{other}`"
                     ))),

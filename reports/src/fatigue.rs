@@ -1,5 +1,5 @@
-//! The fatigue tables: `damage.*` (drive mode × gear × failure mode), `duty_cycle.*` (gear ×
-//! failure mode over the duty cycle), `cycles/<mode_id>.parquet` (every rainflow cycle of every
+//! The fatigue tables: `damage.*` (drive mode × gear × failure mode), `rating.*` (the ISO 6336
+//! rating of each, quantity by quantity), `duty_cycle.*` (gear × failure mode over the duty cycle), `cycles/<mode_id>.parquet` (every rainflow cycle of every
 //! tooth, or their range bins), `spectra/<mode_id>.parquet` (the load spectra), and the stress
 //! and damage columns of the summary.
 
@@ -58,6 +58,9 @@ pub struct DamageRow {
     pub residue_policy: String,
     /// Share of the damage that comes from the residue.
     pub residue_damage_share: f64,
+    /// Share of the damage from stress ranges below the curve's reference point (its knee):
+    /// what the long-life line or the Miner rule rates.
+    pub below_knee_damage_share: f64,
     /// Whether a range exceeded the static strength of the S-N curve.
     pub exceeds_static: bool,
     /// Probability of failure at the required life, with `fatigue.scatter`.
@@ -152,6 +155,7 @@ pub fn damage_frame(rows: &[DamageRow]) -> Result<DataFrame, TableError> {
         number("required_life_h", |r| r.required_life_h),
         text("residue_policy", |r| &r.residue_policy),
         number("residue_damage_share", |r| r.residue_damage_share),
+        number("below_knee_damage_share", |r| r.below_knee_damage_share),
         Column::new(
             "exceeds_static".into(),
             rows.iter().map(|r| r.exceeds_static).collect::<Vec<bool>>(),
@@ -166,6 +170,50 @@ pub fn damage_frame(rows: &[DamageRow]) -> Result<DataFrame, TableError> {
         number("damage_per_hour_p95", |r| r.damage_per_hour_p95),
     ])
     .map_err(polars_error("damage"))
+}
+
+/// One line of `rating.*`: one quantity of the ISO 6336 rating of one gear in one failure mode
+/// in one drive mode, in the order a reviewer retraces it (the stress side, then the strength
+/// side, then the comparison).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RatingRow {
+    /// The drive mode.
+    pub mode_id: String,
+    /// The gear.
+    pub gear: String,
+    /// `pinion` or `wheel`.
+    pub role: String,
+    /// `bending` or `contact`.
+    pub failure_mode: String,
+    /// ISO 6336's symbol, ASCII: `YF`, `sigma_F0`, `ZL`, …
+    pub symbol: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// Its unit (`1` for a factor).
+    pub unit: &'static str,
+    /// What it is and where it comes from.
+    pub meaning: &'static str,
+}
+
+/// `rating.*`, rows in the given order.
+pub fn rating_frame(rows: &[RatingRow]) -> Result<DataFrame, TableError> {
+    let text = |name: &str, f: fn(&RatingRow) -> &str| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
+    };
+    DataFrame::new_infer_height(vec![
+        text("mode_id", |r| &r.mode_id),
+        text("gear", |r| &r.gear),
+        text("role", |r| &r.role),
+        text("failure_mode", |r| &r.failure_mode),
+        text("symbol", |r| r.symbol),
+        Column::new(
+            "value".into(),
+            rows.iter().map(|r| r.value).collect::<Vec<f64>>(),
+        ),
+        text("unit", |r| r.unit),
+        text("meaning", |r| r.meaning),
+    ])
+    .map_err(polars_error("rating"))
 }
 
 /// The limiting row of a duty cycle: the shortest finite life, or, when nothing accumulates
@@ -292,6 +340,7 @@ mod tests {
             required_life_h: 2000.0,
             residue_policy: "half".into(),
             residue_damage_share: 0.01,
+            below_knee_damage_share: 1.0,
             exceeds_static: false,
             failure_probability: None,
             realizations: 1,
@@ -300,7 +349,7 @@ mod tests {
             damage_per_hour_p95: 3.6e-4,
         };
         let frame = damage_frame(&[row.clone(), row]).unwrap();
-        assert_eq!(frame.width(), 20);
+        assert_eq!(frame.width(), 21);
         assert_eq!(frame.column("safety_factor").unwrap().null_count(), 2);
     }
 }

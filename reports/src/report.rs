@@ -3,9 +3,9 @@
 //! lays out what the pipeline hands it; it computes nothing but the shares and the limiting row.
 
 use crate::comparison::ComparisonTable;
-use crate::fatigue::{limiting_duty_row, DamageRow, DutyCycleRow};
+use crate::fatigue::{limiting_duty_row, DamageRow, DutyCycleRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
-use crate::tables::{SummaryRow, TableError};
+use crate::tables::{MeshStiffnessCurve, SummaryRow, TableError};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -61,10 +61,15 @@ pub struct ReportInput<'a> {
     pub damage: &'a [DamageRow],
     /// One row per gear × failure mode over the duty cycle.
     pub duty_cycle: &'a [DutyCycleRow],
+    /// The ISO 6336 rating, quantity by quantity (`rating.*`).
+    pub rating: &'a [RatingRow],
+    /// What rates the stresses: the life-factor lines, the long-life line and the Miner rule, in
+    /// words.
+    pub rating_basis: String,
     /// Duty-cycle hours of each mode, in the summary's order.
     pub duty_hours: &'a [f64],
-    /// Each pair's k(φ): (pair, [(phase, stiffness \[N/m\])]).
-    pub mesh_stiffness: &'a [(String, Vec<(f64, f64)>)],
+    /// The k(φ) curves Fig. 5 shows.
+    pub mesh_stiffness: &'a [MeshStiffnessCurve],
     /// Traces of the modes Figs. 8 and 9 show.
     pub traces: Vec<ModeTraces>,
     /// The limiting gear's stress spectrum over its curve.
@@ -180,6 +185,7 @@ fn summary_table(summary: &[SummaryRow]) -> Table {
         "mode_id",
         "pto_speed_rpm",
         "pto_torque_nm",
+        "engine_speed_rpm",
         "mesh_frequency_hz",
         "mesh_force_mean_n",
         "mesh_force_p05_n",
@@ -195,6 +201,11 @@ fn summary_table(summary: &[SummaryRow]) -> Table {
                 r.mode_id.clone(),
                 fixed(r.pto_speed_rpm, 2),
                 fixed(r.pto_torque_nm, 2),
+                if r.engine_above_rated_speed {
+                    format!("{} (above rated)", fixed(r.engine_speed_rpm, 0))
+                } else {
+                    fixed(r.engine_speed_rpm, 0)
+                },
                 fixed(r.mesh_frequency_hz, 2),
                 mesh.map_or("—".into(), |m| fixed(m.force_n[0], 1)),
                 mesh.map_or("—".into(), |m| fixed(m.force_n[3], 1)),
@@ -328,6 +339,82 @@ fn duty_table(duty: &[DutyCycleRow], limiting: Option<usize>) -> Table {
     }
 }
 
+/// The ISO 6336 check of each gear and failure mode in the mode that gives it most duty-cycle
+/// damage: the stress at the nominal torque and the largest simulated one against the permissible
+/// stress at the knee and at the required life's cycles.
+fn rating_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
+    let mut rows = Vec::new();
+    let mut marked = Vec::new();
+    for duty in input.duty_cycle {
+        let duty_damage = |d: &DamageRow| duty_hours(input, &d.mode_id) * d.damage_per_hour;
+        let worst = input
+            .damage
+            .iter()
+            .filter(|d| d.gear == duty.gear && d.failure_mode == duty.failure_mode)
+            .max_by(|a, b| duty_damage(a).total_cmp(&duty_damage(b)));
+        let Some(d) = worst else { continue };
+        let value = |symbol: &str| {
+            input
+                .rating
+                .iter()
+                .find(|r| {
+                    r.mode_id == d.mode_id
+                        && r.gear == d.gear
+                        && r.failure_mode == d.failure_mode
+                        && r.symbol == symbol
+                })
+                .map(|r| r.value)
+        };
+        let (nominal, peak, reference) = match d.failure_mode.as_str() {
+            "bending" => ("sigma_F", "sigma_F_max", "sigma_FG_reference"),
+            _ => ("sigma_H", "sigma_H_max", "sigma_HG_reference"),
+        };
+        let cell = |x: Option<f64>, digits| x.map_or("—".into(), |v| fixed(v, digits));
+        if limiting.is_some_and(|l| l.gear == duty.gear && l.failure_mode == duty.failure_mode) {
+            marked.push(rows.len());
+        }
+        rows.push(vec![
+            format!("{} {}", d.gear, d.failure_mode),
+            d.mode_id.clone(),
+            cell(value(nominal), 1),
+            cell(value(peak), 1),
+            cell(value(reference), 1),
+            value("N_L").map_or("—".into(), |n| format!("{n:.2e}")),
+            cell(value("sigma_G_at_N_L"), 1),
+            cell(value("S_single"), 3),
+            duty.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
+            fixed(100.0 * d.below_knee_damage_share, 1),
+        ]);
+    }
+    Table {
+        header: [
+            "gear, failure mode",
+            "mode with most damage",
+            "σ nominal [MPa]",
+            "σ max simulated [MPa]",
+            "σG at the knee [MPa]",
+            "N_L (required life)",
+            "σG(N_L) [MPa]",
+            "S single-stress",
+            "S Miner, duty cycle",
+            "damage below the knee [%]",
+        ]
+        .iter()
+        .map(|h| h.to_string())
+        .collect(),
+        rows,
+        marked,
+    }
+}
+
+/// Why each factor the standard defines but the report takes as 1 is 1.
+const FACTORS_TAKEN_AS_ONE: &str = "Factors taken as 1: KA and KV (the load and the dynamics are \
+simulated, so the largest simulated stress carries them), Yβ and Zβ (spur gears), YDT (εα ≤ 2.05 \
+and an accuracy grade coarser than 4), and, unless set, KFβ, KFα, KHβ, KHα (fatigue.load_factors: \
+the load share between the pairs in contact is simulated, the face load distribution is not). \
+ZW is 1 for two surface-hardened gears, ZX and YX are 1 up to 10 and 5 mm module; the static \
+ends take ZL·ZV·ZR = ZX = YRrelT = YX = 1 as ISO 6336 does. Every factor of every mode: rating.csv.";
+
 fn comparison_table(t: &ComparisonTable) -> Table {
     Table {
         header: ["quantity", "paper", "ptolife", "ptolife / paper"]
@@ -429,7 +516,11 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
             fm,
         )?);
     }
-    let stiffness: Vec<Series> = input.mesh_stiffness.to_vec();
+    let stiffness: Vec<Series> = input
+        .mesh_stiffness
+        .iter()
+        .map(|c| (c.label(), c.points.clone()))
+        .collect();
     if !stiffness.is_empty() {
         out.push(figures::mesh_stiffness(&stiffness)?);
     }
@@ -497,7 +588,21 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
                 "duty-cycle",
             ));
         }
+        if !input.rating.is_empty() {
+            s.push((
+                "ISO 6336 rating".into(),
+                rating_table(input, limiting_duty),
+                "rating",
+            ));
+        }
         s
+    };
+    let rating_notes = if input.rating.is_empty() {
+        Vec::new()
+    } else {
+        let mut notes = vec![input.rating_basis.clone(), FACTORS_TAKEN_AS_ONE.to_string()];
+        notes.extend(below_knee_note(input));
+        notes
     };
     let verdict = limiting_duty.map(|d| {
         format!(
@@ -530,6 +635,12 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
     for (heading, table, id) in &sections {
         let _ = write!(html, "<h2>{}</h2>\n{}", escape(heading), table.html(id));
         let _ = write!(md, "## {heading}\n\n{}\n", table.markdown());
+        if *id == "rating" {
+            for note in &rating_notes {
+                let _ = writeln!(html, "<p>{}</p>", escape(note));
+                let _ = writeln!(md, "{note}\n");
+            }
+        }
     }
     let _ = writeln!(html, "<h2>Figures</h2>");
     let _ = writeln!(md, "## Figures\n");
@@ -571,6 +682,45 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
     write_file(&dir.join("report.html"), &html)?;
     write_file(&dir.join("report.md"), &md)?;
     Ok(md)
+}
+
+/// Hours of the duty cycle in mode `mode_id`.
+fn duty_hours(input: &ReportInput, mode_id: &str) -> f64 {
+    input
+        .summary
+        .iter()
+        .position(|r| r.mode_id == mode_id)
+        .and_then(|i| input.duty_hours.get(i).copied())
+        .unwrap_or(0.0)
+}
+
+/// Where each failure mode's damage comes from: the share of the damage, summed over the duty
+/// cycle, that stress ranges below the knee carry.
+fn below_knee_note(input: &ReportInput) -> Vec<String> {
+    let hours = |mode: &str| duty_hours(input, mode);
+    ["bending", "contact"]
+        .iter()
+        .filter_map(|failure| {
+            let (mut total, mut below) = (0.0, 0.0);
+            for d in input.damage.iter().filter(|d| d.failure_mode == *failure) {
+                let damage = hours(&d.mode_id) * d.damage_per_hour;
+                total += damage;
+                below += damage * d.below_knee_damage_share;
+            }
+            (total > 0.0).then(|| {
+                format!(
+                    "{}: {:.1} % of the duty-cycle damage of all gears comes from stress ranges \
+                     below the knee of the curve, rated by the line beyond the knee stated above.",
+                    if *failure == "bending" {
+                        "Bending"
+                    } else {
+                        "Contact"
+                    },
+                    100.0 * below / total
+                )
+            })
+        })
+        .collect()
 }
 
 fn write_file(path: &Path, text: &str) -> Result<(), TableError> {

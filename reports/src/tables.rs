@@ -68,6 +68,9 @@ pub struct SummaryRow {
     pub engine_speed_rpm: f64,
     /// Mean engine torque \[N·m\].
     pub engine_torque_nm: f64,
+    /// Whether the engine runs above its rated speed in this mode (Table 5's 1000 position,
+    /// groups 8–12, runs it at 2236–2982 r/min against its rated 2200).
+    pub engine_above_rated_speed: bool,
     /// Engaged pair, `2-4` or `1-3`.
     pub pair: String,
     /// Mesh frequency of the engaged pair \[Hz\].
@@ -116,6 +119,12 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
         f64_column("pto_torque_nm", &|r| r.pto_torque_nm),
         f64_column("engine_speed_rpm", &|r| r.engine_speed_rpm),
         f64_column("engine_torque_nm", &|r| r.engine_torque_nm),
+        Column::new(
+            "engine_above_rated_speed".into(),
+            rows.iter()
+                .map(|r| r.engine_above_rated_speed)
+                .collect::<Vec<bool>>(),
+        ),
         Column::new(
             "pair".into(),
             rows.iter().map(|r| r.pair.as_str()).collect::<Vec<_>>(),
@@ -219,21 +228,55 @@ pub fn signals_frame(time_s: &[f64], signals: &[(&str, &[f64])]) -> Result<DataF
     DataFrame::new_infer_height(columns).map_err(polars_error("signals"))
 }
 
-/// `pair,mesh_phase,stiffness_n_per_m` for every pair, each tabulated over one mesh period.
-pub fn mesh_stiffness_frame(pairs: &[(String, Vec<(f64, f64)>)]) -> Result<DataFrame, TableError> {
-    let rows = pairs.iter().flat_map(|(name, table)| {
-        table
-            .iter()
-            .map(move |&(phase, k)| (name.as_str(), phase, k))
-    });
-    let (mut pair, mut phase, mut stiffness) = (Vec::new(), Vec::new(), Vec::new());
-    for (name, p, k) in rows {
-        pair.push(name);
-        phase.push(p);
-        stiffness.push(k);
+/// One k(φ) curve over a mesh period: a pair's unloaded involutes, or its loaded contact in one
+/// drive mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshStiffnessCurve {
+    /// The pair, `2-4` or `1-3`.
+    pub pair: String,
+    /// `unloaded` or `loaded`.
+    pub curve: &'static str,
+    /// The drive mode a loaded curve is for.
+    pub mode_id: Option<String>,
+    /// The mesh force it is loaded by (0 unloaded) \[N\].
+    pub mesh_force_n: f64,
+    /// (mesh phase, stiffness \[N/m\]).
+    pub points: Vec<(f64, f64)>,
+}
+
+impl MeshStiffnessCurve {
+    /// `2-4 unloaded`, `2-4 loaded (pto1000-g06)`.
+    pub fn label(&self) -> String {
+        match &self.mode_id {
+            Some(mode) => format!("{} {} ({mode})", self.pair, self.curve),
+            None => format!("{} {}", self.pair, self.curve),
+        }
+    }
+}
+
+/// `pair,curve,mode_id,mesh_force_n,mesh_phase,stiffness_n_per_m`, every curve's points.
+pub fn mesh_stiffness_frame(curves: &[MeshStiffnessCurve]) -> Result<DataFrame, TableError> {
+    let mut pair = Vec::new();
+    let mut curve = Vec::new();
+    let mut mode = Vec::new();
+    let mut force = Vec::new();
+    let mut phase = Vec::new();
+    let mut stiffness = Vec::new();
+    for c in curves {
+        for &(p, k) in &c.points {
+            pair.push(c.pair.as_str());
+            curve.push(c.curve);
+            mode.push(c.mode_id.as_deref());
+            force.push(c.mesh_force_n);
+            phase.push(p);
+            stiffness.push(k);
+        }
     }
     DataFrame::new_infer_height(vec![
         Column::new("pair".into(), pair),
+        Column::new("curve".into(), curve),
+        Column::new("mode_id".into(), mode),
+        Column::new("mesh_force_n".into(), force),
         Column::new("mesh_phase".into(), phase),
         Column::new("stiffness_n_per_m".into(), stiffness),
     ])
@@ -248,6 +291,9 @@ pub struct StageTimings {
     pub mode_id: String,
     /// `simulate`, warm-up included.
     pub simulate_s: f64,
+    /// The output sampling: the fine grid down to the output rate, the accelerations through
+    /// the anti-aliasing filter.
+    pub output_sampling_s: f64,
     /// `mesh_force`.
     pub mesh_force_s: f64,
     /// `tooth_stress` and `rainflow`, which run interleaved (each tooth sample goes straight to
@@ -263,8 +309,8 @@ pub struct StageTimings {
     pub recording_s: f64,
 }
 
-/// `mode_id,simulate_s,mesh_force_s,tooth_stress_rainflow_s,damage_s,signals_write_s,
-/// cycles_write_s,recording_s`.
+/// `mode_id,simulate_s,output_sampling_s,mesh_force_s,tooth_stress_rainflow_s,damage_s,
+/// signals_write_s,cycles_write_s,recording_s`.
 pub fn timings_frame(rows: &[StageTimings]) -> Result<DataFrame, TableError> {
     let column = |name: &str, value: fn(&StageTimings) -> f64| {
         Column::new(name.into(), rows.iter().map(value).collect::<Vec<f64>>())
@@ -275,6 +321,7 @@ pub fn timings_frame(rows: &[StageTimings]) -> Result<DataFrame, TableError> {
             rows.iter().map(|r| r.mode_id.as_str()).collect::<Vec<_>>(),
         ),
         column("simulate_s", |r| r.simulate_s),
+        column("output_sampling_s", |r| r.output_sampling_s),
         column("mesh_force_s", |r| r.mesh_force_s),
         column("tooth_stress_rainflow_s", |r| r.tooth_stress_rainflow_s),
         column("damage_s", |r| r.damage_s),
@@ -599,6 +646,7 @@ mod tests {
             pto_torque_nm: 1460.0,
             engine_speed_rpm: 1863.6,
             engine_torque_nm: 783.4,
+            engine_above_rated_speed: false,
             pair: "2-4".into(),
             mesh_frequency_hz: 683.3,
             mesh: mesh.then_some(MeshColumns {
@@ -619,9 +667,9 @@ mod tests {
     #[test]
     fn the_summary_has_the_design_columns_and_round_trips_through_parquet() {
         let mut frame = summary_frame(&[row("a", true), row("b", true)]).unwrap();
-        // 9 mode columns + 9 force statistics and their bound + 2 directions × 3 statistics × 2
+        // 10 mode columns + 9 force statistics and their bound + 2 directions × 3 statistics × 2
         // gears + damage and life of 2 gears in 2 failure modes, their life and the mode's.
-        assert_eq!(frame.width(), 9 + 10 + 12 + 6 + 1);
+        assert_eq!(frame.width(), 10 + 10 + 12 + 6 + 1);
         assert_eq!(
             frame.column("life_hours").unwrap().f64().unwrap().get(0),
             Some(1e4)
@@ -673,6 +721,6 @@ mod tests {
     #[test]
     fn without_the_mesh_force_stage_only_the_mode_columns_remain() {
         let frame = summary_frame(&[row("a", false)]).unwrap();
-        assert_eq!(frame.width(), 9);
+        assert_eq!(frame.width(), 10);
     }
 }

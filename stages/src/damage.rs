@@ -1,10 +1,11 @@
 //! The `rainflow` stage over the teeth of the engaged pair ([`ToothRainflow`]: one streaming
 //! counter per tooth and failure mode) and the `damage` stage ([`rate_gears`]: Palmgren-Miner damage
-//! of every tooth, the worst tooth of each gear, life and safety factor), with the combination of
-//! drive modes over a duty cycle ([`rate_duty_cycle`]).
+//! of every tooth on its gear's permissible curve, the worst tooth of each gear, life and safety
+//! factor), with the combination of drive modes over a duty cycle ([`rate_duty_cycle`]).
 
 use crate::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
-use crate::sn_curve::{MinerRule, SnCurve};
+use crate::rating::{FatigueRating, PermissibleCurve};
+use crate::sn_curve::{safety_factor, SpectrumOnCurve};
 use crate::tooth_stress::{FailureMode, GearRole, ToothSample};
 
 /// What the rainflow stage keeps of each tooth's cycles (pyLife's split: the counter finds
@@ -259,29 +260,6 @@ impl ToothCycles {
     }
 }
 
-/// What the damage stage rates against.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FatigueRating {
-    /// S-N curve of tooth-root bending (stress ranges of the root stress).
-    pub bending: SnCurve,
-    /// S-N curve of flank contact.
-    pub contact: SnCurve,
-    /// Treatment of the stresses below the knee.
-    pub rule: MinerRule,
-    /// Required life for the safety factor \[h\].
-    pub required_life_h: f64,
-}
-
-impl FatigueRating {
-    /// The curve of `failure`.
-    pub fn curve(&self, failure: FailureMode) -> &SnCurve {
-        match failure {
-            FailureMode::Bending => &self.bending,
-            FailureMode::Contact => &self.contact,
-        }
-    }
-}
-
 /// The damage of one gear in one failure mode over one drive mode: its worst tooth's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearDamage {
@@ -303,6 +281,10 @@ pub struct GearDamage {
     pub safety_factor: Option<f64>,
     /// Share of the worst tooth's damage that comes from the residue.
     pub residue_damage_share: f64,
+    /// Share of the worst tooth's damage that comes from stress ranges below the reference (the
+    /// knee of the curve): what the long-life line or the Miner rule rates, not the life-factor
+    /// line.
+    pub below_reference_damage_share: f64,
     /// Cycles counted on the worst tooth (full cycles count 1, half cycles 0.5).
     pub cycles: f64,
     /// Largest stress range on the worst tooth \[Pa\].
@@ -316,10 +298,12 @@ pub struct GearDamage {
 }
 
 /// The damage stage: Miner damage of every tooth of both gears in both failure modes over an
-/// analysed duration of `duration_s`, reduced to each gear's worst tooth, pinion bending first.
-pub fn rate_gears(
+/// analysed duration of `duration_s`, each gear on its permissible curve (`curve_of`, for example
+/// [`crate::rating::PairRating::curve`]), reduced to each gear's worst tooth, pinion bending first.
+pub fn rate_gears<'a>(
     cycles: &ToothCycles,
     rating: &FatigueRating,
+    curve_of: impl Fn(GearRole, FailureMode) -> &'a PermissibleCurve,
     duration_s: f64,
 ) -> Vec<GearDamage> {
     let duration_h = duration_s / 3600.0;
@@ -327,7 +311,8 @@ pub fn rate_gears(
     let mut rows = Vec::new();
     for role in GearRole::BOTH {
         for failure in FailureMode::BOTH {
-            let curve = rating.curve(failure);
+            let permissible = curve_of(role, failure);
+            let curve = &permissible.curve;
             // (tooth, damage, spectrum) of the worst tooth so far.
             let mut worst: Option<(u32, f64, Spectrum)> = None;
             let mut safety_factor: Option<f64> = None;
@@ -348,6 +333,15 @@ pub fn rate_gears(
                 cycles.spectrum(role, failure, worst_tooth, true),
                 rating.rule,
             );
+            let reference_stress = permissible.reference.1;
+            let below_reference_damage = curve.damage(
+                spectrum
+                    .iter()
+                    .copied()
+                    .filter(|&(s, _)| s < reference_stress),
+                rating.rule,
+            );
+            let share = |part: f64| if damage > 0.0 { part / damage } else { 0.0 };
             let damage_per_hour = damage / duration_h;
             rows.push(GearDamage {
                 role,
@@ -357,11 +351,8 @@ pub fn rate_gears(
                 damage_per_hour,
                 life_hours: life_of(damage_per_hour),
                 safety_factor,
-                residue_damage_share: if damage > 0.0 {
-                    residue_damage / damage
-                } else {
-                    0.0
-                },
+                residue_damage_share: share(residue_damage),
+                below_reference_damage_share: share(below_reference_damage),
                 cycles: cycles.count(role, failure, worst_tooth),
                 max_range_pa: cycles.max_range_pa(role, failure, worst_tooth),
                 exceeds_static,
@@ -374,7 +365,7 @@ pub fn rate_gears(
 }
 
 /// Hours to damage 1 at `damage_per_hour`: infinite without damage.
-fn life_of(damage_per_hour: f64) -> f64 {
+pub fn life_of(damage_per_hour: f64) -> f64 {
     if damage_per_hour > 0.0 {
         1.0 / damage_per_hour
     } else {
@@ -400,48 +391,87 @@ pub struct DutyCycleDamage {
     pub safety_factor: Option<f64>,
 }
 
-/// Combine a gear's drive modes over a duty cycle of `total_hours`: each entry is the hours spent
-/// in a drive mode and the gear's damage there. The worst teeth of the modes are summed as if they
-/// were one tooth, which is conservative: which tooth is worst depends on where a run starts.
+/// A gear in one drive mode of a duty cycle: the hours spent there, its damage there and the curve
+/// it was rated on (which depends on the mode: ISO 6336-2's velocity factor does).
+#[derive(Debug, Clone, Copy)]
+pub struct DutyCycleEntry<'a> {
+    /// Hours of the duty cycle in the mode \[h\].
+    pub hours: f64,
+    /// The gear's damage in the mode.
+    pub damage: &'a GearDamage,
+    /// Its permissible curve in the mode.
+    pub curve: &'a PermissibleCurve,
+}
+
+/// Combine a gear's drive modes over a duty cycle of `total_hours`. The worst teeth of the modes
+/// are summed as if they were one tooth, which is conservative: which tooth is worst depends on
+/// where a run starts. The safety factor scales every mode's stresses alike, each mode on its own
+/// curve.
 pub fn rate_duty_cycle(
-    entries: &[(f64, &GearDamage)],
+    entries: &[DutyCycleEntry],
     total_hours: f64,
-    curve: &SnCurve,
-    rule: MinerRule,
-    required_life_h: f64,
+    rating: &FatigueRating,
 ) -> DutyCycleDamage {
     // Folds from +0: an empty sum of floats is −0.
     let damage = entries
         .iter()
-        .fold(0.0, |d, (h, g)| d + h * g.damage_per_hour);
-    let spectrum: Vec<(f64, f64)> = entries
+        .fold(0.0, |d, e| d + e.hours * e.damage.damage_per_hour);
+    let required_share = rating.required_life_h / total_hours;
+    let parts: Vec<SpectrumOnCurve> = entries
         .iter()
-        .flat_map(|(h, g)| {
-            let scale = h / g.duration_h;
-            g.spectrum.iter().map(move |&(s, n)| (s, n * scale))
+        .map(|e| SpectrumOnCurve {
+            curve: &e.curve.curve,
+            cycles: &e.damage.spectrum,
+            repetitions: required_share * e.hours / e.damage.duration_h,
         })
         .collect();
     DutyCycleDamage {
-        hours: entries.iter().fold(0.0, |sum, (h, _)| sum + h),
+        hours: entries.iter().fold(0.0, |sum, e| sum + e.hours),
         damage,
         damage_per_hour: damage / total_hours,
         life_hours: total_hours * life_of(damage),
-        safety_factor: curve.safety_factor(&spectrum, rule, required_life_h / total_hours),
+        safety_factor: safety_factor(&parts, rating.rule),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rating::{FactorEnds, LongLife, StrengthConditions};
+    use crate::sn_curve::{MinerRule, SnCurve};
     use approx::assert_relative_eq;
 
     fn rating(rule: MinerRule) -> FatigueRating {
         FatigueRating {
             bending: SnCurve::bending_18crnimo7_6(),
             contact: SnCurve::contact_18crnimo7_6(),
+            conditions: StrengthConditions::default(),
             rule,
             required_life_h: 2000.0,
         }
+    }
+
+    /// The material curves themselves, every strength factor 1, bending first.
+    fn material_curves() -> [PermissibleCurve; 2] {
+        let unit = FactorEnds {
+            at_reference: 1.0,
+            at_static: 1.0,
+        };
+        [
+            SnCurve::bending_18crnimo7_6(),
+            SnCurve::contact_18crnimo7_6(),
+        ]
+        .map(|c| PermissibleCurve::new(&c, unit, LongLife::MinerRule).unwrap())
+    }
+
+    fn rate(cycles: &ToothCycles, rule: MinerRule, duration_s: f64) -> Vec<GearDamage> {
+        let curves = material_curves();
+        rate_gears(
+            cycles,
+            &rating(rule),
+            |_, failure| &curves[failure as usize],
+            duration_s,
+        )
     }
 
     /// Pulses 0 → `peak_pa` → 0 on pinion tooth 0 (bending), `n` of them, one sample apart.
@@ -481,7 +511,7 @@ mod tests {
                 MinerRule::Haibach,
             ] {
                 let cycles = pulsating(n, stress, [3, 5]);
-                let rows = rate_gears(&cycles, &rating(rule), 3600.0);
+                let rows = rate(&cycles, rule, 3600.0);
                 let row = &rows[0];
                 assert_eq!(
                     (row.role, row.failure),
@@ -522,11 +552,7 @@ mod tests {
         let required = 2000.0;
         let cycles_in_life = n as f64 * required;
         let analytic = knee_s * (knee_n / cycles_in_life).powf(1.0 / k) / stress;
-        let rows = rate_gears(
-            &pulsating(n, stress, [3, 5]),
-            &rating(MinerRule::Elementary),
-            3600.0,
-        );
+        let rows = rate(&pulsating(n, stress, [3, 5]), MinerRule::Elementary, 3600.0);
         // The bisection stops at 1e-12 in ln S.
         assert_relative_eq!(
             rows[0].safety_factor.unwrap(),
@@ -565,8 +591,8 @@ mod tests {
             stage.finish(ResiduePolicy::Half)
         });
         let rule = MinerRule::Elementary;
-        let a = &rate_gears(&all, &rating(rule), 60.0)[2];
-        let b = &rate_gears(&binned, &rating(rule), 60.0)[2];
+        let a = &rate(&all, rule, 60.0)[2];
+        let b = &rate(&binned, rule, 60.0)[2];
         assert_eq!(a.cycles, b.cycles);
         assert_eq!(a.max_range_pa, b.max_range_pa);
         // Each range is off by at most w/2 = 0.05 MPa at ranges of 600 MPa or more, so each
@@ -590,7 +616,7 @@ mod tests {
 
     #[test]
     fn without_cycles_or_hours_the_life_is_infinite() {
-        let rows = rate_gears(
+        let rows = rate(
             &ToothRainflow::new(
                 [3, 5],
                 RainflowMethod::FourPoint,
@@ -598,14 +624,13 @@ mod tests {
                 CycleRecording::All,
             )
             .finish(ResiduePolicy::Half),
-            &rating(MinerRule::Elementary),
+            MinerRule::Elementary,
             10.0,
         );
         assert!(rows.iter().all(|r| r.damage == 0.0
             && r.life_hours == f64::INFINITY
             && r.safety_factor.is_none()));
-        let curve = SnCurve::bending_18crnimo7_6();
-        let duty = rate_duty_cycle(&[], 100.0, &curve, MinerRule::Elementary, 2000.0);
+        let duty = rate_duty_cycle(&[], 100.0, &rating(MinerRule::Elementary));
         assert_eq!((duty.hours, duty.damage), (0.0, 0.0));
         assert!(duty.damage.is_sign_positive() && duty.life_hours == f64::INFINITY);
         assert_eq!(duty.safety_factor, None);
@@ -613,12 +638,17 @@ mod tests {
 
     #[test]
     fn the_duty_cycle_adds_hours_times_damage_per_hour() {
-        let curve = SnCurve::bending_18crnimo7_6();
+        let curves = material_curves();
         let rule = MinerRule::Elementary;
-        let rows_a = rate_gears(&pulsating(1000, 1200e6, [3, 5]), &rating(rule), 3600.0);
-        let rows_b = rate_gears(&pulsating(500, 900e6, [3, 5]), &rating(rule), 1800.0);
+        let rows_a = rate(&pulsating(1000, 1200e6, [3, 5]), rule, 3600.0);
+        let rows_b = rate(&pulsating(500, 900e6, [3, 5]), rule, 1800.0);
         let (a, b) = (&rows_a[0], &rows_b[0]);
-        let duty = rate_duty_cycle(&[(300.0, a), (700.0, b)], 1000.0, &curve, rule, 2000.0);
+        let entry = |hours, damage| DutyCycleEntry {
+            hours,
+            damage,
+            curve: &curves[0],
+        };
+        let duty = rate_duty_cycle(&[entry(300.0, a), entry(700.0, b)], 1000.0, &rating(rule));
         let expected = 300.0 * a.damage_per_hour + 700.0 * b.damage_per_hour;
         assert_relative_eq!(duty.damage, expected, max_relative = 1e-12);
         assert_relative_eq!(duty.life_hours, 1000.0 / expected, max_relative = 1e-12);

@@ -3,6 +3,7 @@
 //! every parameter is physical before a model is assembled from it.
 
 use crate::gear::{GearGeometry, GearMaterial, GearPair};
+use crate::mesh_stiffness::FrictionLaw;
 
 /// Index of a body in [`Driveline::bodies`].
 pub type BodyId = usize;
@@ -103,6 +104,28 @@ pub struct RadialCoupling {
     pub damping_n_s_per_m: f64,
 }
 
+/// Which contact the mesh stiffness of a pair in power flow follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactModel {
+    /// The unloaded involutes: k(φ) jumps where a pair enters or leaves the path of contact.
+    Unloaded,
+    /// The teeth deflected by the mode's mean mesh force, with extended (tip) contact
+    /// ([`crate::mesh_stiffness::MeshContact::Loaded`]). A mesh not in power flow carries only
+    /// its drag; its teeth deflect by a fraction of a micrometre and it keeps the unloaded curve.
+    Loaded,
+}
+
+/// Which masses the mesh damping's equivalent mass m_e in c = 2ξ·√(k·m_e) is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DampingMass {
+    /// The gears' translating masses, m_e = m1·m2/(m1 + m2), as the paper's formula writes it
+    /// (its m2, m4 are the gear masses, with the shaft and bearing masses lumped onto them).
+    Translational,
+    /// The torsional equivalent mass of the mesh mode, m_e = J1·J2/(J1·rb2² + J2·rb1²), as in
+    /// Amabili & Rivola (1997), whom the paper cites for the formula.
+    Torsional,
+}
+
 /// A gear mesh between a driving pinion and a driven wheel (paper Eqs. 2–6).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearMeshDefinition {
@@ -112,10 +135,16 @@ pub struct GearMeshDefinition {
     pub pinion: BodyId,
     /// The driven gear.
     pub wheel: BodyId,
-    /// Mesh damping ratio ξ in c = 2ξ·sqrt(k·m1·m2/(m1 + m2)) (paper: 0.07).
+    /// Mesh damping ratio ξ in c = 2ξ·sqrt(k·m_e) (paper: 0.07).
     pub damping_ratio: f64,
+    /// The masses of m_e.
+    pub damping_mass: DampingMass,
     /// Equivalent tooth friction coefficient λ in Ff = λ·f·Fm.
     pub friction_coefficient: f64,
+    /// How the friction direction f follows the sliding.
+    pub friction_law: FrictionLaw,
+    /// The contact the mesh stiffness follows when the pair is in power flow.
+    pub contact: ContactModel,
 }
 
 /// A constant torque opposing the rotation of a body: churning and bearing drag of an idle gear.
@@ -309,6 +338,12 @@ impl Driveline {
             let at = format!("meshes[{}]", m.name);
             non_negative(format!("{at}.damping_ratio"), m.damping_ratio)?;
             non_negative(format!("{at}.friction_coefficient"), m.friction_coefficient)?;
+            if let FrictionLaw::Regularised { velocity_m_per_s } = m.friction_law {
+                positive(
+                    format!("{at}.friction_law.velocity_m_per_s"),
+                    velocity_m_per_s,
+                )?;
+            }
             let pair = self.gear_pair(i)?;
             if pair.pinion.module_m != pair.wheel.module_m {
                 return Err(ParameterError::new(

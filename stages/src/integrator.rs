@@ -13,6 +13,16 @@ pub trait OdeSystem {
 pub trait Integrator {
     /// Advance `y` from `t_s` to `t_s + dt_s`.
     fn step<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]);
+
+    /// The same step, given f(t_s, y) already evaluated (the caller sampled the state there).
+    fn step_from<S: OdeSystem>(
+        &mut self,
+        system: &S,
+        t_s: f64,
+        dt_s: f64,
+        y: &mut [f64],
+        derivative: &[f64],
+    );
 }
 
 /// Classic fourth-order Runge–Kutta. With the Table 2 supports (ζ ≈ 5) the fastest eigenvalues are
@@ -54,12 +64,11 @@ fn combine(y: &mut [f64], [k1, k2, k3, k4]: &[Vec<f64>; 4], h: f64) {
     }
 }
 
-impl Integrator for Rk4 {
-    fn step<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]) {
-        self.resize(y.len());
+impl Rk4 {
+    /// The stages after the first, whose derivative is in `k[0]`.
+    fn complete<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]) {
         let (k, stage) = (&mut self.k, &mut self.stage);
         let half_t = t_s + 0.5 * dt_s;
-        system.derivative(t_s, y, &mut k[0]);
         advance(stage, y, &k[0], 0.5 * dt_s);
         system.derivative(half_t, stage, &mut k[1]);
         advance(stage, y, &k[1], 0.5 * dt_s);
@@ -67,6 +76,27 @@ impl Integrator for Rk4 {
         advance(stage, y, &k[2], dt_s);
         system.derivative(t_s + dt_s, stage, &mut k[3]);
         combine(y, k, dt_s);
+    }
+}
+
+impl Integrator for Rk4 {
+    fn step<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]) {
+        self.resize(y.len());
+        system.derivative(t_s, y, &mut self.k[0]);
+        self.complete(system, t_s, dt_s, y);
+    }
+
+    fn step_from<S: OdeSystem>(
+        &mut self,
+        system: &S,
+        t_s: f64,
+        dt_s: f64,
+        y: &mut [f64],
+        derivative: &[f64],
+    ) {
+        self.resize(y.len());
+        self.k[0].copy_from_slice(derivative);
+        self.complete(system, t_s, dt_s, y);
     }
 }
 
@@ -82,6 +112,15 @@ mod tests {
         fn derivative(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
             dydt[0] = -y[0];
         }
+    }
+
+    #[test]
+    fn a_step_from_a_given_derivative_is_the_same_step() {
+        let (mut a, mut b) = ([1.0], [1.0]);
+        let mut rk = Rk4::default();
+        rk.step(&Decay, 0.0, 0.1, &mut a);
+        rk.step_from(&Decay, 0.0, 0.1, &mut b, &[-1.0]);
+        assert_eq!(a, b);
     }
 
     #[test]

@@ -7,10 +7,14 @@
 //! Main types: [`gear::GearPair`], [`mesh_stiffness::MeshStiffness`], [`driveline::Driveline`]
 //! (bodies and elements as data), [`model::DrivelineModel`] (the assembled equations),
 //! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
+//! [`output_sampler::OutputSampler`] (the output rate from the fine grid, the accelerations
+//! through a data acquisition's anti-aliasing filter),
 //! [`mesh_force::MeshForceStage`] (the `mesh_force` stage: the engaged pair's force and vibration),
 //! [`rainflow::RainflowCounter`] (streaming ASTM E1049 counting with residue policies) and
 //! [`rainflow::RainflowMatrix`], [`sn_curve::SnCurve`] with [`sn_curve::MinerRule`] (damage and the
 //! safety factor on stress) and [`sn_curve::DamageScatter`] (failure probability),
+//! [`rating::FatigueRating`] (the permissible side of ISO 6336: the strength factors of every gear
+//! and its [`rating::PermissibleCurve`]s),
 //! [`tooth_stress::ToothStressStage`] (the `tooth_stress` stage: every tooth's root and flank
 //! stress by ISO 6336-3 method B and ISO 6336-2), [`damage::ToothRainflow`] (the `rainflow`
 //! stage, one counter per tooth) and [`damage::rate_gears`] (the `damage` stage: worst tooth,
@@ -28,7 +32,9 @@ pub mod load_spectrum;
 pub mod mesh_force;
 pub mod mesh_stiffness;
 pub mod model;
+pub mod output_sampler;
 pub mod rainflow;
+pub mod rating;
 pub mod shao2022;
 pub mod simulate;
 pub mod sn_curve;

@@ -2,7 +2,7 @@
 //! root segment below the base circle and the fillet-foundation compliance of Sainsot et al. (2004),
 //! tabulated once per gear pair; and the ISO 6336-1 single stiffness as an independent reference.
 
-use crate::gear::{GearGeometry, GearMaterial, GearPair};
+use crate::gear::{CornerContact, GearGeometry, GearMaterial, GearPair};
 
 /// Shear correction factor of a rectangular section in the shear energy (Tian 2004).
 const SHEAR_CORRECTION: f64 = 1.2;
@@ -227,16 +227,184 @@ pub fn fractional_part(x: f64) -> f64 {
 /// Stiffness and friction direction of a mesh at one mesh phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshState {
-    /// Total mesh stiffness k(φ), the sum over the tooth pairs in contact \[N/m\].
+    /// Total mesh stiffness k(φ) \[N/m\]: the sum over the tooth pairs in contact, or, for a
+    /// loaded mesh, the mesh force over the deflection it takes.
     pub stiffness_n_per_m: f64,
-    /// Σ (k_i/k)·s_i over the pairs in contact, with s_i = +1 before and −1 after the pitch point:
-    /// the friction force is μ·(this)·Fm.
+    /// Σ share_i·s_i over the pairs carrying load, s_i the friction direction of pair i (+1
+    /// before the pitch point, −1 after, or the regularised law between): the friction force is
+    /// μ·(this)·Fm.
     pub friction_direction: f64,
 }
 
+/// How the tooth pairs of a mesh come into and out of contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MeshContact {
+    /// The unloaded involutes: a pair carries load exactly on the path of contact, so k(φ)
+    /// jumps where a pair enters or leaves it.
+    Unloaded,
+    /// Extended tooth contact under a mesh force: the teeth deflect, so the next pair touches
+    /// before its theoretical start and the leaving pair stays past its end, each once the
+    /// deflection closes its tip corner's gap ([`crate::gear::GearPair::corner_contact`]). k(φ)
+    /// is the force over the deflection it takes, and is continuous.
+    Loaded {
+        /// The mesh force the teeth carry \[N\].
+        force_n: f64,
+    },
+}
+
+/// How the tooth friction follows the sliding velocity, which passes through zero at the pitch
+/// point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionLaw {
+    /// Coulomb friction: the direction switches at the pitch point.
+    Switch,
+    /// Regularised Coulomb friction: the direction is v_s/v_r, clamped to ±1, with v_s a pair's
+    /// sliding velocity, so it passes through zero with the sliding.
+    Regularised {
+        /// The regularisation velocity v_r \[m/s\].
+        velocity_m_per_s: f64,
+    },
+}
+
+/// What a mesh's k(φ) and friction direction are tabulated for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshConditions {
+    /// Unloaded or loaded contact.
+    pub contact: MeshContact,
+    /// The friction law.
+    pub friction: FrictionLaw,
+    /// Pinion speed \[rad/s\], for the sliding velocity v_s = ω1·(1 + 1/u)·(s_p − s) of a pair at
+    /// line-of-action position s, s_p the pitch point.
+    pub pinion_speed_rad_per_s: f64,
+}
+
+impl MeshConditions {
+    /// Unloaded contact with Coulomb friction: the model of the theoretical involutes.
+    pub const UNLOADED: MeshConditions = MeshConditions {
+        contact: MeshContact::Unloaded,
+        friction: FrictionLaw::Switch,
+        pinion_speed_rad_per_s: 0.0,
+    };
+}
+
+/// One tooth pair that can carry load at a mesh phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairLoad {
+    /// Mesh cycles since the pair's theoretical entry into contact: 0 for the newest pair on the
+    /// path, −1 for a pair touching before its start, 1, 2, … for the older ones.
+    pub age: i64,
+    /// Its line-of-action position (outside the path of contact for a tip-corner contact) \[m\].
+    pub position_m: f64,
+    /// Its share of the mesh force.
+    pub share: f64,
+}
+
+/// The pairs carrying load at one mesh phase: at most two on the path of a spur pair, one before
+/// it and one after.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactState {
+    /// Mesh stiffness \[N/m\].
+    pub stiffness_n_per_m: f64,
+    pairs: [PairLoad; MAX_PAIRS],
+    count: usize,
+}
+
+impl ContactState {
+    /// The pairs that carry load (share > 0), newest first.
+    pub fn pairs(&self) -> &[PairLoad] {
+        &self.pairs[..self.count]
+    }
+}
+
+/// Pairs a [`ContactState`] holds: a spur pair of the standard rack has a contact ratio below 2,
+/// so at most two pairs on the path and one tip contact at either end.
+const MAX_PAIRS: usize = 4;
+
+/// Points of each tip-contact table beyond the path of contact.
+const CORNER_TABLE_POINTS: usize = 129;
+
+/// Tip contacts are followed out to this gap, far beyond any deflection the meshes reach
+/// (3e-5 m at full torque) \[m\].
+const CORNER_GAP_LIMIT_M: f64 = 2e-4;
+
+/// A pair in tip contact beyond one end of the path: stiffness and gap tabulated on a uniform
+/// grid of line-of-action positions from the path's end outward.
+#[derive(Debug, Clone, PartialEq)]
+struct CornerZone {
+    /// The path's end \[m\].
+    edge_m: f64,
+    /// Signed length of the zone (negative before the start of contact) \[m\].
+    extent_m: f64,
+    /// (pair stiffness \[N/m\], gap \[m\]) at the grid points, from the edge outward.
+    points: Vec<(f64, f64)>,
+}
+
+impl CornerZone {
+    /// The zone beyond `edge_m` in direction `outward` (±1), followed until the tip corner meets
+    /// the other flank below its form circle, its gap exceeds [`CORNER_GAP_LIMIT_M`], or half a
+    /// base pitch.
+    fn new(
+        pair: &GearPair,
+        edge_m: f64,
+        outward: f64,
+        stiffness: impl Fn(&CornerContact) -> f64,
+    ) -> Self {
+        let limit = 0.5 * pair.pinion.base_pitch_m();
+        let probe = limit / 1000.0;
+        let mut extent = 0.0;
+        while extent + probe <= limit {
+            match pair.corner_contact(edge_m + outward * (extent + probe)) {
+                Some(c) if c.gap_m <= CORNER_GAP_LIMIT_M => extent += probe,
+                _ => break,
+            }
+        }
+        let extent_m = outward * extent;
+        let points = (0..CORNER_TABLE_POINTS)
+            .map(|i| {
+                let d = extent_m * i as f64 / (CORNER_TABLE_POINTS - 1) as f64;
+                // The first point is the path's end itself, where the corner touches: its
+                // stiffness is the tip-loaded pair's and its gap zero.
+                let nudge = outward * 1e-12;
+                let c = pair
+                    .corner_contact(edge_m + d + nudge)
+                    .expect("inside the zone just followed");
+                (stiffness(&c), if i == 0 { 0.0 } else { c.gap_m })
+            })
+            .collect();
+        Self {
+            edge_m,
+            extent_m,
+            points,
+        }
+    }
+
+    /// (stiffness, gap) of a pair at line-of-action position `s_m`, if it lies in the zone.
+    fn at(&self, s_m: f64) -> Option<(f64, f64)> {
+        if self.extent_m == 0.0 {
+            return None;
+        }
+        let u = (s_m - self.edge_m) / self.extent_m;
+        if !(0.0..=1.0).contains(&u) {
+            return None;
+        }
+        let pos = u * (CORNER_TABLE_POINTS - 1) as f64;
+        let i = (pos as usize).min(CORNER_TABLE_POINTS - 2);
+        let t = pos - i as f64;
+        let (a, b) = (self.points[i], self.points[i + 1]);
+        Some((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)))
+    }
+
+    /// Line-of-action positions the zone covers, as (nearer, farther) bounds \[m\].
+    fn bounds(&self) -> (f64, f64) {
+        let far = self.edge_m + self.extent_m;
+        (self.edge_m.min(far), self.edge_m.max(far))
+    }
+}
+
 /// The time-varying mesh stiffness of a gear pair. The single-pair stiffness is tabulated once along
-/// the contact path; k(φ) sums the pairs in contact at mesh phase φ exactly, so the jumps between
-/// single and double contact fall where the contact ratio puts them.
+/// the contact path, and beyond both ends for the tip contacts of a loaded mesh; k(φ) sums the
+/// pairs in contact exactly, so the jumps between single and double contact of the unloaded
+/// involutes fall where the contact ratio puts them.
 ///
 /// Mesh phase φ = frac(z_pinion·θ_pinion/2π); φ = 0 where a new tooth pair enters contact.
 #[derive(Debug, Clone)]
@@ -246,12 +414,14 @@ pub struct MeshStiffness {
     base_pitch_m: f64,
     pitch_point_m: f64,
     contact_ratio: f64,
-    /// The base pitch and the pitch point in table index units, so that [`Self::state_at`], which
-    /// runs four times per integration step and mesh, needs no division to find its table entries.
-    base_pitch_points: f64,
-    pitch_point_points: f64,
+    /// 1 + 1/u: the sliding velocity is ω1 times this times the distance from the pitch point.
+    sliding_per_pinion_rad: f64,
     /// Single-pair stiffness at equally spaced points from contact start to end \[N/m\].
     pair_stiffness_n_per_m: Vec<f64>,
+    /// Tip contacts before the start of contact (the wheel's tip on the pinion's flank) and after
+    /// its end (the pinion's tip on the wheel's flank).
+    approach: CornerZone,
+    recess: CornerZone,
 }
 
 impl MeshStiffness {
@@ -263,31 +433,35 @@ impl MeshStiffness {
             material,
             pair.pinion.face_width_m.min(pair.wheel.face_width_m),
         );
+        let pair_stiffness = |pinion_radius_m: f64, wheel_radius_m: f64| {
+            1.0 / (hertz
+                + pinion.compliance_at(pinion_radius_m).total_m_per_n()
+                + wheel.compliance_at(wheel_radius_m).total_m_per_n())
+        };
         let start = pair.contact_start_m();
         let length = pair.contact_end_m() - start;
         let pair_stiffness_n_per_m = (0..PATH_TABLE_POINTS)
             .map(|i| {
                 let s = start + length * i as f64 / (PATH_TABLE_POINTS - 1) as f64;
-                let compliance = hertz
-                    + pinion
-                        .compliance_at(pair.pinion_contact_radius_m(s))
-                        .total_m_per_n()
-                    + wheel
-                        .compliance_at(pair.wheel_contact_radius_m(s))
-                        .total_m_per_n();
-                1.0 / compliance
+                pair_stiffness(
+                    pair.pinion_contact_radius_m(s),
+                    pair.wheel_contact_radius_m(s),
+                )
             })
             .collect();
-        let points_per_m = (PATH_TABLE_POINTS - 1) as f64 / length;
+        // A tip contact loads the tip of one tooth and the flank of the other where the corner
+        // meets it; the compliances are those of the involute loaded there.
+        let corner = |c: &CornerContact| pair_stiffness(c.pinion_radius_m, c.wheel_radius_m);
         Self {
             contact_start_m: start,
             contact_length_m: length,
             base_pitch_m: pair.pinion.base_pitch_m(),
             pitch_point_m: pair.pitch_point_m(),
             contact_ratio: pair.contact_ratio(),
-            base_pitch_points: pair.pinion.base_pitch_m() * points_per_m,
-            pitch_point_points: (pair.pitch_point_m() - start) * points_per_m,
+            sliding_per_pinion_rad: 1.0 + 1.0 / pair.ratio(),
             pair_stiffness_n_per_m,
+            approach: CornerZone::new(pair, start, -1.0, corner),
+            recess: CornerZone::new(pair, start + length, 1.0, corner),
         }
     }
 
@@ -296,11 +470,28 @@ impl MeshStiffness {
         self.contact_ratio
     }
 
-    /// Mesh phases inside one period where the stiffness or the friction direction jumps:
-    /// a pair enters (0), a pair leaves (εα − 1), a pair passes the pitch point.
+    /// Mesh phases inside one period where the unloaded stiffness or the Coulomb friction
+    /// direction jumps: a pair enters (0), a pair leaves (εα − 1), a pair passes the pitch point.
     pub fn discontinuity_phases(&self) -> [f64; 3] {
-        let pitch = (self.pitch_point_m - self.contact_start_m) / self.base_pitch_m;
-        [0.0, self.contact_ratio.fract(), pitch.fract()]
+        [0.0, self.contact_ratio.fract(), self.pitch_phase()]
+    }
+
+    /// The mesh phase at which a pair passes the pitch point.
+    fn pitch_phase(&self) -> f64 {
+        ((self.pitch_point_m - self.contact_start_m) / self.base_pitch_m).fract()
+    }
+
+    /// The phases where a table for `conditions` jumps: the pair changes of unloaded contact and
+    /// the pitch point of Coulomb friction.
+    pub fn jump_phases(&self, conditions: &MeshConditions) -> Vec<f64> {
+        let mut jumps = Vec::new();
+        if conditions.contact == MeshContact::Unloaded {
+            jumps.extend([0.0, self.contact_ratio.fract()]);
+        }
+        if conditions.friction == FrictionLaw::Switch {
+            jumps.push(self.pitch_phase());
+        }
+        jumps
     }
 
     /// Stiffness of one tooth pair in contact at line-of-action position `s_m` \[N/m\]; zero outside
@@ -311,6 +502,30 @@ impl MeshStiffness {
             return 0.0;
         }
         self.interpolate(u * (PATH_TABLE_POINTS - 1) as f64)
+    }
+
+    /// Stiffness and gap of a pair at line-of-action position `s_m`: on the path with no gap,
+    /// beyond it in tip contact; `None` where it cannot touch.
+    fn pair_with_gap(&self, s_m: f64) -> Option<(f64, f64)> {
+        let u = (s_m - self.contact_start_m) / self.contact_length_m;
+        if (0.0..=1.0).contains(&u) {
+            Some((self.interpolate(u * (PATH_TABLE_POINTS - 1) as f64), 0.0))
+        } else if u < 0.0 {
+            self.approach.at(s_m)
+        } else {
+            self.recess.at(s_m)
+        }
+    }
+
+    /// Line-of-action positions where a pair can carry load under `contact` \[m\].
+    pub fn loaded_range_m(&self, contact: MeshContact) -> (f64, f64) {
+        match contact {
+            MeshContact::Unloaded => (
+                self.contact_start_m,
+                self.contact_start_m + self.contact_length_m,
+            ),
+            MeshContact::Loaded { .. } => (self.approach.bounds().0, self.recess.bounds().1),
+        }
     }
 
     /// The pair-stiffness table at fractional index `pos` in \[0, PATH_TABLE_POINTS − 1\].
@@ -330,52 +545,138 @@ impl MeshStiffness {
             .take_while(move |&s| s <= end)
     }
 
-    /// Stiffness and friction direction at mesh phase `phase` (any real number; its fractional
-    /// part is used). This is evaluated four times per integration step, so it walks the pairs
-    /// in contact directly instead of through [`Self::pair_positions_m`].
-    #[inline]
-    pub fn state_at(&self, phase: f64) -> MeshState {
-        let last = (PATH_TABLE_POINTS - 1) as f64;
-        let mut u = fractional_part(phase) * self.base_pitch_points;
-        let mut stiffness = 0.0;
-        let mut directed = 0.0;
-        while u <= last {
-            let k = self.interpolate(u);
-            stiffness += k;
-            directed += if u < self.pitch_point_points { k } else { -k };
-            u += self.base_pitch_points;
+    /// The pairs carrying load at mesh phase `phase` (any real number; its fractional part is
+    /// used) under `contact`, and the mesh stiffness. Unloaded, each pair on the path carries the
+    /// share k_i/Σk. Loaded by a force F, the deflection δ solves F = Σ k_i·max(δ − g_i, 0) over
+    /// the pairs on the path (gap 0) and in tip contact (gap g_i), each pair carries
+    /// k_i·max(δ − g_i, 0), and the stiffness is F/δ.
+    pub fn contact_at(&self, phase: f64, contact: MeshContact) -> ContactState {
+        let phase = fractional_part(phase);
+        let (lo, hi) = self.loaded_range_m(contact);
+        let mut pairs = [PairLoad {
+            age: 0,
+            position_m: 0.0,
+            share: 0.0,
+        }; MAX_PAIRS];
+        // (age, position, stiffness, gap) of each candidate, by rising gap.
+        let mut candidates = [(0i64, 0.0, 0.0, 0.0); MAX_PAIRS];
+        let mut n = 0;
+        for age in -1i64.. {
+            let s = self.contact_start_m + (phase + age as f64) * self.base_pitch_m;
+            if s > hi {
+                break;
+            }
+            if s < lo {
+                continue;
+            }
+            if let Some((k, gap)) = self.pair_with_gap(s) {
+                assert!(n < MAX_PAIRS, "more than {MAX_PAIRS} pairs in contact");
+                candidates[n] = (age, s, k, gap);
+                n += 1;
+            }
         }
-        MeshState {
-            stiffness_n_per_m: stiffness,
-            friction_direction: if stiffness > 0.0 {
-                directed / stiffness
-            } else {
-                0.0
-            },
+        let candidates = &mut candidates[..n];
+        candidates.sort_by(|a, b| a.3.total_cmp(&b.3));
+        // The deflection δ under force F; unloaded, a unit force on the pairs of the path.
+        let (deflection, force) = match contact {
+            MeshContact::Loaded { force_n } if force_n > 0.0 => {
+                let (mut sum_k, mut sum_kg) = (0.0, 0.0);
+                let mut deflection = 0.0;
+                for (i, &(_, _, k, g)) in candidates.iter().enumerate() {
+                    sum_k += k;
+                    sum_kg += k * g;
+                    deflection = (force_n + sum_kg) / sum_k;
+                    if candidates
+                        .get(i + 1)
+                        .is_none_or(|next| deflection <= next.3)
+                    {
+                        break;
+                    }
+                }
+                (deflection, force_n)
+            }
+            _ => {
+                let sum_k: f64 = candidates.iter().filter(|c| c.3 == 0.0).map(|c| c.2).sum();
+                (1.0 / sum_k, 1.0)
+            }
+        };
+        let mut count = 0;
+        for &(age, s, k, gap) in candidates.iter() {
+            let share = k * (deflection - gap).max(0.0) / force;
+            if share > 0.0 {
+                pairs[count] = PairLoad {
+                    age,
+                    position_m: s,
+                    share,
+                };
+                count += 1;
+            }
+        }
+        pairs[..count].sort_by_key(|p| p.age);
+        ContactState {
+            stiffness_n_per_m: force / deflection,
+            pairs,
+            count,
         }
     }
 
-    /// k(φ) at `points` equally spaced phases over one mesh period: `(phase, stiffness_n_per_m)`.
+    /// Stiffness and friction direction at mesh phase `phase` (any real number; its fractional
+    /// part is used) under `conditions`.
+    pub fn state_at(&self, phase: f64, conditions: &MeshConditions) -> MeshState {
+        let contact = self.contact_at(phase, conditions.contact);
+        let direction = |s: f64| match conditions.friction {
+            FrictionLaw::Switch => {
+                if s < self.pitch_point_m {
+                    1.0
+                } else {
+                    -1.0
+                }
+            }
+            FrictionLaw::Regularised { velocity_m_per_s } => {
+                let sliding = conditions.pinion_speed_rad_per_s
+                    * self.sliding_per_pinion_rad
+                    * (self.pitch_point_m - s);
+                (sliding / velocity_m_per_s).clamp(-1.0, 1.0)
+            }
+        };
+        MeshState {
+            stiffness_n_per_m: contact.stiffness_n_per_m,
+            friction_direction: contact
+                .pairs()
+                .iter()
+                .map(|p| p.share * direction(p.position_m))
+                .sum(),
+        }
+    }
+
+    /// The unloaded k(φ) at `points` equally spaced phases over one mesh period:
+    /// `(phase, stiffness_n_per_m)`.
     pub fn tabulate(&self, points: usize) -> Vec<(f64, f64)> {
+        self.tabulate_for(points, MeshContact::Unloaded)
+    }
+
+    /// k(φ) under `contact` at `points` equally spaced phases over one mesh period.
+    pub fn tabulate_for(&self, points: usize, contact: MeshContact) -> Vec<(f64, f64)> {
         (0..points)
             .map(|i| {
                 let phase = i as f64 / points as f64;
-                (phase, self.state_at(phase).stiffness_n_per_m)
+                (phase, self.contact_at(phase, contact).stiffness_n_per_m)
             })
             .collect()
     }
 
-    /// Mean of k(φ) over one mesh period \[N/m\].
+    /// Mean of the unloaded k(φ) over one mesh period \[N/m\].
     pub fn mean_n_per_m(&self) -> f64 {
         let table = self.tabulate(4096);
         table.iter().map(|(_, k)| k).sum::<f64>() / table.len() as f64
     }
 }
 
-/// Table points per segment of a [`MeshPhaseTable`]. A segment spans at most one mesh period, a
-/// third of the 311 path-table intervals it reads; 256 intervals per segment keep the second
-/// interpolation's error below 1e-5 of k.
-const PHASE_TABLE_INTERVALS: usize = 256;
+/// Table intervals per mesh period of a [`MeshPhaseTable`]: 768, shared by its segments. A
+/// segment spans at most one period, about 500 of the 513-point path table's intervals; 256
+/// intervals per third of a period keep the second interpolation's error below 1e-5 of k, and
+/// resolve the regularised friction's passage through the pitch point over some 30 intervals.
+const PHASE_TABLE_INTERVALS: usize = 768;
 
 /// k(φ) and the friction direction over one mesh period, for the integrator's inner loop, where
 /// [`MeshStiffness::state_at`] is too slow: the period is cut at its jumps into up to three
@@ -387,34 +688,42 @@ pub struct MeshPhaseTable {
     start: [f64; 3],
     /// Table intervals per unit phase in each segment.
     scale: [f64; 3],
-    /// `PHASE_TABLE_INTERVALS + 1` nodes per segment, segment after segment.
+    /// Index of each segment's first node.
+    first_node: [usize; 3],
+    /// Intervals of each segment.
+    intervals: [usize; 3],
     stiffness_n_per_m: Vec<f64>,
     friction_direction: Vec<f64>,
-    jumps: [f64; 3],
+    jumps: Vec<f64>,
 }
 
 impl MeshPhaseTable {
-    /// Sample `mesh` segment by segment. The end nodes sit a billionth of the segment inside it, so
-    /// that each takes the one-sided limit of its own segment at a jump.
-    pub fn new(mesh: &MeshStiffness) -> Self {
-        let jumps = mesh.discontinuity_phases();
-        let mut breaks: Vec<f64> = jumps.to_vec();
+    /// Sample `mesh` under `conditions` segment by segment. The end nodes sit a billionth of the
+    /// segment inside it, so that each takes the one-sided limit of its own segment at a jump.
+    pub fn new(mesh: &MeshStiffness, conditions: &MeshConditions) -> Self {
+        let jumps = mesh.jump_phases(conditions);
+        let mut breaks: Vec<f64> = vec![0.0];
+        breaks.extend(&jumps);
         breaks.push(1.0);
         breaks.sort_by(f64::total_cmp);
         breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         let mut start = [f64::INFINITY; 3];
         let mut scale = [0.0; 3];
+        let mut first_node = [0; 3];
+        let mut intervals = [1; 3];
         let mut stiffness_n_per_m = Vec::new();
         let mut friction_direction = Vec::new();
         for (i, w) in breaks.windows(2).enumerate() {
             let (a, b) = (w[0], w[1]);
+            let n = ((PHASE_TABLE_INTERVALS as f64 * (b - a)).round() as usize).max(16);
             start[i] = a;
-            scale[i] = PHASE_TABLE_INTERVALS as f64 / (b - a);
+            scale[i] = n as f64 / (b - a);
+            first_node[i] = stiffness_n_per_m.len();
+            intervals[i] = n;
             let inset = 1e-9 * (b - a);
-            for j in 0..=PHASE_TABLE_INTERVALS {
-                let phase = (a + (b - a) * j as f64 / PHASE_TABLE_INTERVALS as f64)
-                    .clamp(a + inset, b - inset);
-                let state = mesh.state_at(phase);
+            for j in 0..=n {
+                let phase = (a + (b - a) * j as f64 / n as f64).clamp(a + inset, b - inset);
+                let state = mesh.state_at(phase, conditions);
                 stiffness_n_per_m.push(state.stiffness_n_per_m);
                 friction_direction.push(state.friction_direction);
             }
@@ -422,6 +731,8 @@ impl MeshPhaseTable {
         Self {
             start,
             scale,
+            first_node,
+            intervals,
             stiffness_n_per_m,
             friction_direction,
             jumps,
@@ -434,9 +745,9 @@ impl MeshPhaseTable {
         let f = fractional_part(phase);
         let segment = usize::from(f >= self.start[1]) + usize::from(f >= self.start[2]);
         let u = (f - self.start[segment]) * self.scale[segment];
-        let i = (u as usize).min(PHASE_TABLE_INTERVALS - 1);
+        let i = (u as usize).min(self.intervals[segment] - 1);
         let w = u - i as f64;
-        let node = segment * (PHASE_TABLE_INTERVALS + 1) + i;
+        let node = self.first_node[segment] + i;
         let lerp = |t: &[f64]| t[node] + w * (t[node + 1] - t[node]);
         MeshState {
             stiffness_n_per_m: lerp(&self.stiffness_n_per_m),
@@ -444,9 +755,9 @@ impl MeshPhaseTable {
         }
     }
 
-    /// The jump phases of the mesh, as [`MeshStiffness::discontinuity_phases`].
-    pub fn discontinuity_phases(&self) -> [f64; 3] {
-        self.jumps
+    /// The phases where the table jumps (none for a loaded mesh with regularised friction).
+    pub fn jump_phases(&self) -> &[f64] {
+        &self.jumps
     }
 }
 
@@ -476,12 +787,15 @@ mod tests {
     #[test]
     fn phase_table_matches_the_exact_sum_and_keeps_the_jumps_sharp() {
         let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
-        let table = MeshPhaseTable::new(&mesh);
+        let table = MeshPhaseTable::new(&mesh, &MeshConditions::UNLOADED);
         // Away from the jumps the two agree to the second interpolation's error, 1e-5 of k.
         let mut worst: f64 = 0.0;
         for i in 0..997 {
             let phase = (i as f64 + 0.5) / 997.0;
-            let (a, b) = (table.state_at(phase), mesh.state_at(phase));
+            let (a, b) = (
+                table.state_at(phase),
+                mesh.state_at(phase, &MeshConditions::UNLOADED),
+            );
             worst = worst.max((a.stiffness_n_per_m / b.stiffness_n_per_m - 1.0).abs());
             assert!(
                 (a.friction_direction - b.friction_direction).abs() < 1e-4,
@@ -493,7 +807,10 @@ mod tests {
         for jump in mesh.discontinuity_phases() {
             for side in [-1e-6, 1e-6] {
                 let phase = jump + side;
-                let (a, b) = (table.state_at(phase), mesh.state_at(phase));
+                let (a, b) = (
+                    table.state_at(phase),
+                    mesh.state_at(phase, &MeshConditions::UNLOADED),
+                );
                 assert_relative_eq!(
                     a.stiffness_n_per_m,
                     b.stiffness_n_per_m,
@@ -508,8 +825,12 @@ mod tests {
     fn double_and_single_contact_zones_follow_the_contact_ratio() {
         let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
         let eps = mesh.contact_ratio();
-        let double = mesh.state_at(0.5 * (eps - 1.0)).stiffness_n_per_m;
-        let single = mesh.state_at(0.5 * eps).stiffness_n_per_m;
+        let double = mesh
+            .state_at(0.5 * (eps - 1.0), &MeshConditions::UNLOADED)
+            .stiffness_n_per_m;
+        let single = mesh
+            .state_at(0.5 * eps, &MeshConditions::UNLOADED)
+            .stiffness_n_per_m;
         assert_eq!(mesh.pair_positions_m(0.1).count(), 2);
         assert_eq!(mesh.pair_positions_m(0.9).count(), 1);
         // Two pairs in contact are much stiffer than one: between 1.4 and 2 times.
@@ -525,10 +846,147 @@ mod tests {
         let [_, leave, pitch] = mesh.discontinuity_phases();
         // The pitch point lies in the single-contact zone for this pair.
         assert!(pitch > leave);
-        assert_relative_eq!(mesh.state_at(pitch - 1e-3).friction_direction, 1.0);
-        assert_relative_eq!(mesh.state_at(pitch + 1e-3).friction_direction, -1.0);
+        assert_relative_eq!(
+            mesh.state_at(pitch - 1e-3, &MeshConditions::UNLOADED)
+                .friction_direction,
+            1.0
+        );
+        assert_relative_eq!(
+            mesh.state_at(pitch + 1e-3, &MeshConditions::UNLOADED)
+                .friction_direction,
+            -1.0
+        );
         // In double contact one pair approaches and the other recedes: partial cancellation.
-        assert!(mesh.state_at(0.5 * leave).friction_direction.abs() < 0.5);
+        assert!(
+            mesh.state_at(0.5 * leave, &MeshConditions::UNLOADED)
+                .friction_direction
+                .abs()
+                < 0.5
+        );
+    }
+
+    /// The 22/41 pair at group 6: T1 = 783.4 N·m over rb1 = 62.02 mm.
+    const GROUP6_FORCE_N: f64 = 12_632.0;
+
+    #[test]
+    fn a_loaded_mesh_shares_the_whole_force_and_its_stiffness_has_no_jump() {
+        let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
+        let loaded = MeshContact::Loaded {
+            force_n: GROUP6_FORCE_N,
+        };
+        let steps = 100_000;
+        let (mut worst_step, mut unloaded_jump) = (0.0f64, 0.0f64);
+        let mut previous: Option<(f64, f64)> = None;
+        for i in 0..=steps {
+            let phase = i as f64 / steps as f64;
+            let state = mesh.contact_at(phase, loaded);
+            let total: f64 = state.pairs().iter().map(|p| p.share).sum();
+            // 1e-12: the shares are k_i·(δ − g_i)/F with δ solving exactly that sum.
+            assert_relative_eq!(total, 1.0, max_relative = 1e-12);
+            let unloaded = mesh
+                .contact_at(phase, MeshContact::Unloaded)
+                .stiffness_n_per_m;
+            if let Some((k0, u0)) = previous {
+                worst_step = worst_step.max((state.stiffness_n_per_m - k0).abs());
+                unloaded_jump = unloaded_jump.max((unloaded - u0).abs());
+            }
+            previous = Some((state.stiffness_n_per_m, unloaded));
+        }
+        // The unloaded involutes jump by about 2e8 N/m where a pair enters or leaves; loaded, the
+        // largest change between two phases 1e-5 of a period apart is that of a steep but
+        // continuous ramp: under 1 % of the jump.
+        assert!(unloaded_jump > 1.5e8, "{unloaded_jump:e}");
+        assert!(
+            worst_step < 0.01 * unloaded_jump,
+            "{worst_step:e} vs {unloaded_jump:e}"
+        );
+    }
+
+    #[test]
+    fn under_load_the_next_pair_touches_before_its_start_and_the_last_after_its_end() {
+        let pair = pair_22_41();
+        let mesh = MeshStiffness::new(&pair, &GearMaterial::default());
+        let eps = mesh.contact_ratio();
+        // Just before a new pair's theoretical entry (phase 1 − x) the unloaded mesh is in single
+        // contact; loaded, the approaching pair (age −1) already carries some of the force. Just
+        // after the old pair's theoretical exit (phase εα − 1 + x), likewise.
+        for (phase, age) in [(0.995, -1), (eps - 1.0 + 0.005, 1)] {
+            let loaded = mesh.contact_at(
+                phase,
+                MeshContact::Loaded {
+                    force_n: GROUP6_FORCE_N,
+                },
+            );
+            let unloaded = mesh.contact_at(phase, MeshContact::Unloaded);
+            assert_eq!(unloaded.pairs().len(), 1, "phase {phase}");
+            let tip = loaded.pairs().iter().find(|p| p.age == age);
+            let share = tip.map_or(0.0, |p| p.share);
+            assert!(share > 0.0 && share < 0.5, "phase {phase}: share {share}");
+            assert!(loaded.stiffness_n_per_m > unloaded.stiffness_n_per_m);
+        }
+        // A light load barely reaches beyond the path: at 1 N the deflection (3 nm) closes no gap
+        // more than 1e-3 of a period away from the ends.
+        let light = mesh.contact_at(0.999, MeshContact::Loaded { force_n: 1.0 });
+        assert_eq!(light.pairs().len(), 1);
+        // The heavier the load, the stiffer the mesh on average (the tip contacts come in).
+        let mean = |force_n: f64| {
+            let t = mesh.tabulate_for(2000, MeshContact::Loaded { force_n });
+            t.iter().map(|p| p.1).sum::<f64>() / t.len() as f64
+        };
+        assert!(mean(25_000.0) > mean(GROUP6_FORCE_N));
+        assert!(mean(GROUP6_FORCE_N) > mesh.mean_n_per_m());
+    }
+
+    #[test]
+    fn regularised_friction_passes_through_zero_at_the_pitch_point_and_tends_to_the_switch() {
+        let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
+        let [_, _, pitch] = mesh.discontinuity_phases();
+        // Group 6: ω1 = 195.2 rad/s, (1 + 1/u) = 1.537: a pair slides at 300 m/s per metre of
+        // line of action from the pitch point, so v_r = 0.1 m/s spans ±0.33 mm, ±0.019 of a
+        // period (base pitch 17.71 mm).
+        let regularised = |velocity_m_per_s| MeshConditions {
+            contact: MeshContact::Unloaded,
+            friction: FrictionLaw::Regularised { velocity_m_per_s },
+            pinion_speed_rad_per_s: 195.16,
+        };
+        let at = |phase, conditions: &MeshConditions| {
+            mesh.state_at(phase, conditions).friction_direction
+        };
+        let r = regularised(0.1);
+        assert!(at(pitch, &r).abs() < 1e-3, "{}", at(pitch, &r));
+        assert_relative_eq!(at(pitch - 0.0094, &r), 0.5, max_relative = 0.01);
+        assert_relative_eq!(at(pitch + 0.0094, &r), -0.5, max_relative = 0.01);
+        // Outside the band the two laws agree exactly; inside it the regularised law's
+        // difference from the switch shrinks with v_r.
+        for phase in [
+            pitch - 0.05,
+            pitch + 0.05,
+            0.5 * (mesh.contact_ratio() - 1.0),
+        ] {
+            assert_eq!(at(phase, &r), at(phase, &MeshConditions::UNLOADED));
+        }
+        let largest_difference = |velocity| {
+            (0..20_000)
+                .map(|i| i as f64 / 20_000.0)
+                .map(|phase| {
+                    (at(phase, &regularised(velocity)) - at(phase, &MeshConditions::UNLOADED)).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        let integral = |velocity| {
+            (0..20_000)
+                .map(|i| i as f64 / 20_000.0)
+                .map(|phase| {
+                    (at(phase, &regularised(velocity)) - at(phase, &MeshConditions::UNLOADED)).abs()
+                })
+                .sum::<f64>()
+                / 20_000.0
+        };
+        // Everywhere the regularised direction lies within the switch's ±1 and differs from it
+        // only near the pitch point, over a band proportional to v_r.
+        assert!(largest_difference(0.1) <= 1.0 + 1e-12);
+        assert_relative_eq!(integral(0.1) / integral(0.01), 10.0, max_relative = 0.05);
+        assert!(integral(1e-4) < 1e-4);
     }
 
     #[test]

@@ -1,9 +1,14 @@
 //! The equations of motion assembled from a [`Driveline`]: degree-of-freedom layout, diagonal mass
-//! matrix, and the generalised forces of every element (paper Eq. 12 generalised to any network).
+//! matrix, and the generalised forces of every element (paper Eq. 12 generalised to any network),
+//! with each mesh's k(φ) tabulated for an [`OperatingPoint`], and the static deflected state.
 
-use crate::driveline::{Driveline, ParameterError};
-use crate::mesh_stiffness::{fractional_part, MeshPhaseTable, MeshStiffness};
+use crate::driveline::{ContactModel, DampingMass, Driveline, ParameterError};
+use crate::mesh_stiffness::{
+    fractional_part, MeshConditions, MeshContact, MeshPhaseTable, MeshStiffness,
+};
+use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 /// Standard gravity as the paper reports accelerations, g = 9.8 m/s².
 pub const GRAVITY_M_PER_S2: f64 = 9.8;
@@ -45,10 +50,12 @@ struct CompiledMesh {
     phase_per_rad: f64,
     pinion_base_radius_m: f64,
     wheel_base_radius_m: f64,
-    /// 2ξ·sqrt(m1·m2/(m1 + m2)): the damping is this times sqrt(k).
+    /// 2ξ·√m_e: the damping is this times √k.
     damping_per_sqrt_stiffness: f64,
     friction_coefficient: f64,
-    stiffness: MeshStiffness,
+    stiffness: Arc<MeshStiffness>,
+    /// What `table` is tabulated for.
+    conditions: MeshConditions,
     table: MeshPhaseTable,
 }
 
@@ -74,6 +81,18 @@ pub struct MeshSample {
     pub stiffness_n_per_m: f64,
     /// Mesh phase φ in \[0, 1).
     pub phase: f64,
+}
+
+/// The mean operating point a model's mesh tables are built for: the loaded mesh's force comes
+/// from the static deflection under the mean torques, the sliding velocities from the speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// Engine speed \[rad/s\].
+    pub engine_speed_rad_per_s: f64,
+    /// Mean engine torque \[N·m\].
+    pub engine_torque_nm: f64,
+    /// Mean load torque \[N·m\].
+    pub load_torque_nm: f64,
 }
 
 /// External torques on the engine and load bodies at one instant.
@@ -106,7 +125,8 @@ pub struct DrivelineModel {
 
 impl DrivelineModel {
     /// Validate `driveline` and assemble its equations; the mesh stiffness of every pair is
-    /// tabulated here, once.
+    /// computed here, once, and tabulated for unloaded contact with Coulomb friction, the model
+    /// before an operating point is known ([`Self::at_operating_point`] gives the one to run).
     pub fn new(driveline: Driveline) -> Result<Self, ParameterError> {
         driveline.validate()?;
         // Layout: every body's angle in body order, then x and y of every gear in body order. The
@@ -165,23 +185,36 @@ impl DrivelineModel {
             .enumerate()
             .map(|(i, m)| {
                 let pair = driveline.gear_pair(i)?;
-                let stiffness = MeshStiffness::new(&pair, &driveline.material);
-                let (mp, mw) = (
-                    driveline.gear(m.pinion, "")?.mass_kg,
-                    driveline.gear(m.wheel, "")?.mass_kg,
-                );
+                let stiffness = Arc::new(MeshStiffness::new(&pair, &driveline.material));
+                let (rb1, rb2) = (pair.pinion.base_radius_m(), pair.wheel.base_radius_m());
+                let equivalent_mass_kg = match m.damping_mass {
+                    DampingMass::Translational => {
+                        let (mp, mw) = (
+                            driveline.gear(m.pinion, "")?.mass_kg,
+                            driveline.gear(m.wheel, "")?.mass_kg,
+                        );
+                        mp * mw / (mp + mw)
+                    }
+                    DampingMass::Torsional => {
+                        let (jp, jw) = (
+                            driveline.bodies[m.pinion].inertia_kg_m2,
+                            driveline.bodies[m.wheel].inertia_kg_m2,
+                        );
+                        jp * jw / (jp * rb2 * rb2 + jw * rb1 * rb1)
+                    }
+                };
+                let conditions = MeshConditions::UNLOADED;
                 Ok(CompiledMesh {
                     pinion: gear_dofs[m.pinion].unwrap(),
                     wheel: gear_dofs[m.wheel].unwrap(),
                     pinion_teeth: f64::from(pair.pinion.teeth),
                     phase_per_rad: f64::from(pair.pinion.teeth) / TAU,
-                    pinion_base_radius_m: pair.pinion.base_radius_m(),
-                    wheel_base_radius_m: pair.wheel.base_radius_m(),
-                    damping_per_sqrt_stiffness: 2.0
-                        * m.damping_ratio
-                        * (mp * mw / (mp + mw)).sqrt(),
+                    pinion_base_radius_m: rb1,
+                    wheel_base_radius_m: rb2,
+                    damping_per_sqrt_stiffness: 2.0 * m.damping_ratio * equivalent_mass_kg.sqrt(),
                     friction_coefficient: m.friction_coefficient,
-                    table: MeshPhaseTable::new(&stiffness),
+                    table: MeshPhaseTable::new(&stiffness, &conditions),
+                    conditions,
                     stiffness,
                 })
             })
@@ -224,8 +257,110 @@ impl DrivelineModel {
     }
 
     /// The mesh stiffness of mesh `index`.
-    pub fn mesh_stiffness(&self, index: usize) -> &MeshStiffness {
+    pub fn mesh_stiffness(&self, index: usize) -> &Arc<MeshStiffness> {
         &self.meshes[index].stiffness
+    }
+
+    /// What the k(φ) and friction table of mesh `index` is built for.
+    pub fn mesh_conditions(&self, index: usize) -> MeshConditions {
+        self.meshes[index].conditions
+    }
+
+    /// The model to run at `point`: the mesh in power flow loaded by its static mean force when
+    /// its definition asks for loaded contact, every mesh's friction law at its pinion's speed.
+    /// The static force comes from this model's static deflection under the mean torques.
+    pub fn at_operating_point(&self, point: &OperatingPoint) -> Result<Self, ParameterError> {
+        let speeds = self.nominal_velocities(point.engine_speed_rad_per_s)?;
+        let inputs = Inputs {
+            engine_torque_nm: point.engine_torque_nm,
+            load_torque_nm: point.load_torque_nm,
+            mesh_lead_s: 0.0,
+        };
+        let q = self.static_displacements(&speeds, inputs)?;
+        let mut samples = vec![MeshSample::default(); self.meshes.len()];
+        let mut scratch = vec![0.0; self.dof_count()];
+        self.accelerations(&q, &speeds, inputs, &mut scratch, Some(&mut samples));
+        let mut model = self.clone();
+        let engaged = self.driveline.engaged_mesh;
+        for (i, (mesh, definition)) in model
+            .meshes
+            .iter_mut()
+            .zip(&self.driveline.meshes)
+            .enumerate()
+        {
+            let contact = match definition.contact {
+                ContactModel::Loaded if i == engaged => MeshContact::Loaded {
+                    force_n: samples[i].force_n.max(0.0),
+                },
+                _ => MeshContact::Unloaded,
+            };
+            mesh.conditions = MeshConditions {
+                contact,
+                friction: definition.friction_law,
+                pinion_speed_rad_per_s: speeds[mesh.pinion.angle],
+            };
+            mesh.table = MeshPhaseTable::new(&mesh.stiffness, &mesh.conditions);
+        }
+        Ok(model)
+    }
+
+    /// Every coordinate's velocity at the nominal motion with the engine at
+    /// `engine_speed_rad_per_s`: each body at its kinematic speed, no translation.
+    pub fn nominal_velocities(
+        &self,
+        engine_speed_rad_per_s: f64,
+    ) -> Result<Vec<f64>, ParameterError> {
+        let mut v = vec![0.0; self.dof_count()];
+        for (id, ratio) in self
+            .driveline
+            .nominal_speed_ratios()?
+            .into_iter()
+            .enumerate()
+        {
+            v[self.angle_dof(id)] = engine_speed_rad_per_s * ratio.expect("validated");
+        }
+        Ok(v)
+    }
+
+    /// The static deflected state at velocities `v` under `inputs`: displacements solving
+    /// f(q) = 0 with the engine angle held at zero (Newton with a finite-difference Jacobian,
+    /// the forces being piecewise linear in q). The engine's own equation is left out: what
+    /// torque it still lacks (an idle drag) is the governor's to supply.
+    pub fn static_displacements(
+        &self,
+        v: &[f64],
+        inputs: Inputs,
+    ) -> Result<Vec<f64>, ParameterError> {
+        let n = self.dof_count();
+        let pinned = self.angle_dof(self.driveline.engine);
+        let free: Vec<usize> = (0..n).filter(|&i| i != pinned).collect();
+        let mut q = vec![0.0; n];
+        let mut f0 = vec![0.0; n];
+        let mut f1 = vec![0.0; n];
+        for _ in 0..4 {
+            self.forces(&q, v, inputs, &mut f0);
+            let mut jacobian = DMatrix::zeros(free.len(), free.len());
+            for (col, &j) in free.iter().enumerate() {
+                let h = 1e-9;
+                q[j] += h;
+                self.forces(&q, v, inputs, &mut f1);
+                q[j] -= h;
+                for (row, &i) in free.iter().enumerate() {
+                    jacobian[(row, col)] = (f1[i] - f0[i]) / h;
+                }
+            }
+            let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| -f0[i]));
+            let step = jacobian.lu().solve(&rhs).ok_or_else(|| {
+                ParameterError::new("driveline", "the static stiffness matrix is singular")
+            })?;
+            for (k, &j) in free.iter().enumerate() {
+                q[j] += step[k];
+            }
+            if step.amax() < 1e-15 {
+                break;
+            }
+        }
+        Ok(q)
     }
 
     /// Mesh frequency of mesh `index` when the engine turns at `engine_speed_rad_per_s` \[Hz\].
@@ -306,21 +441,21 @@ impl DrivelineModel {
 
     /// Time until the next jump of a mesh stiffness or friction direction, extrapolating the
     /// pinion angles linearly from `q` and `v` with the phases read `lead_s` ahead (as
-    /// [`Inputs::mesh_lead_s`]) \[s\]; `None` when no pinion turns forward. The integrator ends
-    /// its steps here, so that no step straddles a jump: RK4 across a jump is only first-order
-    /// accurate.
+    /// [`Inputs::mesh_lead_s`]) \[s\]; `None` when no pinion with a jumping table turns forward.
+    /// The integrator ends its steps here, so that no step straddles a jump: RK4 across a jump is
+    /// only first-order accurate.
     pub fn time_to_next_mesh_jump_s(&self, q: &[f64], v: &[f64], lead_s: f64) -> Option<f64> {
         let mut soonest: Option<f64> = None;
         for m in &self.meshes {
             let rate = m.phase_per_rad * v[m.pinion.angle];
-            if rate <= 0.0 {
+            if rate <= 0.0 || m.table.jump_phases().is_empty() {
                 continue;
             }
             let phase = m.phase_per_rad * (q[m.pinion.angle] + lead_s * v[m.pinion.angle]);
             let frac = fractional_part(phase);
             let ahead = m
                 .table
-                .discontinuity_phases()
+                .jump_phases()
                 .iter()
                 .map(|&d| {
                     if d > frac + 1e-12 {
@@ -334,6 +469,79 @@ impl DrivelineModel {
             soonest = Some(soonest.map_or(tau, |s: f64| s.min(tau)));
         }
         soonest
+    }
+
+    /// The energy the network stores at `q`, `v`: kinetic, in the couplings and supports, and in
+    /// the meshes at their present stiffness \[J\]; with the stiffness and deflection of each mesh.
+    #[cfg(test)]
+    pub(crate) fn stored_energy_j(&self, q: &[f64], v: &[f64]) -> (f64, Vec<(f64, f64)>) {
+        let kinetic: f64 = v
+            .iter()
+            .zip(&self.inverse_mass)
+            .map(|(v, inv_m)| 0.5 * v * v / inv_m)
+            .sum();
+        let couplings: f64 = self
+            .couplings
+            .iter()
+            .map(|c| 0.5 * c.stiffness * (q[c.a] - q[c.b]).powi(2))
+            .sum();
+        let s = &self.supports;
+        let supports: f64 = s
+            .stiffness
+            .iter()
+            .zip(&q[s.first_dof..])
+            .map(|(k, x)| 0.5 * k * x * x)
+            .sum();
+        let meshes: Vec<(f64, f64)> = self
+            .meshes
+            .iter()
+            .map(|m| {
+                let k = m
+                    .table
+                    .state_at(m.phase_per_rad * q[m.pinion.angle])
+                    .stiffness_n_per_m;
+                (k, m.relative_displacement(q))
+            })
+            .collect();
+        let mesh_energy: f64 = meshes.iter().map(|(k, d)| 0.5 * k * d * d).sum();
+        (kinetic + couplings + supports + mesh_energy, meshes)
+    }
+
+    /// The power flows at `q`, `v` under `inputs` \[W\]: (engine in, load out, dissipated by every
+    /// damper and drag, done by the tooth friction on the gears).
+    #[cfg(test)]
+    pub(crate) fn power_flows_w(&self, q: &[f64], v: &[f64], inputs: Inputs) -> [f64; 4] {
+        let engine = inputs.engine_torque_nm * v[self.body_dofs[self.driveline.engine]];
+        let load = inputs.load_torque_nm * v[self.body_dofs[self.driveline.load]];
+        let mut dissipated: f64 = self
+            .couplings
+            .iter()
+            .map(|c| c.damping * (v[c.a] - v[c.b]).powi(2))
+            .sum();
+        let s = &self.supports;
+        dissipated += s
+            .damping
+            .iter()
+            .zip(&v[s.first_dof..])
+            .map(|(c, x)| c * x * x)
+            .sum::<f64>();
+        dissipated += self
+            .drags
+            .iter()
+            .map(|&(dof, torque)| torque * v[dof].abs())
+            .sum::<f64>();
+        let mut friction = 0.0;
+        for m in &self.meshes {
+            let state = m.table.state_at(m.phase_per_rad * q[m.pinion.angle]);
+            let k = state.stiffness_n_per_m;
+            let rate = m.relative_displacement(v);
+            let c = m.damping_per_sqrt_stiffness * k.sqrt();
+            dissipated += c * rate * rate;
+            let force = k * m.relative_displacement(q) + c * rate;
+            let friction_force = m.friction_coefficient * state.friction_direction * force;
+            friction += friction_force * (v[m.pinion.vertical] - v[m.wheel.vertical]);
+        }
+        [engine, load, dissipated, friction]
     }
 
     /// Generalised forces (not divided by mass) at rest relative to the nominal motion, for the

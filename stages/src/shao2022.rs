@@ -3,10 +3,11 @@
 //! documented here and in `docs/parameters.md`.
 
 use crate::driveline::{
-    Body, DragTorque, Driveline, GearBody, GearMeshDefinition, RadialCoupling, Support,
-    TorsionalCoupling,
+    Body, ContactModel, DampingMass, DragTorque, Driveline, GearBody, GearMeshDefinition,
+    RadialCoupling, Support, TorsionalCoupling,
 };
 use crate::gear::{GearGeometry, GearMaterial};
+use crate::mesh_stiffness::FrictionLaw;
 
 /// The gear position of the PTO gearbox: which driven gear the sliding sleeve (gear 5) engages.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -122,7 +123,24 @@ pub struct Shao2022Parameters {
     pub friction_coefficient: f64,
     /// Drag on the idle driven gear (churning and needle bearing), assumed 2 N·m.
     pub idle_drag_torque_nm: f64,
+    /// The mesh damping's equivalent mass: the translating gear masses, as the paper's formula
+    /// (§2.1.3, after Amabili & Rivola) writes m2, m4.
+    pub mesh_damping_mass: DampingMass,
+    /// Tooth friction: regularised Coulomb friction, v_r = 0.1 m/s (see
+    /// [`DEFAULT_FRICTION_REGULARISATION_M_PER_S`]).
+    pub friction_law: FrictionLaw,
+    /// The engaged pair's stiffness: loaded, with extended tooth contact.
+    pub mesh_contact: ContactModel,
+    /// The engine's rated speed, 2200 r/min (paper §3.2: Table 5's group 12 runs the engine at
+    /// its rated speed); modes above it are flagged.
+    pub engine_rated_speed_rpm: f64,
 }
+
+/// The default regularisation velocity of the tooth friction \[m/s\]: the traction of an
+/// oil-lubricated contact builds up over slide-to-roll ratios of a few per cent, and at the
+/// rolling velocities of these meshes (4–6 m/s) 2 % is 0.1 m/s. It spreads the friction reversal
+/// over ±0.3 mm of the 29 mm path of contact, about 2 % of a mesh period.
+pub const DEFAULT_FRICTION_REGULARISATION_M_PER_S: f64 = 0.1;
 
 impl Default for Shao2022Parameters {
     fn default() -> Self {
@@ -163,6 +181,12 @@ impl Default for Shao2022Parameters {
             mesh_damping_ratio: 0.07,
             friction_coefficient: 0.06,
             idle_drag_torque_nm: 2.0,
+            mesh_damping_mass: DampingMass::Translational,
+            friction_law: FrictionLaw::Regularised {
+                velocity_m_per_s: DEFAULT_FRICTION_REGULARISATION_M_PER_S,
+            },
+            mesh_contact: ContactModel::Loaded,
+            engine_rated_speed_rpm: 2200.0,
         }
     }
 }
@@ -203,7 +227,10 @@ impl Shao2022Parameters {
             pinion,
             wheel,
             damping_ratio: self.mesh_damping_ratio,
+            damping_mass: self.mesh_damping_mass,
             friction_coefficient: self.friction_coefficient,
+            friction_law: self.friction_law,
+            contact: self.mesh_contact,
         }
     }
 

@@ -4,7 +4,6 @@
 use crate::driveline::ParameterError;
 use crate::integrator::{Integrator, OdeSystem, Rk4};
 use crate::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
-use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
 /// What drives the model: the engine's torque and the machine's load torque.
@@ -63,6 +62,9 @@ pub struct SimulationSettings {
     pub sample_rate_hz: f64,
     /// Integration steps per output sample (default 10: dt = 1/60 000 s at 6000 Hz).
     pub steps_per_sample: u32,
+    /// Samples emitted before the analysed window (at negative times, out of the end of the
+    /// warm-up) and after it, for an output filter that needs them (default 0).
+    pub margin_samples: usize,
 }
 
 impl Default for SimulationSettings {
@@ -72,6 +74,7 @@ impl Default for SimulationSettings {
             warmup_s: 3.0,
             sample_rate_hz: 6000.0,
             steps_per_sample: 10,
+            margin_samples: 0,
         }
     }
 }
@@ -123,6 +126,16 @@ impl SimulationSettings {
             return Err(ParameterError::new(
                 "simulation.steps_per_sample",
                 "must be at least 1",
+            ));
+        }
+        if self.margin_samples > self.warmup_samples() {
+            return Err(ParameterError::new(
+                "simulation.warmup_s",
+                format!(
+                    "must cover the output filter's lead-in of {:.2} ms, got {} s",
+                    1e3 * self.margin_samples as f64 / self.sample_rate_hz,
+                    self.warmup_s
+                ),
             ));
         }
         Ok(())
@@ -226,6 +239,22 @@ impl SignalBlock {
         self.time_s.is_empty()
     }
 
+    /// The samples at times from `start_s` (inclusive) to `end_s` (exclusive).
+    pub fn within(&self, start_s: f64, end_s: f64) -> SignalBlock {
+        let first = self.time_s.partition_point(|&t| t < start_s);
+        let last = self.time_s.partition_point(|&t| t < end_s);
+        let range = first..last.max(first);
+        SignalBlock {
+            layout: self.layout.clone(),
+            time_s: self.time_s[range.clone()].to_vec(),
+            columns: self
+                .columns
+                .iter()
+                .map(|c| c[range.clone()].to_vec())
+                .collect(),
+        }
+    }
+
     /// Append `other`, which must have the same layout.
     pub fn append(&mut self, other: &SignalBlock) {
         debug_assert_eq!(self.layout, other.layout);
@@ -319,6 +348,9 @@ pub struct Simulator<E: Excitation, I: Integrator = Rk4> {
     layout: Arc<SignalLayout>,
     state: Vec<f64>,
     derivative: Vec<f64>,
+    /// Whether `derivative` is f at the current state with no mesh lead: the record of a sample
+    /// evaluates it, and the step that follows takes it as its first stage.
+    derivative_is_current: bool,
     meshes: Vec<MeshSample>,
     sample_index: u64,
     emitted: usize,
@@ -392,6 +424,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
             layout,
             state: Vec::new(),
             derivative: Vec::new(),
+            derivative_is_current: false,
             meshes,
             sample_index: 0,
             emitted: 0,
@@ -413,60 +446,29 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         &self.settings
     }
 
-    /// Samples left to emit.
+    /// Samples left to emit, the margins included.
     pub fn remaining_samples(&self) -> usize {
-        self.settings.sample_count() - self.emitted
+        self.settings.sample_count() + 2 * self.settings.margin_samples - self.emitted
     }
 
-    /// The static deflected state: every body at its nominal speed, displacements solving
-    /// f(q) = 0 under the mean torques with the engine angle held at zero (Newton with a
-    /// finite-difference Jacobian, the forces being piecewise linear in q), and the governor's
+    /// The static deflected state: every body at its nominal speed, the displacements of
+    /// [`DrivelineModel::static_displacements`] under the mean torques, and the governor's
     /// integral set to balance whatever torque the engine side still lacks (the idle drag).
     fn static_state(&self) -> Result<Vec<f64>, SimulationError> {
         let model = &self.model;
-        let d = model.driveline();
-        let n = model.dof_count();
-        let mut v = vec![0.0; n];
-        for (id, ratio) in d.nominal_speed_ratios()?.into_iter().enumerate() {
-            v[model.angle_dof(id)] = self.engine_speed_rad_per_s * ratio.expect("validated");
-        }
+        let v = model.nominal_velocities(self.engine_speed_rad_per_s)?;
         let inputs = Inputs {
             engine_torque_nm: self.excitation.mean_engine_torque_nm(),
             load_torque_nm: self.excitation.mean_load_torque_nm(),
             mesh_lead_s: 0.0,
         };
-        let pinned = model.angle_dof(d.engine);
-        let free: Vec<usize> = (0..n).filter(|&i| i != pinned).collect();
-        let mut q = vec![0.0; n];
-        let mut f0 = vec![0.0; n];
-        let mut f1 = vec![0.0; n];
-        for _ in 0..4 {
-            model.forces(&q, &v, inputs, &mut f0);
-            let mut jacobian = DMatrix::zeros(free.len(), free.len());
-            for (col, &j) in free.iter().enumerate() {
-                let h = 1e-9;
-                q[j] += h;
-                model.forces(&q, &v, inputs, &mut f1);
-                q[j] -= h;
-                for (row, &i) in free.iter().enumerate() {
-                    jacobian[(row, col)] = (f1[i] - f0[i]) / h;
-                }
-            }
-            let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| -f0[i]));
-            let step = jacobian.lu().solve(&rhs).ok_or_else(|| {
-                ParameterError::new("driveline", "the static stiffness matrix is singular")
-            })?;
-            for (k, &j) in free.iter().enumerate() {
-                q[j] += step[k];
-            }
-            if step.amax() < 1e-15 {
-                break;
-            }
-        }
-        model.forces(&q, &v, inputs, &mut f0);
+        let q = model.static_displacements(&v, inputs)?;
+        let mut f = vec![0.0; q.len()];
+        model.forces(&q, &v, inputs, &mut f);
+        let pinned = model.angle_dof(model.driveline().engine);
         let mut y = q;
         y.extend_from_slice(&v);
-        y.push(-f0[pinned] / self.governor.integral_nm_per_rad);
+        y.push(-f[pinned] / self.governor.integral_nm_per_rad);
         Ok(y)
     }
 
@@ -512,7 +514,13 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
                 self.engine_speed_rad_per_s,
             );
             system.mesh_lead_s = lead;
-            self.integrator.step(&system, t, h, &mut self.state);
+            if self.derivative_is_current && lead == 0.0 {
+                self.integrator
+                    .step_from(&system, t, h, &mut self.state, &self.derivative);
+            } else {
+                self.integrator.step(&system, t, h, &mut self.state);
+            }
+            self.derivative_is_current = false;
             t = if t_end - (t + h) < 1e-3 * margin {
                 t_end
             } else {
@@ -551,7 +559,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         max_samples: usize,
     ) -> Result<Option<SignalBlock>, SimulationError> {
         if !self.warmed_up {
-            for _ in 0..self.settings.warmup_samples() {
+            for _ in 0..self.settings.warmup_samples() - self.settings.margin_samples {
                 self.advance_one_sample()?;
             }
             self.warmed_up = true;
@@ -563,7 +571,10 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         let mut block = SignalBlock {
             layout: self.layout.clone(),
             time_s: Vec::with_capacity(count),
-            columns: vec![Vec::with_capacity(count); self.layout.names().len()],
+            // Not `vec![Vec::with_capacity(count); n]`: its clones would start empty and grow.
+            columns: (0..self.layout.names().len())
+                .map(|_| Vec::with_capacity(count))
+                .collect(),
         };
         let warmup_s = self.settings.analysis_start_s();
         for _ in 0..count {
@@ -587,6 +598,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
             self.engine_speed_rad_per_s,
         );
         let inputs = system.evaluate(t, &self.state, &mut self.derivative, Some(&mut self.meshes));
+        self.derivative_is_current = true;
         let model = &self.model;
         let n = model.dof_count();
         let (q, v, a) = (
@@ -797,6 +809,92 @@ mod tests {
             }
             other => panic!("expected divergence, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn the_power_balance_closes_over_a_window() {
+        // Over 50 ms of group 6 with firing pulses, loaded contact and regularised friction:
+        // engine work = load work + dissipated + change in stored energy − work of the tooth
+        // friction on the gears − work of the stiffness variation (the parametric ½·k̇·δ², summed
+        // exactly as ½·Δk·(δ0² + δ1²)/2 between samples, so the idle mesh's jumps count too).
+        // Each term is computed from its physics, not from the equations of motion, so a wrong
+        // sign in any force of the model breaks the balance.
+        let ratio = 41.0 / 22.0;
+        let excitation = ConstantTorques {
+            engine_nm: 1460.0 / ratio,
+            load_nm: 1460.0,
+        };
+        let speed = 1000.0 * ratio * std::f64::consts::PI / 30.0;
+        let point = crate::model::OperatingPoint {
+            engine_speed_rad_per_s: speed,
+            engine_torque_nm: excitation.engine_nm,
+            load_torque_nm: excitation.load_nm,
+        };
+        let model = DrivelineModel::new(Shao2022Parameters::default().full(GearPosition::Pto1000))
+            .unwrap()
+            .at_operating_point(&point)
+            .unwrap();
+        let settings = SimulationSettings {
+            warmup_s: 0.2,
+            duration_s: 0.05,
+            sample_rate_hz: 240_000.0,
+            steps_per_sample: 1,
+            margin_samples: 0,
+        };
+        let mut sim = Simulator::new(
+            "balance",
+            Arc::new(model),
+            excitation,
+            Governor::default(),
+            speed,
+            settings,
+        )
+        .unwrap();
+        // Through the warm-up to the window's start.
+        sim.next_block(1).unwrap();
+        let n = sim.model.dof_count();
+        let sample = |sim: &Simulator<ConstantTorques>| {
+            let (q, v) = (&sim.state[..n], &sim.state[n..2 * n]);
+            let system = driven(&sim.model, &sim.excitation, sim.governor, speed);
+            let mut dydt = vec![0.0; sim.state.len()];
+            let inputs = system.evaluate(sim.time_s(), &sim.state, &mut dydt, None);
+            let (energy, meshes) = sim.model.stored_energy_j(q, v);
+            (energy, meshes, sim.model.power_flows_w(q, v, inputs))
+        };
+        let dt = 1.0 / settings.sample_rate_hz;
+        let (first_energy, mut meshes, mut flows) = sample(&sim);
+        let mut work = [0.0f64; 4];
+        let mut parametric = 0.0;
+        let mut energy = first_energy;
+        for _ in 0..settings.sample_count() {
+            sim.advance_one_sample().unwrap();
+            let (e, m, f) = sample(&sim);
+            for i in 0..4 {
+                work[i] += 0.5 * dt * (flows[i] + f[i]);
+            }
+            for ((k0, d0), (k1, d1)) in meshes.iter().zip(&m) {
+                parametric += 0.5 * (k1 - k0) * 0.5 * (d0 * d0 + d1 * d1);
+            }
+            (energy, meshes, flows) = (e, m, f);
+        }
+        let [engine, load, dissipated, friction] = work;
+        let stored = energy - first_energy;
+        let residual = engine - load - dissipated - stored + friction + parametric;
+        println!(
+            "engine {engine:.3} J, load {load:.3} J, dissipated {dissipated:.4} J, stored \
+             {stored:.4} J, friction {friction:.4} J, parametric {parametric:.4} J, residual \
+             {residual:.2e} J"
+        );
+        // 1e-3 of the engine's work, the issue's figure; and, far tighter, 1e-3 of the energy
+        // that is not merely passed through, so that neither friction nor the parametric term
+        // could be dropped or flip its sign unnoticed.
+        assert!(residual.abs() < 1e-3 * engine);
+        let small = dissipated + friction.abs() + parametric.abs() + stored.abs();
+        assert!(
+            residual.abs() < 1e-3 * small,
+            "residual {residual:e} J against {small:e} J"
+        );
+        assert!(dissipated > 0.0 && friction.abs() > 0.0 && parametric.abs() > 0.0);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! S-N curves of gear teeth and Palmgren-Miner damage: a piecewise power law N = N_i·(S_i/S)^k_i
 //! down to the knee (N_D, S_D), what a [`MinerRule`] makes of the stresses below it, the damage of counted
-//! cycles, and the safety factor on stress that makes a required life come out at damage 1.
+//! cycles, and the safety factor on stress that makes a required life come out at damage 1
+//! ([`safety_factor`], over one curve or over the drive modes of a duty cycle, each with its own).
 //! Stresses are the ranges of pulsating (0 → σ) cycles, as ISO 6336 rates gear teeth.
 //! [`DamageScatter`] turns a computed damage into a probability of failure.
 
@@ -29,18 +30,20 @@ pub struct SnCurveError {
 
 /// A piecewise power-law S-N curve through points (N_i, S_i), cycles rising and stress falling:
 /// the first is the static point (the curve's upper end), the last the knee (N_D, S_D), below which
-/// the [`MinerRule`] decides, with the slope of the last segment.
+/// the [`MinerRule`] decides, with the slope of the last sloped segment. The last segment may be
+/// flat (ISO 6336's long-life line under optimum conditions: the strength holds to 10¹⁰ cycles).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SnCurve {
     /// (cycles, stress range \[Pa\]) of every point.
     points: Vec<(f64, f64)>,
-    /// Slope k of each segment, N ∝ S^−k.
+    /// Slope k of each segment, N ∝ S^−k; infinite for a flat last segment.
     slopes: Vec<f64>,
 }
 
 impl SnCurve {
     /// The curve through `points`, (cycles, stress range \[Pa\]): at least two, cycles strictly
-    /// rising, stresses strictly falling, all finite and positive.
+    /// rising, stresses strictly falling (the last segment may keep its stress), all finite and
+    /// positive.
     pub fn new(points: Vec<(f64, f64)>) -> Result<Self, SnCurveError> {
         let bad = |point, reason: String| Err(SnCurveError { point, reason });
         if points.len() < 2 {
@@ -64,7 +67,8 @@ impl SnCurve {
                         format!("cycles must rise from point to point: {n} after {n0}"),
                     );
                 }
-                if s >= s0 {
+                let flat_end = i == points.len() - 1 && i >= 2 && s == s0;
+                if s >= s0 && !flat_end {
                     return bad(
                         i,
                         format!("stress must fall from point to point: {s} after {s0}"),
@@ -81,16 +85,20 @@ impl SnCurve {
 
     /// Tooth-root bending of case-carburized 18CrNiMo7-6 (ISO 6336-5, quality MQ): σFlim = 430 MPa
     /// with the stress correction factor YST = 2 gives σFE = 860 MPa at the knee, 3e6 cycles; the
-    /// life factor YNT rises to 2.5 at 1e3 cycles and stays there below (ISO 6336-3, Fig. for
-    /// case-hardened steels). Slope k = lg(3e6/1e3)/lg 2.5 = 8.74.
+    /// life factor YNT rises to 2.5 at 1e3 cycles and stays there below (ISO 6336-3 life-factor
+    /// table, the line of case-hardened steels Eh, IF: 2.5 static up to 1e3, 1.0 from 3e6).
+    /// Slope k = lg(3e6/1e3)/lg 2.5 = 8.74. The strength factors of a gear (YδrelT, YRrelT, YX)
+    /// are not in it: [`crate::rating`] lays them over it.
     pub fn bending_18crnimo7_6() -> Self {
         let knee = 430e6 * 2.0;
         Self::new(vec![(1e3, 2.5 * knee), (3e6, knee)]).expect("a valid curve")
     }
 
     /// Flank contact of case-carburized 18CrNiMo7-6 (ISO 6336-5, MQ): σHlim = 1500 MPa at the knee,
-    /// 5e7 cycles; the life factor ZNT rises to 1.6 at 1e5 cycles (ISO 6336-2, case-hardened,
-    /// some pitting permitted). Slope k = lg(5e7/1e5)/lg 1.6 = 13.2.
+    /// 5e7 cycles; the life factor ZNT rises to 1.6 at 1e5 cycles (ISO 6336-2 life-factor table,
+    /// the line of St, V, GGG, GTS, Eh and IF when no pitting is permitted; the line that allows
+    /// some pitting runs 1.6 at 6e5 to 1.0 at 1e9). Slope k = lg(5e7/1e5)/lg 1.6 = 13.2. The
+    /// strength factors of a pair (ZL, ZV, ZR, ZW, ZX) are laid over it by [`crate::rating`].
     pub fn contact_18crnimo7_6() -> Self {
         Self::new(vec![(1e5, 1.6 * 1500e6), (5e7, 1500e6)]).expect("a valid curve")
     }
@@ -105,9 +113,34 @@ impl SnCurve {
         *self.points.last().expect("at least two points")
     }
 
-    /// Slope k of the last segment, which continues below the knee.
+    /// Slope k of the last sloped segment, which continues below the knee.
     pub fn knee_slope(&self) -> f64 {
-        *self.slopes.last().expect("at least one segment")
+        *self
+            .slopes
+            .iter()
+            .rev()
+            .find(|k| k.is_finite())
+            .expect("the first segment falls")
+    }
+
+    /// The stress range the curve gives at `cycles` \[Pa\]: the static stress before the first
+    /// point, the knee stress after the last (the strength the curve's points define; what the
+    /// Miner rule makes of lower stresses is not a strength).
+    pub fn stress_at(&self, cycles: f64) -> f64 {
+        let (first, last) = (self.points[0], self.knee());
+        if cycles <= first.0 {
+            return first.1;
+        }
+        if cycles >= last.0 {
+            return last.1;
+        }
+        let i = self
+            .points
+            .windows(2)
+            .position(|w| cycles <= w[1].0)
+            .expect("between the first and the last point");
+        let (n, s) = self.points[i];
+        s * (n / cycles).powf(1.0 / self.slopes[i])
     }
 
     /// Cycles to failure at stress range `stress_pa` under `rule`; infinite when the range does no
@@ -150,89 +183,122 @@ impl SnCurve {
             .fold(0.0, |total, d| total + d)
     }
 
-    /// The safety factor on stress S_F, as ISO 6336 means it (greater than 1 is safe):
-    /// multiplying every stress range by S_F makes the damage of `cycles` repeated `repetitions`
-    /// times exactly 1 (for a required life, `repetitions` = the required hours over the hours
-    /// `cycles` stand for). Solved on ln D against ln S_F, which is
-    /// straight on each power-law segment, by regula falsi (Illinois) inside a bracket, to 1e-13
-    /// in ln D or 1e-12 in ln S_F; `None` when no stress does damage (every range below an
-    /// endurance limit, or none at all).
+    /// The safety factor on stress S_F of `cycles` repeated `repetitions` times on this curve
+    /// alone; see [`safety_factor`].
     pub fn safety_factor(
         &self,
         cycles: &[(f64, f64)],
         rule: MinerRule,
         repetitions: f64,
     ) -> Option<f64> {
-        let damage_at = |factor: f64| {
-            repetitions * self.damage(cycles.iter().map(|&(s, n)| (s * factor, n)), rule)
-        };
-        // Damage grows with the factor. Start from the root of the last segment's power law,
-        // D(f) = f^k·D(1), exact when every range is on that segment, and widen by halves and
-        // doublings until the root is bracketed.
-        let at_one = damage_at(1.0);
-        let guess = if at_one > 0.0 && at_one.is_finite() {
-            at_one.powf(-1.0 / self.knee_slope())
-        } else {
-            1.0
-        };
-        let (mut low, mut high) = (guess / 1.02, guess * 1.02);
-        let mut at_low = damage_at(low);
-        for _ in 0..256 {
-            if at_low <= 1.0 {
-                break;
-            }
-            low /= 2.0;
-            at_low = damage_at(low);
-        }
-        let mut at_high = damage_at(high);
-        for _ in 0..256 {
-            if at_high >= 1.0 {
-                break;
-            }
-            high *= 2.0;
-            at_high = damage_at(high);
-        }
-        if at_low > 1.0 || at_high < 1.0 {
-            return None;
-        }
-        // g(x) = −ln D(e^x): positive at a, at most zero at b; +∞ where no range does damage.
-        let g = |x: f64| -damage_at(x.exp()).ln();
-        let (mut a, mut b) = (low.ln(), high.ln());
-        let (mut ga, mut gb) = (-at_low.ln(), -at_high.ln());
-        let mut kept = 0i8;
-        for _ in 0..200 {
-            if b - a <= 1e-12 {
-                break;
-            }
-            let secant = b - gb * (b - a) / (gb - ga);
-            let x = if ga.is_finite() && gb.is_finite() && secant > a && secant < b {
-                secant
-            } else {
-                0.5 * (a + b)
-            };
-            let gx = g(x);
-            if gx.abs() < 1e-13 {
-                return Some(x.exp());
-            }
-            // Illinois: when one end has stayed twice, halve its value so it moves too.
-            if gx > 0.0 {
-                a = x;
-                ga = gx;
-                if kept == 1 {
-                    gb *= 0.5;
-                }
-                kept = 1;
-            } else {
-                b = x;
-                gb = gx;
-                if kept == -1 {
-                    ga *= 0.5;
-                }
-                kept = -1;
-            }
-        }
-        Some((0.5 * (a + b)).exp())
+        safety_factor(
+            &[SpectrumOnCurve {
+                curve: self,
+                cycles,
+                repetitions,
+            }],
+            rule,
+        )
     }
+}
+
+/// A stress spectrum rated on one curve, repeated a number of times: one drive mode of a duty
+/// cycle, whose permissible curve depends on the mode (ISO 6336-2's velocity factor does).
+#[derive(Debug, Clone, Copy)]
+pub struct SpectrumOnCurve<'a> {
+    /// The curve the spectrum is rated on.
+    pub curve: &'a SnCurve,
+    /// (stress range \[Pa\], count) of each cycle.
+    pub cycles: &'a [(f64, f64)],
+    /// How many times the spectrum is repeated (the hours it stands for, over its own hours).
+    pub repetitions: f64,
+}
+
+/// The safety factor on stress S_F, as ISO 6336 means it (greater than 1 is safe): multiplying
+/// every stress range of every part by S_F makes the summed damage exactly 1 (for a required life,
+/// each part repeated as often as the required life's hours hold its own). Solved on ln D against
+/// ln S_F, which is straight on each power-law segment, by regula falsi (Illinois) inside a
+/// bracket, to 1e-13 in ln D or 1e-12 in ln S_F; `None` when no stress does damage (every range
+/// below an endurance limit, or none at all).
+pub fn safety_factor(parts: &[SpectrumOnCurve], rule: MinerRule) -> Option<f64> {
+    let damage_at = |factor: f64| {
+        parts.iter().fold(0.0, |total, p| {
+            total
+                + p.repetitions
+                    * p.curve
+                        .damage(p.cycles.iter().map(|&(s, n)| (s * factor, n)), rule)
+        })
+    };
+    // Damage grows with the factor. Start from the root of the last segment's power law,
+    // D(f) = f^k·D(1), exact when every range is on that segment, and widen by halves and
+    // doublings until the root is bracketed.
+    let knee_slope = parts
+        .iter()
+        .map(|p| p.curve.knee_slope())
+        .fold(f64::INFINITY, f64::min);
+    let at_one = damage_at(1.0);
+    let guess = if at_one > 0.0 && at_one.is_finite() && knee_slope.is_finite() {
+        at_one.powf(-1.0 / knee_slope)
+    } else {
+        1.0
+    };
+    let (mut low, mut high) = (guess / 1.02, guess * 1.02);
+    let mut at_low = damage_at(low);
+    for _ in 0..256 {
+        if at_low <= 1.0 {
+            break;
+        }
+        low /= 2.0;
+        at_low = damage_at(low);
+    }
+    let mut at_high = damage_at(high);
+    for _ in 0..256 {
+        if at_high >= 1.0 {
+            break;
+        }
+        high *= 2.0;
+        at_high = damage_at(high);
+    }
+    if at_low > 1.0 || at_high < 1.0 {
+        return None;
+    }
+    // g(x) = −ln D(e^x): positive at a, at most zero at b; +∞ where no range does damage.
+    let g = |x: f64| -damage_at(x.exp()).ln();
+    let (mut a, mut b) = (low.ln(), high.ln());
+    let (mut ga, mut gb) = (-at_low.ln(), -at_high.ln());
+    let mut kept = 0i8;
+    for _ in 0..200 {
+        if b - a <= 1e-12 {
+            break;
+        }
+        let secant = b - gb * (b - a) / (gb - ga);
+        let x = if ga.is_finite() && gb.is_finite() && secant > a && secant < b {
+            secant
+        } else {
+            0.5 * (a + b)
+        };
+        let gx = g(x);
+        if gx.abs() < 1e-13 {
+            return Some(x.exp());
+        }
+        // Illinois: when one end has stayed twice, halve its value so it moves too.
+        if gx > 0.0 {
+            a = x;
+            ga = gx;
+            if kept == 1 {
+                gb *= 0.5;
+            }
+            kept = 1;
+        } else {
+            b = x;
+            gb = gx;
+            if kept == -1 {
+                ga *= 0.5;
+            }
+            kept = -1;
+        }
+    }
+    Some((0.5 * (a + b)).exp())
 }
 
 /// Scatter of the damage at failure, log-normal: a computed damage D fails with probability

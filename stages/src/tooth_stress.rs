@@ -1,15 +1,17 @@
 //! The `tooth_stress` stage ([`ToothStressStage`]) and the ISO 6336 factors behind it: the root
 //! section and the form and stress-correction factors YF, YS of ISO 6336-3 method B at any load
-//! radius ([`RootSection`], [`RootFactors`]), the contact factors ZH, ZE, Zε, ZB, ZD of ISO 6336-2
-//! ([`ContactStressFactors`]), and the stress of every tooth of the engaged pair
+//! radius ([`RootSection`], [`RootFactors`]), the rim thickness factor YB ([`RimThickness`]), the
+//! contact factors ZH, ZE, Zε, ZB, ZD of ISO 6336-2 ([`ContactStressFactors`]), and the stress of
+//! every tooth of the engaged pair
 //! ([`ToothStressModel`]) — the tooth pair's share of the simulated mesh force (by the pair
 //! stiffnesses) at its place on the path of contact: pulsating, zero outside contact.
 
 use crate::gear::{involute, GearGeometry, GearMaterial, GearPair};
 use crate::mesh_force::MissingSignal;
-use crate::mesh_stiffness::MeshStiffness;
+use crate::mesh_stiffness::{MeshContact, MeshStiffness};
 use crate::simulate::{SignalBlock, SignalLayout};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6, TAU};
+use std::sync::Arc;
 
 /// The ISO 6336-2 factors of a spur pair without profile shift, both gears of one material.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,6 +64,74 @@ pub fn single_pair_contact_factors(pair: &GearPair) -> [f64; 2] {
     let m2 = tan_alpha / ((r2 - TAU / z2) * (r1 - (eps - 1.0) * TAU / z1)).sqrt();
     [m1.max(1.0), m2.max(1.0)]
 }
+
+/// The rim of a gear under its root circle and the rim thickness factor YB of ISO 6336-3 for an
+/// external gear: YB = 1 for sR/ht ≥ 1.2 and YB = 1.6·ln(2.242·ht/sR) for 0.5 < sR/ht < 1.2, with
+/// sR the rim thickness from the root circle to the bore and ht the tooth height. The standard
+/// covers no thinner rim ("sR/ht ≤ 0.5 should be avoided"): [`RimThickness::of`] refuses one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RimThickness {
+    /// Rim thickness sR = rf − r_bore \[m\].
+    pub rim_m: f64,
+    /// Tooth height ht = ra − rf \[m\].
+    pub tooth_height_m: f64,
+    /// The rim thickness factor YB.
+    pub factor: f64,
+}
+
+/// A rim too thin for ISO 6336-3's rim thickness factor (sR/ht ≤ 0.5).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error(
+    "the rim under the root circle is {:.2} mm thick, {:.2} of the {:.2} mm tooth height; ISO 6336-3 \
+     rates rims thicker than half the tooth height (sR/ht > 0.5): a smaller bore is needed",
+    1e3 * .rim_m,
+    .rim_m / .tooth_height_m,
+    1e3 * .tooth_height_m
+)]
+pub struct RimTooThin {
+    /// Rim thickness sR \[m\].
+    pub rim_m: f64,
+    /// Tooth height ht \[m\].
+    pub tooth_height_m: f64,
+}
+
+impl RimThickness {
+    /// The rim of `gear` and its factor; an error when sR/ht ≤ 0.5.
+    pub fn of(gear: &GearGeometry) -> Result<Self, RimTooThin> {
+        let rim_m = gear.root_radius_m() - gear.bore_radius_m;
+        let tooth_height_m = gear.tip_radius_m() - gear.root_radius_m();
+        let ratio = rim_m / tooth_height_m;
+        if ratio.is_nan() || ratio <= 0.5 {
+            return Err(RimTooThin {
+                rim_m,
+                tooth_height_m,
+            });
+        }
+        let factor = if ratio >= 1.2 {
+            1.0
+        } else {
+            1.6 * (2.242 / ratio).ln()
+        };
+        Ok(Self {
+            rim_m,
+            tooth_height_m,
+            factor,
+        })
+    }
+
+    /// sR/ht.
+    pub fn ratio(&self) -> f64 {
+        self.rim_m / self.tooth_height_m
+    }
+}
+
+/// Deep tooth factor YDT of ISO 6336-3, taken as 1: it falls below 1 only for a transverse contact
+/// ratio above 2.05 and an accuracy grade of 4 or finer, and the standard-depth spur teeth here
+/// (εα ≤ 1.75 at 20°) are neither; 1 is also the conservative value.
+pub const DEEP_TOOTH_FACTOR: f64 = 1.0;
+
+/// Helix angle factor Yβ of ISO 6336-3 and Zβ of ISO 6336-2: 1 for spur gears (β = 0).
+pub const SPUR_HELIX_FACTOR: f64 = 1.0;
 
 /// Contact ratio factor of the root stress, Yε = 0.25 + 0.75/εα (ISO 6336-3, spur).
 pub fn bending_contact_ratio_factor(pair: &GearPair) -> f64 {
@@ -248,7 +318,7 @@ pub struct PairStress {
     pub entered: i64,
     /// Its line-of-action position \[m\].
     pub position_m: f64,
-    /// Its share of the mesh force, k_pair / Σ k.
+    /// Its share of the mesh force.
     pub share: f64,
     /// Root stress of the pinion and of the wheel tooth \[Pa\].
     pub bending_pa: [f64; 2],
@@ -257,11 +327,13 @@ pub struct PairStress {
 }
 
 /// The stresses of the teeth of one gear pair as a function of mesh position and mesh force,
-/// tabulated once along the path of contact.
+/// tabulated once along the path of contact (and beyond it, for the tip contacts of a loaded
+/// mesh), with each pair's share of the force from the mesh's contact model.
 ///
-/// Root stress of a tooth: σF = Fpair·cos α/(b·mn)·YF(r)·YS(r)·KFβ·KFα, with Fpair the pair's share
-/// of the mesh force and YF, YS for the load at the contact radius r; at the outer point of single
-/// contact this is ISO 6336-3 method B's σF0·KFβ·KFα exactly.
+/// Root stress of a tooth: σF = Fpair·cos α/(b·mn)·YF(r)·YS(r)·YB·KFβ·KFα, with Fpair the pair's
+/// share of the mesh force and YF, YS for the load at the contact radius r; at the outer point of
+/// single contact this is ISO 6336-3 method B's σF0·KFβ·KFα exactly. A tip contact loads the tip
+/// of one tooth (YF, YS at its tip radius) and the other's flank where the corner meets it.
 ///
 /// Contact stress: σH = ZB·ZH·ZE·Zε·sqrt(Fpair·cos α/(d1·b)·(u + 1)/u·KHβ·KHα) for the pinion, with
 /// ZD for the wheel: ISO 6336-2's σH at the inner point of single contact, with the pair's share of
@@ -269,15 +341,19 @@ pub struct PairStress {
 /// unmodified involute's radius of curvature falls towards zero at the first point of contact,
 /// where real teeth carry tip relief and ISO does not rate, and σHlim is calibrated on ISO's
 /// formula, Zε included.
+///
+/// The shares are those of the mesh's contact at its mean force: a loaded mesh's tip contacts
+/// carry what the mean deflection gives them, scaled with the simulated force.
 #[derive(Debug, Clone)]
 pub struct ToothStressModel {
     teeth: [u32; 2],
+    mesh: Arc<MeshStiffness>,
+    contact: MeshContact,
     contact_ratio: f64,
-    contact_start_m: f64,
-    base_pitch_m: f64,
+    /// The line-of-action range the tables cover \[m\].
+    range_start_m: f64,
     /// Table intervals per metre of path.
     points_per_m: f64,
-    pair_stiffness_n_per_m: Vec<f64>,
     /// Root stress per newton of pair force, pinion and wheel \[Pa/N\].
     bending_pa_per_n: [Vec<f64>; 2],
     /// Contact stress of the pinion and of the wheel per square root of a newton of pair force
@@ -286,85 +362,89 @@ pub struct ToothStressModel {
 }
 
 impl ToothStressModel {
-    /// The model of `pair` in `material`, with the pair stiffness of `mesh`.
+    /// The model of `pair` in `material`, its pairs sharing the force as `mesh` does under
+    /// `contact`; an error when a gear's rim is too thin for ISO 6336-3's rim thickness factor.
     pub fn new(
         pair: &GearPair,
         material: &GearMaterial,
-        mesh: &MeshStiffness,
+        mesh: Arc<MeshStiffness>,
+        contact: MeshContact,
         factors: LoadFactors,
-    ) -> Self {
-        let start = pair.contact_start_m();
-        let length = pair.contact_end_m() - start;
+    ) -> Result<Self, RimTooThin> {
+        let rim = [
+            RimThickness::of(&pair.pinion)?.factor,
+            RimThickness::of(&pair.wheel)?.factor,
+        ];
+        let (start, end) = mesh.loaded_range_m(contact);
+        let length = end - start;
         let width = pair.pinion.face_width_m.min(pair.wheel.face_width_m);
         let alpha = pair.pinion.pressure_angle_rad;
-        let contact = ContactStressFactors::of(pair, material);
+        let contact_factors = ContactStressFactors::of(pair, material);
         let sections = [RootSection::of(&pair.pinion), RootSection::of(&pair.wheel)];
         let gears = [&pair.pinion, &pair.wheel];
-        let positions: Vec<f64> = (0..PATH_POINTS)
-            .map(|i| start + length * i as f64 / (PATH_POINTS - 1) as f64)
+        // The contact radii of each table point: on the involutes along the path, where the
+        // corner meets the flank beyond it.
+        let radii: Vec<[f64; 2]> = (0..PATH_POINTS)
+            .map(|i| {
+                let s = start + length * i as f64 / (PATH_POINTS - 1) as f64;
+                match pair.corner_contact(s) {
+                    Some(c) => [c.pinion_radius_m, c.wheel_radius_m],
+                    None => [
+                        pair.pinion_contact_radius_m(s)
+                            .min(pair.pinion.tip_radius_m()),
+                        pair.wheel_contact_radius_m(s)
+                            .min(pair.wheel.tip_radius_m()),
+                    ],
+                }
+            })
             .collect();
         let bending = |role: GearRole| {
             let gear = gears[role.index()];
-            positions
+            radii
                 .iter()
-                .map(|&s| {
-                    let radius = match role {
-                        GearRole::Pinion => pair.pinion_contact_radius_m(s),
-                        GearRole::Wheel => pair.wheel_contact_radius_m(s),
-                    };
-                    let y = RootFactors::at(gear, &sections[role.index()], radius);
+                .map(|r| {
+                    let y = RootFactors::at(gear, &sections[role.index()], r[role.index()]);
                     gear.pressure_angle_rad.cos() / (width * gear.module_m)
                         * y.form
                         * y.stress_correction
+                        * rim[role.index()]
                         * factors.face_bending
                         * factors.transverse_bending
                 })
                 .collect()
         };
-        Self {
+        Ok(Self {
             teeth: [pair.pinion.teeth, pair.wheel.teeth],
             contact_ratio: pair.contact_ratio(),
-            contact_start_m: start,
-            base_pitch_m: pair.pinion.base_pitch_m(),
+            range_start_m: start,
             points_per_m: (PATH_POINTS - 1) as f64 / length,
-            pair_stiffness_n_per_m: positions
-                .iter()
-                .map(|&s| mesh.pair_stiffness_n_per_m(s))
-                .collect(),
             bending_pa_per_n: [bending(GearRole::Pinion), bending(GearRole::Wheel)],
             contact_pa_per_sqrt_n: single_pair_contact_factors(pair).map(|z| {
                 // σH0 per √N of pair force along the line of action (Ft = F·cos α).
-                z * contact.nominal_stress_pa(pair, pair.pinion.pitch_radius_m() * alpha.cos())
+                z * contact_factors
+                    .nominal_stress_pa(pair, pair.pinion.pitch_radius_m() * alpha.cos())
                     * (factors.face_contact * factors.transverse_contact).sqrt()
             }),
-        }
+            mesh,
+            contact,
+        })
     }
 
-    /// Mesh stiffness at mesh position `mesh_position`: the sum of the pair stiffnesses \[N/m\].
+    /// Mesh stiffness at mesh position `mesh_position` \[N/m\].
     pub fn stiffness_n_per_m(&self, mesh_position: f64) -> f64 {
-        self.pairs_at(mesh_position)
-            .map(|(_, i, t)| lerp(&self.pair_stiffness_n_per_m, i, t))
-            .sum()
+        self.mesh
+            .contact_at(mesh_position, self.contact)
+            .stiffness_n_per_m
     }
 
-    /// The mesh phases inside one period where a pair enters (0) and where one leaves (frac εα).
-    pub fn contact_change_phases(&self) -> [f64; 2] {
-        [0.0, self.contact_ratio.fract()]
-    }
-
-    /// The pairs in contact at mesh position `mesh_position`, newest first: the mesh cycle each
-    /// entered in, and its place in the path tables (interval and fraction).
-    fn pairs_at(&self, mesh_position: f64) -> impl Iterator<Item = (i64, usize, f64)> + '_ {
-        let cycle = mesh_position.floor();
-        let step = self.base_pitch_m * self.points_per_m;
-        let first = (mesh_position - cycle) * step;
-        (0..)
-            .map(move |j| (cycle as i64 - j, first + j as f64 * step))
-            .take_while(|&(_, u)| u <= (PATH_POINTS - 1) as f64)
-            .map(|(entered, u)| {
-                let (i, t) = table_point(u);
-                (entered, i, t)
-            })
+    /// The mesh phases inside one period where the pairs' shares jump: where a pair enters (0)
+    /// and where one leaves (frac εα) the path of unloaded contact; none for a loaded mesh, whose
+    /// pairs take up and give up their load gradually.
+    pub fn contact_change_phases(&self) -> Vec<f64> {
+        match self.contact {
+            MeshContact::Unloaded => vec![0.0, self.contact_ratio.fract()],
+            MeshContact::Loaded { .. } => Vec::new(),
+        }
     }
 
     /// Teeth of the pinion and of the wheel.
@@ -377,25 +457,20 @@ impl ToothStressModel {
     /// (the teeth separate; the back flanks are not modelled) stresses nothing.
     pub fn pairs_in_contact(&self, mesh_position: f64, force_n: f64, out: &mut Vec<PairStress>) {
         out.clear();
-        // First each pair's stiffness and its stresses per unit force, then the shares.
-        out.extend(
-            self.pairs_at(mesh_position)
-                .map(|(entered, i, t)| PairStress {
-                    entered,
-                    position_m: self.contact_start_m + (i as f64 + t) / self.points_per_m,
-                    share: lerp(&self.pair_stiffness_n_per_m, i, t),
-                    bending_pa: [0, 1].map(|g| lerp(&self.bending_pa_per_n[g], i, t)),
-                    contact_pa: self.contact_pa_per_sqrt_n,
-                }),
-        );
-        let total: f64 = out.iter().map(|p| p.share).sum();
+        let cycle = mesh_position.floor();
+        let state = self.mesh.contact_at(mesh_position - cycle, self.contact);
         let force = force_n.max(0.0);
-        for p in out.iter_mut() {
-            p.share = if total > 0.0 { p.share / total } else { 0.0 };
+        out.extend(state.pairs().iter().map(|p| {
+            let (i, t) = table_point((p.position_m - self.range_start_m) * self.points_per_m);
             let pair_force = p.share * force;
-            p.bending_pa = p.bending_pa.map(|per_n| pair_force * per_n);
-            p.contact_pa = p.contact_pa.map(|c| c * pair_force.sqrt());
-        }
+            PairStress {
+                entered: cycle as i64 - p.age,
+                position_m: p.position_m,
+                share: p.share,
+                bending_pa: [0, 1].map(|g| pair_force * lerp(&self.bending_pa_per_n[g], i, t)),
+                contact_pa: self.contact_pa_per_sqrt_n.map(|c| c * pair_force.sqrt()),
+            }
+        }));
     }
 }
 
@@ -408,24 +483,68 @@ fn lerp(table: &[f64], i: usize, t: f64) -> f64 {
     table[i] + t * (table[i + 1] - table[i])
 }
 
-/// ISO 6336-3 method B nominal root stress σF0 = Ft/(b·mn)·YF·YS of the `role` gear under pinion
-/// torque `pinion_torque_nm`, Ft = 2·T1/d1, with YF and YS at that gear's outer point of single
-/// pair contact \[Pa\].
-pub fn nominal_root_stress_pa(pair: &GearPair, role: GearRole, pinion_torque_nm: f64) -> f64 {
-    let (gear, radius) = match role {
-        GearRole::Pinion => (
-            &pair.pinion,
-            pair.pinion_contact_radius_m(pair.pinion_outer_single_contact_m()),
-        ),
-        GearRole::Wheel => (
-            &pair.wheel,
-            pair.wheel_contact_radius_m(pair.wheel_outer_single_contact_m()),
-        ),
+/// The factors of ISO 6336-3 method B's nominal root stress of one gear of a pair:
+/// σF0 = Ft/(b·mn)·YF·YS·Yβ·YB·YDT, YF and YS at the gear's outer point of single pair contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NominalRootStress {
+    /// YF, YS at the outer point of single pair contact, and the root section they come from.
+    pub root: RootFactors,
+    /// The critical root section.
+    pub section: RootSection,
+    /// The rim and its factor YB.
+    pub rim: RimThickness,
+    /// Face width b, the narrower of the pair's \[m\].
+    pub face_width_m: f64,
+}
+
+impl NominalRootStress {
+    /// The factors of the `role` gear of `pair`; an error when its rim is too thin.
+    pub fn of(pair: &GearPair, role: GearRole) -> Result<Self, RimTooThin> {
+        let (gear, radius) = match role {
+            GearRole::Pinion => (
+                &pair.pinion,
+                pair.pinion_contact_radius_m(pair.pinion_outer_single_contact_m()),
+            ),
+            GearRole::Wheel => (
+                &pair.wheel,
+                pair.wheel_contact_radius_m(pair.wheel_outer_single_contact_m()),
+            ),
+        };
+        let section = RootSection::of(gear);
+        Ok(Self {
+            root: RootFactors::at(gear, &section, radius),
+            section,
+            rim: RimThickness::of(gear)?,
+            face_width_m: pair.pinion.face_width_m.min(pair.wheel.face_width_m),
+        })
+    }
+
+    /// σF0 under the tangential force `tangential_force_n` at the reference circle, for a gear of
+    /// module `module_m` \[Pa\].
+    pub fn stress_pa(&self, tangential_force_n: f64, module_m: f64) -> f64 {
+        tangential_force_n / (self.face_width_m * module_m)
+            * self.root.form
+            * self.root.stress_correction
+            * SPUR_HELIX_FACTOR
+            * self.rim.factor
+            * DEEP_TOOTH_FACTOR
+    }
+}
+
+/// ISO 6336-3 method B nominal root stress σF0 = Ft/(b·mn)·YF·YS·Yβ·YB·YDT of the `role` gear
+/// under pinion torque `pinion_torque_nm`, Ft = 2·T1/d1, with YF and YS at that gear's outer
+/// point of single pair contact \[Pa\]; an error when its rim is too thin.
+pub fn nominal_root_stress_pa(
+    pair: &GearPair,
+    role: GearRole,
+    pinion_torque_nm: f64,
+) -> Result<f64, RimTooThin> {
+    let module_m = match role {
+        GearRole::Pinion => pair.pinion.module_m,
+        GearRole::Wheel => pair.wheel.module_m,
     };
-    let y = RootFactors::at(gear, &RootSection::of(gear), radius);
     let tangential_force = pinion_torque_nm / pair.pinion.pitch_radius_m();
-    let width = pair.pinion.face_width_m.min(pair.wheel.face_width_m);
-    tangential_force / (width * gear.module_m) * y.form * y.stress_correction
+    Ok(NominalRootStress::of(pair, role)?.stress_pa(tangential_force, module_m))
 }
 
 /// Steps of [`ToothSample::index`] per input sample: sample i is at `i·8`; the instants either
@@ -489,8 +608,8 @@ pub struct ToothStressStage {
     columns: [usize; 3],
     /// z1/2π: mesh cycles per radian of pinion rotation.
     cycles_per_rad: f64,
-    /// Mesh phases of the contact changes: a pair enters (0), a pair leaves (frac εα).
-    change_phases: [f64; 2],
+    /// Mesh phases of the contact changes where the shares jump (none for a loaded mesh).
+    change_phases: Vec<f64>,
     /// Samples taken in so far.
     received: u64,
     /// The last samples, oldest first: the one before the interval in progress, its two ends and
@@ -670,7 +789,7 @@ impl ToothStressStage {
 mod tests {
     use super::*;
     use crate::damage::{CycleRecording, ToothRainflow};
-    use crate::gear::pair_22_41;
+    use crate::gear::{pair_22_41, GearGeometry};
     use crate::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
     use approx::assert_relative_eq;
     use std::sync::Arc;
@@ -700,14 +819,73 @@ mod tests {
         assert_relative_eq!(y.moment_arm_m, 5.9032e-3, max_relative = 1e-4);
         assert_relative_eq!(y.form, 1.5270, max_relative = 1e-4);
         assert_relative_eq!(y.stress_correction, 1.8491, max_relative = 1e-4);
-        // 2 %: the issue's tolerance for the hand calculation; the difference is rounding.
-        for (role, hand) in [(GearRole::Pinion, 199.49e6), (GearRole::Wheel, 191.24e6)] {
+        // Both rims are thicker than 1.2 tooth heights (33.5 and 80.5 mm under 13.5 mm teeth):
+        // YB = 1. 1e-4: the hand calculation's five figures.
+        for (role, hand) in [(GearRole::Pinion, 199.493e6), (GearRole::Wheel, 191.238e6)] {
             assert_relative_eq!(
-                nominal_root_stress_pa(&pair, role, 783.4),
+                nominal_root_stress_pa(&pair, role, 783.4).unwrap(),
                 hand,
-                max_relative = 0.02
+                max_relative = 1e-4
             );
         }
+        for gear in [&pair.pinion, &pair.wheel] {
+            assert_eq!(RimThickness::of(gear).unwrap().factor, 1.0);
+        }
+    }
+
+    #[test]
+    fn iso6336_the_18_66_pair_at_540_group6_torque_matches_a_hand_calculation() {
+        // The assumed 540 pair (z 18/66, m = 4.5 mm, b = 28 mm, bores 50 and 70 mm) at Table 5
+        // group 6: T1 = 2704 N·m / (66/18) = 737.455 N·m, Ft = T1/r1 = 737.455/0.0405 = 18 208.8 N,
+        // b·mn = 126 mm².
+        //   ISO 6336-3 rim thickness factor, external gear: pinion rf = 40.5 − 5.625 = 34.875 mm,
+        //     sR = 34.875 − 25 = 9.875 mm, ht = 2.25·4.5 = 10.125 mm, sR/ht = 0.975309,
+        //     YB = 1.6·ln(2.242/0.975309) = 1.33179; wheel sR = 142.875 − 35 = 107.875 mm: YB = 1.
+        //   Method B, pinion: ϑ = 44.892°, sFn = 8.57831 mm, ρF = 2.60249 mm, den = 81.9509 mm,
+        //     αFen = 17.0084°, hFe = 4.31622 mm, YF = 1.61159, YS = 1.80106,
+        //     σF0 = 18 208.8/126·1.61159·1.80106·1·1.33179·1 = 558.635 MPa;
+        //   wheel: ϑ = 55.210°, sFn = 9.95280 mm, ρF = 2.22404 mm, den = 299.194 mm,
+        //     hFe = 4.72800 mm, YF = 1.28936, YS = 2.09074, σF0 = 389.569 MPa.
+        //   ISO 6336-2: εα = 1.66446, Zε = √((4 − 1.66446)/3) = 0.882334, u = 3.66667,
+        //     σH0 = 2.49457·190.180·0.882334·√(18 208.8/(81·28)·4.66667/3.66667) = 1338.07 MPa.
+        let a = 20f64.to_radians();
+        let pair = GearPair {
+            pinion: GearGeometry::standard(18, 4.5e-3, 28e-3, a, 25e-3),
+            wheel: GearGeometry::standard(66, 4.5e-3, 28e-3, a, 35e-3),
+        };
+        let t1 = 2704.0 / (66.0 / 18.0);
+        let rim = RimThickness::of(&pair.pinion).unwrap();
+        assert_relative_eq!(rim.rim_m, 9.875e-3, max_relative = 1e-9);
+        assert_relative_eq!(rim.ratio(), 0.975309, max_relative = 1e-5);
+        assert_relative_eq!(rim.factor, 1.33179, max_relative = 1e-4);
+        assert_eq!(RimThickness::of(&pair.wheel).unwrap().factor, 1.0);
+        let pinion = NominalRootStress::of(&pair, GearRole::Pinion).unwrap();
+        assert_relative_eq!(pinion.section.chord_m, 8.57831e-3, max_relative = 1e-4);
+        assert_relative_eq!(
+            pinion.section.fillet_radius_m,
+            2.60249e-3,
+            max_relative = 1e-4
+        );
+        assert_relative_eq!(pinion.root.moment_arm_m, 4.31622e-3, max_relative = 1e-4);
+        assert_relative_eq!(pinion.root.form, 1.61159, max_relative = 1e-4);
+        assert_relative_eq!(pinion.root.stress_correction, 1.80106, max_relative = 1e-4);
+        let wheel = NominalRootStress::of(&pair, GearRole::Wheel).unwrap();
+        assert_relative_eq!(wheel.root.form, 1.28936, max_relative = 1e-4);
+        assert_relative_eq!(wheel.root.stress_correction, 2.09074, max_relative = 1e-4);
+        for (role, hand) in [(GearRole::Pinion, 558.635e6), (GearRole::Wheel, 389.569e6)] {
+            assert_relative_eq!(
+                nominal_root_stress_pa(&pair, role, t1).unwrap(),
+                hand,
+                max_relative = 1e-4
+            );
+        }
+        let contact = ContactStressFactors::of(&pair, &GearMaterial::default());
+        assert_relative_eq!(contact.contact_ratio, 0.882334, max_relative = 1e-4);
+        assert_relative_eq!(
+            contact.nominal_stress_pa(&pair, t1),
+            1338.07e6,
+            max_relative = 1e-4
+        );
     }
 
     #[test]
@@ -721,7 +899,7 @@ mod tests {
         assert_relative_eq!(tip.stress_correction, 1.57, max_relative = 0.01);
         // Method C (tip load, Yε) is the simpler, conservative rating: above method B, by a few
         // per cent for a contact ratio of 1.65 (212.8 vs 199.5 MPa by hand).
-        let b = nominal_root_stress_pa(&pair, GearRole::Pinion, 783.4);
+        let b = nominal_root_stress_pa(&pair, GearRole::Pinion, 783.4).unwrap();
         let ft = 783.4 / pair.pinion.pitch_radius_m();
         let c = ft / (28e-3 * 6e-3)
             * tip.form
@@ -734,7 +912,14 @@ mod tests {
         let pair = pair_22_41();
         let material = GearMaterial::default();
         let mesh = MeshStiffness::new(&pair, &material);
-        let model = ToothStressModel::new(&pair, &material, &mesh, LoadFactors::default());
+        let model = ToothStressModel::new(
+            &pair,
+            &material,
+            Arc::new(mesh),
+            MeshContact::Unloaded,
+            LoadFactors::default(),
+        )
+        .unwrap();
         (pair, model)
     }
 
@@ -766,7 +951,7 @@ mod tests {
         for role in GearRole::BOTH {
             assert_relative_eq!(
                 peak[role as usize],
-                nominal_root_stress_pa(&pair, role, torque),
+                nominal_root_stress_pa(&pair, role, torque).unwrap(),
                 max_relative = 1e-3
             );
         }
@@ -948,11 +1133,11 @@ mod tests {
         assert_relative_eq!(f.zone, 2.4946, max_relative = 1e-4);
         assert_relative_eq!(f.elasticity_sqrt_pa, 190_180.0, max_relative = 1e-4);
         assert_relative_eq!(f.contact_ratio, 0.8851, max_relative = 1e-3);
-        // 2 %: the issue's tolerance for the hand calculation; the difference is rounding.
+        // 1e-4: the hand calculation carries five figures (932.850 MPa).
         assert_relative_eq!(
             f.nominal_stress_pa(&pair, 783.4),
-            932.7e6,
-            max_relative = 0.02
+            932.850e6,
+            max_relative = 1e-4
         );
         // Yε = 0.25 + 0.75/1.650 = 0.7045.
         assert_relative_eq!(

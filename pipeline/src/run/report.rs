@@ -2,15 +2,16 @@
 //! while the modes stream), the limiting tooth's spectrum and rainflow matrix, the paper's tables
 //! beside this run's values, and the parameters a reviewer checks first.
 
-use super::{residue_name, FromToCells, MeshStiffnessTables, ModeResult, RunError};
+use super::{residue_name, FromToCells, MeshStiffnessTables, ModeResult, RunError, RunRating};
 use crate::plan::{LoadPlan, Plan};
 use ptolife_reports::paper::{PAPER_MODE, TABLE3_SIMULATED, TABLE4_SIMULATED_HZ};
 use ptolife_reports::{
-    limiting_duty_row, write_report, ComparisonTable, DamageRow, DutyCycleRow, FromToMatrix,
-    LimitingSpectrum, ModeTraces, ReportInput, SummaryRow,
+    limiting_duty_row, write_report, ComparisonTable, FromToMatrix, LimitingSpectrum, ModeTraces,
+    ReportInput, SummaryRow,
 };
 use ptolife_stages::load_spectrum::cumulative_levels_mpa;
 use ptolife_stages::rainflow::RainflowCycle;
+use ptolife_stages::rating::LongLife;
 use ptolife_stages::simulate::SignalBlock;
 use ptolife_stages::sn_curve::{MinerRule, SnCurve};
 use ptolife_stages::statistics::welch_psd;
@@ -105,8 +106,8 @@ impl TraceRecorder {
     }
 }
 
-/// The S-N curve as (cycles, stress range \[MPa\]) from its first point to 1e10 cycles, continued
-/// below the knee as the Miner rule rates.
+/// The S-N curve as (cycles, stress range \[MPa\]) from its first point to 1e10 cycles (or a
+/// decade past a knee beyond), continued below the knee as the Miner rule rates.
 fn curve_points(curve: &SnCurve, rule: MinerRule) -> Vec<(f64, f64)> {
     let mut points: Vec<(f64, f64)> = curve.points().iter().map(|&(n, s)| (n, s * 1e-6)).collect();
     let (knee_n, knee_s) = curve.knee();
@@ -115,7 +116,8 @@ fn curve_points(curve: &SnCurve, rule: MinerRule) -> Vec<(f64, f64)> {
         MinerRule::Elementary => curve.knee_slope(),
         MinerRule::Haibach => 2.0 * curve.knee_slope() - 1.0,
     };
-    points.push((1e10, knee_s * 1e-6 * (knee_n / 1e10).powf(1.0 / below)));
+    let end = 1e10f64.max(10.0 * knee_n);
+    points.push((end, knee_s * 1e-6 * (knee_n / end).powf(1.0 / below)));
     points
 }
 
@@ -124,12 +126,12 @@ fn curve_points(curve: &SnCurve, rule: MinerRule) -> Vec<(f64, f64)> {
 pub(super) fn write_run_report(
     plan: &Plan,
     results: &[ModeResult],
-    damage: &[DamageRow],
-    duty_cycle: &[DutyCycleRow],
+    rating: &RunRating,
     stiffness: &MeshStiffnessTables,
     dir: &Path,
 ) -> Result<String, RunError> {
     let fatigue = &plan.fatigue;
+    let (damage, duty_cycle) = (rating.damage, rating.duty_cycle);
     let rows: Vec<SummaryRow> = results.iter().map(|r| r.row.clone()).collect();
     // Fig. 9 shows group 6 of each gear position (the paper's), or the first mode of each.
     let mut shown: Vec<&ModeResult> = Vec::new();
@@ -147,20 +149,21 @@ pub(super) fn write_run_report(
     let worst = limit.and_then(|limit| {
         results
             .iter()
+            .zip(&plan.modes)
             .zip(&fatigue.duty_hours)
-            .flat_map(|(r, &hours)| {
+            .flat_map(|((r, planned), &hours)| {
                 r.damage
                     .iter()
                     .filter(|g| {
                         r.gears[g.role as usize] == limit.gear
                             && g.failure.name() == limit.failure_mode
                     })
-                    .map(move |g| (hours * g.damage_per_hour, r, g))
+                    .map(move |g| (hours * g.damage_per_hour, r, planned, g))
             })
             .max_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, r, g)| (limit, r, g))
+            .map(|(_, r, planned, g)| (limit, r, planned, g))
     });
-    let limiting = worst.map(|(limit, r, g)| {
+    let limiting = worst.map(|(limit, r, planned, g)| {
         let scale = fatigue.rating.required_life_h / g.duration_h;
         LimitingSpectrum {
             label: format!(
@@ -172,12 +175,15 @@ pub(super) fn write_run_report(
                 fatigue.rating.required_life_h
             ),
             cumulative: cumulative_levels_mpa(&g.spectrum, scale),
-            curve: curve_points(fatigue.rating.curve(g.failure), fatigue.rating.rule),
+            curve: curve_points(
+                &planned.rating.curve(g.role, g.failure).curve,
+                fatigue.rating.rule,
+            ),
         }
     });
     // The rainflow matrix: the limiting tooth's stress where every cycle was kept, else the PTO
     // torque's (a constant load has no torque cycles).
-    let tooth_matrix = worst.and_then(|(limit, r, g)| {
+    let tooth_matrix = worst.and_then(|(limit, r, _, g)| {
         r.tooth_from_to
             .iter()
             .find(|(role, failure, _)| *role == g.role && *failure == g.failure)
@@ -193,7 +199,7 @@ pub(super) fn write_run_report(
     });
     let torque_matrix = tooth_matrix.or_else(|| {
         worst
-            .map(|(_, r, _)| r)
+            .map(|(_, r, _, _)| r)
             .or(results.first())
             .filter(|r| !r.torque_from_to.is_empty())
             .map(|r| FromToMatrix {
@@ -211,6 +217,8 @@ pub(super) fn write_run_report(
         summary: &rows,
         damage,
         duty_cycle,
+        rating: rating.rows,
+        rating_basis: rating_basis(plan),
         duty_hours: &fatigue.duty_hours,
         mesh_stiffness: stiffness,
         traces,
@@ -277,6 +285,40 @@ fn validation_tables(results: &[ModeResult]) -> Vec<(String, ComparisonTable)> {
         ));
     }
     tables
+}
+
+/// What rates the stresses, in words: the life-factor lines, the line beyond the knee and the
+/// Miner rule.
+fn rating_basis(plan: &Plan) -> String {
+    let r = &plan.fatigue.rating;
+    let line = |name: &str, factor: &str, c: &SnCurve| {
+        let ((n0, s0), (n1, s1)) = (c.points()[0], c.knee());
+        format!(
+            "{name} {factor} {:.2} at {n0:.1e} to 1 at {n1:.1e} cycles (slope {:.2})",
+            s0 / s1,
+            c.knee_slope()
+        )
+    };
+    let rule = match r.rule {
+        MinerRule::Original => "Miner's original rule (no damage below)",
+        MinerRule::Elementary => "the elementary Miner rule (the slope continued)",
+        MinerRule::Haibach => "Haibach's rule (slope 2k − 1)",
+    };
+    let beyond = match r.conditions.long_life {
+        LongLife::MinerRule => format!("Below the knee {rule} rates every stress."),
+        LongLife::Falling => format!(
+            "Beyond the knee ISO's long-life line (YNT, ZNT to 0.85 at 1e10 cycles), below it {rule}."
+        ),
+        LongLife::Optimum => format!(
+            "Beyond the knee ISO's line for optimum conditions (YNT, ZNT 1 to 1e10 cycles), then {rule}."
+        ),
+    };
+    format!(
+        "The curves: {}; {} (ISO 6336's lines of case-hardened steel; the contact line is the one \
+         without pitting), each gear's strength factors of its mode laid over them. {beyond}",
+        line("bending", "YNT", &r.bending),
+        line("contact", "ZNT", &r.contact),
+    )
 }
 
 /// The resolved parameters a reviewer checks first.

@@ -1,0 +1,288 @@
+//! `rating.*`: the ISO 6336 rating of each engaged gear in each drive mode written out quantity by
+//! quantity, so that a reviewer can retrace σF against σFG and σH against σHG by hand: the nominal
+//! stress and its factors, the largest simulated stress, the strength factors at both ends of the
+//! life-factor line, and the permissible stress at the required life's load cycles.
+
+use super::ModeResult;
+use crate::plan::{Plan, PlannedMode};
+use ptolife_reports::RatingRow;
+use ptolife_stages::rating::GearStrength;
+use ptolife_stages::tooth_stress::{
+    single_pair_contact_factors, ContactStressFactors, FailureMode, GearRole, DEEP_TOOTH_FACTOR,
+    SPUR_HELIX_FACTOR,
+};
+use std::f64::consts::TAU;
+
+/// One quantity: symbol, value, unit, meaning.
+type Quantity = (&'static str, f64, &'static str, &'static str);
+
+/// Every mode's rating rows, in the plan's order, pinion bending first.
+pub(super) fn rating_rows(plan: &Plan, results: &[ModeResult]) -> Vec<RatingRow> {
+    let mut rows = Vec::new();
+    for (result, planned) in results.iter().zip(&plan.modes) {
+        for role in GearRole::BOTH {
+            for failure in FailureMode::BOTH {
+                let peak_mpa = result.row.stress.map(|s| match failure {
+                    FailureMode::Bending => s.bending_max_mpa[role as usize],
+                    FailureMode::Contact => s.contact_max_mpa[role as usize],
+                });
+                for (symbol, value, unit, meaning) in
+                    quantities(plan, planned, role, failure, peak_mpa)
+                {
+                    rows.push(RatingRow {
+                        mode_id: result.row.mode_id.clone(),
+                        gear: result.gears[role as usize].clone(),
+                        role: role.name().into(),
+                        failure_mode: failure.name().into(),
+                        symbol,
+                        value,
+                        unit,
+                        meaning,
+                    });
+                }
+            }
+        }
+    }
+    rows
+}
+
+/// The quantities of one gear in one failure mode; `peak_mpa` is the largest simulated stress of
+/// any of its teeth, when the stresses were computed.
+fn quantities(
+    plan: &Plan,
+    planned: &PlannedMode,
+    role: GearRole,
+    failure: FailureMode,
+    peak_mpa: Option<f64>,
+) -> Vec<Quantity> {
+    let driveline = planned.model.driveline();
+    let mesh = &driveline.meshes[planned.engaged_mesh];
+    let pair = driveline
+        .gear_pair(planned.engaged_mesh)
+        .expect("the plan built the model from gears");
+    let ratios = driveline.nominal_speed_ratios().expect("validated");
+    let pinion_ratio = ratios[mesh.pinion].expect("validated");
+    // The pinion turns with its shaft: its torque is the engine's over its speed ratio.
+    let t1 = planned.engine_torque_nm / pinion_ratio;
+    let r1 = pair.pinion.pitch_radius_m();
+    let ft = t1 / r1;
+    let gear = match role {
+        GearRole::Pinion => &pair.pinion,
+        GearRole::Wheel => &pair.wheel,
+    };
+    let strength: &GearStrength = &planned.rating.gears[role as usize];
+    let permissible = strength.curve(failure);
+    let material = match failure {
+        FailureMode::Bending => &plan.fatigue.rating.bending,
+        FailureMode::Contact => &plan.fatigue.rating.contact,
+    };
+    let (n_static, s_static) = material.points()[0];
+    let (n_reference, s_reference) = material.knee();
+    let pinion_revolutions_per_s = planned.engine_speed_rad_per_s * pinion_ratio / TAU;
+    let revolutions_per_s = match role {
+        GearRole::Pinion => pinion_revolutions_per_s,
+        GearRole::Wheel => pinion_revolutions_per_s / pair.ratio(),
+    };
+    let cycles_in_life = revolutions_per_s * 3600.0 * plan.fatigue.rating.required_life_h;
+    let permissible_at_life = permissible.stress_at(cycles_in_life) * 1e-6;
+    let lf = plan.fatigue.load_factors;
+    let width_mm = 1e3 * pair.pinion.face_width_m.min(pair.wheel.face_width_m);
+    let mut q: Vec<Quantity> = vec![
+        ("T1", t1, "N·m", "nominal pinion torque of the mode"),
+        (
+            "Ft",
+            ft,
+            "N",
+            "tangential force at the reference circle, T1/r1",
+        ),
+        ("b", width_mm, "mm", "face width, the narrower of the pair"),
+    ];
+    match failure {
+        FailureMode::Bending => {
+            let nominal = &strength.nominal_root;
+            let b = &strength.bending;
+            let sigma_f0 = nominal.stress_pa(ft, gear.module_m) * 1e-6;
+            let k = lf.face_bending * lf.transverse_bending;
+            q.extend([
+                ("mn", gear.module_m * 1e3, "mm", "normal module"),
+                ("YF", nominal.root.form, "1", "form factor, ISO 6336-3 method B, load at the outer point of single pair contact"),
+                ("YS", nominal.root.stress_correction, "1", "stress correction factor, ISO 6336-3 method B, same load point"),
+                ("Ybeta", SPUR_HELIX_FACTOR, "1", "helix angle factor: 1 for spur gears"),
+                ("sR/ht", nominal.rim.ratio(), "1", "rim thickness under the root circle over the tooth height"),
+                ("YB", nominal.rim.factor, "1", "rim thickness factor, ISO 6336-3: 1.6·ln(2.242·ht/sR) for 0.5 < sR/ht < 1.2, else 1"),
+                ("YDT", DEEP_TOOTH_FACTOR, "1", "deep tooth factor: 1 (εα ≤ 2.05, accuracy grade coarser than 4)"),
+                ("sigma_F0", sigma_f0, "MPa", "nominal root stress Ft/(b·mn)·YF·YS·Yβ·YB·YDT"),
+                ("KA", 1.0, "1", "application factor: 1, the load is simulated"),
+                ("KV", 1.0, "1", "dynamic factor: 1, the dynamics are simulated (sigma_F_max includes them)"),
+                ("KFbeta", lf.face_bending, "1", "face load factor (fatigue.load_factors.kf_beta)"),
+                ("KFalpha", lf.transverse_bending, "1", "transverse load factor (fatigue.load_factors.kf_alpha); the load share between pairs is simulated"),
+                ("sigma_F", sigma_f0 * k, "MPa", "root stress at the nominal torque, σF0·KA·KV·KFβ·KFα"),
+            ]);
+            if let Some(peak) = peak_mpa {
+                q.push(("sigma_F_max", peak, "MPa", "largest simulated root stress of any tooth: dynamics, load sharing, YB, KFβ·KFα"));
+            }
+            q.extend([
+                ("sigma_FE", s_reference * 1e-6, "MPa", "σFlim·YST, the material curve at its knee"),
+                ("N_static", n_static, "cycles", "end of the static range of the YNT line"),
+                ("YNT_static", s_static / s_reference, "1", "life factor at the static end"),
+                ("N_reference", n_reference, "cycles", "the knee, YNT = 1"),
+                ("qs", b.notch_parameter, "1", "notch parameter sFn/(2ρF) of the critical section"),
+                ("YdeltarelT", b.notch_sensitivity.at_reference, "1", "relative notch sensitivity factor (1 + √(ρ′χ*))/(1 + √(ρ′χ*T)), ρ′ = 0.003 mm, case-hardened"),
+                ("YdeltarelT_static", b.notch_sensitivity.at_static, "1", "relative notch sensitivity factor, static: 0.44·YS + 0.12"),
+                ("Rz_root", plan.fatigue.rating.conditions.root_roughness_rz_um, "µm", "root fillet roughness (fatigue.strength.root_roughness_rz_um)"),
+                ("YRrelT", b.surface.at_reference, "1", "relative surface factor 1.674 − 0.529·(Rz + 1)^0.1"),
+                ("YRrelT_static", b.surface.at_static, "1", "relative surface factor, static"),
+                ("YX", b.size.at_reference, "1", "size factor 1.05 − 0.01·mn above 5 mm, case-hardened"),
+                ("YX_static", b.size.at_static, "1", "size factor, static"),
+                ("sigma_FG_reference", permissible.reference.1 * 1e-6, "MPa", "permissible root stress at the knee, σFE·YδrelT·YRrelT·YX"),
+                ("sigma_FG_static", permissible.curve.points()[0].1 * 1e-6, "MPa", "permissible root stress at the static end, σFE·YNT·YδrelT·YRrelT·YX (static values)"),
+            ]);
+        }
+        FailureMode::Contact => {
+            let c = &strength.contact;
+            let factors = ContactStressFactors::of(&pair, &driveline.material);
+            let zbd = single_pair_contact_factors(&pair)[role as usize];
+            let sigma_h0 = factors.nominal_stress_pa(&pair, t1) * 1e-6;
+            let k = lf.face_contact * lf.transverse_contact;
+            q.extend([
+                ("d1", 2e3 * r1, "mm", "pinion reference diameter"),
+                ("u", pair.ratio(), "1", "gear ratio z2/z1"),
+                ("ZH", factors.zone, "1", "zone factor √(2/(sin α·cos α)), spur, no profile shift"),
+                ("ZE", factors.elasticity_sqrt_pa * 1e-3, "√MPa", "elasticity factor √(1/(π·2(1 − ν²)/E))"),
+                ("Zeps", factors.contact_ratio, "1", "contact ratio factor √((4 − εα)/3)"),
+                ("Zbeta", SPUR_HELIX_FACTOR, "1", "helix angle factor: 1 for spur gears"),
+                ("sigma_H0", sigma_h0, "MPa", "nominal contact stress at the pitch point ZH·ZE·Zε·Zβ·√(Ft/(d1·b)·(u + 1)/u)"),
+                ("ZB/ZD", zbd, "1", "single pair tooth contact factor (ZB pinion, ZD wheel), from M1, M2"),
+                ("KA", 1.0, "1", "application factor: 1, the load is simulated"),
+                ("KV", 1.0, "1", "dynamic factor: 1, the dynamics are simulated (sigma_H_max includes them)"),
+                ("KHbeta", lf.face_contact, "1", "face load factor (fatigue.load_factors.kh_beta)"),
+                ("KHalpha", lf.transverse_contact, "1", "transverse load factor (fatigue.load_factors.kh_alpha); the load share between pairs is simulated"),
+                ("sigma_H", zbd * sigma_h0 * k.sqrt(), "MPa", "contact stress at the nominal torque, ZB/ZD·σH0·√(KA·KV·KHβ·KHα)"),
+            ]);
+            if let Some(peak) = peak_mpa {
+                q.push((
+                    "sigma_H_max",
+                    peak,
+                    "MPa",
+                    "largest simulated contact stress of any tooth: dynamics and load sharing",
+                ));
+            }
+            q.extend([
+                (
+                    "sigma_Hlim",
+                    s_reference * 1e-6,
+                    "MPa",
+                    "the material curve at its knee",
+                ),
+                (
+                    "N_static",
+                    n_static,
+                    "cycles",
+                    "end of the static range of the ZNT line",
+                ),
+                (
+                    "ZNT_static",
+                    s_static / s_reference,
+                    "1",
+                    "life factor at the static end",
+                ),
+                ("N_reference", n_reference, "cycles", "the knee, ZNT = 1"),
+                (
+                    "nu40",
+                    plan.fatigue.rating.conditions.viscosity_40c_mm2_per_s,
+                    "mm²/s",
+                    "oil viscosity at 40 °C (fatigue.strength.lubricant)",
+                ),
+                (
+                    "v",
+                    c.pitch_line_velocity_m_per_s,
+                    "m/s",
+                    "pitch-line velocity of the mode, ω1·r1",
+                ),
+                (
+                    "ZL",
+                    c.lubricant.at_reference,
+                    "1",
+                    "lubricant factor CZL + 4(1 − CZL)/(1.2 + 134/ν40)²",
+                ),
+                (
+                    "ZV",
+                    c.velocity.at_reference,
+                    "1",
+                    "velocity factor CZV + 2(1 − CZV)/√(0.8 + 32/v)",
+                ),
+                (
+                    "Rz_flank",
+                    plan.fatigue.rating.conditions.flank_roughness_rz_um,
+                    "µm",
+                    "flank roughness of both gears (fatigue.strength.flank_roughness_rz_um)",
+                ),
+                (
+                    "RZ10",
+                    c.relative_roughness_rz10_um,
+                    "µm",
+                    "relative roughness Rz·(10/ρred)^(1/3), ρred at the pitch point",
+                ),
+                (
+                    "ZR",
+                    c.roughness.at_reference,
+                    "1",
+                    "roughness factor (3/RZ10)^CZR",
+                ),
+                (
+                    "ZLVR_static",
+                    c.lubricant.at_static * c.velocity.at_static * c.roughness.at_static,
+                    "1",
+                    "ZL·ZV·ZR at the static end: 1 (ISO 6336-2)",
+                ),
+                (
+                    "ZW",
+                    c.work_hardening.at_reference,
+                    "1",
+                    "work hardening factor (fatigue.strength.work_hardening)",
+                ),
+                (
+                    "ZW_static",
+                    c.work_hardening.at_static,
+                    "1",
+                    "work hardening factor, static: no credit",
+                ),
+                (
+                    "ZX",
+                    c.size.at_reference,
+                    "1",
+                    "size factor 1.05 − 0.005·mn, at most 1, case-hardened",
+                ),
+                ("ZX_static", c.size.at_static, "1", "size factor, static"),
+                (
+                    "sigma_HG_reference",
+                    permissible.reference.1 * 1e-6,
+                    "MPa",
+                    "permissible contact stress at the knee, σHlim·ZL·ZV·ZR·ZW·ZX",
+                ),
+                (
+                    "sigma_HG_static",
+                    permissible.curve.points()[0].1 * 1e-6,
+                    "MPa",
+                    "permissible contact stress at the static end, σHlim·ZNT·ZW (static values)",
+                ),
+            ]);
+        }
+    }
+    q.push((
+        "N_L",
+        cycles_in_life,
+        "cycles",
+        "load cycles of one tooth in the required life at this mode's speed (one per revolution)",
+    ));
+    q.push((
+        "sigma_G_at_N_L",
+        permissible_at_life,
+        "MPa",
+        "permissible stress at N_L on the life-factor line (and the long-life line, if chosen)",
+    ));
+    if let Some(peak) = peak_mpa.filter(|&p| p > 0.0) {
+        q.push(("S_single", permissible_at_life / peak, "1", "ISO's single-stress safety factor σG(N_L)/σ_max: every one of the N_L cycles at the largest simulated stress; the Miner safety factor over the spectrum is damage.csv's"));
+    }
+    q
+}
