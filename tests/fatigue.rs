@@ -348,6 +348,60 @@ fn with_a_life_scatter_the_tables_give_the_failure_probability_at_the_required_l
 }
 
 #[test]
+fn the_long_life_lines_and_the_strength_settings_rate_as_the_standard_says() {
+    // The 1000 pinion at group 6 is rated almost wholly below the knee. ISO's long-life line
+    // (YNT, ZNT to 0.85 at 1e10 cycles, then the Miner rule with that shallow slope) leaves far
+    // less damage than the elementary Miner rule's continued slope, and the optimum line (1 to
+    // 1e10) less still; the life-factor lines above the knee are the same in all three.
+    let run = |name: &str, extra: &str| {
+        let (file, out) = pipeline_file(name, &fatigue_pipeline(extra));
+        let result = ptolife(&["run", file.to_str().unwrap()]);
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        let damage = read_csv(&out.join("damage.csv"));
+        let rating = read_csv(&out.join("rating.csv"));
+        (f64s(&damage, "damage"), rating)
+    };
+    let (miner, rating) = run("long-life-miner", "");
+    let (falling, _) = run("long-life-falling", "fatigue: { long_life: falling }\n");
+    let (optimum, _) = run("long-life-optimum", "fatigue: { long_life: optimum }\n");
+    // Rows: pinion bending, pinion contact, wheel bending, wheel contact.
+    for i in 0..4 {
+        assert!(miner[i] > 0.0);
+        assert!(
+            falling[i] < 0.1 * miner[i],
+            "row {i}: {} vs {}",
+            falling[i],
+            miner[i]
+        );
+        assert!(
+            optimum[i] <= falling[i],
+            "row {i}: {} vs {}",
+            optimum[i],
+            falling[i]
+        );
+    }
+    // A thinner oil lowers ZL, and with it the permissible contact stress: ISO VG 32 against the
+    // default 60 mm²/s, ZL = 0.91 + 0.36/(1.2 + 134/32)² = 0.92240 against 0.94054.
+    let (_, thin) = run(
+        "thin-oil",
+        "fatigue: { strength: { lubricant: { iso_vg: 32 } } }\n",
+    );
+    let zl = |r: &DataFrame| {
+        let (s, f) = (strings(r, "symbol"), strings(r, "failure_mode"));
+        let row = (0..r.height())
+            .find(|&i| s[i] == "ZL" && f[i] == "contact")
+            .unwrap();
+        f64s(r, "value")[row]
+    };
+    assert!((zl(&rating) - 0.94054).abs() < 1e-5, "{}", zl(&rating));
+    assert!((zl(&thin) - 0.92240).abs() < 1e-5, "{}", zl(&thin));
+}
+
+#[test]
 fn bad_fatigue_input_exits_2_naming_the_field_and_writes_nothing() {
     let curve = |points: &str| {
         fatigue_pipeline(&format!(

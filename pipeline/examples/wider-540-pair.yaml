@@ -1,7 +1,7 @@
 # A design-review variant: the default run says the 540 pinion (gear 1) pits first. Here gears 1
 # and 3 are 36 mm wide instead of 28 mm, over the 540 position's twelve Table 5 groups, the
 # required 2000 h shared equally. With the preset's 28 mm, the same duty cycle gives gear 1 a
-# contact life of 289 h (S = 0.86); with 36 mm, 1396 h (S = 0.97): better, not yet enough.
+# contact life of 224 h (S = 0.82); with 36 mm, 746 h (S = 0.92): better, not yet enough.
 name: wider-540-pair
 output: out/wider-540-pair
 driveline:

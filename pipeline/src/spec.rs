@@ -750,7 +750,8 @@ pub struct FatigueSpec {
     pub strength: StrengthSpec,
     /// The life-factor line beyond the knee: `miner_rule` (default: none, the Miner rule alone
     /// rates the stresses below the knee), `falling` (YNT, ZNT fall to 0.85 at 1e10 cycles) or
-    /// `optimum` (they stay 1 to 1e10: optimum material, lubrication and manufacturing).
+    /// `optimum` (they stay 1 to 1e10: optimum material, lubrication and manufacturing; the knee
+    /// is then an endurance limit).
     pub long_life: LongLifeSpec,
 }
 

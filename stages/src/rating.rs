@@ -28,7 +28,8 @@ pub enum LongLife {
     /// the Miner rule decides below that.
     Falling,
     /// ISO's line for optimum material, lubrication, manufacturing and experience: YNT, ZNT stay
-    /// 1 to 10¹⁰ cycles; the Miner rule decides beyond.
+    /// 1 to 10¹⁰ cycles. The line has no slope to continue, so no Miner rule finds damage below
+    /// the knee: the knee is an endurance limit.
     Optimum,
 }
 
@@ -681,17 +682,17 @@ mod tests {
         let optimum = PermissibleCurve::new(&material, unit, LongLife::Optimum).unwrap();
         assert_eq!(optimum.curve.knee(), (1e10, 1500e6));
         assert_eq!(optimum.stress_at(1e9), 1500e6);
-        // Under the optimum line a stress a hair below the knee lasts beyond 1e10 cycles; on the
-        // knee it lasts the knee's cycles; the Miner rule takes the slope of the sloped segment.
+        // Under the optimum line the knee stress holds to 1e10 cycles and the line's slope is
+        // infinite: no rule finds damage below it. On the knee a stress lasts the knee's cycles.
         let k = material.knee_slope();
         let below = 0.9 * 1500e6;
-        assert_relative_eq!(
-            optimum
-                .curve
-                .cycles_to_failure(below, MinerRule::Elementary),
-            1e10 * (1.0f64 / 0.9).powf(k),
-            max_relative = 1e-12
-        );
+        for rule in [
+            MinerRule::Original,
+            MinerRule::Elementary,
+            MinerRule::Haibach,
+        ] {
+            assert!(optimum.curve.cycles_to_failure(below, rule).is_infinite());
+        }
         assert_relative_eq!(
             optimum
                 .curve

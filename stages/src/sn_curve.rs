@@ -30,8 +30,9 @@ pub struct SnCurveError {
 
 /// A piecewise power-law S-N curve through points (N_i, S_i), cycles rising and stress falling:
 /// the first is the static point (the curve's upper end), the last the knee (N_D, S_D), below which
-/// the [`MinerRule`] decides, with the slope of the last sloped segment. The last segment may be
-/// flat (ISO 6336's long-life line under optimum conditions: the strength holds to 10¹⁰ cycles).
+/// the [`MinerRule`] decides, with the slope of the last segment. The last segment may be flat
+/// (ISO 6336's long-life line under optimum conditions: the strength holds to 10¹⁰ cycles); its
+/// slope is then infinite, and no rule finds damage below it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SnCurve {
     /// (cycles, stress range \[Pa\]) of every point.
@@ -113,14 +114,9 @@ impl SnCurve {
         *self.points.last().expect("at least two points")
     }
 
-    /// Slope k of the last sloped segment, which continues below the knee.
+    /// Slope k of the last segment, which continues below the knee (infinite for a flat one).
     pub fn knee_slope(&self) -> f64 {
-        *self
-            .slopes
-            .iter()
-            .rev()
-            .find(|k| k.is_finite())
-            .expect("the first segment falls")
+        *self.slopes.last().expect("at least one segment")
     }
 
     /// The stress range the curve gives at `cycles` \[Pa\]: the static stress before the first

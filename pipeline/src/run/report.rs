@@ -263,7 +263,10 @@ fn validation_tables(results: &[ModeResult]) -> Vec<(String, ComparisonTable)> {
             );
     }
     let mut tables = vec![(
-        "Table 3: time-domain statistics, 1000 position, group 6".to_string(),
+        "Table 3: time-domain statistics, 1000 position, group 6 (the paper's simulated values; \
+         ptolife's accelerations as the output gives them, through the acquisition's filter unless \
+         it is off; the bench's housing values and the like-for-like comparison: docs/validation.md)"
+            .to_string(),
         table3,
     )];
     if let Some(traces) = r.traces.as_ref().filter(|t| !t.lateral_psd.is_empty()) {
@@ -309,9 +312,9 @@ fn rating_basis(plan: &Plan) -> String {
         LongLife::Falling => format!(
             "Beyond the knee ISO's long-life line (YNT, ZNT to 0.85 at 1e10 cycles), below it {rule}."
         ),
-        LongLife::Optimum => format!(
-            "Beyond the knee ISO's line for optimum conditions (YNT, ZNT 1 to 1e10 cycles), then {rule}."
-        ),
+        LongLife::Optimum => "Beyond the knee ISO's line for optimum conditions (YNT, ZNT 1 to 1e10 \
+             cycles): the knee is an endurance limit, no stress below it does damage."
+            .to_string(),
     };
     format!(
         "The curves: {}; {} (ISO 6336's lines of case-hardened steel; the contact line is the one \
