@@ -599,35 +599,12 @@ impl Default for AntiAliasingSpec {
 
 impl<'de> Deserialize<'de> for AntiAliasingSpec {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Visitor;
-        impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = AntiAliasingSpec;
-
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("`off`, or a map with `pass_band`, `stop_band` and `attenuation_db`")
-            }
-
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<AntiAliasingSpec, E> {
-                match v {
-                    "off" => Ok(AntiAliasingSpec::Off(Off::Off)),
-                    other => Err(E::custom(format!(
-                        "expected `off` or a map such as `{{pass_band: 0.46, stop_band: 0.54, \
-                         attenuation_db: 100}}`, got `{other}`"
-                    ))),
-                }
-            }
-
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                map: A,
-            ) -> Result<AntiAliasingSpec, A::Error> {
-                AntiAliasingFilterSpec::deserialize(serde::de::value::MapAccessDeserializer::new(
-                    map,
-                ))
-                .map(AntiAliasingSpec::Filter)
-            }
-        }
-        d.deserialize_any(Visitor)
+        Ok(off_or_map(
+            d,
+            "`off`, or a map with `pass_band`, `stop_band` and `attenuation_db`",
+            "{pass_band: 0.46, stop_band: 0.54, attenuation_db: 100}",
+        )?
+        .map_or(AntiAliasingSpec::Off(Off::Off), AntiAliasingSpec::Filter))
     }
 }
 
@@ -1054,39 +1031,62 @@ impl Default for RerunSpec {
 
 impl<'de> Deserialize<'de> for RerunSpec {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Visitor;
-        impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = RerunSpec;
+        Ok(off_or_map(
+            d,
+            "`off`, or a map with one of `save`, `spawn`, `connect` and optionally `decimation`",
+            "{save: recording.rrd}",
+        )?
+        .map_or(RerunSpec::Off(Off::Off), RerunSpec::Record))
+    }
+}
 
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("`off`, or a map with one of `save`, `spawn`, `connect` and optionally `decimation`")
-            }
+/// The word `off` (`None`), or the map of a `T`: the form of the `rerun` and
+/// `simulation.anti_aliasing` sections. By hand rather than `untagged`, whose error says only that
+/// no variant matched: a map reports its own errors with their locations, and anything else is
+/// told what was expected (`example` shows the map).
+fn off_or_map<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+    expecting: &'static str,
+    example: &'static str,
+) -> Result<Option<T>, D::Error> {
+    struct Visitor<T> {
+        expecting: &'static str,
+        example: &'static str,
+        map: std::marker::PhantomData<T>,
+    }
+    impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for Visitor<T> {
+        type Value = Option<T>;
 
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RerunSpec, E> {
-                match v {
-                    "off" => Ok(RerunSpec::Off(Off::Off)),
-                    other => Err(E::custom(format!(
-                        "expected `off` or a map such as `{{save: recording.rrd}}`, got `{other}`"
-                    ))),
-                }
-            }
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str(self.expecting)
+        }
 
-            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<RerunSpec, E> {
-                Err(E::custom(format!(
-                    "expected `off` or a map such as `{{save: recording.rrd}}`, got `{v}`"
-                )))
-            }
-
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                map: A,
-            ) -> Result<RerunSpec, A::Error> {
-                RecordingSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-                    .map(RerunSpec::Record)
+        fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Option<T>, E> {
+            match v {
+                "off" => Ok(None),
+                other => Err(E::custom(format!(
+                    "expected `off` or a map such as `{}`, got `{other}`",
+                    self.example
+                ))),
             }
         }
-        d.deserialize_any(Visitor)
+
+        fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Option<T>, E> {
+            Err(E::custom(format!(
+                "expected `off` or a map such as `{}`, got `{v}`",
+                self.example
+            )))
+        }
+
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Option<T>, A::Error> {
+            T::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(Some)
+        }
     }
+    d.deserialize_any(Visitor {
+        expecting,
+        example,
+        map: std::marker::PhantomData,
+    })
 }
 
 /// Where the recording goes (one of `save`, `spawn`, `connect`; none means `save`) and how

@@ -470,12 +470,6 @@ impl MeshStiffness {
         self.contact_ratio
     }
 
-    /// Mesh phases inside one period where the unloaded stiffness or the Coulomb friction
-    /// direction jumps: a pair enters (0), a pair leaves (εα − 1), a pair passes the pitch point.
-    pub fn discontinuity_phases(&self) -> [f64; 3] {
-        [0.0, self.contact_ratio.fract(), self.pitch_phase()]
-    }
-
     /// The mesh phase at which a pair passes the pitch point.
     fn pitch_phase(&self) -> f64 {
         ((self.pitch_point_m - self.contact_start_m) / self.base_pitch_m).fract()
@@ -495,8 +489,9 @@ impl MeshStiffness {
     }
 
     /// Stiffness of one tooth pair in contact at line-of-action position `s_m` \[N/m\]; zero outside
-    /// the contact path.
-    pub fn pair_stiffness_n_per_m(&self, s_m: f64) -> f64 {
+    /// the contact path. The hand calculations check the table with it.
+    #[cfg(test)]
+    fn pair_stiffness_n_per_m(&self, s_m: f64) -> f64 {
         let u = (s_m - self.contact_start_m) / self.contact_length_m;
         if !(0.0..=1.0).contains(&u) {
             return 0.0;
@@ -534,15 +529,6 @@ impl MeshStiffness {
         let i = (pos as usize).min(PATH_TABLE_POINTS - 2);
         let t = &self.pair_stiffness_n_per_m;
         t[i] + (pos - i as f64) * (t[i + 1] - t[i])
-    }
-
-    /// Line-of-action positions of the tooth pairs in contact at mesh phase `phase` (in \[0, 1)),
-    /// newest pair first.
-    pub fn pair_positions_m(&self, phase: f64) -> impl Iterator<Item = f64> + '_ {
-        let end = self.contact_start_m + self.contact_length_m;
-        (0..)
-            .map(move |j| self.contact_start_m + (phase + j as f64) * self.base_pitch_m)
-            .take_while(move |&s| s <= end)
     }
 
     /// The pairs carrying load at mesh phase `phase` (any real number; its fractional part is
@@ -804,7 +790,7 @@ mod tests {
         }
         assert!(worst < 1e-5, "{worst}");
         // A millionth of a period either side of each jump, each side has its own value.
-        for jump in mesh.discontinuity_phases() {
+        for &jump in &mesh.jump_phases(&MeshConditions::UNLOADED) {
             for side in [-1e-6, 1e-6] {
                 let phase = jump + side;
                 let (a, b) = (
@@ -831,8 +817,8 @@ mod tests {
         let single = mesh
             .state_at(0.5 * eps, &MeshConditions::UNLOADED)
             .stiffness_n_per_m;
-        assert_eq!(mesh.pair_positions_m(0.1).count(), 2);
-        assert_eq!(mesh.pair_positions_m(0.9).count(), 1);
+        let pairs = |phase| mesh.contact_at(phase, MeshContact::Unloaded).pairs().len();
+        assert_eq!((pairs(0.1), pairs(0.9)), (2, 1));
         // Two pairs in contact are much stiffer than one: between 1.4 and 2 times.
         assert!(
             double > 1.4 * single && double < 2.0 * single,
@@ -843,7 +829,7 @@ mod tests {
     #[test]
     fn friction_reverses_across_the_pitch_point() {
         let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
-        let [_, leave, pitch] = mesh.discontinuity_phases();
+        let (leave, pitch) = (mesh.contact_ratio().fract(), mesh.pitch_phase());
         // The pitch point lies in the single-contact zone for this pair.
         assert!(pitch > leave);
         assert_relative_eq!(
@@ -940,7 +926,7 @@ mod tests {
     #[test]
     fn regularised_friction_passes_through_zero_at_the_pitch_point_and_tends_to_the_switch() {
         let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
-        let [_, _, pitch] = mesh.discontinuity_phases();
+        let pitch = mesh.pitch_phase();
         // Group 6: ω1 = 195.2 rad/s, (1 + 1/u) = 1.537: a pair slides at 300 m/s per metre of
         // line of action from the pitch point, so v_r = 0.1 m/s spans ±0.33 mm, ±0.019 of a
         // period (base pitch 17.71 mm).
