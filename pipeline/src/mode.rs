@@ -87,7 +87,8 @@ pub struct ModeSetup {
     pub settings: SimulationSettings,
     /// Governor gains.
     pub governor: Governor,
-    /// Samples per streamed block (default: one second of samples).
+    /// Output samples per streamed block (default: 0.1 s of samples, the pipeline's
+    /// `simulation.block_s`).
     pub block_samples: usize,
     /// The acquisition's low-pass on the accelerations (default: the sigma-delta-like filter of
     /// the pipeline's default), or none for instantaneous samples.
@@ -104,7 +105,7 @@ impl Default for ModeSetup {
             network: Network::Shao2022,
             parameters: Shao2022Parameters::default(),
             engine: EngineModel::Diesel6Cyl,
-            block_samples: settings.sample_rate_hz as usize,
+            block_samples: settings.sample_rate_hz as usize / 10,
             settings,
             governor: Governor::default(),
             anti_aliasing: Some(AntiAliasing::default()),

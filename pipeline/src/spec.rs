@@ -548,7 +548,10 @@ pub struct SimulationSpec {
     pub sample_rate_hz: Positive,
     /// RK4 steps per output sample (default 10).
     pub steps_per_sample: u32,
-    /// Samples streamed through the stages at a time, as a duration \[s\] (default 1).
+    /// Samples streamed through the stages at a time, as a duration \[s\] (default 0.1: the
+    /// simulator's block on the 30 kHz fine grid, 3000 samples of 42 signals or 1 MB, stays in
+    /// the processor's L2 cache while the output sampler and the stages read it; 1 s blocks run
+    /// the default pipeline about 5 % slower and with a third more memory).
     pub block_s: Positive,
     /// Seed of the random loads (default 1); each mode and realization derives its own.
     pub seed: u64,
@@ -616,7 +619,7 @@ impl Default for SimulationSpec {
             warmup_s: NonNegative(s.warmup_s),
             sample_rate_hz: Positive(s.sample_rate_hz),
             steps_per_sample: s.steps_per_sample,
-            block_s: Positive(1.0),
+            block_s: Positive(0.1),
             seed: 1,
             realizations: 1,
             governor: GovernorSpec::default(),

@@ -7,6 +7,8 @@
 
 use crate::simulate::{SignalBlock, SignalLayout};
 use std::f64::consts::PI;
+use std::iter::StepBy;
+use std::ops::Range;
 use std::sync::Arc;
 
 /// The low-pass of a sigma-delta acquisition, relative to the output rate.
@@ -95,38 +97,41 @@ impl AntiAliasingFilter {
     }
 }
 
-/// Σ h_i·(a_i + b_i) in eight interleaved partial sums, which the compiler keeps in vector
-/// registers: the filter's inner loop.
+/// Σ h_t·(x_t + x_{2D−t}) + h_D·x_D over a window of 2D + 1 samples, in eight interleaved
+/// partial sums, which the compiler keeps in vector registers: the filter's inner loop.
 #[inline]
-fn symmetric_dot(h: &[f64], a: &[f64], b: &[f64]) -> f64 {
+fn symmetric_dot(h: &[f64], window: &[f64]) -> f64 {
+    let d = h.len() / 2;
+    let (early, rest) = window.split_at(d);
+    let (centre, late) = rest.split_at(1);
     let mut lanes = [0.0f64; 8];
-    let (h8, a8, b8) = (h.chunks_exact(8), a.chunks_exact(8), b.chunks_exact(8));
+    let (h8, a8) = (h[..d].chunks_exact(8), early.chunks_exact(8));
+    let b8 = late.rchunks_exact(8);
     let tail: f64 = h8
         .remainder()
         .iter()
-        .zip(a8.remainder().iter().zip(b8.remainder()))
-        .map(|(h, (x, y))| h * (x + y))
+        .zip(a8.remainder())
+        .zip(b8.remainder().iter().rev())
+        .map(|((h, x), y)| h * (x + y))
         .sum();
-    for (h, (x, y)) in h8.zip(a8.zip(b8)) {
+    for ((h, x), y) in h8.zip(a8).zip(b8) {
         for l in 0..8 {
-            lanes[l] += h[l] * (x[l] + y[l]);
+            lanes[l] += h[l] * (x[l] + y[7 - l]);
         }
     }
-    lanes.iter().sum::<f64>() + tail
+    lanes.iter().sum::<f64>() + tail + h[d] * centre[0]
 }
 
-/// The columns the filter replaces: the accelerations, when there is a filter.
-fn filtered_columns(filter: &Option<AntiAliasingFilter>, layout: &SignalLayout) -> Vec<usize> {
-    match filter {
-        Some(_) => layout
-            .names()
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| n.ends_with(".accel_lateral_g") || n.ends_with(".accel_vertical_g"))
-            .map(|(i, _)| i)
-            .collect(),
-        None => Vec::new(),
-    }
+/// Whether the filter replaces each column: the accelerations, when there is a filter.
+fn filtered_columns(filter: &Option<AntiAliasingFilter>, layout: &SignalLayout) -> Vec<bool> {
+    layout
+        .names()
+        .iter()
+        .map(|n| {
+            filter.is_some()
+                && (n.ends_with(".accel_lateral_g") || n.ends_with(".accel_vertical_g"))
+        })
+        .collect()
 }
 
 /// The modified Bessel function of the first kind, order 0, by its power series (converges fast
@@ -148,6 +153,10 @@ fn bessel_i0(x: f64) -> f64 {
 /// columns are replaced by the filter's output centred on that sample. The fine stream must then
 /// start D samples before index 0 and run D past the last output (the simulator's margin), and
 /// the output lags the input by D fine samples.
+///
+/// A block is worked column by column: each filtered column's fine samples are carried from the
+/// first one the next output's window needs, so that every window is one contiguous slice; the
+/// other columns keep only their values at the output samples still waiting for the filter.
 #[derive(Debug, Clone)]
 pub struct OutputSampler {
     layout: Arc<SignalLayout>,
@@ -155,27 +164,17 @@ pub struct OutputSampler {
     /// Output samples of the window.
     outputs: usize,
     filter: Option<AntiAliasingFilter>,
-    /// Columns the filter replaces.
-    filtered: Vec<usize>,
-    /// The last N = 2D + 1 fine samples of each filtered column, column after column, each in
-    /// two rings of 2N, oldest first and newest first, every sample written twice (at i and
-    /// i + N) so that a window is one contiguous slice: the symmetric taps pair sample t of the
-    /// one with sample t of the other.
-    history: Vec<f64>,
-    /// Where the next fine sample goes in the oldest-first rings.
-    cursor: usize,
-    /// Where the newest sample is in the newest-first rings.
-    reverse_cursor: usize,
-    /// Index of the next fine sample relative to the window's start (negative in the lead-in).
+    /// Whether the filter replaces each column.
+    filtered: Vec<bool>,
+    /// Index, relative to the window's start, of the first sample in `carry` (negative in the
+    /// lead-in); the next fine sample in is `carry_start + carry length`.
+    carry_start: i64,
+    /// Per column: a filtered column's fine samples from `carry_start` on; another column's
+    /// values, and (in `waiting_time_s`) the times, at the output samples not yet emitted.
+    carry: Vec<Vec<f64>>,
+    waiting_time_s: Vec<f64>,
+    /// Fine samples taken in, relative to the window's start.
     next_index: i64,
-    /// Output samples whose unfiltered columns are in, waiting for the filter: rows of the time
-    /// then each column, in a ring of as many rows as can wait (D/decimation + 1).
-    pending: Vec<f64>,
-    /// The oldest waiting row, and how many wait.
-    pending_head: usize,
-    pending_count: usize,
-    /// The filter's sums, one per filtered column.
-    sums: Vec<f64>,
     emitted: usize,
 }
 
@@ -189,23 +188,17 @@ impl OutputSampler {
         filter: Option<AntiAliasingFilter>,
     ) -> Self {
         let filtered = filtered_columns(&filter, layout);
-        let channels = filtered.len();
-        let length = filter.as_ref().map_or(1, |f| f.taps.len());
-        let delay = filter.as_ref().map_or(0, AntiAliasingFilter::delay);
+        let delay = filter.as_ref().map_or(0, AntiAliasingFilter::delay) as i64;
         Self {
             layout: layout.clone(),
             decimation: decimation.max(1),
             outputs,
-            history: vec![0.0; 4 * length * filtered.len()],
+            carry: vec![Vec::new(); filtered.len()],
             filtered,
             filter,
-            cursor: 0,
-            reverse_cursor: 0,
-            next_index: -(delay as i64),
-            pending: vec![0.0; (delay / decimation.max(1) + 2) * (layout.names().len() + 1)],
-            pending_head: 0,
-            pending_count: 0,
-            sums: vec![0.0; channels],
+            carry_start: -delay,
+            waiting_time_s: Vec::new(),
+            next_index: -delay,
             emitted: 0,
         }
     }
@@ -220,113 +213,92 @@ impl OutputSampler {
         if self.filter.is_none() {
             return self.sample_as_is(block);
         }
-        let columns = self.layout.names().len();
-        let expected = block.len() / self.decimation + 1;
-        let mut out = SignalBlock {
-            layout: self.layout.clone(),
-            time_s: Vec::with_capacity(expected),
-            columns: (0..columns).map(|_| Vec::with_capacity(expected)).collect(),
-        };
-        let delay = self.margin_samples() as i64;
+        let picks = self.take_in(block.len());
+        let filter = self.filter.as_ref().expect("checked above");
         let r = self.decimation as i64;
-        let channels = self.filtered.len();
-        let length = self.history.len() / (4 * channels.max(1));
-        let outputs = self.outputs;
-        let is_output =
-            |index: i64| index >= 0 && index % r == 0 && ((index / r) as usize) < outputs;
-        for k in 0..block.len() {
-            let i = self.next_index;
-            self.next_index += 1;
-            self.reverse_cursor = (self.reverse_cursor + length - 1) % length;
-            for (c, &col) in self.filtered.iter().enumerate() {
-                let x = block.columns[col][k];
-                let rings = &mut self.history[4 * length * c..4 * length * (c + 1)];
-                let (oldest_first, newest_first) = rings.split_at_mut(2 * length);
-                oldest_first[self.cursor] = x;
-                oldest_first[self.cursor + length] = x;
-                newest_first[self.reverse_cursor] = x;
-                newest_first[self.reverse_cursor + length] = x;
+        let d = filter.delay() as i64;
+        self.waiting_time_s
+            .extend(picks.clone().map(|k| block.time_s[k]));
+        for ((carried, &filtered), column) in self
+            .carry
+            .iter_mut()
+            .zip(&self.filtered)
+            .zip(&block.columns)
+        {
+            if filtered {
+                carried.extend_from_slice(column);
+            } else {
+                carried.extend(picks.clone().map(|k| column[k]));
             }
-            self.cursor = (self.cursor + 1) % length;
-            let stride = columns + 1;
-            let rows = self.pending.len() / stride;
-            if is_output(i) {
-                let at = (self.pending_head + self.pending_count) % rows * stride;
-                let row = &mut self.pending[at..at + stride];
-                row[0] = block.time_s[k];
-                for (slot, column) in row[1..].iter_mut().zip(&block.columns) {
-                    *slot = column[k];
-                }
-                self.pending_count += 1;
-            }
-            if !is_output(i - delay) {
-                continue;
-            }
-            if let Some(filter) = &self.filter {
-                // Each column's windows hold samples i − 2D … i: oldest first from the cursor on,
-                // newest first from the reverse cursor on.
-                let d = filter.delay();
-                for (c, sum) in self.sums.iter_mut().enumerate() {
-                    let rings = &self.history[4 * length * c..4 * length * (c + 1)];
-                    let (oldest_first, newest_first) = rings.split_at(2 * length);
-                    let early = &oldest_first[self.cursor..self.cursor + length];
-                    let late = &newest_first[self.reverse_cursor..self.reverse_cursor + length];
-                    *sum = filter.taps[d] * early[d]
-                        + symmetric_dot(&filter.taps[..d], &early[..d], &late[..d]);
-                }
-            }
-            assert!(
-                self.pending_count > 0,
-                "an output row is queued at its own index"
-            );
-            let at = self.pending_head * stride;
-            let row = &mut self.pending[at..at + stride];
-            for (&col, &sum) in self.filtered.iter().zip(&self.sums) {
-                row[1 + col] = sum;
-            }
-            out.time_s.push(row[0]);
-            for (column, &value) in out.columns.iter_mut().zip(&row[1..]) {
-                column.push(value);
-            }
-            self.pending_head = (self.pending_head + 1) % rows;
-            self.pending_count -= 1;
-            self.emitted += 1;
         }
+        // Outputs whose window, D samples either side, is complete.
+        let complete = ((self.next_index - 1 - d).div_euclid(r) + 1).clamp(0, self.outputs as i64);
+        let count = (complete - self.emitted as i64).max(0) as usize;
+        let taps = &filter.taps;
+        let emitted = self.emitted;
+        let carry_start = self.carry_start;
+        let out = SignalBlock {
+            layout: self.layout.clone(),
+            time_s: self.waiting_time_s.drain(..count).collect(),
+            columns: self
+                .carry
+                .iter_mut()
+                .zip(&self.filtered)
+                .map(|(carried, &filtered)| {
+                    if !filtered {
+                        return carried.drain(..count).collect();
+                    }
+                    (emitted..emitted + count)
+                        .map(|o| {
+                            let from = (o as i64 * r - d - carry_start) as usize;
+                            symmetric_dot(taps, &carried[from..from + taps.len()])
+                        })
+                        .collect()
+                })
+                .collect(),
+        };
+        self.emitted += count;
+        // Drop the fine samples no later window reads.
+        let keep_from = (self.emitted as i64 * r - d).min(self.next_index);
+        let dropped = (keep_from - self.carry_start).max(0) as usize;
+        for (carried, &filtered) in self.carry.iter_mut().zip(&self.filtered) {
+            if filtered {
+                carried.drain(..dropped.min(carried.len()));
+            }
+        }
+        self.carry_start += dropped as i64;
         out
     }
 
     /// Without a filter: every `decimation`-th sample of the window, with no lag.
     fn sample_as_is(&mut self, block: &SignalBlock) -> SignalBlock {
-        let start = self.next_index;
-        self.next_index += block.len() as i64;
-        let r = self.decimation as i64;
-        // The first sample of the block whose index is a multiple of the decimation.
-        let first = (r - start.rem_euclid(r)) % r;
-        let limit = (self.outputs - self.emitted) as i64;
-        let picks: Vec<usize> = (first..block.len() as i64)
-            .step_by(self.decimation)
-            .filter(|&k| start + k >= 0)
-            .take(limit.max(0) as usize)
-            .map(|k| k as usize)
-            .collect();
+        let picks = self.take_in(block.len());
         self.emitted += picks.len();
         if self.decimation == 1 && picks.len() == block.len() {
             return block.clone();
         }
         SignalBlock {
             layout: self.layout.clone(),
-            time_s: picks.iter().map(|&k| block.time_s[k]).collect(),
+            time_s: picks.clone().map(|k| block.time_s[k]).collect(),
             columns: block
                 .columns
                 .iter()
-                .map(|c| picks.iter().map(|&k| c[k]).collect())
+                .map(|c| picks.clone().map(|k| c[k]).collect())
                 .collect(),
         }
     }
 
-    /// Output samples emitted so far.
-    pub fn emitted(&self) -> usize {
-        self.emitted
+    /// Count in a block of `len` fine samples; returns the positions in it of the window's output
+    /// samples.
+    fn take_in(&mut self, len: usize) -> StepBy<Range<usize>> {
+        let r = self.decimation as i64;
+        let start = self.next_index;
+        self.next_index += len as i64;
+        let first = (start.max(0) + r - 1) / r;
+        let end = ((self.next_index - 1).div_euclid(r) + 1)
+            .min(self.outputs as i64)
+            .max(first);
+        ((first * r - start) as usize..(end * r - start) as usize).step_by(self.decimation)
     }
 }
 
@@ -415,6 +387,18 @@ mod tests {
             }
             assert_eq!(out.unwrap(), all, "blocks of {size}");
         }
+    }
+
+    #[test]
+    fn the_inner_loop_is_the_filter_sum() {
+        let h = AntiAliasingFilter::design(&AntiAliasing::default(), 5).taps;
+        // An irregular window, so that a pairing error or a lost remainder shows.
+        let window: Vec<f64> = (0..h.len())
+            .map(|i| (0.37 * i as f64).sin() + 1e-3 * i as f64)
+            .collect();
+        let direct: f64 = h.iter().zip(&window).map(|(h, x)| h * x).sum();
+        // Two summation orders of 403 terms of order 1: a few ulps of 1 apart.
+        assert!((symmetric_dot(&h, &window) - direct).abs() < 1e-13);
     }
 
     #[test]
