@@ -5,7 +5,9 @@ use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
 use ptolife_pipeline::{run, Plan, RunOptions};
 use ptolife_reports::{duty_cycle_text, summary_text};
-use ptolife_stages::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
+use ptolife_stages::fatigue::rainflow::{
+    RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

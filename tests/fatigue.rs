@@ -5,7 +5,7 @@
 use crate::cli::{default_sweep, f64s, pipeline_file, ptolife, read_csv, strings, SHORT};
 use crate::paper_validation::spearman;
 use polars::prelude::*;
-use ptolife::stages::sn_curve::DamageScatter;
+use ptolife::stages::fatigue::sn_curve::DamageScatter;
 
 /// A gear's permissible bending curve written out from its two ends in `rating.csv`: σFG at the
 /// static end (1e3 cycles) and at the knee (3e6), the slope between them continued below the

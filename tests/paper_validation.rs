@@ -5,10 +5,10 @@ use ptolife::load_spectra::{table5, DriveMode, GearPosition};
 use ptolife::pipeline::spec::Network;
 use ptolife::pipeline::{run_drive_mode, ModeRun, ModeSetup};
 use ptolife::reports::ComparisonTable;
-use ptolife::stages::driveline::ContactModel;
-use ptolife::stages::mesh_stiffness::FrictionLaw;
-use ptolife::stages::shao2022::Shao2022Parameters;
-use ptolife::stages::simulate::SimulationSettings;
+use ptolife::stages::dynamics::driveline::ContactModel;
+use ptolife::stages::dynamics::mesh_stiffness::FrictionLaw;
+use ptolife::stages::dynamics::shao2022::Shao2022Parameters;
+use ptolife::stages::dynamics::simulate::SimulationSettings;
 use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
 use std::sync::OnceLock;
 
@@ -300,7 +300,7 @@ fn with_the_papers_stiffness_and_sampling_figs_10_and_11_fall_with_the_group() {
         ..ModeSetup::default()
     };
     let mut parameters = setup.parameters.clone();
-    parameters.mesh_contact = ptolife::stages::driveline::ContactModel::Unloaded;
+    parameters.mesh_contact = ptolife::stages::dynamics::driveline::ContactModel::Unloaded;
     let setup = ModeSetup {
         parameters,
         ..setup

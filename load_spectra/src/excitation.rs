@@ -3,8 +3,8 @@
 
 use crate::measured::MeasuredLoad;
 use crate::rotary_tiller::RotaryTillerLoad;
-use ptolife_stages::mesh_stiffness::fractional_part;
-use ptolife_stages::simulate::Excitation;
+use ptolife_stages::dynamics::mesh_stiffness::fractional_part;
+use ptolife_stages::dynamics::simulate::Excitation;
 
 /// One harmonic of the engine's torque in crank-angle orders.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -6,10 +6,11 @@
 //!
 //! Main types: [`DriveMode`], [`EngineTorque`], [`LoadTorque`] ([`RotaryTillerLoad`],
 //! [`MeasuredLoad`]), and [`DriveExcitation`], which implements the model's
-//! [`ptolife_stages::simulate::Excitation`].
+//! [`ptolife_stages::dynamics::simulate::Excitation`].
 
 pub mod drive_mode;
 pub mod excitation;
+pub mod load_spectrum;
 pub mod measured;
 pub mod random;
 pub mod rotary_tiller;
@@ -18,7 +19,7 @@ pub mod soil;
 pub use drive_mode::{table5, DriveMode, DriveModeError};
 pub use excitation::{DriveExcitation, EngineTorque, FiringHarmonic, LoadTorque};
 pub use measured::{MeasuredLoad, MeasuredRecord, Playback, RecordError};
-pub use ptolife_stages::shao2022::GearPosition;
+pub use ptolife_stages::dynamics::shao2022::GearPosition;
 pub use random::derive_seed;
 pub use rotary_tiller::{RotaryTiller, RotaryTillerLoad};
 pub use soil::{SoilProcess, SoilSpectrum};

@@ -2,7 +2,7 @@
 //! at the blade passing frequency, and the random soil component.
 
 use crate::soil::{SoilProcess, SoilSpectrum};
-use ptolife_stages::mesh_stiffness::fractional_part;
+use ptolife_stages::dynamics::mesh_stiffness::fractional_part;
 
 /// A rotary tiller's geometry and load figures. Defaults and their sources are in
 /// `docs/parameters.md`.

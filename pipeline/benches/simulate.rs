@@ -9,7 +9,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use ptolife_load_spectra::table5;
 use ptolife_pipeline::{run_drive_mode, ModeSetup};
-use ptolife_stages::simulate::SimulationSettings;
+use ptolife_stages::dynamics::simulate::SimulationSettings;
 use std::hint::black_box;
 use std::time::Duration;
 

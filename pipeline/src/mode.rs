@@ -4,11 +4,11 @@
 
 use crate::spec::Network;
 use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, LoadTorque};
-use ptolife_stages::driveline::ParameterError;
-use ptolife_stages::model::{DrivelineModel, OperatingPoint};
-use ptolife_stages::output_sampler::{AntiAliasing, AntiAliasingFilter, OutputSampler};
-use ptolife_stages::shao2022::Shao2022Parameters;
-use ptolife_stages::simulate::{
+use ptolife_stages::dynamics::driveline::ParameterError;
+use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
+use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter, OutputSampler};
+use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
+use ptolife_stages::dynamics::simulate::{
     Excitation, Governor, SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,
 };
 use std::sync::Arc;

@@ -19,20 +19,20 @@ use crate::units;
 use ptolife_load_spectra::{
     DriveMode, FiringHarmonic, GearPosition, MeasuredRecord, Playback, RotaryTiller,
 };
-use ptolife_stages::damage::CycleRecording;
-use ptolife_stages::driveline::{ContactModel, DampingMass, Support};
-use ptolife_stages::gear::{GearGeometry, GearMaterial};
-use ptolife_stages::mesh_stiffness::FrictionLaw;
-use ptolife_stages::model::{DrivelineModel, OperatingPoint};
-use ptolife_stages::output_sampler::{AntiAliasing, AntiAliasingFilter};
-use ptolife_stages::rainflow::{RainflowMethod, ResiduePolicy};
-use ptolife_stages::rating::{
+use ptolife_stages::dynamics::driveline::{ContactModel, DampingMass, Support};
+use ptolife_stages::dynamics::gear::{GearGeometry, GearMaterial};
+use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
+use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
+use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter};
+use ptolife_stages::dynamics::shao2022::{GearParameters, Shao2022Parameters};
+use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
+use ptolife_stages::fatigue::damage::CycleRecording;
+use ptolife_stages::fatigue::rainflow::{RainflowMethod, ResiduePolicy};
+use ptolife_stages::fatigue::rating::{
     FatigueRating, LongLife, PairRating, StrengthConditions, WorkHardening,
 };
-use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
-use ptolife_stages::simulate::{Governor, SimulationSettings};
-use ptolife_stages::sn_curve::{DamageScatter, MinerRule, SnCurve};
-use ptolife_stages::tooth_stress::{LoadFactors, RimThickness};
+use ptolife_stages::fatigue::sn_curve::{DamageScatter, MinerRule, SnCurve};
+use ptolife_stages::fatigue::tooth_stress::{LoadFactors, RimThickness};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -532,7 +532,7 @@ impl Resolver<'_> {
         let series: usize = modes
             .iter()
             .map(|m| {
-                let layout = ptolife_stages::simulate::SignalLayout::of(&m.model);
+                let layout = ptolife_stages::dynamics::simulate::SignalLayout::of(&m.model);
                 recorded_series(&layout, stages.tooth_stress)
             })
             .sum();
@@ -1505,7 +1505,7 @@ impl Resolver<'_> {
                                 "the shao2022-reduced network models the 1000 position only (paper Eq. 12); use shao2022 for pto540 modes",
                             )
                         })?;
-                        let wrap = |e: ptolife_stages::driveline::ParameterError| {
+                        let wrap = |e: ptolife_stages::dynamics::driveline::ParameterError| {
                             self.error("driveline", format!("{}: {}", e.parameter, e.reason))
                         };
                         let ratio = driveline.transmission_ratio().map_err(wrap)?;

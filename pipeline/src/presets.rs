@@ -1,5 +1,5 @@
 //! The embedded presets. The driveline, drive-mode and engine presets are defined once in code,
-//! beside the documentation of each value (`ptolife_stages::shao2022`, `ptolife_load_spectra`),
+//! beside the documentation of each value (`ptolife_stages::dynamics::shao2022`, `ptolife_load_spectra`),
 //! and shown as the YAML they resolve to; the pipelines are the example files, compiled in with
 //! `include_str!`. `ptolife presets show NAME` prints exactly what runs.
 
@@ -9,10 +9,10 @@ use crate::spec::{
     SupportSpec,
 };
 use ptolife_load_spectra::{table5, EngineTorque};
-use ptolife_stages::driveline::{ContactModel, DampingMass};
-use ptolife_stages::mesh_stiffness::FrictionLaw;
-use ptolife_stages::shao2022::{GearParameters, Shao2022Parameters};
-use ptolife_stages::sn_curve::SnCurve;
+use ptolife_stages::dynamics::driveline::{ContactModel, DampingMass};
+use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
+use ptolife_stages::dynamics::shao2022::{GearParameters, Shao2022Parameters};
+use ptolife_stages::fatigue::sn_curve::SnCurve;
 
 /// What kind of section a preset fills.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -2,8 +2,10 @@
 //! min/max decimation of every series, its size, and the per-mode recorder that sends the series
 //! as columns. Opening and closing the stream is the run's.
 
-use ptolife_stages::simulate::{SignalBlock, SignalLayout};
-use ptolife_stages::tooth_stress::{FailureMode, GearRole, ToothSample, INDEX_STEPS_PER_SAMPLE};
+use ptolife_stages::dynamics::simulate::{SignalBlock, SignalLayout};
+use ptolife_stages::fatigue::tooth_stress::{
+    FailureMode, GearRole, ToothSample, INDEX_STEPS_PER_SAMPLE,
+};
 use rerun::blueprint::{
     BarChartView, Blueprint, ContainerLike, Grid, Horizontal, Tabs, TensorView, TextDocumentView,
     TimePanel, TimeSeriesView,

@@ -16,6 +16,7 @@ use crate::recording::{
 };
 use crate::spec::GearPositionSpec;
 use progress::Progress;
+use ptolife_load_spectra::load_spectrum::{cumulative_levels_mpa, LoadSpectra, LoadSpectrumStage};
 use ptolife_load_spectra::{
     derive_seed, DriveExcitation, EngineTorque, LoadTorque, MeasuredLoad, RotaryTillerLoad,
 };
@@ -26,21 +27,20 @@ use ptolife_reports::{
     ModeTraces, ParquetStream, SignalsWriter, SpectraColumns, StageTimings, StressColumns,
     SummaryRow, TableError, VibrationColumns,
 };
-use ptolife_stages::damage::{
-    rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, ToothCycles, ToothRainflow,
-};
-use ptolife_stages::load_spectrum::{cumulative_levels_mpa, LoadSpectra, LoadSpectrumStage};
-use ptolife_stages::mesh_force::{EngagedPair, GearVibration, MeshForceStage};
-use ptolife_stages::mesh_stiffness::MeshContact;
-use ptolife_stages::output_sampler::{AntiAliasingFilter, OutputSampler};
-use ptolife_stages::rainflow::ResiduePolicy;
-use ptolife_stages::simulate::{
+use ptolife_stages::dynamics::mesh_force::{EngagedPair, GearVibration, MeshForceStage};
+use ptolife_stages::dynamics::mesh_stiffness::MeshContact;
+use ptolife_stages::dynamics::output_sampler::{AntiAliasingFilter, OutputSampler};
+use ptolife_stages::dynamics::simulate::{
     SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,
 };
-use ptolife_stages::statistics::SummaryStatistics;
-use ptolife_stages::tooth_stress::{
+use ptolife_stages::fatigue::damage::{
+    rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, ToothCycles, ToothRainflow,
+};
+use ptolife_stages::fatigue::rainflow::ResiduePolicy;
+use ptolife_stages::fatigue::tooth_stress::{
     FailureMode, GearRole, ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
 };
+use ptolife_stages::statistics::SummaryStatistics;
 use rayon::prelude::*;
 use report::{stress_from_to, write_run_report, TraceRecorder};
 use rerun::RecordingStream;

@@ -3,8 +3,8 @@
 //! is reported with the line and column of the value itself.
 
 use ptolife_load_spectra::{FiringHarmonic, GearPosition};
-use ptolife_stages::driveline::Driveline;
-use ptolife_stages::shao2022::Shao2022Parameters;
+use ptolife_stages::dynamics::driveline::Driveline;
+use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::collections::BTreeMap;
@@ -591,7 +591,7 @@ pub struct AntiAliasingFilterSpec {
 
 impl Default for AntiAliasingSpec {
     fn default() -> Self {
-        let a = ptolife_stages::output_sampler::AntiAliasing::default();
+        let a = ptolife_stages::dynamics::output_sampler::AntiAliasing::default();
         AntiAliasingSpec::Filter(AntiAliasingFilterSpec {
             pass_band: Positive(a.pass_band),
             stop_band: Positive(a.stop_band),
@@ -613,7 +613,7 @@ impl<'de> Deserialize<'de> for AntiAliasingSpec {
 
 impl Default for SimulationSpec {
     fn default() -> Self {
-        let s = ptolife_stages::simulate::SimulationSettings::default();
+        let s = ptolife_stages::dynamics::simulate::SimulationSettings::default();
         Self {
             duration_s: Positive(s.duration_s),
             warmup_s: NonNegative(s.warmup_s),
@@ -640,7 +640,7 @@ pub struct GovernorSpec {
 
 impl Default for GovernorSpec {
     fn default() -> Self {
-        let g = ptolife_stages::simulate::Governor::default();
+        let g = ptolife_stages::dynamics::simulate::Governor::default();
         Self {
             proportional_nm_s_per_rad: NonNegative(g.proportional_nm_s_per_rad),
             integral_nm_per_rad: Positive(g.integral_nm_per_rad),
@@ -771,7 +771,7 @@ pub struct StrengthSpec {
 
 impl Default for StrengthSpec {
     fn default() -> Self {
-        let c = ptolife_stages::rating::StrengthConditions::default();
+        let c = ptolife_stages::fatigue::rating::StrengthConditions::default();
         Self {
             lubricant: LubricantSpec {
                 viscosity_40c_mm2_per_s: Some(Positive(c.viscosity_40c_mm2_per_s)),

@@ -2,7 +2,7 @@
 //! blocks of 65 536 samples, on one thread. Target of issue 4: ≥ 50 million samples per second.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use ptolife_stages::rainflow::{RainflowCounter, RainflowMethod, ResiduePolicy};
+use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowMethod, ResiduePolicy};
 use std::hint::black_box;
 
 /// A Gaussian-free random walk from xorshift: steps uniform in [−1, 1).
@@ -30,8 +30,9 @@ fn four_point_10m(c: &mut Criterion) {
         b.iter(|| {
             // A recorder that keeps a total, as a damage sum does: nothing grows with the signal.
             let mut total_range = 0.0;
-            let mut record =
-                |c: ptolife_stages::rainflow::RainflowCycle| total_range += c.range * c.count;
+            let mut record = |c: ptolife_stages::fatigue::rainflow::RainflowCycle| {
+                total_range += c.range * c.count
+            };
             let mut counter = RainflowCounter::new(RainflowMethod::FourPoint, 0.0);
             for block in signal.chunks(65_536) {
                 counter.push(block, &mut record);

@@ -24,19 +24,6 @@
 //! [`statistics::StreamingPercentiles`] (percentiles in fixed memory, with their error bound) and
 //! [`statistics::welch_psd`].
 
-pub mod damage;
-pub mod driveline;
-pub mod gear;
-pub mod integrator;
-pub mod load_spectrum;
-pub mod mesh_force;
-pub mod mesh_stiffness;
-pub mod model;
-pub mod output_sampler;
-pub mod rainflow;
-pub mod rating;
-pub mod shao2022;
-pub mod simulate;
-pub mod sn_curve;
+pub mod dynamics;
+pub mod fatigue;
 pub mod statistics;
-pub mod tooth_stress;

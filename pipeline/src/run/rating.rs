@@ -6,8 +6,8 @@
 use super::ModeResult;
 use crate::plan::{Plan, PlannedMode};
 use ptolife_reports::RatingRow;
-use ptolife_stages::rating::GearStrength;
-use ptolife_stages::tooth_stress::{
+use ptolife_stages::fatigue::rating::GearStrength;
+use ptolife_stages::fatigue::tooth_stress::{
     single_pair_contact_factors, ContactStressFactors, FailureMode, GearRole, DEEP_TOOTH_FACTOR,
     SPUR_HELIX_FACTOR,
 };

@@ -4,16 +4,16 @@
 
 use super::{residue_name, FromToCells, MeshStiffnessTables, ModeResult, RunError, RunRating};
 use crate::plan::{LoadPlan, Plan};
+use ptolife_load_spectra::load_spectrum::cumulative_levels_mpa;
 use ptolife_reports::paper::{PAPER_MODE, TABLE3_SIMULATED, TABLE4_SIMULATED_HZ};
 use ptolife_reports::{
     limiting_duty_row, write_report, ComparisonTable, FromToMatrix, LimitingSpectrum, ModeTraces,
     ReportInput, SummaryRow,
 };
-use ptolife_stages::load_spectrum::cumulative_levels_mpa;
-use ptolife_stages::rainflow::RainflowCycle;
-use ptolife_stages::rating::LongLife;
-use ptolife_stages::simulate::SignalBlock;
-use ptolife_stages::sn_curve::{MinerRule, SnCurve};
+use ptolife_stages::dynamics::simulate::SignalBlock;
+use ptolife_stages::fatigue::rainflow::RainflowCycle;
+use ptolife_stages::fatigue::rating::LongLife;
+use ptolife_stages::fatigue::sn_curve::{MinerRule, SnCurve};
 use ptolife_stages::statistics::welch_psd;
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -89,7 +89,7 @@ impl SnCurve {
     /// life factor YNT rises to 2.5 at 1e3 cycles and stays there below (ISO 6336-3 life-factor
     /// table, the line of case-hardened steels Eh, IF: 2.5 static up to 1e3, 1.0 from 3e6).
     /// Slope k = lg(3e6/1e3)/lg 2.5 = 8.74. The strength factors of a gear (YδrelT, YRrelT, YX)
-    /// are not in it: [`crate::rating`] lays them over it.
+    /// are not in it: [`crate::fatigue::rating`] lays them over it.
     pub fn bending_18crnimo7_6() -> Self {
         let knee = 430e6 * 2.0;
         Self::new(vec![(1e3, 2.5 * knee), (3e6, knee)]).expect("a valid curve")
@@ -99,7 +99,7 @@ impl SnCurve {
     /// 5e7 cycles; the life factor ZNT rises to 1.6 at 1e5 cycles (ISO 6336-2 life-factor table,
     /// the line of St, V, GGG, GTS, Eh and IF when no pitting is permitted; the line that allows
     /// some pitting runs 1.6 at 6e5 to 1.0 at 1e9). Slope k = lg(5e7/1e5)/lg 1.6 = 13.2. The
-    /// strength factors of a pair (ZL, ZV, ZR, ZW, ZX) are laid over it by [`crate::rating`].
+    /// strength factors of a pair (ZL, ZV, ZR, ZW, ZX) are laid over it by [`crate::fatigue::rating`].
     pub fn contact_18crnimo7_6() -> Self {
         Self::new(vec![(1e5, 1.6 * 1500e6), (5e7, 1500e6)]).expect("a valid curve")
     }
@@ -453,7 +453,7 @@ mod tests {
 
     #[test]
     fn a_counted_constant_amplitude_signal_gives_n_over_n_of_s_for_every_rule() {
-        use crate::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
+        use crate::fatigue::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
         let c = SnCurve::bending_18crnimo7_6();
         let n = 1000;
         for stress in [1200e6, 0.7 * c.knee().1] {

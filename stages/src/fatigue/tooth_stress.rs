@@ -6,10 +6,10 @@
 //! ([`ToothStressModel`]) — the tooth pair's share of the simulated mesh force (by the pair
 //! stiffnesses) at its place on the path of contact: pulsating, zero outside contact.
 
-use crate::gear::{involute, GearGeometry, GearMaterial, GearPair};
-use crate::mesh_force::MissingSignal;
-use crate::mesh_stiffness::{MeshContact, MeshStiffness};
-use crate::simulate::{SignalBlock, SignalLayout};
+use crate::dynamics::gear::{involute, GearGeometry, GearMaterial, GearPair};
+use crate::dynamics::mesh_force::MissingSignal;
+use crate::dynamics::mesh_stiffness::{MeshContact, MeshStiffness};
+use crate::dynamics::simulate::{SignalBlock, SignalLayout};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6, TAU};
 use std::sync::Arc;
 
@@ -599,7 +599,7 @@ struct MeshSampleAt {
 ///
 /// A tooth's history is zero outside contact, so the stage emits only what differs from a silent
 /// tooth: every tooth at the first sample, each tooth in contact, and the zero that follows its
-/// contact. Fed to a [`crate::rainflow::RainflowCounter`] at their indices, these give the cycles
+/// contact. Fed to a [`crate::fatigue::rainflow::RainflowCounter`] at their indices, these give the cycles
 /// of the full history (a run of zeros is a plateau).
 #[derive(Debug, Clone)]
 pub struct ToothStressStage {
@@ -788,9 +788,9 @@ impl ToothStressStage {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::damage::{CycleRecording, ToothRainflow};
-    use crate::gear::{pair_22_41, GearGeometry};
-    use crate::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
+    use crate::dynamics::gear::{pair_22_41, GearGeometry};
+    use crate::fatigue::damage::{CycleRecording, ToothRainflow};
+    use crate::fatigue::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
     use approx::assert_relative_eq;
     use std::sync::Arc;
 

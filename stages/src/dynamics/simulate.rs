@@ -1,9 +1,9 @@
 //! The `simulate` stage: a streaming source that starts the driveline from its static deflected
 //! state at nominal speed, discards a warm-up, and yields blocks of samples at the output rate.
 
-use crate::driveline::ParameterError;
-use crate::integrator::{Integrator, OdeSystem, Rk4};
-use crate::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
+use crate::dynamics::driveline::ParameterError;
+use crate::dynamics::integrator::{Integrator, OdeSystem, Rk4};
+use crate::dynamics::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
 use std::sync::Arc;
 
 /// What drives the model: the engine's torque and the machine's load torque.
@@ -651,7 +651,7 @@ fn driven<'a, E>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shao2022::{GearPosition, Shao2022Parameters};
+    use crate::dynamics::shao2022::{GearPosition, Shao2022Parameters};
 
     struct ConstantTorques {
         engine_nm: f64,
@@ -686,7 +686,7 @@ mod tests {
     }
 
     fn simulator(
-        driveline: crate::driveline::Driveline,
+        driveline: crate::dynamics::driveline::Driveline,
         settings: SimulationSettings,
     ) -> Result<Simulator<ConstantTorques>, SimulationError> {
         let (excitation, speed) = group6();
@@ -825,7 +825,7 @@ mod tests {
             load_nm: 1460.0,
         };
         let speed = 1000.0 * ratio * std::f64::consts::PI / 30.0;
-        let point = crate::model::OperatingPoint {
+        let point = crate::dynamics::model::OperatingPoint {
             engine_speed_rad_per_s: speed,
             engine_torque_nm: excitation.engine_nm,
             load_torque_nm: excitation.load_nm,

@@ -9,9 +9,9 @@
 //! does it: linearly in log(factor) over log(cycles), which keeps each segment of the curve a power
 //! law. Beyond the reference the long-life line ([`LongLife`]) decides.
 
-use crate::gear::{GearGeometry, GearPair};
-use crate::sn_curve::{MinerRule, SnCurve, SnCurveError};
-use crate::tooth_stress::{FailureMode, GearRole, NominalRootStress, RimTooThin};
+use crate::dynamics::gear::{GearGeometry, GearPair};
+use crate::fatigue::sn_curve::{MinerRule, SnCurve, SnCurveError};
+use crate::fatigue::tooth_stress::{FailureMode, GearRole, NominalRootStress, RimTooThin};
 
 /// Cycles where ISO 6336's long-life lines end: YNT and ZNT reach 0.85 (or stay 1.0) there.
 pub const LONG_LIFE_CYCLES: f64 = 1e10;
@@ -470,8 +470,8 @@ impl FatigueRating {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gear::{pair_22_41, GearGeometry};
-    use crate::sn_curve::MinerRule;
+    use crate::dynamics::gear::{pair_22_41, GearGeometry};
+    use crate::fatigue::sn_curve::MinerRule;
     use approx::assert_relative_eq;
 
     /// The assumed 540 pair: 18/66 teeth, module 4.5 mm, 28 mm wide, bores 50 and 70 mm.

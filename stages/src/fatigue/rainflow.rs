@@ -475,7 +475,7 @@ mod tests {
     const ASTM_SERIES: [f64; 9] = [-2.0, 1.0, -3.0, 5.0, -1.0, 3.0, -4.0, 4.0, -2.0];
 
     fn astm_expected() -> Vec<(f64, f64)> {
-        include_str!("../testdata/astm_e1049_rainflow_examples.csv")
+        include_str!("../../testdata/astm_e1049_rainflow_examples.csv")
             .lines()
             .filter(|l| !l.starts_with('#') && !l.starts_with("range"))
             .map(|l| {

@@ -3,9 +3,9 @@
 //! linear-phase anti-aliasing low-pass first ([`AntiAliasingFilter`]), the others sampled as they
 //! are ([`OutputSampler`]). The filter's delay is compensated, so every output column stays on one
 //! time base; the simulator supplies the fine samples the filter needs either side of the window
-//! ([`crate::simulate::SimulationSettings::margin_samples`]).
+//! ([`crate::dynamics::simulate::SimulationSettings::margin_samples`]).
 
-use crate::simulate::{SignalBlock, SignalLayout};
+use crate::dynamics::simulate::{SignalBlock, SignalLayout};
 use std::f64::consts::PI;
 use std::iter::StepBy;
 use std::ops::Range;

@@ -2,12 +2,12 @@
 //! 8-DOF network of the paper's Eq. (12), built from Table 2 and from assumed values that are each
 //! documented here and in `docs/parameters.md`.
 
-use crate::driveline::{
+use crate::dynamics::driveline::{
     Body, ContactModel, DampingMass, DragTorque, Driveline, GearBody, GearMeshDefinition,
     RadialCoupling, Support, TorsionalCoupling,
 };
-use crate::gear::{GearGeometry, GearMaterial};
-use crate::mesh_stiffness::FrictionLaw;
+use crate::dynamics::gear::{GearGeometry, GearMaterial};
+use crate::dynamics::mesh_stiffness::FrictionLaw;
 
 /// The gear position of the PTO gearbox: which driven gear the sliding sleeve (gear 5) engages.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -365,7 +365,7 @@ impl Shao2022Parameters {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::DrivelineModel;
+    use crate::dynamics::model::DrivelineModel;
 
     #[test]
     fn full_model_has_17_dof_and_reduced_8() {

@@ -2,8 +2,8 @@
 //! (torsional couplings, radial couplings, gear meshes, drag torques), with the validation that
 //! every parameter is physical before a model is assembled from it.
 
-use crate::gear::{GearGeometry, GearMaterial, GearPair};
-use crate::mesh_stiffness::FrictionLaw;
+use crate::dynamics::gear::{GearGeometry, GearMaterial, GearPair};
+use crate::dynamics::mesh_stiffness::FrictionLaw;
 
 /// Index of a body in [`Driveline::bodies`].
 pub type BodyId = usize;
@@ -110,7 +110,7 @@ pub enum ContactModel {
     /// The unloaded involutes: k(φ) jumps where a pair enters or leaves the path of contact.
     Unloaded,
     /// The teeth deflected by the mode's mean mesh force, with extended (tip) contact
-    /// ([`crate::mesh_stiffness::MeshContact::Loaded`]). A mesh not in power flow carries only
+    /// ([`crate::dynamics::mesh_stiffness::MeshContact::Loaded`]). A mesh not in power flow carries only
     /// its drag; its teeth deflect by a fraction of a micrometre and it keeps the unloaded curve.
     Loaded,
 }

@@ -2,7 +2,7 @@
 //! root segment below the base circle and the fillet-foundation compliance of Sainsot et al. (2004),
 //! tabulated once per gear pair; and the ISO 6336-1 single stiffness as an independent reference.
 
-use crate::gear::{CornerContact, GearGeometry, GearMaterial, GearPair};
+use crate::dynamics::gear::{CornerContact, GearGeometry, GearMaterial, GearPair};
 
 /// Shear correction factor of a rectangular section in the shear energy (Tian 2004).
 const SHEAR_CORRECTION: f64 = 1.2;
@@ -244,7 +244,7 @@ pub enum MeshContact {
     Unloaded,
     /// Extended tooth contact under a mesh force: the teeth deflect, so the next pair touches
     /// before its theoretical start and the leaving pair stays past its end, each once the
-    /// deflection closes its tip corner's gap ([`crate::gear::GearPair::corner_contact`]). k(φ)
+    /// deflection closes its tip corner's gap ([`crate::dynamics::gear::GearPair::corner_contact`]). k(φ)
     /// is the force over the deflection it takes, and is continuous.
     Loaded {
         /// The mesh force the teeth carry \[N\].
@@ -767,7 +767,7 @@ pub fn iso6336_mesh_stiffness_n_per_m(pair: &GearPair) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gear::pair_22_41;
+    use crate::dynamics::gear::pair_22_41;
     use approx::assert_relative_eq;
 
     #[test]

@@ -3,10 +3,10 @@
 //! of every tooth on its gear's permissible curve, the worst tooth of each gear, life and safety
 //! factor), with the combination of drive modes over a duty cycle ([`rate_duty_cycle`]).
 
-use crate::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
-use crate::rating::{FatigueRating, PermissibleCurve};
-use crate::sn_curve::{safety_factor, SpectrumOnCurve};
-use crate::tooth_stress::{FailureMode, GearRole, ToothSample};
+use crate::fatigue::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
+use crate::fatigue::rating::{FatigueRating, PermissibleCurve};
+use crate::fatigue::sn_curve::{safety_factor, SpectrumOnCurve};
+use crate::fatigue::tooth_stress::{FailureMode, GearRole, ToothSample};
 
 /// What the rainflow stage keeps of each tooth's cycles (pyLife's split: the counter finds
 /// cycles, the recording decides what is kept of them).
@@ -299,7 +299,7 @@ pub struct GearDamage {
 
 /// The damage stage: Miner damage of every tooth of both gears in both failure modes over an
 /// analysed duration of `duration_s`, each gear on its permissible curve (`curve_of`, for example
-/// [`crate::rating::PairRating::curve`]), reduced to each gear's worst tooth, pinion bending first.
+/// [`crate::fatigue::rating::PairRating::curve`]), reduced to each gear's worst tooth, pinion bending first.
 pub fn rate_gears<'a>(
     cycles: &ToothCycles,
     rating: &FatigueRating,
@@ -437,8 +437,8 @@ pub fn rate_duty_cycle(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rating::{FactorEnds, LongLife, StrengthConditions};
-    use crate::sn_curve::{MinerRule, SnCurve};
+    use crate::fatigue::rating::{FactorEnds, LongLife, StrengthConditions};
+    use crate::fatigue::sn_curve::{MinerRule, SnCurve};
     use approx::assert_relative_eq;
 
     fn rating(rule: MinerRule) -> FatigueRating {

@@ -4,8 +4,10 @@
 //! ([`cumulative_spectrum`]), and the stage that keeps them for PTO torque and mesh force
 //! ([`LoadSpectrumStage`]).
 
-use crate::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
-use crate::simulate::{SignalBlock, SignalLayout};
+use ptolife_stages::dynamics::simulate::{SignalBlock, SignalLayout};
+use ptolife_stages::fatigue::rainflow::{
+    RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy,
+};
 use std::collections::BTreeMap;
 
 /// Samples per level bin `[i·w, (i+1)·w)`, bins anchored at zero so that any split of the signal
@@ -200,7 +202,7 @@ pub struct LoadSpectra {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rainflow::count_cycles;
+    use ptolife_stages::fatigue::rainflow::count_cycles;
 
     #[test]
     fn levels_count_every_sample_once_in_its_bin() {

@@ -2,7 +2,7 @@
 //! engaged pair — the statistics of its mesh force and the vibration of its pinion and wheel — in
 //! memory that does not grow with the run.
 
-use crate::simulate::{SignalBlock, SignalLayout};
+use crate::dynamics::simulate::{SignalBlock, SignalLayout};
 use crate::statistics::{StreamingPercentiles, SummaryStatistics};
 
 /// Running mean, standard deviation, RMS and extremes of a signal, sample by sample (Welford), so

@@ -2,8 +2,8 @@
 //! matrix, and the generalised forces of every element (paper Eq. 12 generalised to any network),
 //! with each mesh's k(φ) tabulated for an [`OperatingPoint`], and the static deflected state.
 
-use crate::driveline::{ContactModel, DampingMass, Driveline, ParameterError};
-use crate::mesh_stiffness::{
+use crate::dynamics::driveline::{ContactModel, DampingMass, Driveline, ParameterError};
+use crate::dynamics::mesh_stiffness::{
     fractional_part, MeshConditions, MeshContact, MeshPhaseTable, MeshStiffness,
 };
 use nalgebra::{DMatrix, DVector};

@@ -1,0 +1,14 @@
+//! The dynamics half: the involute gear geometry, the time-varying mesh stiffness, the
+//! lumped-parameter driveline network and its equations of motion, the integrator, the streaming
+//! `simulate` stage and its output sampling, and the `mesh_force` stage that summarises what the
+//! simulation gives.
+
+pub mod driveline;
+pub mod gear;
+pub mod integrator;
+pub mod mesh_force;
+pub mod mesh_stiffness;
+pub mod model;
+pub mod output_sampler;
+pub mod shao2022;
+pub mod simulate;

@@ -1,0 +1,8 @@
+//! The fatigue half: the tooth stresses of the engaged pair, rainflow counting, S-N curves and
+//! the ISO 6336 rating, and Miner damage per gear, drive mode and duty cycle.
+
+pub mod damage;
+pub mod rainflow;
+pub mod rating;
+pub mod sn_curve;
+pub mod tooth_stress;
