@@ -5,9 +5,8 @@ use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
 use ptolife_pipeline::{run, Plan, RunOptions};
 use ptolife_reports::{duty_cycle_text, summary_text};
-use ptolife_stages::fatigue::rainflow::{
-    RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy,
-};
+use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
+use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -53,35 +52,27 @@ enum Command {
         #[arg(long)]
         column: String,
         /// Cycle detection: ASTM E1049 three-point, or four-point.
-        #[arg(long, value_enum, default_value_t = Method::Astm)]
-        method: Method,
-        /// What to do with the residue.
-        #[arg(long, value_enum, default_value_t = Residue::Half)]
-        residue: Residue,
+        #[arg(long, default_value_t = RainflowMethod::ThreePoint, value_parser = vocabulary::<RainflowMethod>(&RainflowMethod::NAMES))]
+        method: RainflowMethod,
+        /// What to do with the residue: dropped, half cycles (ASTM), full cycles, or the residue
+        /// repeated once and counted again.
+        #[arg(long, default_value_t = ResiduePolicy::Half, value_parser = vocabulary::<ResiduePolicy>(&ResiduePolicy::NAMES))]
+        residue: ResiduePolicy,
         /// Reversals smaller than this are ignored (in the column's unit).
         #[arg(long, default_value_t = 0.0)]
         hysteresis: f64,
     },
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Method {
-    /// ASTM E1049-85 §5.4.4, three points.
-    Astm,
-    /// Four points.
-    FourPoint,
-}
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Residue {
-    /// Dropped.
-    Discard,
-    /// Half cycles (ASTM).
-    Half,
-    /// Full cycles.
-    Full,
-    /// The residue repeated once and counted again.
-    Repeated,
+/// A parser of one of a vocabulary's `names`, which `--help` lists.
+fn vocabulary<T>(names: &'static [&'static str]) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr + Clone + Send + Sync + 'static,
+    T::Err: std::fmt::Debug,
+{
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(names)
+        .map(|name| name.parse::<T>().expect("a name of the vocabulary"))
 }
 
 #[derive(Subcommand)]
@@ -189,16 +180,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             }
             let values = ptolife_reports::read_column(&file, &column)
                 .map_err(|e| Failure::Input(e.to_string()))?;
-            let method = match method {
-                Method::Astm => RainflowMethod::ThreePoint,
-                Method::FourPoint => RainflowMethod::FourPoint,
-            };
-            let policy = match residue {
-                Residue::Discard => ResiduePolicy::Discard,
-                Residue::Half => ResiduePolicy::Half,
-                Residue::Full => ResiduePolicy::Full,
-                Residue::Repeated => ResiduePolicy::Repeated,
-            };
+            let policy = residue;
             let mut out = String::from("range,mean,count,start,end\n");
             let mut record = |c: RainflowCycle| {
                 out.push_str(&format!(

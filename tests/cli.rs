@@ -3,7 +3,7 @@
 
 use crate::paper_validation::{assert_figs9_to_11, TrendRow};
 use polars::prelude::*;
-use ptolife::load_spectra::GearPosition;
+use ptolife::stages::dynamics::vocabulary::GearPosition;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;

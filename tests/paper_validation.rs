@@ -1,14 +1,16 @@
 //! The model against Shao et al. (2022): the 1000 position at group 6 (PTO 1000 r/min, 1460 N·m,
 //! constant load) for Tables 3 and 4, and the Table 5 sweep for the trends of Figs. 9–11.
 
-use ptolife::load_spectra::{table5, DriveMode, GearPosition};
-use ptolife::pipeline::spec::Network;
+use ptolife::load_spectra::{table5, DriveMode};
+
 use ptolife::pipeline::{run_drive_mode, ModeRun, ModeSetup};
 use ptolife::reports::ComparisonTable;
 use ptolife::stages::dynamics::driveline::ContactModel;
 use ptolife::stages::dynamics::mesh_stiffness::FrictionLaw;
+use ptolife::stages::dynamics::shao2022::Network;
 use ptolife::stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife::stages::dynamics::simulate::SimulationSettings;
+use ptolife::stages::dynamics::vocabulary::GearPosition;
 use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
 use std::sync::OnceLock;
 

@@ -1,7 +1,7 @@
 //! Drive modes: a gear position with the PTO speed and torque it runs at, and the 24 modes of the
 //! paper's Table 5.
 
-use ptolife_stages::dynamics::shao2022::GearPosition;
+use ptolife_stages::dynamics::vocabulary::GearPosition;
 use std::f64::consts::PI;
 
 /// A bad drive mode.

@@ -19,7 +19,6 @@ pub mod soil;
 pub use drive_mode::{table5, DriveMode, DriveModeError};
 pub use excitation::{DriveExcitation, EngineTorque, FiringHarmonic, LoadTorque};
 pub use measured::{MeasuredLoad, MeasuredRecord, Playback, RecordError};
-pub use ptolife_stages::dynamics::shao2022::GearPosition;
 pub use random::derive_seed;
 pub use rotary_tiller::{RotaryTiller, RotaryTillerLoad};
 pub use soil::{SoilProcess, SoilSpectrum};

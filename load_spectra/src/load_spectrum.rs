@@ -5,9 +5,8 @@
 //! ([`LoadSpectrumStage`]).
 
 use ptolife_stages::dynamics::simulate::{SignalBlock, SignalLayout};
-use ptolife_stages::fatigue::rainflow::{
-    RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy,
-};
+use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
+use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::collections::BTreeMap;
 
 /// Samples per level bin `[i·w, (i+1)·w)`, bins anchored at zero so that any split of the signal

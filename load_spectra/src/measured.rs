@@ -162,14 +162,15 @@ impl MeasuredRecord {
     }
 }
 
-/// What happens when the run outlasts the record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Playback {
-    /// The record starts again after its last sample, as often as the run needs.
-    Repeat,
-    /// The record plays once and is cut at the run's end; a run longer than the record is
-    /// refused when the plan is resolved.
-    Truncate,
+ptolife_stages::vocabulary! {
+    /// What happens when the run outlasts the record.
+    pub enum Playback ("playback") {
+        /// The record starts again after its last sample, as often as the run needs.
+        Repeat = "repeat",
+        /// The record plays once and is cut at the run's end; a run longer than the record is
+        /// refused when the plan is resolved.
+        Truncate = "truncate",
+    }
 }
 
 /// A record played back as the PTO load. The record's first sample falls at the start of the

@@ -2,11 +2,11 @@
 //! mode's gear position at its operating point, its excitation, and the `simulate` stage streamed
 //! block by block through the output sampling into the whole signal record.
 
-use crate::spec::Network;
 use ptolife_load_spectra::{DriveExcitation, DriveMode, EngineTorque, LoadTorque};
 use ptolife_stages::dynamics::driveline::ParameterError;
 use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
 use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter, OutputSampler};
+use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::simulate::{
     Excitation, Governor, SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,

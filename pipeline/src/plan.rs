@@ -9,30 +9,29 @@ use crate::recording::{
     RECORDING_LIMIT_BYTES,
 };
 use crate::spec::{
-    AntiAliasingSpec, CyclesOutput, DampingMassSpec, DriveModeSpec, DriveModesSpec, DrivelineSpec,
-    DutyCycleSpec, FatigueMaterialSpec, FatigueSpec, GearSpec, HarmonicSpec, LoadKind, LoadSpec,
-    LongLifeSpec, LubricantSpec, MeshContactSpec, MinerSpec, Network, PairingSpec, PipelineFile,
-    PlaybackSpec, Positive, RainflowMethodSpec, RecordingSpec, RerunSpec, ResidueSpec,
-    SignalsOutput, SnCurveSpec, SoilSpec, StrengthSpec,
+    AntiAliasingSpec, CyclesOutput, DriveModeSpec, DriveModesSpec, DrivelineSpec, DutyCycleSpec,
+    FatigueMaterialSpec, FatigueSpec, GearSpec, HarmonicSpec, LoadKind, LoadSpec, LubricantSpec,
+    PipelineFile, Positive, RecordingSpec, RerunSpec, SignalsOutput, SnCurveSpec, SoilSpec,
+    StrengthSpec,
 };
 use crate::units;
-use ptolife_load_spectra::{
-    DriveMode, FiringHarmonic, GearPosition, MeasuredRecord, Playback, RotaryTiller,
-};
-use ptolife_stages::dynamics::driveline::{ContactModel, DampingMass, Support};
+use ptolife_load_spectra::{DriveMode, FiringHarmonic, MeasuredRecord, Playback, RotaryTiller};
+use ptolife_stages::dynamics::driveline::Support;
 use ptolife_stages::dynamics::gear::{GearGeometry, GearMaterial};
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
 use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter};
+use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::shao2022::{GearParameters, Shao2022Parameters};
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
+use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::CycleRecording;
-use ptolife_stages::fatigue::rainflow::{RainflowMethod, ResiduePolicy};
 use ptolife_stages::fatigue::rating::{
     FatigueRating, LongLife, PairRating, StrengthConditions, WorkHardening,
 };
-use ptolife_stages::fatigue::sn_curve::{DamageScatter, MinerRule, SnCurve};
+use ptolife_stages::fatigue::sn_curve::{DamageScatter, SnCurve};
 use ptolife_stages::fatigue::tooth_stress::{LoadFactors, RimThickness};
+use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -762,10 +761,7 @@ impl Resolver<'_> {
         if record.mean_speed_rad_per_s().is_some_and(|s| s <= 0.0) {
             return Err(self.error(format!("{field}.speed"), "the record's mean speed is zero"));
         }
-        let playback = match spec.length.unwrap_or(PlaybackSpec::Repeat) {
-            PlaybackSpec::Repeat => Playback::Repeat,
-            PlaybackSpec::Truncate => Playback::Truncate,
-        };
+        let playback = spec.length.unwrap_or(Playback::Repeat);
         if playback == Playback::Truncate && record.span_s() < duration_s {
             return Err(self.error(
                 format!("{field}.length"),
@@ -778,7 +774,7 @@ impl Resolver<'_> {
         }
         let mut resolved = spec.clone();
         resolved.file = Some(path.display().to_string());
-        resolved.length = Some(spec.length.unwrap_or(PlaybackSpec::Repeat));
+        resolved.length = Some(playback);
         Ok((
             LoadPlan::Measured {
                 record: Arc::new(record),
@@ -924,11 +920,7 @@ impl Resolver<'_> {
             bending: curve("bending", &material.bending)?,
             contact: curve("contact", &material.contact)?,
             conditions,
-            rule: match spec.miner {
-                MinerSpec::Original => MinerRule::Original,
-                MinerSpec::Elementary => MinerRule::Elementary,
-                MinerSpec::Haibach => MinerRule::Haibach,
-            },
+            rule: spec.miner,
             required_life_h: spec.required_life_h.0,
         };
         let f = &spec.load_factors;
@@ -966,17 +958,9 @@ impl Resolver<'_> {
                 .transpose()?;
         let plan = FatiguePlan {
             rating,
-            method: match spec.rainflow.method {
-                RainflowMethodSpec::Astm => RainflowMethod::ThreePoint,
-                RainflowMethodSpec::FourPoint => RainflowMethod::FourPoint,
-            },
+            method: spec.rainflow.method,
             hysteresis_pa: spec.rainflow.hysteresis_mpa.0 * 1e6,
-            residue: match spec.residue {
-                ResidueSpec::Discard => ResiduePolicy::Discard,
-                ResidueSpec::Half => ResiduePolicy::Half,
-                ResidueSpec::Full => ResiduePolicy::Full,
-                ResidueSpec::Repeated => ResiduePolicy::Repeated,
-            },
+            residue: spec.residue,
             load_factors: LoadFactors {
                 face_bending: f.kf_beta.0,
                 transverse_bending: f.kf_alpha.0,
@@ -1001,7 +985,7 @@ impl Resolver<'_> {
     fn strength(
         &self,
         spec: &StrengthSpec,
-        long_life: LongLifeSpec,
+        long_life: LongLife,
     ) -> Result<(StrengthConditions, StrengthSpec), PlanError> {
         let path = "fatigue.strength";
         let viscosity = match (
@@ -1016,38 +1000,21 @@ impl Resolver<'_> {
                 ))
             }
         };
-        let work_hardening = match (
-            spec.work_hardening.pairing,
-            spec.work_hardening.wheel_brinell_hb,
-        ) {
-            (PairingSpec::BothSurfaceHardened, None) => WorkHardening::BothSurfaceHardened,
-            (PairingSpec::ThroughHardenedWheel, Some(hb)) => WorkHardening::ThroughHardenedWheel {
-                wheel_brinell_hb: hb.0,
-            },
-            (PairingSpec::BothSurfaceHardened, Some(_)) => {
+        let work_hardening = spec.work_hardening;
+        if let WorkHardening::ThroughHardenedWheel { wheel_brinell_hb } = work_hardening {
+            if !(wheel_brinell_hb.is_finite() && wheel_brinell_hb > 0.0) {
                 return Err(self.error(
                     format!("{path}.work_hardening.wheel_brinell_hb"),
-                    "belongs to `pairing: through_hardened_wheel`; both surface-hardened gears \
-                     have no Brinell hardness to give",
-                ))
+                    format!("expected a finite number greater than zero, got {wheel_brinell_hb}"),
+                ));
             }
-            (PairingSpec::ThroughHardenedWheel, None) => {
-                return Err(self.error(
-                    format!("{path}.work_hardening.wheel_brinell_hb"),
-                    "missing: a through-hardened wheel needs its Brinell hardness",
-                ))
-            }
-        };
+        }
         let conditions = StrengthConditions {
             viscosity_40c_mm2_per_s: viscosity,
             flank_roughness_rz_um: spec.flank_roughness_rz_um.0,
             root_roughness_rz_um: spec.root_roughness_rz_um.0,
             work_hardening,
-            long_life: match long_life {
-                LongLifeSpec::MinerRule => LongLife::MinerRule,
-                LongLifeSpec::Falling => LongLife::Falling,
-                LongLifeSpec::Optimum => LongLife::Optimum,
-            },
+            long_life,
         };
         let resolved = StrengthSpec {
             lubricant: LubricantSpec {
@@ -1368,17 +1335,10 @@ impl Resolver<'_> {
             mesh_damping_ratio: get!(d, "", mesh_damping_ratio),
             friction_coefficient: get!(d, "", friction_coefficient),
             idle_drag_torque_nm: get!(d, "", idle_drag_torque_nm),
-            mesh_damping_mass: match d
+            mesh_damping_mass: d
                 .mesh_damping_mass
-                .ok_or_else(|| need("mesh_damping_mass"))?
-            {
-                DampingMassSpec::Translational => DampingMass::Translational,
-                DampingMassSpec::Torsional => DampingMass::Torsional,
-            },
-            mesh_contact: match d.mesh_contact.ok_or_else(|| need("mesh_contact"))? {
-                MeshContactSpec::Loaded => ContactModel::Loaded,
-                MeshContactSpec::Unloaded => ContactModel::Unloaded,
-            },
+                .ok_or_else(|| need("mesh_damping_mass"))?,
+            mesh_contact: d.mesh_contact.ok_or_else(|| need("mesh_contact"))?,
             friction_law: match get!(d, "", friction_regularisation_m_per_s) {
                 0.0 => FrictionLaw::Switch,
                 velocity_m_per_s => FrictionLaw::Regularised { velocity_m_per_s },
@@ -1494,7 +1454,7 @@ impl Resolver<'_> {
             .iter()
             .enumerate()
             .map(|(i, spec)| {
-                let position = GearPosition::from(spec.gear_position);
+                let position = spec.gear_position;
                 let network = spec.network.unwrap_or(network);
                 let (model, ratio) = match models.get(&(network, position)) {
                     Some(m) => m.clone(),
@@ -1575,6 +1535,7 @@ impl Resolver<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ptolife_stages::fatigue::vocabulary::MinerRule;
 
     fn plan(text: &str) -> Result<Plan, PlanError> {
         Plan::from_yaml("test.yaml", text)

@@ -4,13 +4,12 @@
 //! `include_str!`. `ptolife presets show NAME` prints exactly what runs.
 
 use crate::spec::{
-    DampingMassSpec, DriveModeSpec, DrivelineSpec, FatigueMaterialSpec, GearSpec, HarmonicSpec,
-    MaterialSpec, MeshContactSpec, Network, NonNegative, Positive, SnCurveSpec, SnPointSpec,
-    SupportSpec,
+    DriveModeSpec, DrivelineSpec, FatigueMaterialSpec, GearSpec, HarmonicSpec, MaterialSpec,
+    NonNegative, Positive, SnCurveSpec, SnPointSpec, SupportSpec,
 };
 use ptolife_load_spectra::{table5, EngineTorque};
-use ptolife_stages::dynamics::driveline::{ContactModel, DampingMass};
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
+use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::shao2022::{GearParameters, Shao2022Parameters};
 use ptolife_stages::fatigue::sn_curve::SnCurve;
 
@@ -153,14 +152,8 @@ pub fn driveline(name: &str) -> Option<DrivelineSpec> {
         mesh_damping_ratio: Some(NonNegative(p.mesh_damping_ratio)),
         friction_coefficient: Some(NonNegative(p.friction_coefficient)),
         idle_drag_torque_nm: Some(NonNegative(p.idle_drag_torque_nm)),
-        mesh_damping_mass: Some(match p.mesh_damping_mass {
-            DampingMass::Translational => DampingMassSpec::Translational,
-            DampingMass::Torsional => DampingMassSpec::Torsional,
-        }),
-        mesh_contact: Some(match p.mesh_contact {
-            ContactModel::Loaded => MeshContactSpec::Loaded,
-            ContactModel::Unloaded => MeshContactSpec::Unloaded,
-        }),
+        mesh_damping_mass: Some(p.mesh_damping_mass),
+        mesh_contact: Some(p.mesh_contact),
         friction_regularisation_m_per_s: Some(NonNegative(match p.friction_law {
             FrictionLaw::Switch => 0.0,
             FrictionLaw::Regularised { velocity_m_per_s } => velocity_m_per_s,
@@ -176,7 +169,7 @@ pub fn drive_modes(name: &str) -> Option<Vec<DriveModeSpec>> {
             .into_iter()
             .map(|m| DriveModeSpec {
                 id: m.id,
-                gear_position: m.gear_position.into(),
+                gear_position: m.gear_position,
                 group: m.group,
                 pto_speed_rpm: Positive(m.pto_speed_rpm),
                 pto_torque_nm: Positive(m.pto_torque_nm),

@@ -3,9 +3,8 @@
 //! as columns. Opening and closing the stream is the run's.
 
 use ptolife_stages::dynamics::simulate::{SignalBlock, SignalLayout};
-use ptolife_stages::fatigue::tooth_stress::{
-    FailureMode, GearRole, ToothSample, INDEX_STEPS_PER_SAMPLE,
-};
+use ptolife_stages::fatigue::tooth_stress::{ToothSample, INDEX_STEPS_PER_SAMPLE};
+use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use rerun::blueprint::{
     BarChartView, Blueprint, ContainerLike, Grid, Horizontal, Tabs, TensorView, TextDocumentView,
     TimePanel, TimeSeriesView,
@@ -127,11 +126,11 @@ pub fn signal_series(layout: &SignalLayout) -> Vec<SignalSeries> {
 /// The stress series of the engaged pinion and wheel `gears`: (role, failure mode, entity path
 /// below the mode, name in the viewer).
 pub fn stress_series(gears: &[String; 2]) -> Vec<(GearRole, FailureMode, String, String)> {
-    GearRole::BOTH
+    GearRole::ALL
         .into_iter()
         .flat_map(|role| {
             let gear = &gears[role as usize];
-            FailureMode::BOTH.map(|failure| {
+            FailureMode::ALL.map(|failure| {
                 (
                     role,
                     failure,
@@ -147,7 +146,7 @@ pub fn stress_series(gears: &[String; 2]) -> Vec<(GearRole, FailureMode, String,
 /// failure mode.
 pub fn recorded_series(layout: &SignalLayout, tooth_stress: bool) -> usize {
     let stresses = if tooth_stress {
-        GearRole::BOTH.len() * FailureMode::BOTH.len()
+        GearRole::ALL.len() * FailureMode::ALL.len()
     } else {
         0
     };

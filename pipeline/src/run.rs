@@ -14,7 +14,6 @@ use crate::plan::{LoadPlan, Plan, PlannedMode, SignalsPlan};
 use crate::recording::{
     record_rainflow, record_summary, LimitingDamage, ModeRecorder, RainflowMatrix, RecordingError,
 };
-use crate::spec::GearPositionSpec;
 use progress::Progress;
 use ptolife_load_spectra::load_spectrum::{cumulative_levels_mpa, LoadSpectra, LoadSpectrumStage};
 use ptolife_load_spectra::{
@@ -36,10 +35,11 @@ use ptolife_stages::dynamics::simulate::{
 use ptolife_stages::fatigue::damage::{
     rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, ToothCycles, ToothRainflow,
 };
-use ptolife_stages::fatigue::rainflow::ResiduePolicy;
+
 use ptolife_stages::fatigue::tooth_stress::{
-    FailureMode, GearRole, ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
+    ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
 };
+use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use ptolife_stages::statistics::SummaryStatistics;
 use rayon::prelude::*;
 use report::{stress_from_to, write_run_report, TraceRecorder};
@@ -339,15 +339,6 @@ struct ModeResult {
 /// (from lower edge, to lower edge, width, count) of every occupied cell of a from-to matrix.
 type FromToCells = Vec<(f64, f64, f64, f64)>;
 
-fn residue_name(policy: ResiduePolicy) -> &'static str {
-    match policy {
-        ResiduePolicy::Discard => "discard",
-        ResiduePolicy::Half => "half",
-        ResiduePolicy::Full => "full",
-        ResiduePolicy::Repeated => "repeated",
-    }
-}
-
 /// The recording's summary: the limiting gear's damage per hour in each mode, and the report's
 /// Markdown.
 fn record_run_summary(
@@ -414,7 +405,7 @@ fn write_damage(
                 life_hours: g.life_hours,
                 safety_factor: g.safety_factor,
                 required_life_h: fatigue.rating.required_life_h,
-                residue_policy: residue_name(fatigue.residue).into(),
+                residue_policy: fatigue.residue.name().into(),
                 residue_damage_share: g.residue_damage_share,
                 below_knee_damage_share: g.below_reference_damage_share,
                 exceeds_static: g.exceeds_static,
@@ -441,7 +432,7 @@ fn write_damage(
     gears.dedup();
     let mut duty = Vec::new();
     for gear in gears {
-        for failure in FailureMode::BOTH {
+        for failure in FailureMode::ALL {
             let entries: Vec<DutyCycleEntry> = results
                 .iter()
                 .zip(&fatigue.duty_hours)
@@ -500,8 +491,8 @@ fn write_cycles(
         .clone();
     let mut stream = ParquetStream::create(path, &schema)?;
     let mut c = CycleColumns::default();
-    for role in GearRole::BOTH {
-        for failure in FailureMode::BOTH {
+    for role in GearRole::ALL {
+        for failure in FailureMode::ALL {
             let signal = format!("{}.{}", gears[role as usize], failure.name());
             for tooth in 0..cycles.teeth(role) {
                 let mut row = |range_pa: f64,
@@ -761,7 +752,7 @@ fn run_mode(
         .as_ref()
         .filter(|_| plan.stages.rainflow)
         .map(|s| {
-            let teeth = GearRole::BOTH.map(|r| s.model().teeth(r));
+            let teeth = GearRole::ALL.map(|r| s.model().teeth(r));
             ToothRainflow::new(
                 teeth,
                 fatigue.method,
@@ -903,7 +894,7 @@ fn run_mode(
         }
     });
     let stress = tooth_stress.as_ref().map(|s| {
-        let peak = |failure| GearRole::BOTH.map(|r| s.peak_pa(r, failure) * 1e-6);
+        let peak = |failure| GearRole::ALL.map(|r| s.peak_pa(r, failure) * 1e-6);
         StressColumns {
             bending_max_mpa: peak(FailureMode::Bending),
             contact_max_mpa: peak(FailureMode::Contact),
@@ -988,9 +979,9 @@ fn run_mode(
     let mut torque_from_to = Vec::new();
     if let Some(spectra) = spectra {
         let worst: Vec<WorstTooth> = match &cycles {
-            Some(cycles) => GearRole::BOTH
+            Some(cycles) => GearRole::ALL
                 .into_iter()
-                .flat_map(|role| FailureMode::BOTH.map(|failure| (role, failure)))
+                .flat_map(|role| FailureMode::ALL.map(|failure| (role, failure)))
                 .map(|(role, failure)| {
                     let tooth = damage
                         .iter()
@@ -1025,7 +1016,7 @@ fn run_mode(
                 .find(|g| g.role == role && g.failure == failure)
                 .map_or(0.0, |g| g.damage_per_hour)
         };
-        let of = |failure| GearRole::BOTH.map(|r| per_hour(r, failure));
+        let of = |failure| GearRole::ALL.map(|r| per_hour(r, failure));
         let bending = of(FailureMode::Bending);
         let contact = of(FailureMode::Contact);
         DamageColumns {
@@ -1036,7 +1027,7 @@ fn run_mode(
     });
     let row = SummaryRow {
         mode_id: mode.id.clone(),
-        gear_position: GearPositionSpec::from(mode.gear_position).name().into(),
+        gear_position: mode.gear_position.name().into(),
         group: mode.group,
         pto_speed_rpm: mode.pto_speed_rpm,
         pto_torque_nm: mode.pto_torque_nm,

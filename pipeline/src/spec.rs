@@ -2,9 +2,12 @@
 //! preset can fill given as optional fields. Numbers are checked as they are read, so a bad value
 //! is reported with the line and column of the value itself.
 
-use ptolife_load_spectra::{FiringHarmonic, GearPosition};
-use ptolife_stages::dynamics::driveline::Driveline;
-use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
+use ptolife_load_spectra::{FiringHarmonic, Playback};
+use ptolife_stages::dynamics::driveline::{ContactModel, DampingMass};
+use ptolife_stages::dynamics::shao2022::Network;
+use ptolife_stages::dynamics::vocabulary::GearPosition;
+use ptolife_stages::fatigue::rating::{LongLife, WorkHardening};
+use ptolife_stages::fatigue::vocabulary::{MinerRule, RainflowMethod, ResiduePolicy};
 use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::collections::BTreeMap;
@@ -79,34 +82,6 @@ pub struct PipelineFile {
     pub rerun: RerunSpec,
 }
 
-/// Which lumped-parameter network the driveline parameters build.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum Network {
-    /// 17 DOF, both gear positions, the idle pair against a drag.
-    Shao2022,
-    /// The paper's Eq. (12): 8 DOF, gears 4 and 5 merged, 1000 position only.
-    Shao2022Reduced,
-}
-
-impl Network {
-    /// The driveline `parameters` build in this network for `position`; `None` for the reduced
-    /// network in the 540 position, which it does not model.
-    pub fn driveline(
-        self,
-        parameters: &Shao2022Parameters,
-        position: GearPosition,
-    ) -> Option<Driveline> {
-        match (self, position) {
-            (Network::Shao2022, p) => Some(parameters.full(p)),
-            (Network::Shao2022Reduced, GearPosition::Pto1000) => Some(parameters.reduced()),
-            (Network::Shao2022Reduced, GearPosition::Pto540) => None,
-        }
-    }
-}
-
 /// The driveline. With `preset`, every field left out comes from the preset; without, every field
 /// must be given.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
@@ -176,11 +151,11 @@ pub struct DrivelineSpec {
     /// Masses of the mesh damping's equivalent mass: `translational` (the gear masses, as the
     /// paper's formula writes them) or `torsional` (J1·J2/(J1·rb2² + J2·rb1²)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mesh_damping_mass: Option<DampingMassSpec>,
+    pub mesh_damping_mass: Option<DampingMass>,
     /// Stiffness of the pair in power flow: `loaded` (extended tooth contact under the mode's
     /// mean mesh force) or `unloaded` (the theoretical involutes, jumps at the contact changes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mesh_contact: Option<MeshContactSpec>,
+    pub mesh_contact: Option<ContactModel>,
     /// Regularisation velocity of the tooth friction \[m/s\]: the friction direction is the
     /// sliding velocity over it, clamped to ±1; 0 is Coulomb's switch at the pitch point.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -188,26 +163,6 @@ pub struct DrivelineSpec {
     /// The engine's rated speed \[r/min\]; modes above it are flagged.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub engine_rated_speed_rpm: Option<Positive>,
-}
-
-/// Which masses the mesh damping's equivalent mass is made of.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum DampingMassSpec {
-    /// The gears' translating masses.
-    Translational,
-    /// The torsional equivalent mass of the mesh mode.
-    Torsional,
-}
-
-/// The contact the engaged pair's stiffness follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum MeshContactSpec {
-    /// Extended tooth contact under the mode's mean mesh force.
-    Loaded,
-    /// The theoretical involutes.
-    Unloaded,
 }
 
 /// Gear material.
@@ -320,44 +275,6 @@ impl<'de> Deserialize<'de> for DriveModesSpec {
     }
 }
 
-/// The gear position, as in the mode ids.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum GearPositionSpec {
-    /// Power through the 540 pair 1–3.
-    Pto540,
-    /// Power through the 1000 pair 2–4.
-    Pto1000,
-}
-
-impl GearPositionSpec {
-    /// The name as written in the file and in the summary's `gear_position` column.
-    pub fn name(self) -> &'static str {
-        match self {
-            GearPositionSpec::Pto540 => "pto540",
-            GearPositionSpec::Pto1000 => "pto1000",
-        }
-    }
-}
-
-impl From<GearPosition> for GearPositionSpec {
-    fn from(p: GearPosition) -> Self {
-        match p {
-            GearPosition::Pto540 => GearPositionSpec::Pto540,
-            GearPosition::Pto1000 => GearPositionSpec::Pto1000,
-        }
-    }
-}
-
-impl From<GearPositionSpec> for GearPosition {
-    fn from(p: GearPositionSpec) -> Self {
-        match p {
-            GearPositionSpec::Pto540 => GearPosition::Pto540,
-            GearPositionSpec::Pto1000 => GearPosition::Pto1000,
-        }
-    }
-}
-
 /// One drive mode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -365,7 +282,7 @@ pub struct DriveModeSpec {
     /// Identifier, used in file names: letters, digits, `-` and `_`.
     pub id: String,
     /// Gear position.
-    pub gear_position: GearPositionSpec,
+    pub gear_position: GearPosition,
     /// Table 5 group, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub group: Option<u32>,
@@ -479,7 +396,7 @@ pub struct LoadSpec {
     /// measured: `repeat` (default: the record starts again after its end) or `truncate` (the
     /// record plays once; a longer run is refused).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub length: Option<PlaybackSpec>,
+    pub length: Option<Playback>,
 }
 
 /// Kinds of PTO load.
@@ -524,16 +441,6 @@ pub struct ColumnSpec {
     pub column: String,
     /// Unit of its values.
     pub unit: String,
-}
-
-/// What happens when the run outlasts a measured record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum PlaybackSpec {
-    /// Start again after the last sample.
-    Repeat,
-    /// Play once; a run longer than the record is refused.
-    Truncate,
 }
 
 /// Integration and sampling; every field has a default.
@@ -705,10 +612,10 @@ pub struct FatigueSpec {
     pub material: FatigueMaterialSpec,
     /// Stresses below the knee: `original` (no damage), `elementary` (slope k, default) or
     /// `haibach` (slope 2k − 1).
-    pub miner: MinerSpec,
+    pub miner: MinerRule,
     /// What the unclosed reversals count as: `discard`, `half` (default, ASTM), `full` or
     /// `repeated` (ISO 12110-2).
-    pub residue: ResidueSpec,
+    pub residue: ResiduePolicy,
     /// Rainflow counting of the tooth stresses.
     pub rainflow: RainflowSpec,
     /// Required life for the safety factors \[h\] (default 2000).
@@ -732,15 +639,15 @@ pub struct FatigueSpec {
     /// rates the stresses below the knee), `falling` (YNT, ZNT fall to 0.85 at 1e10 cycles) or
     /// `optimum` (they stay 1 to 1e10: optimum material, lubrication and manufacturing; the knee
     /// is then an endurance limit).
-    pub long_life: LongLifeSpec,
+    pub long_life: LongLife,
 }
 
 impl Default for FatigueSpec {
     fn default() -> Self {
         Self {
             material: FatigueMaterialSpec::default(),
-            miner: MinerSpec::Elementary,
-            residue: ResidueSpec::Half,
+            miner: MinerRule::Elementary,
+            residue: ResiduePolicy::Half,
             rainflow: RainflowSpec::default(),
             required_life_h: Positive(2000.0),
             duty_cycle: DutyCycleSpec::default(),
@@ -748,7 +655,7 @@ impl Default for FatigueSpec {
             scatter: None,
             oversampling: 5,
             strength: StrengthSpec::default(),
-            long_life: LongLifeSpec::MinerRule,
+            long_life: LongLife::MinerRule,
         }
     }
 }
@@ -765,8 +672,9 @@ pub struct StrengthSpec {
     pub flank_roughness_rz_um: Positive,
     /// Rz of the root fillets \[µm\] (default 10: hobbed, unground roots).
     pub root_roughness_rz_um: Positive,
-    /// How the flanks harden each other.
-    pub work_hardening: WorkHardeningSpec,
+    /// How the flanks harden each other: `{pairing: both_surface_hardened}` (default, ZW = 1)
+    /// or `{pairing: through_hardened_wheel, wheel_brinell_hb: HB}`.
+    pub work_hardening: WorkHardening,
 }
 
 impl Default for StrengthSpec {
@@ -779,7 +687,7 @@ impl Default for StrengthSpec {
             },
             flank_roughness_rz_um: Positive(c.flank_roughness_rz_um),
             root_roughness_rz_um: Positive(c.root_roughness_rz_um),
-            work_hardening: WorkHardeningSpec::default(),
+            work_hardening: c.work_hardening,
         }
     }
 }
@@ -794,48 +702,6 @@ pub struct LubricantSpec {
     /// ISO 3448 viscosity grade: its nominal viscosity at 40 °C is the number.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub iso_vg: Option<Positive>,
-}
-
-/// The hardening of the pair's flanks (ISO 6336-2's ZW).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct WorkHardeningSpec {
-    /// `both_surface_hardened` (default, ZW = 1) or `through_hardened_wheel`.
-    pub pairing: PairingSpec,
-    /// With `through_hardened_wheel`: the wheel's Brinell hardness.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub wheel_brinell_hb: Option<Positive>,
-}
-
-impl Default for WorkHardeningSpec {
-    fn default() -> Self {
-        Self {
-            pairing: PairingSpec::BothSurfaceHardened,
-            wheel_brinell_hb: None,
-        }
-    }
-}
-
-/// How the two gears of a pair are hardened.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum PairingSpec {
-    /// Both gears surface hardened (case-carburized): no work hardening.
-    BothSurfaceHardened,
-    /// A through-hardened wheel against a surface-hardened pinion.
-    ThroughHardenedWheel,
-}
-
-/// The life-factor line beyond the knee.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum LongLifeSpec {
-    /// None: the Miner rule alone rates the stresses below the knee.
-    MinerRule,
-    /// YNT, ZNT fall from 1 at the knee to 0.85 at 1e10 cycles.
-    Falling,
-    /// YNT, ZNT stay 1 to 1e10 cycles.
-    Optimum,
 }
 
 /// The S-N curves of the gear material.
@@ -887,38 +753,12 @@ pub struct SnPointSpec {
     pub slope: Option<Positive>,
 }
 
-/// Miner's rule below the knee.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum MinerSpec {
-    /// No damage below the knee.
-    Original,
-    /// Slope k continued below the knee.
-    Elementary,
-    /// Slope 2k − 1 below the knee.
-    Haibach,
-}
-
-/// Residue policy.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum ResidueSpec {
-    /// Dropped.
-    Discard,
-    /// Half cycles (ASTM E1049).
-    Half,
-    /// Full cycles.
-    Full,
-    /// The residue repeated once and counted again (ISO 12110-2).
-    Repeated,
-}
-
 /// Rainflow counting method and turning-point gate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RainflowSpec {
     /// `four-point` (default) or `astm` (three-point).
-    pub method: RainflowMethodSpec,
+    pub method: RainflowMethod,
     /// Reversals smaller than this are not turning points \[MPa\] (default 0: every reversal).
     pub hysteresis_mpa: NonNegative,
 }
@@ -926,20 +766,10 @@ pub struct RainflowSpec {
 impl Default for RainflowSpec {
     fn default() -> Self {
         Self {
-            method: RainflowMethodSpec::FourPoint,
+            method: RainflowMethod::FourPoint,
             hysteresis_mpa: NonNegative(0.0),
         }
     }
-}
-
-/// Rainflow method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "kebab-case")]
-pub enum RainflowMethodSpec {
-    /// ASTM E1049-85 three-point counting.
-    Astm,
-    /// Four-point counting.
-    FourPoint,
 }
 
 /// Hours per drive mode.

@@ -27,3 +27,4 @@
 pub mod dynamics;
 pub mod fatigue;
 pub mod statistics;
+pub mod vocabulary;

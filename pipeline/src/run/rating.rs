@@ -8,9 +8,9 @@ use crate::plan::{Plan, PlannedMode};
 use ptolife_reports::RatingRow;
 use ptolife_stages::fatigue::rating::GearStrength;
 use ptolife_stages::fatigue::tooth_stress::{
-    single_pair_contact_factors, ContactStressFactors, FailureMode, GearRole, DEEP_TOOTH_FACTOR,
-    SPUR_HELIX_FACTOR,
+    single_pair_contact_factors, ContactStressFactors, DEEP_TOOTH_FACTOR, SPUR_HELIX_FACTOR,
 };
+use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use std::f64::consts::TAU;
 
 /// One quantity: symbol, value, unit, meaning.
@@ -20,8 +20,8 @@ type Quantity = (&'static str, f64, &'static str, &'static str);
 pub(super) fn rating_rows(plan: &Plan, results: &[ModeResult]) -> Vec<RatingRow> {
     let mut rows = Vec::new();
     for (result, planned) in results.iter().zip(&plan.modes) {
-        for role in GearRole::BOTH {
-            for failure in FailureMode::BOTH {
+        for role in GearRole::ALL {
+            for failure in FailureMode::ALL {
                 let peak_mpa = result.row.stress.map(|s| match failure {
                     FailureMode::Bending => s.bending_max_mpa[role as usize],
                     FailureMode::Contact => s.contact_max_mpa[role as usize],

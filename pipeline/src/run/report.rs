@@ -2,7 +2,7 @@
 //! while the modes stream), the limiting tooth's spectrum and rainflow matrix, the paper's tables
 //! beside this run's values, and the parameters a reviewer checks first.
 
-use super::{residue_name, FromToCells, MeshStiffnessTables, ModeResult, RunError, RunRating};
+use super::{FromToCells, MeshStiffnessTables, ModeResult, RunError, RunRating};
 use crate::plan::{LoadPlan, Plan};
 use ptolife_load_spectra::load_spectrum::cumulative_levels_mpa;
 use ptolife_reports::paper::{PAPER_MODE, TABLE3_SIMULATED, TABLE4_SIMULATED_HZ};
@@ -13,7 +13,8 @@ use ptolife_reports::{
 use ptolife_stages::dynamics::simulate::SignalBlock;
 use ptolife_stages::fatigue::rainflow::RainflowCycle;
 use ptolife_stages::fatigue::rating::LongLife;
-use ptolife_stages::fatigue::sn_curve::{MinerRule, SnCurve};
+use ptolife_stages::fatigue::sn_curve::SnCurve;
+use ptolife_stages::fatigue::vocabulary::MinerRule;
 use ptolife_stages::statistics::welch_psd;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -111,11 +112,7 @@ impl TraceRecorder {
 fn curve_points(curve: &SnCurve, rule: MinerRule) -> Vec<(f64, f64)> {
     let mut points: Vec<(f64, f64)> = curve.points().iter().map(|&(n, s)| (n, s * 1e-6)).collect();
     let (knee_n, knee_s) = curve.knee();
-    let below = match rule {
-        MinerRule::Original => f64::INFINITY,
-        MinerRule::Elementary => curve.knee_slope(),
-        MinerRule::Haibach => 2.0 * curve.knee_slope() - 1.0,
-    };
+    let below = rule.slope_below_knee(curve.knee_slope());
     let end = 1e10f64.max(10.0 * knee_n);
     points.push((end, knee_s * 1e-6 * (knee_n / end).powf(1.0 / below)));
     points
@@ -354,16 +351,8 @@ fn report_parameters(plan: &Plan) -> Vec<(String, String)> {
     };
     out.push(("bending S-N curve".into(), curve(&f.rating.bending)));
     out.push(("contact S-N curve".into(), curve(&f.rating.contact)));
-    out.push((
-        "Miner rule".into(),
-        match f.rating.rule {
-            MinerRule::Original => "original",
-            MinerRule::Elementary => "elementary",
-            MinerRule::Haibach => "haibach",
-        }
-        .into(),
-    ));
-    out.push(("residue".into(), residue_name(f.residue).into()));
+    out.push(("Miner rule".into(), f.rating.rule.name().into()));
+    out.push(("residue".into(), f.residue.name().into()));
     out.push((
         "required life".into(),
         format!("{} h", f.rating.required_life_h),

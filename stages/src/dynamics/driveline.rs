@@ -104,26 +104,30 @@ pub struct RadialCoupling {
     pub damping_n_s_per_m: f64,
 }
 
-/// Which contact the mesh stiffness of a pair in power flow follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ContactModel {
-    /// The unloaded involutes: k(φ) jumps where a pair enters or leaves the path of contact.
-    Unloaded,
-    /// The teeth deflected by the mode's mean mesh force, with extended (tip) contact
-    /// ([`crate::dynamics::mesh_stiffness::MeshContact::Loaded`]). A mesh not in power flow carries only
-    /// its drag; its teeth deflect by a fraction of a micrometre and it keeps the unloaded curve.
-    Loaded,
+crate::vocabulary! {
+    /// Which contact the mesh stiffness of a pair in power flow follows.
+    pub enum ContactModel ("mesh contact") {
+        /// The unloaded involutes: k(φ) jumps where a pair enters or leaves the path of contact.
+        Unloaded = "unloaded",
+        /// The teeth deflected by the mode's mean mesh force, with extended (tip) contact
+        /// ([`crate::dynamics::mesh_stiffness::MeshContact::Loaded`]). A mesh not in power flow
+        /// carries only its drag; its teeth deflect by a fraction of a micrometre and it keeps
+        /// the unloaded curve.
+        Loaded = "loaded",
+    }
 }
 
-/// Which masses the mesh damping's equivalent mass m_e in c = 2ξ·√(k·m_e) is made of.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DampingMass {
-    /// The gears' translating masses, m_e = m1·m2/(m1 + m2), as the paper's formula writes it
-    /// (its m2, m4 are the gear masses, with the shaft and bearing masses lumped onto them).
-    Translational,
-    /// The torsional equivalent mass of the mesh mode, m_e = J1·J2/(J1·rb2² + J2·rb1²), as in
-    /// Amabili & Rivola (1997), whom the paper cites for the formula.
-    Torsional,
+crate::vocabulary! {
+    /// Which masses the mesh damping's equivalent mass m_e in c = 2ξ·√(k·m_e) is made of.
+    pub enum DampingMass ("mesh damping mass") {
+        /// The gears' translating masses, m_e = m1·m2/(m1 + m2), as the paper's formula writes
+        /// it (its m2, m4 are the gear masses, with the shaft and bearing masses lumped onto
+        /// them).
+        Translational = "translational",
+        /// The torsional equivalent mass of the mesh mode, m_e = J1·J2/(J1·rb2² + J2·rb1²), as in
+        /// Amabili & Rivola (1997), whom the paper cites for the formula.
+        Torsional = "torsional",
+    }
 }
 
 /// A gear mesh between a driving pinion and a driven wheel (paper Eqs. 2–6).

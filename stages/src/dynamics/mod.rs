@@ -12,3 +12,4 @@ pub mod model;
 pub mod output_sampler;
 pub mod shao2022;
 pub mod simulate;
+pub mod vocabulary;

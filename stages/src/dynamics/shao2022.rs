@@ -8,25 +8,30 @@ use crate::dynamics::driveline::{
 };
 use crate::dynamics::gear::{GearGeometry, GearMaterial};
 use crate::dynamics::mesh_stiffness::FrictionLaw;
+use crate::dynamics::vocabulary::GearPosition;
 
-/// The gear position of the PTO gearbox: which driven gear the sliding sleeve (gear 5) engages.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum GearPosition {
-    /// Gear 5 engages gear 3: power through the 18/66 pair 1–3 (ratio 3.667).
-    Pto540,
-    /// Gear 5 engages gear 4: power through the 22/41 pair 2–4 (ratio 1.864).
-    Pto1000,
+crate::vocabulary! {
+    /// Which lumped-parameter network the driveline parameters build.
+    pub enum Network ("network") {
+        /// 17 DOF, both gear positions, the idle pair against a drag.
+        Shao2022 = "shao2022",
+        /// The paper's Eq. (12): 8 DOF, gears 4 and 5 merged, 1000 position only.
+        Shao2022Reduced = "shao2022-reduced",
+    }
 }
 
-impl GearPosition {
-    /// Both positions, 540 first.
-    pub const ALL: [GearPosition; 2] = [GearPosition::Pto540, GearPosition::Pto1000];
-
-    /// The nominal PTO speed the position is named after \[r/min\].
-    pub fn nominal_pto_speed_rpm(self) -> u32 {
-        match self {
-            GearPosition::Pto540 => 540,
-            GearPosition::Pto1000 => 1000,
+impl Network {
+    /// The driveline `parameters` build in this network for `position`; `None` for the reduced
+    /// network in the 540 position, which it does not model.
+    pub fn driveline(
+        self,
+        parameters: &Shao2022Parameters,
+        position: GearPosition,
+    ) -> Option<Driveline> {
+        match (self, position) {
+            (Network::Shao2022, p) => Some(parameters.full(p)),
+            (Network::Shao2022Reduced, GearPosition::Pto1000) => Some(parameters.reduced()),
+            (Network::Shao2022Reduced, GearPosition::Pto540) => None,
         }
     }
 }

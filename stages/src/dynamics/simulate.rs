@@ -651,7 +651,8 @@ fn driven<'a, E>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::shao2022::{GearPosition, Shao2022Parameters};
+    use crate::dynamics::shao2022::Shao2022Parameters;
+    use crate::dynamics::vocabulary::GearPosition;
 
     struct ConstantTorques {
         engine_nm: f64,

@@ -3,10 +3,13 @@
 //! of every tooth on its gear's permissible curve, the worst tooth of each gear, life and safety
 //! factor), with the combination of drive modes over a duty cycle ([`rate_duty_cycle`]).
 
-use crate::fatigue::rainflow::{RainflowCounter, RainflowCycle, RainflowMethod, ResiduePolicy};
+use crate::fatigue::rainflow::{RainflowCounter, RainflowCycle};
+
 use crate::fatigue::rating::{FatigueRating, PermissibleCurve};
 use crate::fatigue::sn_curve::{safety_factor, SpectrumOnCurve};
-use crate::fatigue::tooth_stress::{FailureMode, GearRole, ToothSample};
+use crate::fatigue::tooth_stress::ToothSample;
+use crate::fatigue::vocabulary::{FailureMode, GearRole};
+use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 
 /// What the rainflow stage keeps of each tooth's cycles (pyLife's split: the counter finds
 /// cycles, the recording decides what is kept of them).
@@ -309,8 +312,8 @@ pub fn rate_gears<'a>(
     let duration_h = duration_s / 3600.0;
     let repetitions = rating.required_life_h / duration_h;
     let mut rows = Vec::new();
-    for role in GearRole::BOTH {
-        for failure in FailureMode::BOTH {
+    for role in GearRole::ALL {
+        for failure in FailureMode::ALL {
             let permissible = curve_of(role, failure);
             let curve = &permissible.curve;
             // (tooth, damage, spectrum) of the worst tooth so far.
@@ -438,7 +441,8 @@ pub fn rate_duty_cycle(
 mod tests {
     use super::*;
     use crate::fatigue::rating::{FactorEnds, LongLife, StrengthConditions};
-    use crate::fatigue::sn_curve::{MinerRule, SnCurve};
+    use crate::fatigue::sn_curve::SnCurve;
+    use crate::fatigue::vocabulary::MinerRule;
     use approx::assert_relative_eq;
 
     fn rating(rule: MinerRule) -> FatigueRating {

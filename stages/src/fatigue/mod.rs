@@ -6,3 +6,4 @@ pub mod rainflow;
 pub mod rating;
 pub mod sn_curve;
 pub mod tooth_stress;
+pub mod vocabulary;

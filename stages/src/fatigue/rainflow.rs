@@ -3,6 +3,7 @@
 //! and [`RainflowCounter::finish`] applies the [`ResiduePolicy`] to what stays open. Cycles carry a
 //! range (peak to valley, not an amplitude), a mean, a count and where they start and end.
 
+use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 /// A reversal of the signal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurningPoint {
@@ -124,34 +125,6 @@ impl TurningPoints {
     pub fn finish(self) -> Option<TurningPoint> {
         (self.direction != 0.0).then_some(self.extreme)
     }
-}
-
-/// How cycles are closed from the turning points.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RainflowMethod {
-    /// ASTM E1049-85 §5.4.4: three points X, Y; Y closes when |X| ≥ |Y|. A range that holds the
-    /// starting point is not counted at once (ASTM counts it as a half cycle) but passed on to the
-    /// residue, so that the [`ResiduePolicy`] decides; with [`ResiduePolicy::Half`] the result is
-    /// ASTM's.
-    ThreePoint,
-    /// Four points A, B, C, D: the inner range B–C closes when it is no larger than either
-    /// neighbour. The full cycles are those of the three-point method; the residue is the same
-    /// sequence.
-    FourPoint,
-}
-
-/// What is done with the residue, the reversals left unclosed at the end.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ResiduePolicy {
-    /// Dropped.
-    Discard,
-    /// Each range between successive residue points is a half cycle (ASTM E1049).
-    Half,
-    /// Each such range is a full cycle (conservative).
-    Full,
-    /// The residue followed by itself is counted again with the four-point method, and its full
-    /// cycles kept (ISO 12110-2: the load history repeats).
-    Repeated,
 }
 
 /// One counted cycle.

@@ -10,8 +10,10 @@
 //! law. Beyond the reference the long-life line ([`LongLife`]) decides.
 
 use crate::dynamics::gear::{GearGeometry, GearPair};
-use crate::fatigue::sn_curve::{MinerRule, SnCurve, SnCurveError};
-use crate::fatigue::tooth_stress::{FailureMode, GearRole, NominalRootStress, RimTooThin};
+use crate::fatigue::sn_curve::{SnCurve, SnCurveError};
+use crate::fatigue::tooth_stress::{NominalRootStress, RimTooThin};
+use crate::fatigue::vocabulary::MinerRule;
+use crate::fatigue::vocabulary::{FailureMode, GearRole};
 
 /// Cycles where ISO 6336's long-life lines end: YNT and ZNT reach 0.85 (or stay 1.0) there.
 pub const LONG_LIFE_CYCLES: f64 = 1e10;
@@ -19,36 +21,32 @@ pub const LONG_LIFE_CYCLES: f64 = 1e10;
 /// ISO 6336's life factor at [`LONG_LIFE_CYCLES`] for normal conditions.
 pub const LONG_LIFE_FACTOR: f64 = 0.85;
 
-/// What the curve does beyond its reference point (the knee, where YNT = ZNT = 1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LongLife {
-    /// The curve ends at the knee; below the knee stress the Miner rule alone decides.
-    MinerRule,
-    /// ISO 6336-2/-3's long-life line: YNT, ZNT fall from 1 at the knee to 0.85 at 10¹⁰ cycles;
-    /// the Miner rule decides below that.
-    Falling,
-    /// ISO's line for optimum material, lubrication, manufacturing and experience: YNT, ZNT stay
-    /// 1 to 10¹⁰ cycles. The line has no slope to continue, so no Miner rule finds damage below
-    /// the knee: the knee is an endurance limit.
-    Optimum,
-}
-
-impl LongLife {
-    /// The name in the pipeline file.
-    pub fn name(self) -> &'static str {
-        match self {
-            LongLife::MinerRule => "miner_rule",
-            LongLife::Falling => "falling",
-            LongLife::Optimum => "optimum",
-        }
+crate::vocabulary! {
+    /// What the curve does beyond its reference point (the knee, where YNT = ZNT = 1).
+    pub enum LongLife ("long-life line") {
+        /// The curve ends at the knee; below the knee stress the Miner rule alone decides.
+        MinerRule = "miner_rule",
+        /// ISO 6336-2/-3's long-life line: YNT, ZNT fall from 1 at the knee to 0.85 at 10¹⁰
+        /// cycles; the Miner rule decides below that.
+        Falling = "falling",
+        /// ISO's line for optimum material, lubrication, manufacturing and experience: YNT, ZNT
+        /// stay 1 to 10¹⁰ cycles. The line has no slope to continue, so no Miner rule finds
+        /// damage below the knee: the knee is an endurance limit.
+        Optimum = "optimum",
     }
 }
 
-/// How the flanks of a pair harden each other (ISO 6336-2's work hardening factor ZW).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How the flanks of a pair harden each other (ISO 6336-2's work hardening factor ZW). In the
+/// pipeline file: `{pairing: both_surface_hardened}` or `{pairing: through_hardened_wheel,
+/// wheel_brinell_hb: 200}`; the first is an empty struct variant so that the file refuses a
+/// hardness given with it.
+#[derive(
+    Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(tag = "pairing", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WorkHardening {
     /// Both gears surface hardened (the case-carburized preset): no work hardening, ZW = 1.
-    BothSurfaceHardened,
+    BothSurfaceHardened {},
     /// A through-hardened wheel of Brinell hardness `wheel_brinell_hb` against a surface-hardened
     /// pinion: the wheel's flanks harden, ZW = 1.2 − (HB − 130)/1700 (HB clamped to 130…470) on
     /// the wheel at the reference; no credit (1) at the static end.
@@ -82,7 +80,7 @@ impl Default for StrengthConditions {
             viscosity_40c_mm2_per_s: 60.0,
             flank_roughness_rz_um: 4.0,
             root_roughness_rz_um: 10.0,
-            work_hardening: WorkHardening::BothSurfaceHardened,
+            work_hardening: WorkHardening::BothSurfaceHardened {},
             long_life: LongLife::MinerRule,
         }
     }
@@ -471,7 +469,7 @@ impl FatigueRating {
 mod tests {
     use super::*;
     use crate::dynamics::gear::{pair_22_41, GearGeometry};
-    use crate::fatigue::sn_curve::MinerRule;
+    use crate::fatigue::vocabulary::MinerRule;
     use approx::assert_relative_eq;
 
     /// The assumed 540 pair: 18/66 teeth, module 4.5 mm, 28 mm wide, bores 50 and 70 mm.

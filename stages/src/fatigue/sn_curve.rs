@@ -5,18 +5,8 @@
 //! Stresses are the ranges of pulsating (0 → σ) cycles, as ISO 6336 rates gear teeth.
 //! [`DamageScatter`] turns a computed damage into a probability of failure.
 
+use crate::fatigue::vocabulary::MinerRule;
 use statrs::distribution::{ContinuousCDF, Normal};
-
-/// How stresses below the knee stress count (Haibach's modifications of Miner's rule).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MinerRule {
-    /// Miner's original rule: no damage below the knee (slope ∞, an endurance limit).
-    Original,
-    /// Elementary Miner: the slope k continues below the knee.
-    Elementary,
-    /// Haibach: slope 2k − 1 below the knee.
-    Haibach,
-}
 
 /// A bad S-N curve: which point, and what is wrong.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -157,11 +147,12 @@ impl SnCurve {
             let (n, s) = self.points[i];
             return n * (s / stress_pa).powf(self.slopes[i]);
         }
-        let k = self.knee_slope();
         match rule {
             MinerRule::Original => f64::INFINITY,
-            MinerRule::Elementary => knee_cycles * (knee_stress / stress_pa).powf(k),
-            MinerRule::Haibach => knee_cycles * (knee_stress / stress_pa).powf(2.0 * k - 1.0),
+            rule => {
+                knee_cycles
+                    * (knee_stress / stress_pa).powf(rule.slope_below_knee(self.knee_slope()))
+            }
         }
     }
 
@@ -453,7 +444,8 @@ mod tests {
 
     #[test]
     fn a_counted_constant_amplitude_signal_gives_n_over_n_of_s_for_every_rule() {
-        use crate::fatigue::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
+        use crate::fatigue::rainflow::count_cycles;
+        use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
         let c = SnCurve::bending_18crnimo7_6();
         let n = 1000;
         for stress in [1200e6, 0.7 * c.knee().1] {

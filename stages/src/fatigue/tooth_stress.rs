@@ -10,6 +10,7 @@ use crate::dynamics::gear::{involute, GearGeometry, GearMaterial, GearPair};
 use crate::dynamics::mesh_force::MissingSignal;
 use crate::dynamics::mesh_stiffness::{MeshContact, MeshStiffness};
 use crate::dynamics::simulate::{SignalBlock, SignalLayout};
+use crate::fatigue::vocabulary::{FailureMode, GearRole};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6, TAU};
 use std::sync::Arc;
 
@@ -232,54 +233,6 @@ impl RootFactors {
     }
 }
 
-/// Which gear of the engaged pair.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum GearRole {
-    /// The driving gear.
-    Pinion,
-    /// The driven gear.
-    Wheel,
-}
-
-impl GearRole {
-    /// Both, pinion first.
-    pub const BOTH: [GearRole; 2] = [GearRole::Pinion, GearRole::Wheel];
-
-    /// `pinion` or `wheel`.
-    pub fn name(self) -> &'static str {
-        match self {
-            GearRole::Pinion => "pinion",
-            GearRole::Wheel => "wheel",
-        }
-    }
-
-    fn index(self) -> usize {
-        self as usize
-    }
-}
-
-/// The failure mode a stress history is rated against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum FailureMode {
-    /// Tooth-root bending fatigue (ISO 6336-3).
-    Bending,
-    /// Flank pitting (ISO 6336-2).
-    Contact,
-}
-
-impl FailureMode {
-    /// Both, bending first.
-    pub const BOTH: [FailureMode; 2] = [FailureMode::Bending, FailureMode::Contact];
-
-    /// `bending` or `contact`.
-    pub fn name(self) -> &'static str {
-        match self {
-            FailureMode::Bending => "bending",
-            FailureMode::Contact => "contact",
-        }
-    }
-}
-
 /// Load factors of ISO 6336 that the simulation does not resolve. KA and KV are 1 by construction
 /// (the dynamics and the load are simulated), and the load share between the pairs in contact is
 /// taken from their stiffnesses; face load distribution and any transverse correction remain.
@@ -399,15 +352,15 @@ impl ToothStressModel {
             })
             .collect();
         let bending = |role: GearRole| {
-            let gear = gears[role.index()];
+            let gear = gears[role as usize];
             radii
                 .iter()
                 .map(|r| {
-                    let y = RootFactors::at(gear, &sections[role.index()], r[role.index()]);
+                    let y = RootFactors::at(gear, &sections[role as usize], r[role as usize]);
                     gear.pressure_angle_rad.cos() / (width * gear.module_m)
                         * y.form
                         * y.stress_correction
-                        * rim[role.index()]
+                        * rim[role as usize]
                         * factors.face_bending
                         * factors.transverse_bending
                 })
@@ -449,7 +402,7 @@ impl ToothStressModel {
 
     /// Teeth of the pinion and of the wheel.
     pub fn teeth(&self, role: GearRole) -> u32 {
-        self.teeth[role.index()]
+        self.teeth[role as usize]
     }
 
     /// The pairs in contact at mesh position `mesh_position` (z1·θ1/2π, not wrapped: its integer
@@ -655,7 +608,7 @@ impl ToothStressStage {
 
     /// Largest stress of any tooth of `role` so far \[Pa\].
     pub fn peak_pa(&self, role: GearRole, failure: FailureMode) -> f64 {
-        self.peak_pa[role.index()][failure as usize]
+        self.peak_pa[role as usize][failure as usize]
     }
 
     /// Take in one block; each tooth sample goes to `out`, in time order, up to the sample before
@@ -737,16 +690,16 @@ impl ToothStressStage {
     ) {
         let mut current = std::mem::take(&mut self.current);
         self.model.pairs_in_contact(position, force_n, &mut current);
-        let teeth = GearRole::BOTH.map(|r| self.model.teeth(r));
+        let teeth = GearRole::ALL.map(|r| self.model.teeth(r));
         let peak_pa = &mut self.peak_pa;
         let mut emit = |role: GearRole, entered: i64, pair: Option<&PairStress>| {
-            let tooth = entered.rem_euclid(i64::from(teeth[role.index()])) as u32;
-            for failure in FailureMode::BOTH {
+            let tooth = entered.rem_euclid(i64::from(teeth[role as usize])) as u32;
+            for failure in FailureMode::ALL {
                 let stress_pa = pair.map_or(0.0, |p| match failure {
-                    FailureMode::Bending => p.bending_pa[role.index()],
-                    FailureMode::Contact => p.contact_pa[role.index()],
+                    FailureMode::Bending => p.bending_pa[role as usize],
+                    FailureMode::Contact => p.contact_pa[role as usize],
                 });
-                let peak = &mut peak_pa[role.index()][failure as usize];
+                let peak = &mut peak_pa[role as usize][failure as usize];
                 *peak = peak.max(stress_pa);
                 out(ToothSample {
                     role,
@@ -760,8 +713,8 @@ impl ToothStressStage {
         if index == 0 {
             // Every tooth starts at its first sample: zero unless it is in contact.
             let newest = current.first().map_or(0, |p| p.entered);
-            for role in GearRole::BOTH {
-                let z = i64::from(teeth[role.index()]);
+            for role in GearRole::ALL {
+                let z = i64::from(teeth[role as usize]);
                 for entered in (newest - z + 1)..=newest {
                     if !current.iter().any(|p| p.entered == entered) {
                         emit(role, entered, None);
@@ -771,13 +724,13 @@ impl ToothStressStage {
         }
         for p in &self.previous {
             if !current.iter().any(|c| c.entered == p.entered) {
-                for role in GearRole::BOTH {
+                for role in GearRole::ALL {
                     emit(role, p.entered, None);
                 }
             }
         }
         for p in &current {
-            for role in GearRole::BOTH {
+            for role in GearRole::ALL {
                 emit(role, p.entered, Some(p));
             }
         }
@@ -790,7 +743,8 @@ mod tests {
     use super::*;
     use crate::dynamics::gear::{pair_22_41, GearGeometry};
     use crate::fatigue::damage::{CycleRecording, ToothRainflow};
-    use crate::fatigue::rainflow::{count_cycles, RainflowMethod, ResiduePolicy};
+    use crate::fatigue::rainflow::count_cycles;
+    use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
     use approx::assert_relative_eq;
     use std::sync::Arc;
 
@@ -948,7 +902,7 @@ mod tests {
         }
         // 1e-3: the sweep's step of 1/20 000 of a base pitch along a rising YF, and the
         // interpolation of the tables.
-        for role in GearRole::BOTH {
+        for role in GearRole::ALL {
             assert_relative_eq!(
                 peak[role as usize],
                 nominal_root_stress_pa(&pair, role, torque).unwrap(),
