@@ -2,19 +2,28 @@
 //! paper's Table 5.
 
 use ptolife_stages::dynamics::vocabulary::GearPosition;
+use ptolife_stages::parameter::{positive, InvalidParameter};
 use std::f64::consts::PI;
+
+ptolife_stages::vocabulary! {
+    /// The fields of a [`DriveMode`] that its validation checks.
+    pub enum DriveModeField ("drive mode field") {
+        /// [`DriveMode::pto_speed_rpm`].
+        PtoSpeed = "pto_speed_rpm",
+        /// [`DriveMode::pto_torque_nm`].
+        PtoTorque = "pto_torque_nm",
+    }
+}
 
 /// A bad drive mode.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("drive mode {id}: {field}: {reason}")]
+#[error("drive mode {id}: {source}")]
 #[non_exhaustive]
 pub struct DriveModeError {
     /// The mode's id.
     pub id: String,
-    /// The field that is wrong.
-    pub field: &'static str,
-    /// What is wrong.
-    pub reason: String,
+    /// The field that is wrong, and why.
+    pub source: InvalidParameter<DriveModeField>,
 }
 
 /// One operating point of the PTO.
@@ -35,19 +44,12 @@ pub struct DriveMode {
 impl DriveMode {
     /// Check that speed and torque are finite and positive.
     pub fn validate(&self) -> Result<(), DriveModeError> {
-        for (field, v) in [
-            ("pto_speed_rpm", self.pto_speed_rpm),
-            ("pto_torque_nm", self.pto_torque_nm),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(DriveModeError {
-                    id: self.id.clone(),
-                    field,
-                    reason: format!("must be a finite number greater than zero, got {v}"),
-                });
-            }
-        }
-        Ok(())
+        let error = |source| DriveModeError {
+            id: self.id.clone(),
+            source,
+        };
+        positive(DriveModeField::PtoSpeed, self.pto_speed_rpm).map_err(error)?;
+        positive(DriveModeField::PtoTorque, self.pto_torque_nm).map_err(error)
     }
 
     /// PTO speed \[rad/s\].
@@ -137,6 +139,15 @@ mod tests {
     fn non_positive_speed_is_rejected_by_name() {
         let mut m = table5().remove(0);
         m.pto_speed_rpm = f64::NAN;
-        assert_eq!(m.validate().unwrap_err().field, "pto_speed_rpm");
+        assert_eq!(
+            m.validate().unwrap_err().source.field,
+            DriveModeField::PtoSpeed
+        );
+        let mut m = table5().remove(0);
+        m.pto_torque_nm = 0.0;
+        assert_eq!(
+            m.validate().unwrap_err().source.field,
+            DriveModeField::PtoTorque
+        );
     }
 }

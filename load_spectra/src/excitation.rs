@@ -5,6 +5,7 @@ use crate::measured::MeasuredLoad;
 use crate::rotary_tiller::RotaryTillerLoad;
 use ptolife_stages::dynamics::mesh_stiffness::fractional_part;
 use ptolife_stages::dynamics::simulate::Excitation;
+use ptolife_stages::parameter::InvalidParameter;
 
 /// One harmonic of the engine's torque in crank-angle orders.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +17,30 @@ pub struct FiringHarmonic {
     pub amplitude_ratio: f64,
     /// Phase at crank angle zero \[rad\].
     pub phase_rad: f64,
+}
+
+/// The fields of an [`EngineTorque`], as its validation names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineField {
+    /// The order of harmonic i.
+    Order(usize),
+    /// The amplitude of harmonic i.
+    AmplitudeRatio(usize),
+    /// The phase of harmonic i.
+    Phase(usize),
+    /// The mean torque.
+    MeanTorque,
+}
+
+impl std::fmt::Display for EngineField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EngineField::Order(i) => write!(f, "harmonics[{i}].order"),
+            EngineField::AmplitudeRatio(i) => write!(f, "harmonics[{i}].amplitude_ratio"),
+            EngineField::Phase(i) => write!(f, "harmonics[{i}].phase_rad"),
+            EngineField::MeanTorque => f.write_str("mean_nm"),
+        }
+    }
 }
 
 /// Engine torque T(θe) = T_mean·(1 + Σ a_k·sin(order_k·θe + φ_k)).
@@ -55,26 +80,34 @@ impl EngineTorque {
     }
 
     /// Check the harmonics: orders positive multiples of 0.5 up to 48, finite amplitudes and
-    /// phases.
-    pub fn validate(&self) -> Result<(), String> {
+    /// phases, and a finite mean torque.
+    pub fn validate(&self) -> Result<(), InvalidParameter<EngineField>> {
+        let finite = |field, value: f64| {
+            if value.is_finite() {
+                Ok(())
+            } else {
+                Err(InvalidParameter::new(
+                    field,
+                    format!("expected a finite number, got {value}"),
+                ))
+            }
+        };
         for (i, h) in self.harmonics.iter().enumerate() {
             let half_orders = 2.0 * h.order;
             if !(half_orders.fract() == 0.0 && (1.0..=96.0).contains(&half_orders)) {
-                return Err(format!(
-                    "harmonics[{i}].order: must be a multiple of 0.5 between 0.5 and 48 (a four-stroke cycle spans two revolutions), got {}",
-                    h.order
+                return Err(InvalidParameter::new(
+                    EngineField::Order(i),
+                    format!(
+                        "expected a multiple of 0.5 between 0.5 and 48 (a four-stroke cycle spans \
+                         two revolutions), got {}",
+                        h.order
+                    ),
                 ));
             }
-            if !(h.amplitude_ratio.is_finite() && h.phase_rad.is_finite()) {
-                return Err(format!(
-                    "harmonics[{i}]: amplitude_ratio and phase_rad must be finite"
-                ));
-            }
+            finite(EngineField::AmplitudeRatio(i), h.amplitude_ratio)?;
+            finite(EngineField::Phase(i), h.phase_rad)?;
         }
-        if !self.mean_nm.is_finite() {
-            return Err(format!("mean_nm: must be finite, got {}", self.mean_nm));
-        }
-        Ok(())
+        finite(EngineField::MeanTorque, self.mean_nm)
     }
 
     /// Torque at crank angle `angle_rad` \[N·m\].
@@ -206,12 +239,13 @@ pub struct DriveExcitation {
 }
 
 impl DriveExcitation {
-    /// The excitation of `engine` against `load`; fails with the field path when the engine's
+    /// The excitation of `engine` against `load`; fails, naming the field, when the engine's
     /// harmonics are not valid.
-    pub fn new(engine: EngineTorque, load: LoadTorque) -> Result<Self, String> {
-        engine
-            .validate()
-            .map_err(|e| format!("excitation.engine.{e}"))?;
+    pub fn new(
+        engine: EngineTorque,
+        load: LoadTorque,
+    ) -> Result<Self, InvalidParameter<EngineField>> {
+        engine.validate()?;
         Ok(Self {
             pulses: PulseTerms::new(&engine),
             engine,
@@ -300,7 +334,20 @@ mod tests {
             mean_nm: 500.0,
             harmonics: vec![h(0.3, 0.1, 0.0)],
         };
-        assert!(bad.validate().unwrap_err().contains("harmonics[0].order"));
+        assert_eq!(bad.validate().unwrap_err().field, EngineField::Order(0));
+        let nan = |h: FiringHarmonic| EngineTorque {
+            mean_nm: 500.0,
+            harmonics: vec![h],
+        };
+        let e = nan(h(3.0, f64::NAN, 0.0)).validate().unwrap_err();
+        assert_eq!(e.field, EngineField::AmplitudeRatio(0));
+        let e = nan(h(3.0, 0.1, f64::INFINITY)).validate().unwrap_err();
+        assert_eq!(e.field, EngineField::Phase(0));
+        let e = EngineTorque::constant(f64::NAN).validate().unwrap_err();
+        assert_eq!(
+            (e.field, e.to_string().starts_with("mean_nm")),
+            (EngineField::MeanTorque, true)
+        );
     }
 
     #[test]

@@ -17,8 +17,8 @@ pub mod rotary_tiller;
 pub mod soil;
 
 pub use drive_mode::{table5, DriveMode, DriveModeError};
-pub use excitation::{DriveExcitation, EngineTorque, FiringHarmonic, LoadTorque};
-pub use measured::{MeasuredLoad, MeasuredRecord, Playback, RecordError};
+pub use excitation::{DriveExcitation, EngineField, EngineTorque, FiringHarmonic, LoadTorque};
+pub use measured::{MeasuredLoad, MeasuredRecord, Playback, RecordColumn, RecordError};
 pub use random::derive_seed;
-pub use rotary_tiller::{RotaryTiller, RotaryTillerLoad};
+pub use rotary_tiller::{RotaryTiller, RotaryTillerLoad, TillerField};
 pub use soil::{SoilProcess, SoilSpectrum};

@@ -3,12 +3,24 @@
 
 use std::sync::Arc;
 
+ptolife_stages::vocabulary! {
+    /// A column of a record, by its role.
+    pub enum RecordColumn ("record column") {
+        /// The sample times.
+        Time = "time",
+        /// The PTO torque.
+        Torque = "torque",
+        /// The PTO speed.
+        Speed = "speed",
+    }
+}
+
 /// What is wrong with a record: the column and the data row (0-based) where it was found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("column `{column}`, row {row}: {message}")]
 pub struct RecordError {
-    /// The column's role: `time`, `torque` or `speed`.
-    pub column: &'static str,
+    /// The column's role.
+    pub column: RecordColumn,
     /// Data row, 0-based.
     pub row: usize,
     /// What was found.
@@ -38,7 +50,7 @@ impl MeasuredRecord {
         };
         if time_s.len() < 2 {
             return Err(error(
-                "time",
+                RecordColumn::Time,
                 time_s.len(),
                 format!(
                     "a record needs at least two samples to be interpolated, this one has {}",
@@ -49,14 +61,14 @@ impl MeasuredRecord {
         for (row, pair) in time_s.windows(2).enumerate() {
             if !pair[0].is_finite() {
                 return Err(error(
-                    "time",
+                    RecordColumn::Time,
                     row,
                     format!("not a finite number: {}", pair[0]),
                 ));
             }
             if pair[1].is_nan() || pair[1] <= pair[0] {
                 return Err(error(
-                    "time",
+                    RecordColumn::Time,
                     row + 1,
                     format!(
                         "time must increase from row to row: {} follows {}",
@@ -67,14 +79,14 @@ impl MeasuredRecord {
         }
         if let Some(last) = time_s.last().filter(|t| !t.is_finite()) {
             return Err(error(
-                "time",
+                RecordColumn::Time,
                 time_s.len() - 1,
                 format!("not a finite number: {last}"),
             ));
         }
         if let Some(row) = torque_nm.iter().position(|x| !x.is_finite()) {
             return Err(error(
-                "torque",
+                RecordColumn::Torque,
                 row,
                 format!("not a finite number: {}", torque_nm[row]),
             ));
@@ -82,7 +94,7 @@ impl MeasuredRecord {
         if let Some(speed) = &speed_rad_per_s {
             if let Some(row) = speed.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
                 return Err(error(
-                    "speed",
+                    RecordColumn::Speed,
                     row,
                     format!(
                         "expected a finite speed of zero or more (the PTO does not run backwards), got {}",
@@ -266,15 +278,15 @@ mod tests {
     #[test]
     fn bad_records_name_the_column_and_row() {
         let e = MeasuredRecord::new(vec![0.0], vec![1.0], None).unwrap_err();
-        assert_eq!((e.column, e.row), ("time", 1));
+        assert_eq!((e.column, e.row), (RecordColumn::Time, 1));
         let e = MeasuredRecord::new(vec![0.0, 1.0, 1.0], vec![1.0; 3], None).unwrap_err();
-        assert_eq!((e.column, e.row), ("time", 2));
+        assert_eq!((e.column, e.row), (RecordColumn::Time, 2));
         let e =
             MeasuredRecord::new(vec![0.0, 1.0, 2.0], vec![1.0, f64::NAN, 1.0], None).unwrap_err();
-        assert_eq!((e.column, e.row), ("torque", 1));
+        assert_eq!((e.column, e.row), (RecordColumn::Torque, 1));
         let e =
             MeasuredRecord::new(vec![0.0, 1.0], vec![1.0; 2], Some(vec![1.0, -2.0])).unwrap_err();
-        assert_eq!((e.column, e.row), ("speed", 1));
+        assert_eq!((e.column, e.row), (RecordColumn::Speed, 1));
         assert!(e.message.contains("-2"), "{e}");
     }
 }

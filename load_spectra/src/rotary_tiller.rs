@@ -3,6 +3,27 @@
 
 use crate::soil::{SoilProcess, SoilSpectrum};
 use ptolife_stages::dynamics::mesh_stiffness::fractional_part;
+use ptolife_stages::parameter::{non_negative, positive, InvalidParameter};
+
+ptolife_stages::vocabulary! {
+    /// The fields of a [`RotaryTiller`], as its validation names them.
+    pub enum TillerField ("rotary tiller field") {
+        /// [`RotaryTiller::gearbox_ratio`].
+        GearboxRatio = "gearbox_ratio",
+        /// [`RotaryTiller::flanges`].
+        Flanges = "flanges",
+        /// [`RotaryTiller::blades_per_flange`].
+        BladesPerFlange = "blades_per_flange",
+        /// [`RotaryTiller::impact_ratio`].
+        ImpactRatio = "impact_ratio",
+        /// [`RotaryTiller::impact_decay`].
+        ImpactDecay = "impact_decay",
+        /// [`RotaryTiller::soil_std_ratio`].
+        SoilStdRatio = "soil_std_ratio",
+        /// [`RotaryTiller::soil_corner_hz`].
+        SoilCornerHz = "soil_corner_hz",
+    }
+}
 
 /// A rotary tiller's geometry and load figures. Defaults and their sources are in
 /// `docs/parameters.md`.
@@ -53,33 +74,20 @@ impl RotaryTiller {
     }
 
     /// Check every figure, naming the field.
-    pub fn validate(&self) -> Result<(), String> {
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!(
-                    "{name}: must be a finite number greater than zero, got {v}"
-                ))
-            }
-        };
-        positive("gearbox_ratio", self.gearbox_ratio)?;
-        positive("impact_decay", self.impact_decay)?;
-        positive("soil_corner_hz", self.soil_corner_hz)?;
-        if self.flanges == 0 || self.blades_per_flange == 0 {
-            return Err("flanges and blades_per_flange: must be at least 1".into());
-        }
-        for (name, v) in [
-            ("impact_ratio", self.impact_ratio),
-            ("soil_std_ratio", self.soil_std_ratio),
+    pub fn validate(&self) -> Result<(), InvalidParameter<TillerField>> {
+        positive(TillerField::GearboxRatio, self.gearbox_ratio)?;
+        positive(TillerField::ImpactDecay, self.impact_decay)?;
+        positive(TillerField::SoilCornerHz, self.soil_corner_hz)?;
+        for (field, count) in [
+            (TillerField::Flanges, self.flanges),
+            (TillerField::BladesPerFlange, self.blades_per_flange),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "{name}: must be a finite number of zero or more, got {v}"
-                ));
+            if count == 0 {
+                return Err(InvalidParameter::new(field, "expected at least 1, got 0"));
             }
         }
-        Ok(())
+        non_negative(TillerField::ImpactRatio, self.impact_ratio)?;
+        non_negative(TillerField::SoilStdRatio, self.soil_std_ratio)
     }
 }
 
@@ -187,17 +195,56 @@ mod tests {
     }
 
     #[test]
-    fn bad_figures_are_named() {
-        let bad = RotaryTiller {
-            gearbox_ratio: 0.0,
-            ..RotaryTiller::default()
-        };
-        assert!(bad.validate().unwrap_err().starts_with("gearbox_ratio"));
-        let bad = RotaryTiller {
-            soil_std_ratio: -0.1,
-            ..RotaryTiller::default()
-        };
-        assert!(bad.validate().unwrap_err().starts_with("soil_std_ratio"));
-        assert!(RotaryTiller::default().validate().is_ok());
+    fn every_rule_names_its_field() {
+        let d = RotaryTiller::default();
+        assert!(d.validate().is_ok());
+        let cases: [(RotaryTiller, TillerField); 7] = [
+            (
+                RotaryTiller {
+                    gearbox_ratio: 0.0,
+                    ..d
+                },
+                TillerField::GearboxRatio,
+            ),
+            (
+                RotaryTiller {
+                    impact_decay: f64::NAN,
+                    ..d
+                },
+                TillerField::ImpactDecay,
+            ),
+            (
+                RotaryTiller {
+                    soil_corner_hz: -5.0,
+                    ..d
+                },
+                TillerField::SoilCornerHz,
+            ),
+            (RotaryTiller { flanges: 0, ..d }, TillerField::Flanges),
+            (
+                RotaryTiller {
+                    blades_per_flange: 0,
+                    ..d
+                },
+                TillerField::BladesPerFlange,
+            ),
+            (
+                RotaryTiller {
+                    impact_ratio: -0.1,
+                    ..d
+                },
+                TillerField::ImpactRatio,
+            ),
+            (
+                RotaryTiller {
+                    soil_std_ratio: f64::INFINITY,
+                    ..d
+                },
+                TillerField::SoilStdRatio,
+            ),
+        ];
+        for (tiller, field) in cases {
+            assert_eq!(tiller.validate().unwrap_err().field, field);
+        }
     }
 }

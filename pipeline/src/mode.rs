@@ -148,8 +148,8 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
     };
     mode.validate().map_err(|e| {
         parameter(ParameterError::new(
-            format!("drive_modes[{}].{}", e.id, e.field),
-            e.reason,
+            format!("drive_modes[{}].{}", e.id, e.source.field),
+            e.source.reason,
         ))
     })?;
     let driveline = setup
@@ -183,7 +183,7 @@ pub fn run_drive_mode(setup: &ModeSetup, mode: &DriveMode) -> Result<ModeRun, Mo
             torque_nm: mode.pto_torque_nm,
         },
     )
-    .map_err(|e| parameter(ParameterError::new("excitation.engine", e)))?;
+    .map_err(|e| parameter(ParameterError::new("excitation.engine", e.to_string())))?;
     let mesh_frequency_hz = model.mesh_frequency_hz(engaged_index, engine_speed);
     let simulation = |source: SimulationError| match source {
         SimulationError::Parameter(p) => parameter(p),

@@ -15,7 +15,10 @@ use crate::spec::{
     StrengthSpec,
 };
 use crate::units;
-use ptolife_load_spectra::{DriveMode, FiringHarmonic, MeasuredRecord, Playback, RotaryTiller};
+use ptolife_load_spectra::{
+    DriveMode, EngineTorque, FiringHarmonic, MeasuredRecord, Playback, RecordColumn, RotaryTiller,
+    TillerField,
+};
 use ptolife_stages::dynamics::driveline::Support;
 use ptolife_stages::dynamics::gear::{GearGeometry, GearMaterial};
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
@@ -29,7 +32,7 @@ use ptolife_stages::fatigue::damage::CycleRecording;
 use ptolife_stages::fatigue::rating::{
     FatigueRating, LongLife, PairRating, StrengthConditions, WorkHardening,
 };
-use ptolife_stages::fatigue::sn_curve::{DamageScatter, SnCurve};
+use ptolife_stages::fatigue::sn_curve::{DamageScatter, ScatterField, SnCurve, SnCurveField};
 use ptolife_stages::fatigue::tooth_stress::{LoadFactors, RimThickness};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::collections::BTreeMap;
@@ -651,10 +654,9 @@ impl Resolver<'_> {
                     soil_std_ratio: spec.soil.map_or(d.soil_std_ratio, |s| s.std_ratio.0),
                     soil_corner_hz: spec.soil.map_or(d.soil_corner_hz, |s| s.corner_hz.0),
                 };
-                tiller.validate().map_err(|e| {
-                    let field = e.split(':').next().unwrap_or_default().to_string();
-                    self.error(format!("excitation.load.{field}"), e)
-                })?;
+                tiller
+                    .validate()
+                    .map_err(|e| self.error(tiller_field_path(e.field), e.reason))?;
                 let resolved = LoadSpec {
                     kind: LoadKind::RotaryTiller,
                     gearbox_ratio: Some(Positive(tiller.gearbox_ratio)),
@@ -702,15 +704,14 @@ impl Resolver<'_> {
             .torque
             .as_ref()
             .ok_or_else(|| missing("torque", "{column: NAME, unit: N·m}"))?;
-        let time_scale =
-            units::time_s(&time.unit).map_err(|e| self.error(format!("{field}.time.unit"), e))?;
-        let torque_scale = units::torque_nm(&torque.unit)
-            .map_err(|e| self.error(format!("{field}.torque.unit"), e))?;
+        let unit = |column: &str| {
+            let path = format!("{field}.{column}.unit");
+            move |e: units::UnknownUnit| self.error(path, e.to_string())
+        };
+        let time_scale = units::time_s(&time.unit).map_err(unit("time"))?;
+        let torque_scale = units::torque_nm(&torque.unit).map_err(unit("torque"))?;
         let speed_scale = match &spec.speed {
-            Some(s) => Some(
-                units::speed_rad_per_s(&s.unit)
-                    .map_err(|e| self.error(format!("{field}.speed.unit"), e))?,
-            ),
+            Some(s) => Some(units::speed_rad_per_s(&s.unit).map_err(unit("speed"))?),
             None => None,
         };
         let path = self.base.join(file);
@@ -729,9 +730,9 @@ impl Resolver<'_> {
         )
         .map_err(|e| {
             let name = match e.column {
-                "time" => &time.column,
-                "torque" => &torque.column,
-                _ => {
+                RecordColumn::Time => &time.column,
+                RecordColumn::Torque => &torque.column,
+                RecordColumn::Speed => {
                     &spec
                         .speed
                         .as_ref()
@@ -946,13 +947,12 @@ impl Resolver<'_> {
             spec.scatter
                 .map(|s| {
                     DamageScatter::new(s.life_ratio_n10_n90.0, s.curve_failure_probability.0)
-                        .map_err(|message| {
-                            let field = if message.starts_with("life") {
-                                "life_ratio_n10_n90"
-                            } else {
-                                "curve_failure_probability"
+                        .map_err(|e| {
+                            let field = match e.field {
+                                ScatterField::LifeScatterRatio => "life_ratio_n10_n90",
+                                ScatterField::CurveProbability => "curve_failure_probability",
                             };
-                            self.error(format!("fatigue.scatter.{field}"), message)
+                            self.error(format!("fatigue.scatter.{field}"), e.reason)
                         })
                 })
                 .transpose()?;
@@ -1083,17 +1083,10 @@ impl Resolver<'_> {
             points.push((p.cycles.0, stress_pa));
         }
         SnCurve::new(points).map_err(|e| {
-            let field = if e.reason.starts_with("cycles") {
-                ".cycles"
-            } else if e.reason.starts_with("stress") {
-                ".stress_mpa"
-            } else {
-                ""
-            };
-            let at = if e.point < spec.points.len() {
-                format!("{path}.points[{}]{field}", e.point)
-            } else {
-                format!("{path}.points")
+            let at = match e.field {
+                SnCurveField::Points => format!("{path}.points"),
+                SnCurveField::Cycles(i) => format!("{path}.points[{i}].cycles"),
+                SnCurveField::Stress(i) => format!("{path}.points[{i}].stress_mpa"),
             };
             self.error(at, e.reason)
         })
@@ -1419,23 +1412,22 @@ impl Resolver<'_> {
             })?,
             (None, None) => Vec::new(),
         };
-        list.iter()
-            .enumerate()
-            .map(|(i, h)| {
-                let order = h.order.0;
-                if (2.0 * order - (2.0 * order).round()).abs() > 1e-9 {
-                    return Err(self.error(
-                        format!("excitation.engine.harmonics[{i}].order"),
-                        format!("expected a multiple of 0.5 (a four-stroke cycle is two revolutions), got {order}"),
-                    ));
-                }
-                Ok(FiringHarmonic {
-                    order,
-                    amplitude_ratio: h.amplitude_ratio.0,
-                    phase_rad: h.phase_rad,
-                })
+        let harmonics: Vec<FiringHarmonic> = list
+            .iter()
+            .map(|h| FiringHarmonic {
+                order: h.order.0,
+                amplitude_ratio: h.amplitude_ratio.0,
+                phase_rad: h.phase_rad,
             })
-            .collect()
+            .collect();
+        let engine = EngineTorque {
+            mean_nm: 1.0,
+            harmonics,
+        };
+        engine
+            .validate()
+            .map_err(|e| self.error(format!("excitation.engine.{}", e.field), e.reason))?;
+        Ok(engine.harmonics)
     }
 
     /// Assemble one model per gear position in use and derive each mode's operating point;
@@ -1530,6 +1522,16 @@ impl Resolver<'_> {
             })
             .collect()
     }
+}
+
+/// Where a rotary tiller's field is written in the pipeline file.
+fn tiller_field_path(field: TillerField) -> String {
+    let within = match field {
+        TillerField::SoilStdRatio => "soil.std_ratio",
+        TillerField::SoilCornerHz => "soil.corner_hz",
+        other => other.name(),
+    };
+    format!("excitation.load.{within}")
 }
 
 #[cfg(test)]
@@ -1732,5 +1734,70 @@ mod tests {
         let e = plan(&long).unwrap_err();
         assert_eq!(e.path, "rerun.decimation");
         assert!(e.message.contains("above the limit of 2 GB"), "{e}");
+    }
+
+    #[test]
+    fn the_libraries_rules_are_reported_at_the_files_own_paths() {
+        let with = |section: &str| MINIMAL.replace("stages:", &format!("{section}stages:"));
+        for (section, path, line, message) in [
+            (
+                "excitation:\n  load: { kind: rotary_tiller, flanges: 0 }\n",
+                "excitation.load.flanges",
+                5,
+                "at least 1",
+            ),
+            (
+                "excitation:\n  load:\n    kind: rotary_tiller\n    blades_per_flange: 0\n",
+                "excitation.load.blades_per_flange",
+                7,
+                "at least 1",
+            ),
+            (
+                "excitation:\n  engine:\n    harmonics: [{order: 3, amplitude_ratio: 0.8}, {order: 50, amplitude_ratio: 0.1}]\n",
+                "excitation.engine.harmonics[1].order",
+                6,
+                "multiple of 0.5 between 0.5 and 48",
+            ),
+            (
+                "fatigue: { scatter: { life_ratio_n10_n90: 3, curve_failure_probability: 1.5 } }\n",
+                "fatigue.scatter.curve_failure_probability",
+                4,
+                "between 0 and 1",
+            ),
+            (
+                "fatigue:\n  material:\n    bending: { points: [{cycles: 1.0e3, stress_mpa: 2150}] }\n",
+                "fatigue.material.bending.points",
+                6,
+                "at least two points",
+            ),
+            (
+                "fatigue:\n  strength:\n    work_hardening: { pairing: through_hardened_wheel, wheel_brinell_hb: -200 }\n",
+                "fatigue.strength.work_hardening.wheel_brinell_hb",
+                6,
+                "greater than zero",
+            ),
+        ] {
+            let e = plan(&with(section)).unwrap_err();
+            assert_eq!(e.path, path, "{e}");
+            assert_eq!(e.location.map(|l| l.line), Some(line), "{e}");
+            assert!(e.message.contains(message), "{e}");
+        }
+        // Every field of a tiller has its place in the file, the soil's in its own section.
+        let paths: Vec<String> = TillerField::ALL
+            .into_iter()
+            .map(tiller_field_path)
+            .collect();
+        assert_eq!(
+            paths,
+            [
+                "excitation.load.gearbox_ratio",
+                "excitation.load.flanges",
+                "excitation.load.blades_per_flange",
+                "excitation.load.impact_ratio",
+                "excitation.load.impact_decay",
+                "excitation.load.soil.std_ratio",
+                "excitation.load.soil.corner_hz",
+            ]
+        );
     }
 }

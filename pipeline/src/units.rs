@@ -18,31 +18,45 @@ fn normalised(unit: &str) -> String {
         .replace("ft·lbf", "lbfft")
 }
 
-fn factor(unit: &str, known: &[(&str, f64)], quantity: &str) -> Result<f64, String> {
+/// A unit that is not one of a quantity's.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "unit `{unit}` is not a {quantity} unit ptolife knows; expected one of {}",
+    expected.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+)]
+pub struct UnknownUnit {
+    /// The unit given.
+    pub unit: String,
+    /// What it measures.
+    pub quantity: &'static str,
+    /// The units there are.
+    pub expected: Vec<&'static str>,
+}
+
+fn factor(
+    unit: &str,
+    known: &[(&'static str, f64)],
+    quantity: &'static str,
+) -> Result<f64, UnknownUnit> {
     let key = normalised(unit);
     known
         .iter()
         .find(|(name, _)| normalised(name) == key)
         .map(|&(_, f)| f)
-        .ok_or_else(|| {
-            format!(
-                "unit `{unit}` is not a {quantity} unit ptolife knows; expected one of {}",
-                known
-                    .iter()
-                    .map(|(n, _)| format!("`{n}`"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
+        .ok_or_else(|| UnknownUnit {
+            unit: unit.to_string(),
+            quantity,
+            expected: known.iter().map(|(n, _)| *n).collect(),
         })
 }
 
 /// Seconds per unit of time.
-pub fn time_s(unit: &str) -> Result<f64, String> {
+pub fn time_s(unit: &str) -> Result<f64, UnknownUnit> {
     factor(unit, &[("s", 1.0), ("ms", 1e-3), ("min", 60.0)], "time")
 }
 
 /// N·m per unit of torque.
-pub fn torque_nm(unit: &str) -> Result<f64, String> {
+pub fn torque_nm(unit: &str) -> Result<f64, UnknownUnit> {
     factor(
         unit,
         &[
@@ -56,7 +70,7 @@ pub fn torque_nm(unit: &str) -> Result<f64, String> {
 }
 
 /// rad/s per unit of rotational speed.
-pub fn speed_rad_per_s(unit: &str) -> Result<f64, String> {
+pub fn speed_rad_per_s(unit: &str) -> Result<f64, UnknownUnit> {
     let rpm = std::f64::consts::PI / 30.0;
     factor(
         unit,
@@ -85,6 +99,8 @@ mod tests {
         assert!((speed_rad_per_s("r/min").unwrap() * 540.0 - 56.548_668).abs() < 1e-6);
         assert_eq!(time_s("ms"), Ok(1e-3));
         let e = torque_nm("kgf").unwrap_err();
+        assert_eq!((e.unit.as_str(), e.quantity), ("kgf", "torque"));
+        let e = e.to_string();
         assert!(e.contains("`kgf`") && e.contains("`N·m`"), "{e}");
         assert!(speed_rad_per_s("deg/s").is_err());
     }

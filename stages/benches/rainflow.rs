@@ -1,9 +1,9 @@
 //! Four-point rainflow counting with cycle indices on a 10-million-sample random walk, streamed in
 //! blocks of 65 536 samples, on one thread. Target of issue 4: ≥ 50 million samples per second.
 
-use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use ptolife_stages::fatigue::rainflow::RainflowCounter;
+use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::hint::black_box;
 
 /// A Gaussian-free random walk from xorshift: steps uniform in [−1, 1).

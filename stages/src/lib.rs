@@ -26,5 +26,6 @@
 
 pub mod dynamics;
 pub mod fatigue;
+pub mod parameter;
 pub mod statistics;
 pub mod vocabulary;

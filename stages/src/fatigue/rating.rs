@@ -361,7 +361,7 @@ pub enum RatingError {
     #[error("the {role}: {source}")]
     Rim {
         /// Which gear.
-        role: &'static str,
+        role: GearRole,
         /// What is wrong.
         source: RimTooThin,
     },
@@ -369,9 +369,9 @@ pub enum RatingError {
     #[error("the {role}'s {failure} curve with its strength factors: {source}")]
     Curve {
         /// Which gear.
-        role: &'static str,
+        role: GearRole,
         /// Which curve.
-        failure: &'static str,
+        failure: FailureMode,
         /// What is wrong.
         source: SnCurveError,
     },
@@ -420,11 +420,8 @@ impl FatigueRating {
     ) -> Result<PairRating, RatingError> {
         let sigma_hlim_pa = self.contact.knee().1;
         let gear = |role: GearRole, geometry: &GearGeometry| {
-            let nominal_root =
-                NominalRootStress::of(pair, role).map_err(|source| RatingError::Rim {
-                    role: role.name(),
-                    source,
-                })?;
+            let nominal_root = NominalRootStress::of(pair, role)
+                .map_err(|source| RatingError::Rim { role, source })?;
             let bending = BendingStrength::of(
                 &nominal_root,
                 geometry.module_m,
@@ -440,8 +437,8 @@ impl FatigueRating {
             let curve = |failure: FailureMode, material: &SnCurve, factors: FactorEnds| {
                 PermissibleCurve::new(material, factors, self.conditions.long_life).map_err(
                     |source| RatingError::Curve {
-                        role: role.name(),
-                        failure: failure.name(),
+                        role,
+                        failure,
                         source,
                     },
                 )
@@ -713,7 +710,13 @@ mod tests {
         pair.pinion.bore_radius_m = 33e-3;
         let err = rating().for_pair(&pair, 200.0).unwrap_err();
         assert!(
-            matches!(err, RatingError::Rim { role: "pinion", .. }),
+            matches!(
+                err,
+                RatingError::Rim {
+                    role: GearRole::Pinion,
+                    ..
+                }
+            ),
             "{err}"
         );
         assert!(err.to_string().contains("sR/ht > 0.5"), "{err}");

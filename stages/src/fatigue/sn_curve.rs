@@ -6,17 +6,32 @@
 //! [`DamageScatter`] turns a computed damage into a probability of failure.
 
 use crate::fatigue::vocabulary::MinerRule;
+use crate::parameter::{positive, InvalidParameter};
 use statrs::distribution::{ContinuousCDF, Normal};
 
-/// A bad S-N curve: which point, and what is wrong.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("S-N curve point {point}: {reason}")]
-pub struct SnCurveError {
-    /// Index of the offending point.
-    pub point: usize,
-    /// What is wrong and what was expected.
-    pub reason: String,
+/// The parts of an S-N curve's points that its validation names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SnCurveField {
+    /// The list of points as a whole.
+    Points,
+    /// The cycles of point i.
+    Cycles(usize),
+    /// The stress of point i.
+    Stress(usize),
 }
+
+impl std::fmt::Display for SnCurveField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SnCurveField::Points => f.write_str("points"),
+            SnCurveField::Cycles(i) => write!(f, "points[{i}].cycles"),
+            SnCurveField::Stress(i) => write!(f, "points[{i}].stress"),
+        }
+    }
+}
+
+/// A bad S-N curve: which point's cycles or stress, and what is wrong.
+pub type SnCurveError = InvalidParameter<SnCurveField>;
 
 /// A piecewise power-law S-N curve through points (N_i, S_i), cycles rising and stress falling:
 /// the first is the static point (the curve's upper end), the last the knee (N_D, S_D), below which
@@ -36,32 +51,31 @@ impl SnCurve {
     /// rising, stresses strictly falling (the last segment may keep its stress), all finite and
     /// positive.
     pub fn new(points: Vec<(f64, f64)>) -> Result<Self, SnCurveError> {
-        let bad = |point, reason: String| Err(SnCurveError { point, reason });
+        let bad = |field, reason: String| Err(SnCurveError::new(field, reason));
         if points.len() < 2 {
             return bad(
-                points.len(),
-                "expected at least two points (static point and knee)".into(),
+                SnCurveField::Points,
+                format!(
+                    "expected at least two points (static point and knee), got {}",
+                    points.len()
+                ),
             );
         }
         for (i, &(n, s)) in points.iter().enumerate() {
-            if !(n.is_finite() && n > 0.0 && s.is_finite() && s > 0.0) {
-                return bad(
-                    i,
-                    format!("expected finite positive cycles and stress, got ({n}, {s})"),
-                );
-            }
+            positive(SnCurveField::Cycles(i), n)?;
+            positive(SnCurveField::Stress(i), s)?;
             if i > 0 {
                 let (n0, s0) = points[i - 1];
                 if n <= n0 {
                     return bad(
-                        i,
+                        SnCurveField::Cycles(i),
                         format!("cycles must rise from point to point: {n} after {n0}"),
                     );
                 }
                 let flat_end = i == points.len() - 1 && i >= 2 && s == s0;
                 if s >= s0 && !flat_end {
                     return bad(
-                        i,
+                        SnCurveField::Stress(i),
                         format!("stress must fall from point to point: {s} after {s0}"),
                     );
                 }
@@ -288,6 +302,16 @@ pub fn safety_factor(parts: &[SpectrumOnCurve], rule: MinerRule) -> Option<f64> 
     Some((0.5 * (a + b)).exp())
 }
 
+crate::vocabulary! {
+    /// The figures a [`DamageScatter`] is made from.
+    pub enum ScatterField ("scatter field") {
+        /// The life scatter T_N = N(10 %)/N(90 %).
+        LifeScatterRatio = "life_scatter_ratio",
+        /// The failure probability the S-N curve stands for.
+        CurveProbability = "curve_probability",
+    }
+}
+
 /// Scatter of the damage at failure, log-normal: a computed damage D fails with probability
 /// P = Φ(ln D / s + Φ⁻¹(p_curve)), where s is the standard deviation of ln(life) and p_curve the
 /// failure probability the S-N curve stands for (ISO 6336-5 material values: 1 %), so that D = 1
@@ -303,15 +327,24 @@ pub struct DamageScatter {
 impl DamageScatter {
     /// From the life scatter T_N = N(10 %)/N(90 %) (greater than 1) and the curve's failure
     /// probability (between 0 and 1): s = ln T_N / (2·Φ⁻¹(0.9)).
-    pub fn new(life_scatter_ratio: f64, curve_probability: f64) -> Result<Self, String> {
+    pub fn new(
+        life_scatter_ratio: f64,
+        curve_probability: f64,
+    ) -> Result<Self, InvalidParameter<ScatterField>> {
         if !(life_scatter_ratio.is_finite() && life_scatter_ratio > 1.0) {
-            return Err(format!(
-                "life scatter N10/N90: expected a number greater than 1, got {life_scatter_ratio}"
+            return Err(InvalidParameter::new(
+                ScatterField::LifeScatterRatio,
+                format!(
+                    "life scatter N10/N90: expected a number greater than 1, got {life_scatter_ratio}"
+                ),
             ));
         }
         if !(curve_probability > 0.0 && curve_probability < 1.0) {
-            return Err(format!(
-                "failure probability of the S-N curve: expected between 0 and 1, got {curve_probability}"
+            return Err(InvalidParameter::new(
+                ScatterField::CurveProbability,
+                format!(
+                    "failure probability of the S-N curve: expected between 0 and 1, got {curve_probability}"
+                ),
             ));
         }
         let z = Normal::standard();
@@ -357,8 +390,9 @@ mod tests {
             max_relative = 1e-9
         );
         assert_eq!(scatter.failure_probability(0.0), 0.0);
-        assert!(DamageScatter::new(1.0, 0.01).is_err());
-        assert!(DamageScatter::new(3.0, 1.0).is_err());
+        let field = |t, p| DamageScatter::new(t, p).unwrap_err().field;
+        assert_eq!(field(1.0, 0.01), ScatterField::LifeScatterRatio);
+        assert_eq!(field(3.0, 1.0), ScatterField::CurveProbability);
     }
 
     #[test]
@@ -406,13 +440,18 @@ mod tests {
             max_relative = 1e-12
         );
         assert_relative_eq!(c.knee_slope(), 2.0 / 1.25f64.log10(), max_relative = 1e-12);
-        for (points, point) in [
-            (vec![(1e3, 2000e6)], 1),
-            (vec![(1e3, 2000e6), (1e3, 1000e6)], 1),
-            (vec![(1e3, 2000e6), (1e6, 2000e6)], 1),
-            (vec![(1e3, -1.0), (1e6, 1000e6)], 0),
+        // One case of every rule.
+        for (points, field) in [
+            (vec![(1e3, 2000e6)], SnCurveField::Points),
+            (
+                vec![(f64::NAN, 2000e6), (1e6, 1000e6)],
+                SnCurveField::Cycles(0),
+            ),
+            (vec![(1e3, -1.0), (1e6, 1000e6)], SnCurveField::Stress(0)),
+            (vec![(1e3, 2000e6), (1e3, 1000e6)], SnCurveField::Cycles(1)),
+            (vec![(1e3, 2000e6), (1e6, 2000e6)], SnCurveField::Stress(1)),
         ] {
-            assert_eq!(SnCurve::new(points).unwrap_err().point, point);
+            assert_eq!(SnCurve::new(points).unwrap_err().field, field);
         }
     }
 
