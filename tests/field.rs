@@ -5,6 +5,7 @@
 use crate::cli::{default_sweep, f64s, pipeline_file, ptolife, read_csv, scratch, strings};
 use polars::prelude::*;
 use ptolife::load_spectra::{RotaryTiller, RotaryTillerLoad};
+use ptolife::stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife::stages::statistics::welch_psd;
 use std::path::{Path, PathBuf};
 
@@ -52,7 +53,7 @@ fn a_rotary_tiller_shows_its_blade_passing_and_the_configured_soil_std() {
     let angle = f64s(&signals, "load.angle_rad");
     let speed = f64s(&signals, "load.speed_rad_per_s");
     // The governor holds the mean PTO speed within 0.5 % of 540 r/min under the tiller.
-    let rpm = mean(&speed) * 30.0 / std::f64::consts::PI;
+    let rpm = rad_per_s_to_rpm(mean(&speed));
     assert!((rpm / 540.0 - 1.0).abs() < 0.005, "{rpm} r/min");
     // The soil component is what is left of the torque without the impacts at the PTO angle.
     let tiller = RotaryTiller::default();
@@ -112,7 +113,7 @@ fn under_the_constant_load_the_governor_holds_every_modes_mean_speed() {
         .zip(f64s(&summary, "pto_speed_rpm"))
     {
         let signals = read_parquet(&out.join(format!("signals/{id}.parquet")));
-        let rpm = mean(&f64s(&signals, "load.speed_rad_per_s")) * 30.0 / std::f64::consts::PI;
+        let rpm = rad_per_s_to_rpm(mean(&f64s(&signals, "load.speed_rad_per_s")));
         assert!((rpm / nominal - 1.0).abs() < 0.005, "{id}: {rpm} r/min");
     }
 }
@@ -150,7 +151,7 @@ fn the_field_example_plays_its_record_and_writes_the_spectra() {
     // a mean).
     let signals = read_parquet(&out.join("signals/tillage-540.parquet"));
     assert_eq!(signals.height(), 60 * 600);
-    let rpm = mean(&f64s(&signals, "load.speed_rad_per_s")) * 30.0 / std::f64::consts::PI;
+    let rpm = rad_per_s_to_rpm(mean(&f64s(&signals, "load.speed_rad_per_s")));
     assert!(
         (rpm / record_rpm - 1.0).abs() < 0.005,
         "{rpm} vs {record_rpm}"

@@ -9,6 +9,7 @@ use ptolife::stages::dynamics::driveline::ContactModel;
 use ptolife::stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife::stages::dynamics::shao2022::Network;
 use ptolife::stages::dynamics::shao2022::Shao2022Parameters;
+use ptolife::stages::dynamics::signal::{Quantity, Signal};
 use ptolife::stages::dynamics::simulate::SimulationSettings;
 use ptolife::stages::dynamics::vocabulary::GearPosition;
 use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
@@ -30,8 +31,23 @@ fn group6() -> &'static ModeRun {
     })
 }
 
-fn stats(run: &ModeRun, column: &str) -> SummaryStatistics {
-    SummaryStatistics::of(run.signals.column(column).expect(column)).expect("samples")
+fn stats(run: &ModeRun, signal: &Signal) -> SummaryStatistics {
+    SummaryStatistics::of(run.signals.column(signal).expect("a simulated signal")).expect("samples")
+}
+
+/// An acceleration of `gear`: lateral (along the line of action) or vertical.
+fn accel(gear: &str, lateral: bool) -> Signal {
+    let quantity = if lateral {
+        Quantity::LateralAcceleration
+    } else {
+        Quantity::VerticalAcceleration
+    };
+    Signal::body(gear, quantity)
+}
+
+/// The 1000 pair's mesh force.
+fn force_2_4() -> Signal {
+    Signal::mesh("2-4", Quantity::MeshForce)
 }
 
 /// Group 6 with `parameters` changed by `change`, and the instantaneous 6000 Hz samples the
@@ -61,13 +77,13 @@ fn table4_acceleration_spectrum_peaks_at_the_mesh_frequency_and_its_multiples() 
     // fm = z2·n2/60 = 22·1863.6/60 = 683.3 Hz (Table 4).
     assert!((fm - 683.33).abs() < 0.01, "{fm}");
     for column in [
-        "gear2.accel_lateral_g",
-        "gear2.accel_vertical_g",
-        "gear4.accel_lateral_g",
-        "gear4.accel_vertical_g",
+        accel("gear2", true),
+        accel("gear2", false),
+        accel("gear4", true),
+        accel("gear4", false),
     ] {
         // 6000-sample segments: 1 Hz bins, 19 averages over the 10 s.
-        let psd = welch_psd(run.signals.column(column).unwrap(), 6000.0, 6000).unwrap();
+        let psd = welch_psd(run.signals.column(&column).unwrap(), 6000.0, 6000).unwrap();
         for n in 1..=4 {
             let harmonic = n as f64 * fm;
             let peak = psd
@@ -91,7 +107,7 @@ fn without_the_filter_a_folded_harmonic_outshines_fm_at_6000_hz() {
     let run = group6_with(|_| {}, false);
     let fm = run.mesh_frequency_hz;
     let psd = welch_psd(
-        run.signals.column("gear2.accel_lateral_g").unwrap(),
+        run.signals.column(&accel("gear2", true)).unwrap(),
         6000.0,
         6000,
     )
@@ -109,7 +125,7 @@ fn mean_mesh_force_is_engine_torque_over_the_pinion_base_radius() {
     let run = group6();
     let rb2 = 0.066 * 20f64.to_radians().cos();
     let expected = run.engine_torque_nm / rb2;
-    let mean = stats(run, "mesh2-4.force_n").mean;
+    let mean = stats(run, &force_2_4()).mean;
     // 1 %: the idle pair's 2 N·m drag and the firing pulses' nonlinear effects are far smaller.
     assert!(
         (mean / expected - 1.0).abs() < 0.01,
@@ -130,9 +146,8 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
     let mut table = ComparisonTable::new();
     for (i, row) in ptolife::reports::paper::TABLE3_SIMULATED.iter().enumerate() {
         let gear = row.gear;
-        let of =
-            |run: &ModeRun, direction: &str| stats(run, &format!("{gear}.accel_{direction}_g"));
-        let (lateral, vertical) = (of(bench, "lateral"), of(bench, "vertical"));
+        let of = |run: &ModeRun, lateral: bool| stats(run, &accel(gear, lateral));
+        let (lateral, vertical) = (of(bench, true), of(bench, false));
         table
             .row(
                 format!("{gear} lateral max amplitude (g)"),
@@ -178,8 +193,8 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
         // abruptly the tooth pairs change, which its stiffness (Fig. 5, from another paper) does
         // not fix; they lie between ptolife's loaded contact (ramps) and its unloaded involutes
         // (steps).
-        let loaded = of(&instantaneous, "lateral").max_abs;
-        let stepped = of(&paper_mesh, "lateral").max_abs;
+        let loaded = of(&instantaneous, true).max_abs;
+        let stepped = of(&paper_mesh, true).max_abs;
         assert!(
             loaded < row.lateral_max_g && row.lateral_max_g < stepped,
             "{gear}: {loaded} < {} < {stepped}",
@@ -190,7 +205,7 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
             // vertical acceleration is the paper's within 5 % (25.2 g against 24.7 g): the
             // friction reversal at the pitch point makes it. Gear 4's is not (11.8 against
             // 20.2 g; unexplained, docs/validation.md).
-            let v = of(&paper_mesh, "vertical").max_abs;
+            let v = of(&paper_mesh, false).max_abs;
             assert!((v / row.vertical_max_g - 1.0).abs() < 0.05, "{v}");
         }
     }
@@ -312,14 +327,14 @@ fn with_the_papers_stiffness_and_sampling_figs_10_and_11_fall_with_the_group() {
         .filter(|m| m.gear_position == GearPosition::Pto1000)
         .map(|m| {
             let run = run_drive_mode(&setup, &m).unwrap();
-            let force = stats(&run, "mesh2-4.force_n");
+            let force = stats(&run, &force_2_4());
             TrendRow {
                 id: m.id.clone(),
                 position: m.gear_position,
                 group: m.group.unwrap(),
                 mean_n: force.mean,
                 spread_n: force.p95 - force.p05,
-                lateral_rms_g: stats(&run, "gear2.accel_lateral_g").rms,
+                lateral_rms_g: stats(&run, &accel("gear2", true)).rms,
                 transition_s: 0.0,
             }
         })
@@ -346,10 +361,7 @@ fn full_and_reduced_models_agree_at_group6() {
         &mode("pto1000-g06"),
     )
     .unwrap();
-    let (f, r) = (
-        stats(full, "mesh2-4.force_n"),
-        stats(&reduced, "mesh2-4.force_n"),
-    );
+    let (f, r) = (stats(full, &force_2_4()), stats(&reduced, &force_2_4()));
     println!(
         "mesh force 2-4: full mean {:.1} std {:.1}; reduced mean {:.1} std {:.1}",
         f.mean, f.std, r.mean, r.std
@@ -366,8 +378,8 @@ fn full_and_reduced_models_agree_at_group6() {
         r.std
     );
     for gear in ["gear2", "gear4"] {
-        for direction in ["lateral", "vertical"] {
-            let column = format!("{gear}.accel_{direction}_g");
+        for lateral in [true, false] {
+            let column = accel(gear, lateral);
             println!(
                 "{column}: full std {:.3} g, max {:.2} g; reduced std {:.3} g, max {:.2} g",
                 stats(full, &column).std,
@@ -394,16 +406,16 @@ fn halving_the_integration_step_changes_rms_acceleration_and_peak_force_by_under
     };
     let (coarse, fine) = (run(10), run(20));
     for column in [
-        "gear2.accel_lateral_g",
-        "gear2.accel_vertical_g",
-        "gear4.accel_lateral_g",
+        accel("gear2", true),
+        accel("gear2", false),
+        accel("gear4", true),
     ] {
-        let (a, b) = (stats(&coarse, column).rms, stats(&fine, column).rms);
+        let (a, b) = (stats(&coarse, &column).rms, stats(&fine, &column).rms);
         assert!((a / b - 1.0).abs() < 0.005, "{column}: RMS {a} vs {b}");
     }
     let (a, b) = (
-        stats(&coarse, "mesh2-4.force_n").max,
-        stats(&fine, "mesh2-4.force_n").max,
+        stats(&coarse, &force_2_4()).max,
+        stats(&fine, &force_2_4()).max,
     );
     assert!((a / b - 1.0).abs() < 0.005, "peak mesh force {a} vs {b}");
 }

@@ -1,9 +1,9 @@
 //! Drive modes: a gear position with the PTO speed and torque it runs at, and the 24 modes of the
 //! paper's Table 5.
 
+use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
 use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::parameter::{positive, InvalidParameter};
-use std::f64::consts::PI;
 
 ptolife_stages::vocabulary! {
     /// The fields of a [`DriveMode`] that its validation checks.
@@ -54,7 +54,7 @@ impl DriveMode {
 
     /// PTO speed \[rad/s\].
     pub fn pto_speed_rad_per_s(&self) -> f64 {
-        self.pto_speed_rpm * PI / 30.0
+        rpm_to_rad_per_s(self.pto_speed_rpm)
     }
 
     /// Engine speed through a gearbox of speed ratio `ratio` (engine / PTO) \[rad/s\].

@@ -4,7 +4,9 @@
 //! ([`cumulative_spectrum`]), and the stage that keeps them for PTO torque and mesh force
 //! ([`LoadSpectrumStage`]).
 
-use ptolife_stages::dynamics::simulate::{SignalBlock, SignalLayout};
+use ptolife_stages::dynamics::signal::{
+    MissingSignal, Quantity, Signal, SignalBlock, SignalLayout,
+};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::collections::BTreeMap;
@@ -149,20 +151,20 @@ pub struct LoadSpectrumStage {
 }
 
 impl LoadSpectrumStage {
-    /// The stage over `load_torque_nm` and `mesh{mesh}.force_n`, binned at
-    /// [`SPECTRUM_BIN_SHARE`] of `torque_nm` and `force_n`; `None` if a column is missing.
+    /// The stage over the load torque and the mesh force `force` of `layout`, binned at
+    /// [`SPECTRUM_BIN_SHARE`] of `torque_nm` and `force_n`.
     pub fn new(
         layout: &SignalLayout,
-        mesh: &str,
+        force: &Signal,
         torque_nm: f64,
         force_n: f64,
         method: RainflowMethod,
-    ) -> Option<Self> {
+    ) -> Result<Self, MissingSignal> {
         let torque_width = SPECTRUM_BIN_SHARE * torque_nm.abs().max(1.0);
         let force_width = SPECTRUM_BIN_SHARE * force_n.abs().max(1.0);
-        Some(Self {
-            torque_column: layout.index("load_torque_nm")?,
-            force_column: layout.index(&format!("mesh{mesh}.force_n"))?,
+        Ok(Self {
+            torque_column: layout.index(&Signal::excitation(Quantity::LoadTorque))?,
+            force_column: layout.index(force)?,
             torque_levels: LevelDistribution::new(torque_width),
             force_levels: LevelDistribution::new(force_width),
             torque_cycles: FromToCounts::new(method, torque_width),

@@ -8,8 +8,9 @@ use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
 use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter, OutputSampler};
 use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
+use ptolife_stages::dynamics::signal::{SignalBlock, SignalLayout};
 use ptolife_stages::dynamics::simulate::{
-    Excitation, Governor, SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,
+    Excitation, Governor, SimulationError, SimulationSettings, Simulator,
 };
 use std::sync::Arc;
 use std::time::{Duration, Instant};

@@ -26,7 +26,9 @@ use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
 use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter};
 use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::shao2022::{GearParameters, Shao2022Parameters};
+use ptolife_stages::dynamics::signal::SignalLayout;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
+use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::CycleRecording;
 use ptolife_stages::fatigue::rating::{
@@ -364,7 +366,7 @@ impl Resolver<'_> {
             for m in &mut mode_specs {
                 m.pto_torque_nm = Positive(record.mean_torque_nm());
                 if let Some(speed) = record.mean_speed_rad_per_s() {
-                    m.pto_speed_rpm = Positive(speed * 30.0 / std::f64::consts::PI);
+                    m.pto_speed_rpm = Positive(rad_per_s_to_rpm(speed));
                 }
             }
         }
@@ -403,7 +405,7 @@ impl Resolver<'_> {
         };
         let anti_aliasing = self.anti_aliasing(&sim.anti_aliasing, &spec.fatigue, &settings)?;
         let block_samples = (sim.block_s.0 * settings.sample_rate_hz).round().max(1.0) as usize;
-        let signals = self.signals(&spec, &settings, mode_specs.len())?;
+
         let cycles = match spec.outputs.cycles {
             Some(CyclesOutput::All) if settings.duration_s > ALL_CYCLES_MAX_S => {
                 return Err(self.error(
@@ -430,6 +432,7 @@ impl Resolver<'_> {
             (stages.tooth_stress || anti_aliasing.is_some()).then_some(sim.steps_per_sample);
         let (fatigue, fatigue_spec) = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
         let modes = self.plan_modes(&mode_specs, &parameters, network, &settings, &fatigue)?;
+        let signals = self.signals(&spec, &settings, &modes)?;
         let (recording, rerun_spec) = self.recording(&spec.rerun, &settings, &modes, stages)?;
         let mut resolved = spec.clone();
         resolved.rerun = rerun_spec;
@@ -534,7 +537,7 @@ impl Resolver<'_> {
         let series: usize = modes
             .iter()
             .map(|m| {
-                let layout = ptolife_stages::dynamics::simulate::SignalLayout::of(&m.model);
+                let layout = SignalLayout::of(&m.model);
                 recorded_series(&layout, stages.tooth_stress)
             })
             .sum();
@@ -580,7 +583,7 @@ impl Resolver<'_> {
         &self,
         spec: &PipelineFile,
         settings: &SimulationSettings,
-        modes: usize,
+        modes: &[PlannedMode],
     ) -> Result<SignalsPlan, PlanError> {
         let outputs = &spec.outputs;
         match outputs.signals {
@@ -590,9 +593,12 @@ impl Resolver<'_> {
             }
             SignalsOutput::Decimated => Ok(SignalsPlan::Decimated(outputs.decimation)),
             SignalsOutput::Full => {
-                // Every signal of the shao2022 network, time included, as the simulator writes.
-                const COLUMNS: f64 = 48.0;
-                let bytes = modes as f64 * settings.sample_count() as f64 * COLUMNS * 8.0;
+                // Every signal of each mode's model, and the time.
+                let columns: usize = modes
+                    .iter()
+                    .map(|m| SignalLayout::of(&m.model).len() + 1)
+                    .sum();
+                let bytes = columns as f64 * settings.sample_count() as f64 * 8.0;
                 if bytes > FULL_SIGNALS_LIMIT_BYTES {
                     return Err(self.error(
                         "outputs.signals",

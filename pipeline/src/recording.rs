@@ -2,8 +2,9 @@
 //! min/max decimation of every series, its size, and the per-mode recorder that sends the series
 //! as columns. Opening and closing the stream is the run's.
 
-use ptolife_stages::dynamics::simulate::{SignalBlock, SignalLayout};
-use ptolife_stages::fatigue::tooth_stress::{ToothSample, INDEX_STEPS_PER_SAMPLE};
+use ptolife_stages::dynamics::signal::{Owner, Quantity, Signal, SignalBlock, SignalLayout};
+use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
+use ptolife_stages::fatigue::tooth_stress::{stress_signal, ToothSample, INDEX_STEPS_PER_SAMPLE};
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use rerun::blueprint::{
     BarChartView, Blueprint, ContainerLike, Grid, Horizontal, Tabs, TensorView, TextDocumentView,
@@ -37,7 +38,7 @@ const FLUSH_POINTS: usize = 16_384;
 pub struct SignalSeries {
     /// Column in the signal layout.
     pub column: usize,
-    /// Entity path below the mode, `mesh/1-3/force`.
+    /// Entity path below the mode, `mesh/1-3/force` ([`Signal::entity_path`]).
     pub entity: String,
     /// The series' name in the viewer, with its unit.
     pub label: String,
@@ -47,71 +48,16 @@ pub struct SignalSeries {
     pub view: String,
 }
 
-/// The simulator's signals as recorded series. The angles are left out: they grow without bound
-/// and their rates are recorded as the speeds.
+/// The simulator's signals as recorded series: every signal that has an entity path (the angles
+/// have none: they grow without bound and their rates are recorded as the speeds).
 pub fn signal_series(layout: &SignalLayout) -> Vec<SignalSeries> {
-    let rpm = 30.0 / std::f64::consts::PI;
     layout
-        .names()
+        .signals()
         .iter()
         .enumerate()
-        .filter_map(|(column, name)| {
-            let (entity, label, scale, view) = match name.as_str() {
-                "engine_torque_nm" => (
-                    "excitation/engine_torque".to_string(),
-                    "engine torque [N·m]".to_string(),
-                    1.0,
-                    "excitation [N·m]".to_string(),
-                ),
-                "load_torque_nm" => (
-                    "excitation/load_torque".to_string(),
-                    "load torque [N·m]".to_string(),
-                    1.0,
-                    "excitation [N·m]".to_string(),
-                ),
-                _ => {
-                    let (owner, quantity) = name.split_once('.')?;
-                    if let Some(pair) = owner.strip_prefix("mesh") {
-                        let (leaf, unit, view) = match quantity {
-                            "force_n" => ("force", "N", "force and friction"),
-                            "friction_n" => ("friction", "N", "force and friction"),
-                            "stiffness_n_per_m" => ("stiffness", "N/m", "stiffness"),
-                            _ => return None,
-                        };
-                        (
-                            format!("mesh/{pair}/{leaf}"),
-                            format!("mesh {pair} {leaf} [{unit}]"),
-                            1.0,
-                            format!("mesh {pair} {view} [{unit}]"),
-                        )
-                    } else {
-                        let (group, leaf, unit, scale, view) = match quantity {
-                            "speed_rad_per_s" => ("speed", "", "r/min", rpm, "speed"),
-                            "lateral_m" => ("displacement", "lateral", "µm", 1e6, "displacement"),
-                            "vertical_m" => ("displacement", "vertical", "µm", 1e6, "displacement"),
-                            "accel_lateral_g" => ("accel", "lateral", "g", 1.0, "acceleration"),
-                            "accel_vertical_g" => ("accel", "vertical", "g", 1.0, "acceleration"),
-                            _ => return None,
-                        };
-                        let view = format!("{view} [{unit}]");
-                        if leaf.is_empty() {
-                            (
-                                format!("{group}/{owner}"),
-                                format!("{owner} speed [{unit}]"),
-                                scale,
-                                view,
-                            )
-                        } else {
-                            (
-                                format!("{group}/{owner}/{leaf}"),
-                                format!("{owner} {leaf} {group} [{unit}]"),
-                                scale,
-                                view,
-                            )
-                        }
-                    }
-                }
-            };
+        .filter_map(|(column, signal)| {
+            let entity = signal.entity_path()?;
+            let (label, scale, view) = presentation(signal)?;
             Some(SignalSeries {
                 column,
                 entity,
@@ -123,20 +69,88 @@ pub fn signal_series(layout: &SignalLayout) -> Vec<SignalSeries> {
         .collect()
 }
 
-/// The stress series of the engaged pinion and wheel `gears`: (role, failure mode, entity path
-/// below the mode, name in the viewer).
-pub fn stress_series(gears: &[String; 2]) -> Vec<(GearRole, FailureMode, String, String)> {
+/// A signal's name in the viewer, the factor to its recorded unit, and its plot.
+fn presentation(signal: &Signal) -> Option<(String, f64, String)> {
+    let same = 1.0;
+    let micrometres = 1e6;
+    let gear = |body: &str, direction: &str, what: &str, unit: &str| {
+        format!("{body} {direction} {what} [{unit}]")
+    };
+    Some(match (&signal.owner, signal.quantity) {
+        (Owner::Excitation, Quantity::EngineTorque) => (
+            "engine torque [N·m]".into(),
+            same,
+            "excitation [N·m]".into(),
+        ),
+        (Owner::Excitation, Quantity::LoadTorque) => {
+            ("load torque [N·m]".into(), same, "excitation [N·m]".into())
+        }
+        (Owner::Body(body), Quantity::Speed) => (
+            format!("{body} speed [r/min]"),
+            rad_per_s_to_rpm(1.0),
+            "speed [r/min]".into(),
+        ),
+        (Owner::Body(body), Quantity::LateralDisplacement) => (
+            gear(body, "lateral", "displacement", "µm"),
+            micrometres,
+            "displacement [µm]".into(),
+        ),
+        (Owner::Body(body), Quantity::VerticalDisplacement) => (
+            gear(body, "vertical", "displacement", "µm"),
+            micrometres,
+            "displacement [µm]".into(),
+        ),
+        (Owner::Body(body), Quantity::LateralAcceleration) => (
+            gear(body, "lateral", "accel", "g"),
+            same,
+            "acceleration [g]".into(),
+        ),
+        (Owner::Body(body), Quantity::VerticalAcceleration) => (
+            gear(body, "vertical", "accel", "g"),
+            same,
+            "acceleration [g]".into(),
+        ),
+        (Owner::Mesh(pair), quantity) => {
+            let (leaf, unit, view) = match quantity {
+                Quantity::MeshForce => ("force", "N", "force and friction"),
+                Quantity::MeshFriction => ("friction", "N", "force and friction"),
+                Quantity::MeshStiffness => ("stiffness", "N/m", "stiffness"),
+                _ => return None,
+            };
+            (
+                format!("mesh {pair} {leaf} [{unit}]"),
+                same,
+                format!("mesh {pair} {view} [{unit}]"),
+            )
+        }
+        _ => return None,
+    })
+}
+
+/// One recorded tooth stress series: an engaged gear in one failure mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StressSeries {
+    /// Pinion or wheel.
+    pub role: GearRole,
+    /// Bending or contact.
+    pub failure: FailureMode,
+    /// The gear's stress signal.
+    pub signal: Signal,
+    /// The series' name in the viewer.
+    pub label: String,
+}
+
+/// The stress series of the engaged pinion and wheel `gears`, by role, then failure mode.
+pub fn stress_series(gears: &[String; 2]) -> Vec<StressSeries> {
     GearRole::ALL
         .into_iter()
         .flat_map(|role| {
             let gear = &gears[role as usize];
-            FailureMode::ALL.map(|failure| {
-                (
-                    role,
-                    failure,
-                    format!("stress/{gear}/{}", failure.name()),
-                    format!("{gear} {} stress [MPa]", failure.name()),
-                )
+            FailureMode::ALL.map(|failure| StressSeries {
+                role,
+                failure,
+                signal: stress_signal(gear, failure),
+                label: format!("{gear} {failure} stress [MPa]"),
             })
         })
         .collect()
@@ -391,10 +405,11 @@ impl ModeRecorder {
         let mut stresses = Vec::new();
         if let Some((gears, oversampling)) = stress {
             let steps = INDEX_STEPS_PER_SAMPLE * u64::from(oversampling);
-            for (role, failure, entity, label) in stress_series(gears) {
+            for s in stress_series(gears) {
+                let entity = s.signal.entity_path().expect("a stress has an entity");
                 let series = Series::new(mode_id, &entity, decimation);
-                names.push((series.entity.clone(), label));
-                stresses.push((role, failure, GearStressTrace::new(steps), series));
+                names.push((series.entity.clone(), s.label));
+                stresses.push((s.role, s.failure, GearStressTrace::new(steps), series));
             }
         }
         for (entity, label) in names {
@@ -493,18 +508,22 @@ pub enum RainflowMatrix<'a> {
 /// Range classes of a binned tooth's rainflow tensor.
 const RANGE_CLASSES: usize = 40;
 
-/// Record a gear's worst tooth's rainflow matrix at `/{mode_id}/rainflow/{gear}/{failure}`: a
-/// 2-D tensor of from-to counts, or a 1-D tensor of counts per range class when the run kept
-/// only ranges. The dimension names say the classes.
+/// Record a gear's worst tooth's rainflow matrix of its stress `stress` at
+/// `/{mode_id}/rainflow/{gear}/{failure}`: a 2-D tensor of from-to counts, or a 1-D tensor of
+/// counts per range class when the run kept only ranges. The dimension names say the classes.
 pub fn record_rainflow(
     stream: &RecordingStream,
     mode_id: &str,
-    gear: &str,
-    failure: FailureMode,
+    stress: &Signal,
     tooth: u32,
     matrix: &RainflowMatrix,
 ) -> Result<(), RecordingError> {
-    let entity = format!("{mode_id}/rainflow/{gear}/{}", failure.name());
+    let entity = format!(
+        "{mode_id}/{}",
+        stress
+            .rainflow_entity_path()
+            .expect("a tooth stress has a rainflow matrix")
+    );
     let tensor = match matrix {
         RainflowMatrix::FromTo(cells) => {
             let Some(width) = cells.first().map(|c| c.2) else {
@@ -646,15 +665,19 @@ pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
         }
         let mut rainflow = Vec::new();
         if let Some(gears) = &mode.stressed_gears {
-            for (_, failure, entity, _) in stress_series(gears) {
+            for s in stress_series(gears) {
+                let entity = s.signal.entity_path().expect("a stress has an entity");
                 add("tooth stress [MPa]", format!("/{id}/{entity}"));
-                let gear = entity.split('/').nth(1).unwrap_or_default();
                 if !mode.rainflow {
                     continue;
                 }
+                let matrix = s
+                    .signal
+                    .rainflow_entity_path()
+                    .expect("a stress has a matrix");
                 rainflow.push(
-                    TensorView::new(format!("{gear} {} rainflow", failure.name()))
-                        .with_origin(format!("/{id}/rainflow/{gear}/{}", failure.name()))
+                    TensorView::new(format!("{} {} rainflow", gears[s.role as usize], s.failure))
+                        .with_origin(format!("/{id}/{matrix}"))
                         .into(),
                 );
             }
@@ -816,19 +839,15 @@ mod tests {
 
     #[test]
     fn signal_series_name_every_signal_but_the_angles() {
-        let layout = SignalLayout::new(
-            [
-                "engine_torque_nm",
-                "load_torque_nm",
-                "engine.angle_rad",
-                "engine.speed_rad_per_s",
-                "gear1.lateral_m",
-                "gear1.accel_vertical_g",
-                "mesh1-3.stiffness_n_per_m",
-            ]
-            .map(String::from)
-            .to_vec(),
-        );
+        let layout = SignalLayout::new(vec![
+            Signal::excitation(Quantity::EngineTorque),
+            Signal::excitation(Quantity::LoadTorque),
+            Signal::body("engine", Quantity::Angle),
+            Signal::body("engine", Quantity::Speed),
+            Signal::body("gear1", Quantity::LateralDisplacement),
+            Signal::body("gear1", Quantity::VerticalAcceleration),
+            Signal::mesh("1-3", Quantity::MeshStiffness),
+        ]);
         let series = signal_series(&layout);
         let entities: Vec<&str> = series.iter().map(|s| s.entity.as_str()).collect();
         assert_eq!(
@@ -846,5 +865,7 @@ mod tests {
         assert!((series[2].scale - 30.0 / std::f64::consts::PI).abs() < 1e-12);
         assert_eq!(series[3].scale, 1e6);
         assert_eq!(series[3].label, "gear1 lateral displacement [µm]");
+        assert_eq!(series[4].label, "gear1 vertical accel [g]");
+        assert_eq!(series[5].view, "mesh 1-3 stiffness [N/m]");
     }
 }

@@ -3,6 +3,7 @@
 //! folder ([`staging`]) that replaces the output folder only when the whole run has succeeded.
 //! The report's input is assembled in [`report`], the recording's stream opened in [`session`].
 
+use ptolife_stages::dynamics::speed::{rad_per_s_to_rpm, rpm_to_rad_per_s};
 mod progress;
 mod rating;
 mod report;
@@ -29,15 +30,14 @@ use ptolife_reports::{
 use ptolife_stages::dynamics::mesh_force::{EngagedPair, GearVibration, MeshForceStage};
 use ptolife_stages::dynamics::mesh_stiffness::MeshContact;
 use ptolife_stages::dynamics::output_sampler::{AntiAliasingFilter, OutputSampler};
-use ptolife_stages::dynamics::simulate::{
-    SignalBlock, SignalLayout, SimulationError, SimulationSettings, Simulator,
-};
+use ptolife_stages::dynamics::signal::{Quantity, Signal, SignalBlock, SignalLayout};
+use ptolife_stages::dynamics::simulate::{SimulationError, SimulationSettings, Simulator};
 use ptolife_stages::fatigue::damage::{
     rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, ToothCycles, ToothRainflow,
 };
 
 use ptolife_stages::fatigue::tooth_stress::{
-    ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
+    stress_signal, ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
 };
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use ptolife_stages::statistics::SummaryStatistics;
@@ -493,7 +493,7 @@ fn write_cycles(
     let mut c = CycleColumns::default();
     for role in GearRole::ALL {
         for failure in FailureMode::ALL {
-            let signal = format!("{}.{}", gears[role as usize], failure.name());
+            let signal = stress_signal(&gears[role as usize], failure).column_name();
             for tooth in 0..cycles.teeth(role) {
                 let mut row = |range_pa: f64,
                                mean_pa: Option<f64>,
@@ -555,7 +555,7 @@ struct WorstTooth {
 /// stress spectrum of each gear's worst tooth in both failure modes.
 fn spectra_columns(
     spectra: &LoadSpectra,
-    mesh: &str,
+    force: &Signal,
     sample_period_s: f64,
     worst: &[WorstTooth],
 ) -> SpectraColumns {
@@ -576,9 +576,10 @@ fn spectra_columns(
         c.to_upper.push(to.map(|t| t.1));
         c.value.push(value);
     };
-    let force = format!("mesh{mesh}.force_n");
+    let torque = Signal::excitation(Quantity::LoadTorque).column_name();
+    let force = force.column_name();
     for (signal, levels) in [
-        ("load_torque_nm", &spectra.torque_levels),
+        (torque.as_str(), &spectra.torque_levels),
         (force.as_str(), &spectra.force_levels),
     ] {
         for (lower, upper, n) in levels.bins() {
@@ -597,7 +598,7 @@ fn spectra_columns(
         push(
             &mut c,
             "rainflow_from_to",
-            "load_torque_nm",
+            &torque,
             None,
             (from, from + width),
             Some((to, to + width)),
@@ -648,7 +649,7 @@ fn load_of(
             record.clone(),
             *playback,
             settings.analysis_start_s(),
-            mode.pto_speed_rpm * std::f64::consts::PI / 30.0,
+            rpm_to_rad_per_s(mode.pto_speed_rpm),
         )),
     }
 }
@@ -728,7 +729,7 @@ fn run_mode(
         let nominal_force_n = planned.engine_torque_nm / geometry.pinion.base_radius_m();
         LoadSpectrumStage::new(
             simulator.layout(),
-            &pair.mesh,
+            &pair.force(),
             mode.pto_torque_nm,
             nominal_force_n,
             plan.fatigue.method,
@@ -787,11 +788,11 @@ fn run_mode(
     };
     let mut traces = (plan.stages.report && writes).then(|| {
         let layout = simulator.layout();
-        let column = |name: String| layout.index(&name).expect("simulate names every signal");
+        let column = |signal: Signal| layout.index(&signal).expect("simulate writes every signal");
         TraceRecorder::new(
-            column(format!("mesh{}.force_n", pair.mesh)),
-            column(format!("{}.accel_lateral_g", pair.pinion)),
-            column(format!("{}.accel_vertical_g", pair.pinion)),
+            column(pair.force()),
+            column(Signal::body(&pair.pinion, Quantity::LateralAcceleration)),
+            column(Signal::body(&pair.pinion, Quantity::VerticalAcceleration)),
         )
     });
     let total_s = plan.settings.warmup_s + plan.settings.duration_s;
@@ -967,8 +968,7 @@ fn run_mode(
                 record_rainflow(
                     stream,
                     &mode.id,
-                    &gears[g.role as usize],
-                    g.failure,
+                    &stress_signal(&gears[g.role as usize], g.failure),
                     g.worst_tooth,
                     &matrix,
                 )?;
@@ -988,7 +988,7 @@ fn run_mode(
                         .find(|g| g.role == role && g.failure == failure)
                         .map_or(0, |g| g.worst_tooth);
                     WorstTooth {
-                        signal: format!("{}.{}", gears[role as usize], failure.name()),
+                        signal: stress_signal(&gears[role as usize], failure).column_name(),
                         tooth,
                         spectrum: cycles.spectrum(role, failure, tooth, false),
                     }
@@ -999,7 +999,7 @@ fn run_mode(
         let spectra = spectra.finish(fatigue.residue);
         let columns = spectra_columns(
             &spectra,
-            &pair.mesh,
+            &pair.force(),
             1.0 / plan.settings.sample_rate_hz,
             &worst,
         );
@@ -1031,9 +1031,9 @@ fn run_mode(
         group: mode.group,
         pto_speed_rpm: mode.pto_speed_rpm,
         pto_torque_nm: mode.pto_torque_nm,
-        engine_speed_rpm: planned.engine_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+        engine_speed_rpm: rad_per_s_to_rpm(planned.engine_speed_rad_per_s),
         engine_torque_nm: planned.engine_torque_nm,
-        engine_above_rated_speed: planned.engine_speed_rad_per_s * 30.0 / std::f64::consts::PI
+        engine_above_rated_speed: rad_per_s_to_rpm(planned.engine_speed_rad_per_s)
             > plan.parameters.engine_rated_speed_rpm,
         pair: pair.mesh,
         mesh_frequency_hz,

@@ -1,5 +1,6 @@
 //! The units a measured record's columns may be given in, as factors to SI.
 
+use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
 /// Spellings are compared without spaces and with `·`, `*` and `.` alike, so `N·m`, `N*m`,
 /// `N.m`, `N m` and `Nm` are one unit.
 fn normalised(unit: &str) -> String {
@@ -71,7 +72,7 @@ pub fn torque_nm(unit: &str) -> Result<f64, UnknownUnit> {
 
 /// rad/s per unit of rotational speed.
 pub fn speed_rad_per_s(unit: &str) -> Result<f64, UnknownUnit> {
-    let rpm = std::f64::consts::PI / 30.0;
+    let rpm = rpm_to_rad_per_s(1.0);
     factor(
         unit,
         &[

@@ -10,7 +10,7 @@ use ptolife_reports::{
     limiting_duty_row, write_report, ComparisonTable, FromToMatrix, LimitingSpectrum, ModeTraces,
     ReportInput, SummaryRow,
 };
-use ptolife_stages::dynamics::simulate::SignalBlock;
+use ptolife_stages::dynamics::signal::SignalBlock;
 use ptolife_stages::fatigue::rainflow::RainflowCycle;
 use ptolife_stages::fatigue::rating::LongLife;
 use ptolife_stages::fatigue::sn_curve::SnCurve;

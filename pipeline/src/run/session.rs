@@ -5,7 +5,7 @@
 use super::RunError;
 use crate::plan::{Plan, RecordingSink, DEFAULT_RECORDING_FILE};
 use crate::recording::{blueprint, signal_series, RecordedMode, RecordingError};
-use ptolife_stages::dynamics::simulate::SignalLayout;
+use ptolife_stages::dynamics::signal::SignalLayout;
 use rerun::{RecordingStream, RecordingStreamBuilder, RecordingStreamError};
 use std::path::{Component, Path, PathBuf};
 use std::time::Duration;

@@ -2,7 +2,7 @@
 //! engaged pair — the statistics of its mesh force and the vibration of its pinion and wheel — in
 //! memory that does not grow with the run.
 
-use crate::dynamics::simulate::{SignalBlock, SignalLayout};
+use crate::dynamics::signal::{MissingSignal, Quantity, Signal, SignalBlock, SignalLayout};
 use crate::statistics::{StreamingPercentiles, SummaryStatistics};
 
 /// Running mean, standard deviation, RMS and extremes of a signal, sample by sample (Welford), so
@@ -79,7 +79,7 @@ impl RunningMoments {
     }
 }
 
-/// The engaged pair the stage watches, by the names the `simulate` stage gives its signals.
+/// The engaged pair the stage watches: its mesh and its two gears, by name.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct EngagedPair {
     /// Mesh name, `2-4` or `1-3`.
@@ -88,6 +88,13 @@ pub struct EngagedPair {
     pub pinion: String,
     /// Body name of the driven gear, `gear4`.
     pub wheel: String,
+}
+
+impl EngagedPair {
+    /// The pair's mesh force.
+    pub fn force(&self) -> Signal {
+        Signal::mesh(&self.mesh, Quantity::MeshForce)
+    }
 }
 
 /// Vibration of one gear: lateral (along the line of action) and vertical accelerations \[g\].
@@ -113,11 +120,6 @@ pub struct MeshForceSummary {
     pub wheel: GearVibration,
 }
 
-/// Why the stage cannot read the blocks it is given.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("mesh_force: the simulated signals have no column {0}")]
-pub struct MissingSignal(pub String);
-
 /// The `mesh_force` stage: [`MeshForceStage::push`] every block of one drive mode, then
 /// [`MeshForceStage::finish`]. The force is kept as running moments and a streaming percentile
 /// histogram (128 kB whatever the duration), the accelerations as running moments.
@@ -134,14 +136,14 @@ pub struct MeshForceStage {
 impl MeshForceStage {
     /// A stage reading blocks of `layout` for `pair`.
     pub fn new(layout: &SignalLayout, pair: &EngagedPair) -> Result<Self, MissingSignal> {
-        let column = |name: String| layout.index(&name).ok_or(MissingSignal(name));
+        let gear = |body: &str, quantity| layout.index(&Signal::body(body, quantity));
         Ok(Self {
             columns: [
-                column(format!("mesh{}.force_n", pair.mesh))?,
-                column(format!("{}.accel_lateral_g", pair.pinion))?,
-                column(format!("{}.accel_vertical_g", pair.pinion))?,
-                column(format!("{}.accel_lateral_g", pair.wheel))?,
-                column(format!("{}.accel_vertical_g", pair.wheel))?,
+                layout.index(&pair.force())?,
+                gear(&pair.pinion, Quantity::LateralAcceleration)?,
+                gear(&pair.pinion, Quantity::VerticalAcceleration)?,
+                gear(&pair.wheel, Quantity::LateralAcceleration)?,
+                gear(&pair.wheel, Quantity::VerticalAcceleration)?,
             ],
             force_moments: RunningMoments::default(),
             force_percentiles: StreamingPercentiles::default(),

@@ -11,5 +11,7 @@ pub mod mesh_stiffness;
 pub mod model;
 pub mod output_sampler;
 pub mod shao2022;
+pub mod signal;
 pub mod simulate;
+pub mod speed;
 pub mod vocabulary;

@@ -5,7 +5,7 @@
 //! time base; the simulator supplies the fine samples the filter needs either side of the window
 //! ([`crate::dynamics::simulate::SimulationSettings::margin_samples`]).
 
-use crate::dynamics::simulate::{SignalBlock, SignalLayout};
+use crate::dynamics::signal::{SignalBlock, SignalLayout};
 use std::f64::consts::PI;
 use std::iter::StepBy;
 use std::ops::Range;
@@ -125,12 +125,9 @@ fn symmetric_dot(h: &[f64], window: &[f64]) -> f64 {
 /// Whether the filter replaces each column: the accelerations, when there is a filter.
 fn filtered_columns(filter: &Option<AntiAliasingFilter>, layout: &SignalLayout) -> Vec<bool> {
     layout
-        .names()
+        .signals()
         .iter()
-        .map(|n| {
-            filter.is_some()
-                && (n.ends_with(".accel_lateral_g") || n.ends_with(".accel_vertical_g"))
-        })
+        .map(|s| filter.is_some() && s.quantity.is_acceleration())
         .collect()
 }
 
@@ -180,7 +177,7 @@ pub struct OutputSampler {
 
 impl OutputSampler {
     /// A sampler of blocks of `layout` keeping every `decimation`-th fine sample, `outputs` of
-    /// them, with `filter` on the columns named `*.accel_lateral_g` and `*.accel_vertical_g`.
+    /// them, with `filter` on the accelerations.
     pub fn new(
         layout: &Arc<SignalLayout>,
         decimation: usize,
@@ -305,6 +302,7 @@ impl OutputSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::signal::{Quantity, Signal};
 
     #[test]
     fn the_default_filter_passes_to_0_46_and_stops_from_0_54_of_the_output_rate() {
@@ -351,8 +349,8 @@ mod tests {
     #[test]
     fn the_sampler_removes_what_would_alias_keeps_the_band_in_phase_and_ignores_block_splits() {
         let layout = Arc::new(SignalLayout::new(vec![
-            "gear2.accel_lateral_g".into(),
-            "mesh2-4.force_n".into(),
+            Signal::body("gear2", Quantity::LateralAcceleration),
+            Signal::mesh("2-4", Quantity::MeshForce),
         ]));
         let rate = 30_000.0;
         let filter = AntiAliasingFilter::design(&AntiAliasing::default(), 5);
@@ -403,7 +401,10 @@ mod tests {
 
     #[test]
     fn without_a_filter_the_sampler_keeps_every_nth_sample() {
-        let layout = Arc::new(SignalLayout::new(vec!["gear2.accel_lateral_g".into()]));
+        let layout = Arc::new(SignalLayout::new(vec![Signal::body(
+            "gear2",
+            Quantity::LateralAcceleration,
+        )]));
         let fine = SignalBlock {
             layout: layout.clone(),
             time_s: (0..20).map(f64::from).collect(),

@@ -4,6 +4,7 @@
 use crate::dynamics::driveline::ParameterError;
 use crate::dynamics::integrator::{Integrator, OdeSystem, Rk4};
 use crate::dynamics::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
+use crate::dynamics::signal::{SignalBlock, SignalLayout};
 use std::sync::Arc;
 
 /// What drives the model: the engine's torque and the machine's load torque.
@@ -159,110 +160,6 @@ pub enum SimulationError {
         /// What was found.
         reason: String,
     },
-}
-
-/// Names of the columns of a [`SignalBlock`], in order. Names carry their unit.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SignalLayout {
-    names: Vec<String>,
-}
-
-impl SignalLayout {
-    /// A layout of the columns `names`.
-    pub fn new(names: Vec<String>) -> Self {
-        Self { names }
-    }
-
-    /// Column names, in order.
-    pub fn names(&self) -> &[String] {
-        &self.names
-    }
-
-    /// Index of column `name`.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| n == name)
-    }
-
-    /// The signals a [`Simulator`] of `model` writes: the excitation torques, each body's angle
-    /// and speed, each gear's displacements and accelerations, each mesh's force, friction and
-    /// stiffness.
-    pub fn of(model: &DrivelineModel) -> SignalLayout {
-        let d = model.driveline();
-        let mut names = vec!["engine_torque_nm".to_string(), "load_torque_nm".to_string()];
-        for (id, body) in d.bodies.iter().enumerate() {
-            names.push(format!("{}.angle_rad", body.name));
-            names.push(format!("{}.speed_rad_per_s", body.name));
-            if model.gear_dofs(id).is_some() {
-                for s in [
-                    "lateral_m",
-                    "vertical_m",
-                    "accel_lateral_g",
-                    "accel_vertical_g",
-                ] {
-                    names.push(format!("{}.{s}", body.name));
-                }
-            }
-        }
-        for mesh in &d.meshes {
-            for s in ["force_n", "friction_n", "stiffness_n_per_m"] {
-                names.push(format!("mesh{}.{s}", mesh.name));
-            }
-        }
-        SignalLayout { names }
-    }
-}
-
-/// A block of consecutive output samples, one vector per signal.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SignalBlock {
-    /// The column names.
-    pub layout: Arc<SignalLayout>,
-    /// Sample times in the analysed window (0 at the end of the warm-up) \[s\].
-    pub time_s: Vec<f64>,
-    /// One column per name in `layout`.
-    pub columns: Vec<Vec<f64>>,
-}
-
-impl SignalBlock {
-    /// The samples of column `name`.
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.layout.index(name).map(|i| self.columns[i].as_slice())
-    }
-
-    /// Number of samples.
-    pub fn len(&self) -> usize {
-        self.time_s.len()
-    }
-
-    /// Whether the block holds no sample.
-    pub fn is_empty(&self) -> bool {
-        self.time_s.is_empty()
-    }
-
-    /// The samples at times from `start_s` (inclusive) to `end_s` (exclusive).
-    pub fn within(&self, start_s: f64, end_s: f64) -> SignalBlock {
-        let first = self.time_s.partition_point(|&t| t < start_s);
-        let last = self.time_s.partition_point(|&t| t < end_s);
-        let range = first..last.max(first);
-        SignalBlock {
-            layout: self.layout.clone(),
-            time_s: self.time_s[range.clone()].to_vec(),
-            columns: self
-                .columns
-                .iter()
-                .map(|c| c[range.clone()].to_vec())
-                .collect(),
-        }
-    }
-
-    /// Append `other`, which must have the same layout.
-    pub fn append(&mut self, other: &SignalBlock) {
-        debug_assert_eq!(self.layout, other.layout);
-        self.time_s.extend_from_slice(&other.time_s);
-        for (a, b) in self.columns.iter_mut().zip(&other.columns) {
-            a.extend_from_slice(b);
-        }
-    }
 }
 
 /// The model with its excitation and governor as one first-order system. State:
@@ -652,6 +549,8 @@ fn driven<'a, E>(
 mod tests {
     use super::*;
     use crate::dynamics::shao2022::Shao2022Parameters;
+    use crate::dynamics::signal::{Quantity, Signal};
+    use crate::dynamics::speed::rpm_to_rad_per_s;
     use crate::dynamics::vocabulary::GearPosition;
 
     struct ConstantTorques {
@@ -682,7 +581,7 @@ mod tests {
                 engine_nm: 1460.0 / ratio,
                 load_nm: 1460.0,
             },
-            1000.0 * ratio * std::f64::consts::PI / 30.0,
+            rpm_to_rad_per_s(1000.0 * ratio),
         )
     }
 
@@ -825,7 +724,7 @@ mod tests {
             engine_nm: 1460.0 / ratio,
             load_nm: 1460.0,
         };
-        let speed = 1000.0 * ratio * std::f64::consts::PI / 30.0;
+        let speed = rpm_to_rad_per_s(1000.0 * ratio);
         let point = crate::dynamics::model::OperatingPoint {
             engine_speed_rad_per_s: speed,
             engine_torque_nm: excitation.engine_nm,
@@ -909,7 +808,9 @@ mod tests {
         };
         let mut sim = simulator(Shao2022Parameters::default().reduced(), settings).unwrap();
         let block = sim.next_block(usize::MAX).unwrap().unwrap();
-        let force = block.column("mesh2-4.force_n").unwrap();
+        let force = block
+            .column(&Signal::mesh("2-4", Quantity::MeshForce))
+            .unwrap();
         let mean = force.iter().sum::<f64>() / force.len() as f64;
         let expected = (1460.0 * 22.0 / 41.0) / (0.066 * 20f64.to_radians().cos());
         assert!((mean / expected - 1.0).abs() < 0.01, "{mean} vs {expected}");

@@ -466,6 +466,7 @@ impl FatigueRating {
 mod tests {
     use super::*;
     use crate::dynamics::gear::{pair_22_41, GearGeometry};
+    use crate::dynamics::speed::rpm_to_rad_per_s;
     use crate::fatigue::vocabulary::MinerRule;
     use approx::assert_relative_eq;
 
@@ -490,7 +491,7 @@ mod tests {
 
     /// Engine speed at PTO `pto_rpm` through `pair` \[rad/s\]: the pinions turn with the engine.
     fn pinion_speed(pair: &GearPair, pto_rpm: f64) -> f64 {
-        pto_rpm * pair.ratio() * std::f64::consts::PI / 30.0
+        rpm_to_rad_per_s(pto_rpm * pair.ratio())
     }
 
     #[test]

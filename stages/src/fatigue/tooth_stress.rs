@@ -7,9 +7,8 @@
 //! stiffnesses) at its place on the path of contact: pulsating, zero outside contact.
 
 use crate::dynamics::gear::{involute, GearGeometry, GearMaterial, GearPair};
-use crate::dynamics::mesh_force::MissingSignal;
 use crate::dynamics::mesh_stiffness::{MeshContact, MeshStiffness};
-use crate::dynamics::simulate::{SignalBlock, SignalLayout};
+use crate::dynamics::signal::{MissingSignal, Quantity, Signal, SignalBlock, SignalLayout};
 use crate::fatigue::vocabulary::{FailureMode, GearRole};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6, TAU};
 use std::sync::Arc;
@@ -231,6 +230,16 @@ impl RootFactors {
             load_angle_rad: load_angle,
         }
     }
+}
+
+/// The stress signal of gear `gear` in `failure`: its root stress in bending, its flank stress
+/// in contact.
+pub fn stress_signal(gear: &str, failure: FailureMode) -> Signal {
+    let quantity = match failure {
+        FailureMode::Bending => Quantity::BendingStress,
+        FailureMode::Contact => Quantity::ContactStress,
+    };
+    Signal::body(gear, quantity)
 }
 
 /// Load factors of ISO 6336 that the simulation does not resolve. KA and KV are 1 by construction
@@ -575,22 +584,21 @@ pub struct ToothStressStage {
 }
 
 impl ToothStressStage {
-    /// A stage reading `{pinion}.angle_rad`, `mesh{mesh}.force_n` and
-    /// `mesh{mesh}.stiffness_n_per_m` of `layout`.
+    /// A stage reading the pinion's angle and the mesh's force and stiffness of `layout`.
     pub fn new(
         layout: &SignalLayout,
         mesh: &str,
         pinion: &str,
         model: ToothStressModel,
     ) -> Result<Self, MissingSignal> {
-        let column = |name: String| layout.index(&name).ok_or(MissingSignal(name));
+        let of_mesh = |quantity| layout.index(&Signal::mesh(mesh, quantity));
         Ok(Self {
             cycles_per_rad: f64::from(model.teeth(GearRole::Pinion)) / TAU,
             change_phases: model.contact_change_phases(),
             columns: [
-                column(format!("{pinion}.angle_rad"))?,
-                column(format!("mesh{mesh}.force_n"))?,
-                column(format!("mesh{mesh}.stiffness_n_per_m"))?,
+                layout.index(&Signal::body(pinion, Quantity::Angle))?,
+                of_mesh(Quantity::MeshForce)?,
+                of_mesh(Quantity::MeshStiffness)?,
             ],
             model,
             received: 0,
@@ -934,9 +942,9 @@ mod tests {
         force_n: f64,
     ) -> SignalBlock {
         let layout = Arc::new(SignalLayout::new(vec![
-            "gear2.angle_rad".into(),
-            "mesh2-4.force_n".into(),
-            "mesh2-4.stiffness_n_per_m".into(),
+            Signal::body("gear2", Quantity::Angle),
+            Signal::mesh("2-4", Quantity::MeshForce),
+            Signal::mesh("2-4", Quantity::MeshStiffness),
         ]));
         let angle: Vec<f64> = (0..samples)
             .map(|i| 0.3 + i as f64 * per_sample_rad)
