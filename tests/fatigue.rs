@@ -5,6 +5,7 @@
 use crate::cli::{default_sweep, f64s, pipeline_file, ptolife, read_csv, strings, SHORT};
 use crate::paper_validation::spearman;
 use polars::prelude::*;
+use ptolife::stages::fatigue::damage::{limiting_duty_cycle, DutyCycleDamage, GearDutyCycle};
 use ptolife::stages::fatigue::sn_curve::DamageScatter;
 
 /// A gear's permissible bending curve written out from its two ends in `rating.csv`: σFG at the
@@ -183,21 +184,23 @@ fn the_default_verdict_is_pinned() {
             safety[i]
         );
     }
-    let limiting = ptolife::reports::limiting_duty_row(
-        &(0..duty.height())
-            .map(|i| ptolife::reports::DutyCycleRow {
-                gear: gear[i].clone(),
-                failure_mode: failure[i].clone(),
-                loaded_hours: 0.0,
+    let rows: Vec<GearDutyCycle> = (0..duty.height())
+        .map(|i| GearDutyCycle {
+            gear: gear[i].clone(),
+            failure: failure[i].parse().expect("a failure mode"),
+            damage: DutyCycleDamage {
+                hours: 0.0,
                 duty_cycle_hours: 0.0,
                 damage: 0.0,
                 damage_per_hour: 0.0,
                 life_hours: life[i],
                 safety_factor: Some(safety[i]),
                 failure_probability: None,
-            })
-            .collect::<Vec<_>>(),
-    );
+            },
+        })
+        .collect();
+    let limiting =
+        limiting_duty_cycle(&rows).map(|l| rows.iter().position(|r| std::ptr::eq(r, l)).unwrap());
     assert_eq!(limiting, Some(1), "gear 1 in contact limits");
     // The largest contact stress behind it, group 1 of the 540 position: 1506 MPa against the
     // permissible 1372 MPa at the knee (σHlim·ZL·ZV·ZR, rating.csv).

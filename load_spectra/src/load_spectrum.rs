@@ -1,13 +1,13 @@
 //! The load spectra a design review reads, in memory bounded by the signals' range, not their
 //! length: the time-at-level distribution of a signal ([`LevelDistribution`]), the from-to
-//! rainflow matrix of a signal ([`FromToCounts`]), the cumulative stress spectrum of a tooth
-//! ([`cumulative_spectrum`]), and the stage that keeps them for PTO torque and mesh force
-//! ([`LoadSpectrumStage`]).
+//! rainflow matrix of a signal ([`FromToCounts`]), and the stage that keeps them for the PTO
+//! torque and the engaged pair's mesh force ([`LoadSpectrumStage`]).
 
 use ptolife_stages::dynamics::signal::{
     MissingSignal, Quantity, Signal, SignalBlock, SignalLayout,
 };
-use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
+use ptolife_stages::fatigue::from_to::FromToMatrix;
+use ptolife_stages::fatigue::rainflow::RainflowCounter;
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::collections::BTreeMap;
 
@@ -47,13 +47,12 @@ impl LevelDistribution {
     }
 }
 
-/// Rainflow cycles of a signal counted as they close and kept as from-to counts in bins of one
-/// width, anchored at zero: the residue stack and the occupied bins are all it holds.
+/// Rainflow cycles of a signal counted as they close and kept as a from-to matrix with classes of
+/// one width, anchored at zero: the residue stack and the occupied cells are all it holds.
 #[derive(Debug, Clone)]
 pub struct FromToCounts {
-    width: f64,
     counter: RainflowCounter,
-    counts: BTreeMap<(i64, i64), f64>,
+    matrix: FromToMatrix,
 }
 
 impl FromToCounts {
@@ -61,75 +60,27 @@ impl FromToCounts {
     /// points (they could not move a cycle by a bin).
     pub fn new(method: RainflowMethod, width: f64) -> Self {
         Self {
-            width,
             counter: RainflowCounter::new(method, 0.5 * width),
-            counts: BTreeMap::new(),
+            matrix: FromToMatrix::new(width),
         }
-    }
-
-    fn add(counts: &mut BTreeMap<(i64, i64), f64>, width: f64, c: RainflowCycle) {
-        let bin = |x: f64| (x / width).floor() as i64;
-        *counts
-            .entry((bin(c.from.value), bin(c.to.value)))
-            .or_insert(0.0) += c.count;
     }
 
     /// Take in samples.
     pub fn push(&mut self, samples: &[f64]) {
-        let (counts, width) = (&mut self.counts, self.width);
-        self.counter
-            .push(samples, &mut |c| Self::add(counts, width, c));
+        let matrix = &mut self.matrix;
+        self.counter.push(samples, &mut |c| {
+            matrix.add(c.from.value, c.to.value, c.count)
+        });
     }
 
-    /// Close the residue by `policy`; (from lower edge, to lower edge, width, count) of every
-    /// occupied bin.
-    pub fn finish(mut self, policy: ResiduePolicy) -> Vec<(f64, f64, f64, f64)> {
-        let (counts, width) = (&mut self.counts, self.width);
-        self.counter
-            .finish(policy, &mut |c| Self::add(counts, width, c));
-        self.counts
-            .iter()
-            .map(|(&(f, t), &n)| (f as f64 * width, t as f64 * width, width, n))
-            .collect()
+    /// Close the residue by `policy`: the matrix.
+    pub fn finish(mut self, policy: ResiduePolicy) -> FromToMatrix {
+        let matrix = &mut self.matrix;
+        self.counter.finish(policy, &mut |c| {
+            matrix.add(c.from.value, c.to.value, c.count)
+        });
+        self.matrix
     }
-}
-
-/// Cumulative stress spectrum: at each of `levels` rising stress ranges, the cycles with a range
-/// of at least that level (the ISO 6336-6 / FKM presentation, counts falling with the level).
-pub fn cumulative_spectrum(spectrum: &[(f64, f64)], levels: &[f64]) -> Vec<f64> {
-    let mut sorted: Vec<(f64, f64)> = spectrum.to_vec();
-    sorted.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut out = vec![0.0; levels.len()];
-    let mut above = 0.0;
-    let mut next = 0;
-    for (i, &level) in levels.iter().enumerate().rev() {
-        while next < sorted.len() && sorted[next].0 >= level {
-            above += sorted[next].1;
-            next += 1;
-        }
-        out[i] = above;
-    }
-    out
-}
-
-/// Classes of the cumulative stress spectra the tables and the report show: levels in equal steps
-/// from zero to the largest range, one more level than classes.
-pub const CUMULATIVE_CLASSES: u32 = 64;
-
-/// The cumulative spectrum of `spectrum` ((stress range \[Pa\], count) pairs), each count times
-/// `scale`, at the [`CUMULATIVE_CLASSES`] + 1 levels from zero to its largest range: (level
-/// \[MPa\], cycles with at least that range).
-pub fn cumulative_levels_mpa(spectrum: &[(f64, f64)], scale: f64) -> Vec<(f64, f64)> {
-    let top = spectrum.iter().map(|s| s.0).fold(0.0, f64::max) * 1e-6;
-    let levels: Vec<f64> = (0..=CUMULATIVE_CLASSES)
-        .map(|i| top * f64::from(i) / f64::from(CUMULATIVE_CLASSES))
-        .collect();
-    let mpa: Vec<(f64, f64)> = spectrum
-        .iter()
-        .map(|&(s, n)| (s * 1e-6, n * scale))
-        .collect();
-    let counts = cumulative_spectrum(&mpa, &levels);
-    levels.into_iter().zip(counts).collect()
 }
 
 /// Bin width of the load spectra as a fraction of the signal's nominal value: 2 %, fine enough
@@ -196,8 +147,8 @@ pub struct LoadSpectra {
     pub torque_levels: LevelDistribution,
     /// Mesh force, samples per level \[N\].
     pub force_levels: LevelDistribution,
-    /// PTO torque cycles: (from lower edge, to lower edge, bin width, count) \[N·m\].
-    pub torque_from_to: Vec<(f64, f64, f64, f64)>,
+    /// PTO torque cycles \[N·m\].
+    pub torque_from_to: FromToMatrix,
 }
 
 #[cfg(test)]
@@ -246,18 +197,8 @@ mod tests {
             0.5 * width,
             ResiduePolicy::Half,
         );
-        let total: f64 = one.iter().map(|b| b.3).sum();
+        let total: f64 = one.cells().map(|c| c.count).sum();
         let expected: f64 = all.cycles.iter().map(|c| c.count).sum();
         assert_eq!(total, expected);
-    }
-
-    #[test]
-    fn the_cumulative_spectrum_counts_ranges_at_or_above_each_level() {
-        let spectrum = [(100.0, 1.0), (50.0, 2.0), (50.0, 0.5), (10.0, 4.0)];
-        let levels = [0.0, 10.0, 50.0, 75.0, 100.0, 150.0];
-        assert_eq!(
-            cumulative_spectrum(&spectrum, &levels),
-            vec![7.5, 7.5, 3.5, 1.0, 1.0, 0.0]
-        );
     }
 }

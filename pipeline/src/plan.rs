@@ -30,11 +30,11 @@ use ptolife_stages::dynamics::signal::SignalLayout;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife_stages::dynamics::vocabulary::GearPosition;
-use ptolife_stages::fatigue::damage::CycleRecording;
 use ptolife_stages::fatigue::rating::{
     FatigueRating, LongLife, PairRating, StrengthConditions, WorkHardening,
 };
 use ptolife_stages::fatigue::sn_curve::{DamageScatter, ScatterField, SnCurve, SnCurveField};
+use ptolife_stages::fatigue::tooth_rainflow::CycleRecording;
 use ptolife_stages::fatigue::tooth_stress::{LoadFactors, RimThickness};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::collections::BTreeMap;
@@ -115,8 +115,6 @@ pub struct FatiguePlan {
     pub duty_total_h: f64,
     /// Grid of the tooth stresses, as a multiple of the output sample rate.
     pub oversampling: u32,
-    /// Scatter for the failure probability at the required life, when given.
-    pub scatter: Option<DamageScatter>,
 }
 
 /// The PTO load of every mode.
@@ -923,12 +921,26 @@ impl Resolver<'_> {
             self.sn_curve(&path, c)
         };
         let (conditions, strength) = self.strength(&spec.strength, spec.long_life)?;
+        let scatter =
+            spec.scatter
+                .map(|s| {
+                    DamageScatter::new(s.life_ratio_n10_n90.0, s.curve_failure_probability.0)
+                        .map_err(|e| {
+                            let field = match e.field {
+                                ScatterField::LifeScatterRatio => "life_ratio_n10_n90",
+                                ScatterField::CurveProbability => "curve_failure_probability",
+                            };
+                            self.error(format!("fatigue.scatter.{field}"), e.reason)
+                        })
+                })
+                .transpose()?;
         let rating = FatigueRating {
             bending: curve("bending", &material.bending)?,
             contact: curve("contact", &material.contact)?,
             conditions,
             rule: spec.miner,
             required_life_h: spec.required_life_h.0,
+            scatter,
         };
         let f = &spec.load_factors;
         for (name, value) in [
@@ -949,19 +961,7 @@ impl Resolver<'_> {
         }
         let (duty_cycle, duty_hours, duty_total_h) =
             self.duty_cycle(&spec.duty_cycle, modes, spec.required_life_h.0)?;
-        let scatter =
-            spec.scatter
-                .map(|s| {
-                    DamageScatter::new(s.life_ratio_n10_n90.0, s.curve_failure_probability.0)
-                        .map_err(|e| {
-                            let field = match e.field {
-                                ScatterField::LifeScatterRatio => "life_ratio_n10_n90",
-                                ScatterField::CurveProbability => "curve_failure_probability",
-                            };
-                            self.error(format!("fatigue.scatter.{field}"), e.reason)
-                        })
-                })
-                .transpose()?;
+
         let plan = FatiguePlan {
             rating,
             method: spec.rainflow.method,
@@ -976,7 +976,6 @@ impl Resolver<'_> {
             duty_hours,
             duty_total_h,
             oversampling: spec.oversampling,
-            scatter,
         };
         let resolved = FatigueSpec {
             material,

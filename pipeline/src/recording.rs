@@ -4,6 +4,7 @@
 
 use ptolife_stages::dynamics::signal::{Owner, Quantity, Signal, SignalBlock, SignalLayout};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
+use ptolife_stages::fatigue::from_to::FromToMatrix;
 use ptolife_stages::fatigue::tooth_stress::{stress_signal, ToothSample, INDEX_STEPS_PER_SAMPLE};
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use rerun::blueprint::{
@@ -489,12 +490,11 @@ impl ModeRecorder {
     }
 }
 
-/// A tooth's rainflow matrix as the recording holds it.
+/// What the recording shows of a tooth's cycles.
 #[derive(Debug, Clone, PartialEq)]
-pub enum RainflowMatrix<'a> {
-    /// From-to counts: (from lower edge, to lower edge, class width, count) \[MPa\] of every
-    /// occupied cell, the classes from zero.
-    FromTo(&'a [(f64, f64, f64, f64)]),
+pub enum RecordedRainflow<'a> {
+    /// The from-to matrix \[MPa\], its classes from zero.
+    FromTo(&'a FromToMatrix),
     /// Counts per range class, when only the ranges are kept: (lower edge, count) \[MPa\] of every
     /// occupied bin of `width_mpa`.
     Ranges {
@@ -516,7 +516,7 @@ pub fn record_rainflow(
     mode_id: &str,
     stress: &Signal,
     tooth: u32,
-    matrix: &RainflowMatrix,
+    matrix: &RecordedRainflow,
 ) -> Result<(), RecordingError> {
     let entity = format!(
         "{mode_id}/{}",
@@ -525,21 +525,14 @@ pub fn record_rainflow(
             .expect("a tooth stress has a rainflow matrix")
     );
     let tensor = match matrix {
-        RainflowMatrix::FromTo(cells) => {
-            let Some(width) = cells.first().map(|c| c.2) else {
+        RecordedRainflow::FromTo(matrix) => {
+            if matrix.is_empty() {
                 return Ok(());
-            };
-            let class = |lower: f64| (lower / width).round() as usize;
-            let classes = cells
-                .iter()
-                .map(|c| class(c.0).max(class(c.1)) + 1)
-                .max()
-                .unwrap_or(1);
-            let mut counts = Array2::<f64>::zeros((classes, classes));
-            for &(from, to, _, n) in *cells {
-                counts[(class(from), class(to))] += n;
             }
-            let top = classes as f64 * width;
+            let dense = matrix.dense();
+            let classes = dense.len();
+            let counts = Array2::from_shape_fn((classes, classes), |(f, t)| dense[f][t]);
+            let top = classes as f64 * matrix.width();
             Tensor::try_from(counts)
                 .map_err(RecordingError::of)?
                 .with_dim_names([
@@ -547,7 +540,7 @@ pub fn record_rainflow(
                     format!("to: 0–{top:.0} MPa in {classes} classes"),
                 ])
         }
-        RainflowMatrix::Ranges { bins, width_mpa } => {
+        RecordedRainflow::Ranges { bins, width_mpa } => {
             let Some(top) = bins.iter().map(|b| b.0 + width_mpa).reduce(f64::max) else {
                 return Ok(());
             };
@@ -574,8 +567,8 @@ pub fn record_rainflow(
 pub struct LimitingDamage<'a> {
     /// The gear.
     pub gear: &'a str,
-    /// Its failure mode, `bending` or `contact`.
-    pub failure: &'a str,
+    /// Its failure mode.
+    pub failure: FailureMode,
     /// (mode id, damage per hour \[1/h\]) in the plan's order.
     pub per_mode: Vec<(String, f64)>,
 }

@@ -13,19 +13,19 @@ mod staging;
 use crate::mode::stream_blocks;
 use crate::plan::{LoadPlan, Plan, PlannedMode, SignalsPlan};
 use crate::recording::{
-    record_rainflow, record_summary, LimitingDamage, ModeRecorder, RainflowMatrix, RecordingError,
+    record_rainflow, record_summary, LimitingDamage, ModeRecorder, RecordedRainflow, RecordingError,
 };
 use progress::Progress;
-use ptolife_load_spectra::load_spectrum::{cumulative_levels_mpa, LoadSpectra, LoadSpectrumStage};
+use ptolife_load_spectra::load_spectrum::{LoadSpectra, LoadSpectrumStage};
 use ptolife_load_spectra::{
     derive_seed, DriveExcitation, EngineTorque, LoadTorque, MeasuredLoad, RotaryTillerLoad,
 };
 use ptolife_reports::{
-    cycles_frame, damage_frame, duty_cycle_frame, limiting_duty_row, mesh_stiffness_frame,
-    rating_frame, spectra_frame, summary_frame, timings_frame, write_csv, write_parquet,
-    CycleColumns, DamageColumns, DamageRow, DutyCycleRow, MeshColumns, MeshStiffnessCurve,
-    ModeTraces, ParquetStream, SignalsWriter, SpectraColumns, StageTimings, StressColumns,
-    SummaryRow, TableError, VibrationColumns,
+    cycles_frame, damage_frame, duty_cycle_frame, mesh_stiffness_frame, rating_frame,
+    spectra_frame, summary_frame, timings_frame, write_csv, write_parquet, CycleColumns,
+    DamageColumns, DamageRow, MeshColumns, MeshStiffnessCurve, ModeTraces, ParquetStream,
+    SignalsWriter, SpectraColumns, StageTimings, StressColumns, SummaryRow, TableError,
+    VibrationColumns,
 };
 use ptolife_stages::dynamics::mesh_force::{EngagedPair, GearVibration, MeshForceStage};
 use ptolife_stages::dynamics::mesh_stiffness::MeshContact;
@@ -33,8 +33,11 @@ use ptolife_stages::dynamics::output_sampler::{AntiAliasingFilter, OutputSampler
 use ptolife_stages::dynamics::signal::{Quantity, Signal, SignalBlock, SignalLayout};
 use ptolife_stages::dynamics::simulate::{SimulationError, SimulationSettings, Simulator};
 use ptolife_stages::fatigue::damage::{
-    rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, ToothCycles, ToothRainflow,
+    limiting_duty_cycle, rate_duty_cycle, rate_gears, DutyCycleEntry, GearDamage, GearDutyCycle,
 };
+use ptolife_stages::fatigue::from_to::FromToMatrix;
+use ptolife_stages::fatigue::spectrum::cumulative_levels_mpa;
+use ptolife_stages::fatigue::tooth_rainflow::{ToothCycles, ToothRainflow};
 
 use ptolife_stages::fatigue::tooth_stress::{
     stress_signal, ToothStressModel, ToothStressStage, INDEX_STEPS_PER_SAMPLE,
@@ -42,7 +45,7 @@ use ptolife_stages::fatigue::tooth_stress::{
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use ptolife_stages::statistics::SummaryStatistics;
 use rayon::prelude::*;
-use report::{stress_from_to, write_run_report, TraceRecorder};
+use report::{write_run_report, TraceRecorder, STRESS_CLASSES};
 use rerun::RecordingStream;
 use session::RecordingSession;
 use staging::Staging;
@@ -119,7 +122,7 @@ pub struct RunReport {
     /// Wall time of each stage per mode, in the plan's order.
     pub timings: Vec<StageTimings>,
     /// With the damage stage: each gear in each failure mode over the duty cycle.
-    pub duty_cycle: Vec<DutyCycleRow>,
+    pub duty_cycle: Vec<GearDutyCycle>,
     /// Wall time of the whole run.
     pub elapsed: Duration,
 }
@@ -164,7 +167,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
 struct RunTables {
     rows: Vec<SummaryRow>,
     timings: Vec<StageTimings>,
-    duty_cycle: Vec<DutyCycleRow>,
+    duty_cycle: Vec<GearDutyCycle>,
 }
 
 fn write_everything(
@@ -316,7 +319,7 @@ type MeshStiffnessTables = Vec<MeshStiffnessCurve>;
 struct RunRating<'a> {
     rows: &'a [ptolife_reports::RatingRow],
     damage: &'a [DamageRow],
-    duty_cycle: &'a [DutyCycleRow],
+    duty_cycle: &'a [GearDutyCycle],
 }
 
 /// What one drive mode produced in one realization.
@@ -330,14 +333,11 @@ struct ModeResult {
     /// With the report stage: the signals its figures show.
     traces: Option<ModeTraces>,
     /// With the report stage: the PTO torque's from-to matrix.
-    torque_from_to: FromToCells,
+    torque_from_to: Option<FromToMatrix>,
     /// With the report stage and every cycle kept: each gear's worst tooth's stress from-to
     /// matrix \[MPa\], by gear role and failure mode.
-    tooth_from_to: Vec<(GearRole, FailureMode, FromToCells)>,
+    tooth_from_to: Vec<(GearRole, FailureMode, FromToMatrix)>,
 }
-
-/// (from lower edge, to lower edge, width, count) of every occupied cell of a from-to matrix.
-type FromToCells = Vec<(f64, f64, f64, f64)>;
 
 /// The recording's summary: the limiting gear's damage per hour in each mode, and the report's
 /// Markdown.
@@ -345,11 +345,10 @@ fn record_run_summary(
     plan: &Plan,
     stream: &RecordingStream,
     damage: &[DamageRow],
-    duty_cycle: &[DutyCycleRow],
+    duty_cycle: &[GearDutyCycle],
     report: Option<&str>,
 ) -> Result<(), RunError> {
-    let limiting = limiting_duty_row(duty_cycle).map(|i| {
-        let limit = &duty_cycle[i];
+    let limiting = limiting_duty_cycle(duty_cycle).map(|limit| {
         let per_mode = plan
             .modes
             .iter()
@@ -359,7 +358,7 @@ fn record_run_summary(
                     .find(|d| {
                         d.mode_id == m.mode.id
                             && d.gear == limit.gear
-                            && d.failure_mode == limit.failure_mode
+                            && d.failure_mode == limit.failure
                     })
                     .map_or(0.0, |d| d.damage_per_hour);
                 (m.mode.id.clone(), per_hour)
@@ -367,7 +366,7 @@ fn record_run_summary(
             .collect();
         LimitingDamage {
             gear: &limit.gear,
-            failure: &limit.failure_mode,
+            failure: limit.failure,
             per_mode,
         }
     });
@@ -381,7 +380,7 @@ fn write_damage(
     plan: &Plan,
     modes: &[Vec<&ModeResult>],
     dir: &Path,
-) -> Result<(Vec<DamageRow>, Vec<DutyCycleRow>), RunError> {
+) -> Result<(Vec<DamageRow>, Vec<GearDutyCycle>), RunError> {
     let fatigue = &plan.fatigue;
     let mut rows: Vec<DamageRow> = Vec::new();
     for realizations in modes {
@@ -395,8 +394,8 @@ fn write_damage(
             rows.push(DamageRow {
                 mode_id: first.row.mode_id.clone(),
                 gear: first.gears[g.role as usize].clone(),
-                role: g.role.name().into(),
-                failure_mode: g.failure.name().into(),
+                role: g.role,
+                failure_mode: g.failure,
                 worst_tooth: g.worst_tooth,
                 cycles: g.cycles,
                 max_range_mpa: g.max_range_pa * 1e-6,
@@ -405,13 +404,11 @@ fn write_damage(
                 life_hours: g.life_hours,
                 safety_factor: g.safety_factor,
                 required_life_h: fatigue.rating.required_life_h,
-                residue_policy: fatigue.residue.name().into(),
+                residue_policy: fatigue.residue,
                 residue_damage_share: g.residue_damage_share,
                 below_knee_damage_share: g.below_reference_damage_share,
                 exceeds_static: g.exceeds_static,
-                failure_probability: fatigue.scatter.map(|s| {
-                    s.failure_probability(g.damage_per_hour * fatigue.rating.required_life_h)
-                }),
+                failure_probability: fatigue.rating.failure_probability(g.damage_per_hour),
                 realizations: per_hour.len() as u32,
                 damage_per_hour_mean: spread.mean,
                 damage_per_hour_p05: spread.p05,
@@ -448,19 +445,10 @@ fn write_damage(
                         })
                 })
                 .collect();
-            let d = rate_duty_cycle(&entries, fatigue.duty_total_h, &fatigue.rating);
-            duty.push(DutyCycleRow {
+            duty.push(GearDutyCycle {
                 gear: gear.into(),
-                failure_mode: failure.name().into(),
-                loaded_hours: d.hours,
-                duty_cycle_hours: fatigue.duty_total_h,
-                damage: d.damage,
-                damage_per_hour: d.damage_per_hour,
-                life_hours: d.life_hours,
-                safety_factor: d.safety_factor,
-                failure_probability: fatigue.scatter.map(|s| {
-                    s.failure_probability(d.damage_per_hour * fatigue.rating.required_life_h)
-                }),
+                failure,
+                damage: rate_duty_cycle(&entries, fatigue.duty_total_h, &fatigue.rating),
             });
         }
     }
@@ -594,15 +582,15 @@ fn spectra_columns(
             );
         }
     }
-    for &(from, to, width, count) in &spectra.torque_from_to {
+    for cell in spectra.torque_from_to.cells() {
         push(
             &mut c,
             "rainflow_from_to",
             &torque,
             None,
-            (from, from + width),
-            Some((to, to + width)),
-            count,
+            (cell.from_lower, cell.from_lower + cell.width),
+            Some((cell.to_lower, cell.to_lower + cell.width)),
+            cell.count,
         );
     }
     for WorstTooth {
@@ -886,9 +874,7 @@ fn run_mode(
     let mesh = stage.and_then(MeshForceStage::finish).map(|s| {
         let f = s.force_n;
         MeshColumns {
-            force_n: [
-                f.mean, f.std, f.min, f.p05, f.p25, f.median, f.p75, f.p95, f.max,
-            ],
+            force_n: f,
             percentile_bound_n: s.percentile_bound_n,
             pinion: vibration(&s.pinion),
             wheel: vibration(&s.wheel),
@@ -939,9 +925,10 @@ fn run_mode(
         (Some(cycles), true) => damage
             .iter()
             .filter_map(|g| {
-                cycles
-                    .all(g.role, g.failure, g.worst_tooth)
-                    .map(|all| (g.role, g.failure, stress_from_to(all)))
+                cycles.all(g.role, g.failure, g.worst_tooth).map(|all| {
+                    let matrix = FromToMatrix::to_peak(all, 1e-6, STRESS_CLASSES);
+                    (g.role, g.failure, matrix)
+                })
             })
             .collect(),
         _ => Vec::new(),
@@ -955,8 +942,8 @@ fn run_mode(
                     .iter()
                     .find(|(role, failure, _)| *role == g.role && *failure == g.failure);
                 let matrix = match (from_to, cycles.bins(g.role, g.failure, g.worst_tooth)) {
-                    (Some((_, _, cells)), _) => RainflowMatrix::FromTo(cells),
-                    (None, Some(bins)) => RainflowMatrix::Ranges {
+                    (Some((_, _, matrix)), _) => RecordedRainflow::FromTo(matrix),
+                    (None, Some(bins)) => RecordedRainflow::Ranges {
                         bins: bins
                             .bins()
                             .map(|(lower, closed, residue)| (lower * 1e-6, closed + residue))
@@ -976,7 +963,7 @@ fn run_mode(
         }
         timings.recording_s += t.elapsed().as_secs_f64();
     }
-    let mut torque_from_to = Vec::new();
+    let mut torque_from_to = None;
     if let Some(spectra) = spectra {
         let worst: Vec<WorstTooth> = match &cycles {
             Some(cycles) => GearRole::ALL
@@ -1004,7 +991,7 @@ fn run_mode(
             &worst,
         );
         if plan.stages.report {
-            torque_from_to = spectra.torque_from_to;
+            torque_from_to = Some(spectra.torque_from_to);
         }
         let path = dir.join("spectra").join(format!("{}.parquet", mode.id));
         write_parquet(&mut spectra_frame(columns)?, &path)?;
@@ -1027,7 +1014,7 @@ fn run_mode(
     });
     let row = SummaryRow {
         mode_id: mode.id.clone(),
-        gear_position: mode.gear_position.name().into(),
+        gear_position: mode.gear_position,
         group: mode.group,
         pto_speed_rpm: mode.pto_speed_rpm,
         pto_torque_nm: mode.pto_torque_nm,

@@ -5,6 +5,8 @@
 
 use crate::tables::{polars_error, TableError};
 use polars::prelude::*;
+use ptolife_stages::fatigue::damage::GearDutyCycle;
+use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole, ResiduePolicy};
 
 /// What the `tooth_stress` stage adds to a summary row: the largest stress of any tooth over the
 /// analysed window, pinion then wheel \[MPa\].
@@ -34,10 +36,10 @@ pub struct DamageRow {
     pub mode_id: String,
     /// The gear, `gear1` … `gear4`.
     pub gear: String,
-    /// `pinion` or `wheel` of the engaged pair.
-    pub role: String,
-    /// `bending` or `contact`.
-    pub failure_mode: String,
+    /// Its role in the engaged pair.
+    pub role: GearRole,
+    /// Bending or contact.
+    pub failure_mode: FailureMode,
     /// The tooth with the largest damage, from 0.
     pub worst_tooth: u32,
     /// Cycles counted on it.
@@ -54,8 +56,8 @@ pub struct DamageRow {
     pub safety_factor: Option<f64>,
     /// The required life it is for \[h\].
     pub required_life_h: f64,
-    /// `discard`, `half`, `full` or `repeated`.
-    pub residue_policy: String,
+    /// What the residue counted as.
+    pub residue_policy: ResiduePolicy,
     /// Share of the damage that comes from the residue.
     pub residue_damage_share: f64,
     /// Share of the damage from stress ranges below the curve's reference point (its knee):
@@ -73,29 +75,6 @@ pub struct DamageRow {
     pub damage_per_hour_p05: f64,
     /// Its 95 % quantile \[1/h\].
     pub damage_per_hour_p95: f64,
-}
-
-/// One row of `duty_cycle.*`: one gear in one failure mode over the whole duty cycle.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DutyCycleRow {
-    /// The gear.
-    pub gear: String,
-    /// `bending` or `contact`.
-    pub failure_mode: String,
-    /// Hours of the duty cycle in which the gear carries load \[h\].
-    pub loaded_hours: f64,
-    /// Hours of the whole duty cycle \[h\].
-    pub duty_cycle_hours: f64,
-    /// Damage over the duty cycle.
-    pub damage: f64,
-    /// Damage per hour of the duty cycle \[1/h\].
-    pub damage_per_hour: f64,
-    /// Hours of the duty cycle, repeated, to damage 1 \[h\].
-    pub life_hours: f64,
-    /// Safety factor on stress for damage 1 at the required life.
-    pub safety_factor: Option<f64>,
-    /// Probability of failure at the required life, with `fatigue.scatter`.
-    pub failure_probability: Option<f64>,
 }
 
 /// The rainflow cycles of one drive mode, column by column.
@@ -140,8 +119,8 @@ pub fn damage_frame(rows: &[DamageRow]) -> Result<DataFrame, TableError> {
     DataFrame::new_infer_height(vec![
         text("mode_id", |r| &r.mode_id),
         text("gear", |r| &r.gear),
-        text("role", |r| &r.role),
-        text("failure_mode", |r| &r.failure_mode),
+        text("role", |r| r.role.name()),
+        text("failure_mode", |r| r.failure_mode.name()),
         Column::new(
             "worst_tooth".into(),
             rows.iter().map(|r| r.worst_tooth).collect::<Vec<u32>>(),
@@ -153,7 +132,7 @@ pub fn damage_frame(rows: &[DamageRow]) -> Result<DataFrame, TableError> {
         number("life_hours", |r| r.life_hours),
         optional("safety_factor", |r| r.safety_factor),
         number("required_life_h", |r| r.required_life_h),
-        text("residue_policy", |r| &r.residue_policy),
+        text("residue_policy", |r| r.residue_policy.name()),
         number("residue_damage_share", |r| r.residue_damage_share),
         number("below_knee_damage_share", |r| r.below_knee_damage_share),
         Column::new(
@@ -181,10 +160,10 @@ pub struct RatingRow {
     pub mode_id: String,
     /// The gear.
     pub gear: String,
-    /// `pinion` or `wheel`.
-    pub role: String,
-    /// `bending` or `contact`.
-    pub failure_mode: String,
+    /// Its role in the engaged pair.
+    pub role: GearRole,
+    /// Bending or contact.
+    pub failure_mode: FailureMode,
     /// ISO 6336's symbol, ASCII: `YF`, `sigma_F0`, `ZL`, …
     pub symbol: &'static str,
     /// Its value.
@@ -203,8 +182,8 @@ pub fn rating_frame(rows: &[RatingRow]) -> Result<DataFrame, TableError> {
     DataFrame::new_infer_height(vec![
         text("mode_id", |r| &r.mode_id),
         text("gear", |r| &r.gear),
-        text("role", |r| &r.role),
-        text("failure_mode", |r| &r.failure_mode),
+        text("role", |r| r.role.name()),
+        text("failure_mode", |r| r.failure_mode.name()),
         text("symbol", |r| r.symbol),
         Column::new(
             "value".into(),
@@ -216,30 +195,12 @@ pub fn rating_frame(rows: &[RatingRow]) -> Result<DataFrame, TableError> {
     .map_err(polars_error("rating"))
 }
 
-/// The limiting row of a duty cycle: the shortest finite life, or, when nothing accumulates
-/// damage (Miner's original rule below the knee), the smallest safety factor.
-pub fn limiting_duty_row(rows: &[DutyCycleRow]) -> Option<usize> {
-    let shortest_life = rows
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.life_hours.is_finite())
-        .min_by(|a, b| a.1.life_hours.total_cmp(&b.1.life_hours))
-        .map(|(i, _)| i);
-    shortest_life.or_else(|| {
-        rows.iter()
-            .enumerate()
-            .filter_map(|(i, r)| r.safety_factor.map(|s| (i, s)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(i, _)| i)
-    })
-}
-
 /// `duty_cycle.*`.
-pub fn duty_cycle_frame(rows: &[DutyCycleRow]) -> Result<DataFrame, TableError> {
-    let number = |name: &str, f: fn(&DutyCycleRow) -> f64| {
+pub fn duty_cycle_frame(rows: &[GearDutyCycle]) -> Result<DataFrame, TableError> {
+    let number = |name: &str, f: fn(&GearDutyCycle) -> f64| {
         Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
     };
-    let optional = |name: &str, f: fn(&DutyCycleRow) -> Option<f64>| {
+    let optional = |name: &str, f: fn(&GearDutyCycle) -> Option<f64>| {
         Column::new(
             name.into(),
             rows.iter().map(f).collect::<Vec<Option<f64>>>(),
@@ -252,17 +213,15 @@ pub fn duty_cycle_frame(rows: &[DutyCycleRow]) -> Result<DataFrame, TableError> 
         ),
         Column::new(
             "failure_mode".into(),
-            rows.iter()
-                .map(|r| r.failure_mode.as_str())
-                .collect::<Vec<_>>(),
+            rows.iter().map(|r| r.failure.name()).collect::<Vec<_>>(),
         ),
-        number("loaded_hours", |r| r.loaded_hours),
-        number("duty_cycle_hours", |r| r.duty_cycle_hours),
-        number("damage", |r| r.damage),
-        number("damage_per_hour", |r| r.damage_per_hour),
-        number("life_hours", |r| r.life_hours),
-        optional("safety_factor", |r| r.safety_factor),
-        optional("failure_probability", |r| r.failure_probability),
+        number("loaded_hours", |r| r.damage.hours),
+        number("duty_cycle_hours", |r| r.damage.duty_cycle_hours),
+        number("damage", |r| r.damage.damage),
+        number("damage_per_hour", |r| r.damage.damage_per_hour),
+        number("life_hours", |r| r.damage.life_hours),
+        optional("safety_factor", |r| r.damage.safety_factor),
+        optional("failure_probability", |r| r.damage.failure_probability),
     ])
     .map_err(polars_error("duty_cycle"))
 }
@@ -328,8 +287,8 @@ mod tests {
         let row = DamageRow {
             mode_id: "m".into(),
             gear: "gear2".into(),
-            role: "pinion".into(),
-            failure_mode: "bending".into(),
+            role: GearRole::Pinion,
+            failure_mode: FailureMode::Bending,
             worst_tooth: 3,
             cycles: 100.0,
             max_range_mpa: 400.0,
@@ -338,7 +297,7 @@ mod tests {
             life_hours: 2777.8,
             safety_factor: None,
             required_life_h: 2000.0,
-            residue_policy: "half".into(),
+            residue_policy: ResiduePolicy::Half,
             residue_damage_share: 0.01,
             below_knee_damage_share: 1.0,
             exceeds_static: false,

@@ -4,6 +4,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use ptolife_stages::fatigue::from_to::{FromToCell, FromToMatrix};
 
 /// Width of every figure \[px\]: an A4 text column at 96 dpi.
 const WIDTH: u32 = 760;
@@ -426,15 +427,23 @@ fn viridis(t: f64) -> RGBColor {
 pub fn rainflow_matrix(
     title: &str,
     unit: &str,
-    cells: &[(f64, f64, f64, f64)],
+    matrix: &FromToMatrix,
 ) -> Result<Figure, FigureError> {
+    let cells: Vec<FromToCell> = matrix.cells().collect();
     draw(
         "fatigue-rainflow-matrix",
         format!("Rainflow matrix (from → to) of {title}; colour: log₁₀ of the cycle count"),
         420,
         |root| {
-            let (lo, hi) = span(cells.iter().flat_map(|c| [c.0, c.1, c.0 + c.2, c.1 + c.2]));
-            let max = cells.iter().map(|c| c.3).fold(1.0, f64::max).log10();
+            let (lo, hi) = span(cells.iter().flat_map(|c| {
+                [
+                    c.from_lower,
+                    c.to_lower,
+                    c.from_lower + c.width,
+                    c.to_lower + c.width,
+                ]
+            }));
+            let max = cells.iter().map(|c| c.count).fold(1.0, f64::max).log10();
             let mut chart = ChartBuilder::on(root)
                 .caption(title, (FONT, 15))
                 .margin(8)
@@ -447,12 +456,13 @@ pub fn rainflow_matrix(
                 .y_desc(format!("to [{unit}]"))
                 .disable_mesh()
                 .draw()?;
-            chart.draw_series(cells.iter().filter(|c| c.3 > 0.0).map(|&(from, to, w, n)| {
+            chart.draw_series(cells.iter().filter(|c| c.count > 0.0).map(|c| {
                 let t = if max > 0.0 {
-                    n.max(1.0).log10() / max
+                    c.count.max(1.0).log10() / max
                 } else {
                     1.0
                 };
+                let (from, to, w) = (c.from_lower, c.to_lower, c.width);
                 Rectangle::new([(from, to), (from + w, to + w)], viridis(t).filled())
             }))?;
             Ok(())

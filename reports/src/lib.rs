@@ -5,7 +5,8 @@
 //! when: the pipeline hands it rows and paths.
 //!
 //! Main types: [`SummaryRow`] with [`summary_frame`] and [`summary_text`], [`DamageRow`] with
-//! [`damage_frame`], [`RatingRow`] with [`rating_frame`], [`DutyCycleRow`] with [`duty_cycle_frame`] and [`duty_cycle_text`],
+//! [`damage_frame`], [`RatingRow`] with [`rating_frame`], [`duty_cycle_frame`] and
+//! [`duty_cycle_text`] (of the fatigue code's `GearDutyCycle`),
 //! [`CycleColumns`] with [`cycles_frame`], [`SpectraColumns`] with [`spectra_frame`],
 //! [`signals_frame`] and [`SignalsWriter`] (signals streamed to Parquet block by block),
 //! [`ParquetStream`] (any table written frame by frame),
@@ -23,11 +24,11 @@ mod tables;
 
 pub use comparison::ComparisonTable;
 pub use fatigue::{
-    cycles_frame, damage_frame, duty_cycle_frame, limiting_duty_row, rating_frame, spectra_frame,
-    CycleColumns, DamageColumns, DamageRow, DutyCycleRow, RatingRow, SpectraColumns, StressColumns,
+    cycles_frame, damage_frame, duty_cycle_frame, rating_frame, spectra_frame, CycleColumns,
+    DamageColumns, DamageRow, RatingRow, SpectraColumns, StressColumns,
 };
 pub use report::{
-    write_report, FromToMatrix, LimitingSpectrum, ModeTraces, ReportError, ReportInput,
+    write_report, LimitingSpectrum, ModeTraces, RainflowFigure, ReportError, ReportInput,
 };
 pub use tables::{
     duty_cycle_text, mesh_stiffness_frame, read_column, read_columns, signals_frame, summary_frame,

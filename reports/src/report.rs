@@ -3,9 +3,13 @@
 //! lays out what the pipeline hands it; it computes nothing but the shares and the limiting row.
 
 use crate::comparison::ComparisonTable;
-use crate::fatigue::{limiting_duty_row, DamageRow, DutyCycleRow, RatingRow};
+use crate::fatigue::{DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
 use crate::tables::{MeshStiffnessCurve, SummaryRow, TableError};
+use ptolife_stages::dynamics::vocabulary::GearPosition;
+use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
+use ptolife_stages::fatigue::from_to::FromToMatrix;
+use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -33,15 +37,15 @@ pub struct LimitingSpectrum {
     pub curve: Vec<(f64, f64)>,
 }
 
-/// A from-to rainflow matrix for the report's heat map.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct FromToMatrix {
+/// A from-to rainflow matrix for the report's heat map, with what was counted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RainflowFigure {
     /// What was counted: `the PTO torque, pto540-g06`.
     pub signal: String,
     /// Its unit: `N·m`, `MPa`.
     pub unit: String,
-    /// (from lower edge, to lower edge, width, count) of every occupied cell.
-    pub cells: Vec<(f64, f64, f64, f64)>,
+    /// The matrix.
+    pub matrix: FromToMatrix,
 }
 
 /// Everything the report shows.
@@ -60,7 +64,7 @@ pub struct ReportInput<'a> {
     /// One row per mode × gear × failure mode.
     pub damage: &'a [DamageRow],
     /// One row per gear × failure mode over the duty cycle.
-    pub duty_cycle: &'a [DutyCycleRow],
+    pub duty_cycle: &'a [GearDutyCycle],
     /// The ISO 6336 rating, quantity by quantity (`rating.*`).
     pub rating: &'a [RatingRow],
     /// What rates the stresses: the life-factor lines, the long-life line and the Miner rule, in
@@ -75,7 +79,7 @@ pub struct ReportInput<'a> {
     /// The limiting gear's stress spectrum over its curve.
     pub limiting: Option<LimitingSpectrum>,
     /// The rainflow matrix of the heat map.
-    pub rainflow_matrix: Option<FromToMatrix>,
+    pub rainflow_matrix: Option<RainflowFigure>,
     /// Paper against ptolife (Tables 3 and 4), when the run covers the paper's operating point.
     pub validation: Vec<(String, ComparisonTable)>,
 }
@@ -207,9 +211,9 @@ fn summary_table(summary: &[SummaryRow]) -> Table {
                     fixed(r.engine_speed_rpm, 0)
                 },
                 fixed(r.mesh_frequency_hz, 2),
-                mesh.map_or("—".into(), |m| fixed(m.force_n[0], 1)),
-                mesh.map_or("—".into(), |m| fixed(m.force_n[3], 1)),
-                mesh.map_or("—".into(), |m| fixed(m.force_n[7], 1)),
+                mesh.map_or("—".into(), |m| fixed(m.force_n.mean, 1)),
+                mesh.map_or("—".into(), |m| fixed(m.force_n.p05, 1)),
+                mesh.map_or("—".into(), |m| fixed(m.force_n.p95, 1)),
                 mesh.map_or("—".into(), |m| fixed(m.pinion[0].rms, 4)),
                 r.damage.as_ref().map_or("—".into(), |d| {
                     sci(Some(d.life_hours[0].min(d.life_hours[1])))
@@ -225,7 +229,7 @@ fn summary_table(summary: &[SummaryRow]) -> Table {
 }
 
 /// The per-mode damage table with the limiting gear's duty-cycle share.
-fn damage_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
+fn damage_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table {
     let header = [
         "mode",
         "PTO speed [r/min]",
@@ -238,7 +242,7 @@ fn damage_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
         "smallest S",
         "share of limiting damage [%]",
     ];
-    let find = |mode: &str, role: &str, failure: &str| {
+    let find = |mode: &str, role: GearRole, failure: FailureMode| {
         input
             .damage
             .iter()
@@ -250,7 +254,7 @@ fn damage_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
             .damage
             .iter()
             .filter(|d| {
-                d.mode_id == mode && d.gear == limit.gear && d.failure_mode == limit.failure_mode
+                d.mode_id == mode && d.gear == limit.gear && d.failure_mode == limit.failure
             })
             .map(|d| input.duty_hours.get(i).copied().unwrap_or(0.0) * d.damage_per_hour)
             // Folds from +0: an empty float sum is −0, printed "-0.0".
@@ -293,10 +297,10 @@ fn damage_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
             r.mode_id.clone(),
             fixed(r.pto_speed_rpm, 1),
             fixed(r.pto_torque_nm, 1),
-            cell("pinion", "bending"),
-            cell("wheel", "bending"),
-            cell("pinion", "contact"),
-            cell("wheel", "contact"),
+            cell(GearRole::Pinion, FailureMode::Bending),
+            cell(GearRole::Wheel, FailureMode::Bending),
+            cell(GearRole::Pinion, FailureMode::Contact),
+            cell(GearRole::Wheel, FailureMode::Contact),
             sci(Some(life)),
             safety,
             fixed(share, 1),
@@ -309,7 +313,7 @@ fn damage_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
     }
 }
 
-fn duty_table(duty: &[DutyCycleRow], limiting: Option<usize>) -> Table {
+fn duty_table(duty: &[GearDutyCycle], limiting: Option<&GearDutyCycle>) -> Table {
     Table {
         header: [
             "gear",
@@ -327,22 +331,26 @@ fn duty_table(duty: &[DutyCycleRow], limiting: Option<usize>) -> Table {
             .map(|d| {
                 vec![
                     d.gear.clone(),
-                    d.failure_mode.clone(),
-                    fixed(d.loaded_hours, 1),
-                    sci(Some(d.damage)),
-                    sci(Some(d.life_hours)),
-                    d.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
+                    d.failure.name().into(),
+                    fixed(d.damage.hours, 1),
+                    sci(Some(d.damage.damage)),
+                    sci(Some(d.damage.life_hours)),
+                    d.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
                 ]
             })
             .collect(),
-        marked: limiting.into_iter().collect(),
+        marked: duty
+            .iter()
+            .position(|d| limiting.is_some_and(|l| std::ptr::eq(l, d)))
+            .into_iter()
+            .collect(),
     }
 }
 
 /// The ISO 6336 check of each gear and failure mode in the mode that gives it most duty-cycle
 /// damage: the stress at the nominal torque and the largest simulated one against the permissible
 /// stress at the knee and at the required life's cycles.
-fn rating_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
+fn rating_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table {
     let mut rows = Vec::new();
     let mut marked = Vec::new();
     for duty in input.duty_cycle {
@@ -350,7 +358,7 @@ fn rating_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
         let worst = input
             .damage
             .iter()
-            .filter(|d| d.gear == duty.gear && d.failure_mode == duty.failure_mode)
+            .filter(|d| d.gear == duty.gear && d.failure_mode == duty.failure)
             .max_by(|a, b| duty_damage(a).total_cmp(&duty_damage(b)));
         let Some(d) = worst else { continue };
         let value = |symbol: &str| {
@@ -365,12 +373,12 @@ fn rating_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
                 })
                 .map(|r| r.value)
         };
-        let (nominal, peak, reference) = match d.failure_mode.as_str() {
-            "bending" => ("sigma_F", "sigma_F_max", "sigma_FG_reference"),
-            _ => ("sigma_H", "sigma_H_max", "sigma_HG_reference"),
+        let (nominal, peak, reference) = match d.failure_mode {
+            FailureMode::Bending => ("sigma_F", "sigma_F_max", "sigma_FG_reference"),
+            FailureMode::Contact => ("sigma_H", "sigma_H_max", "sigma_HG_reference"),
         };
         let cell = |x: Option<f64>, digits| x.map_or("—".into(), |v| fixed(v, digits));
-        if limiting.is_some_and(|l| l.gear == duty.gear && l.failure_mode == duty.failure_mode) {
+        if limiting.is_some_and(|l| std::ptr::eq(l, duty)) {
             marked.push(rows.len());
         }
         rows.push(vec![
@@ -382,7 +390,9 @@ fn rating_table(input: &ReportInput, limiting: Option<&DutyCycleRow>) -> Table {
             value("N_L").map_or("—".into(), |n| format!("{n:.2e}")),
             cell(value("sigma_G_at_N_L"), 1),
             cell(value("S_single"), 3),
-            duty.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
+            duty.damage
+                .safety_factor
+                .map_or("—".into(), |s| fixed(s, 3)),
             fixed(100.0 * d.below_knee_damage_share, 1),
         ]);
     }
@@ -439,34 +449,30 @@ fn comparison_table(t: &ComparisonTable) -> Table {
 /// The figures of the run, in the order the report shows them.
 fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
     let mut out = Vec::new();
-    let positions: Vec<String> = {
-        let mut p: Vec<String> = input
-            .summary
-            .iter()
-            .map(|r| r.gear_position.clone())
-            .collect();
-        p.dedup();
-        p.sort();
+    // By name, so the 1000 position comes first as the paper's Figs. 10 and 11 show it.
+    let positions: Vec<GearPosition> = {
+        let mut p: Vec<GearPosition> = input.summary.iter().map(|r| r.gear_position).collect();
+        p.sort_by_key(|g| g.name());
         p.dedup();
         p
     };
-    fn by_position<'r>(
-        summary: &'r [SummaryRow],
-        position: &'r str,
-    ) -> impl Iterator<Item = &'r SummaryRow> + 'r {
+    fn by_position(
+        summary: &[SummaryRow],
+        position: GearPosition,
+    ) -> impl Iterator<Item = &SummaryRow> + '_ {
         summary.iter().filter(move |r| r.gear_position == position)
     }
     let boxes: Vec<(String, Vec<BoxRow>)> = positions
         .iter()
         .map(|p| {
-            let rows = by_position(input.summary, p)
+            let rows = by_position(input.summary, *p)
                 .enumerate()
                 .filter_map(|(i, r)| {
                     r.mesh.as_ref().map(|m| {
-                        let f = m.force_n;
+                        let f = &m.force_n;
                         (
                             r.group.unwrap_or(i as u32 + 1),
-                            [f[3], f[4], f[5], f[6], f[7]],
+                            [f.p05, f.p25, f.median, f.p75, f.p95],
                         )
                     })
                 })
@@ -479,7 +485,7 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
         let rms: Vec<Series> = positions
             .iter()
             .map(|p| {
-                let points = by_position(input.summary, p)
+                let points = by_position(input.summary, *p)
                     .enumerate()
                     .filter_map(|(i, r)| {
                         r.mesh
@@ -528,7 +534,7 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
         out.push(figures::stress_spectrum(&l.label, &l.cumulative, &l.curve)?);
     }
     if let Some(m) = &input.rainflow_matrix {
-        out.push(figures::rainflow_matrix(&m.signal, &m.unit, &m.cells)?);
+        out.push(figures::rainflow_matrix(&m.signal, &m.unit, &m.matrix)?);
     }
     let per_mode: Vec<(String, [f64; 2])> = input
         .summary
@@ -558,8 +564,7 @@ figure{margin:1.5em 0}figcaption{font-size:13px;color:#444}svg{max-width:100%;he
 
 /// Write `report.html`, `report.md` and `figures/*.svg` into `dir`; returns the Markdown.
 pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportError> {
-    let limiting = limiting_duty_row(input.duty_cycle);
-    let limiting_duty = limiting.map(|i| &input.duty_cycle[i]);
+    let limiting_duty = limiting_duty_cycle(input.duty_cycle);
     let figures = figures_of(input)?;
     let sections: Vec<(String, Table, &str)> = {
         let mut s = vec![
@@ -584,7 +589,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
         if !input.duty_cycle.is_empty() {
             s.push((
                 "Duty cycle".into(),
-                duty_table(input.duty_cycle, limiting),
+                duty_table(input.duty_cycle, limiting_duty),
                 "duty-cycle",
             ));
         }
@@ -608,9 +613,9 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
         format!(
             "Limiting: {} in {}, life {} h over the duty cycle, safety factor {}.",
             d.gear,
-            d.failure_mode,
-            fixed(d.life_hours, 0),
-            d.safety_factor.map_or("—".into(), |s| fixed(s, 3))
+            d.failure,
+            fixed(d.damage.life_hours, 0),
+            d.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
         )
     });
     let title = format!("ptolife report: {}", input.name);
@@ -698,7 +703,7 @@ fn duty_hours(input: &ReportInput, mode_id: &str) -> f64 {
 /// cycle, that stress ranges below the knee carry.
 fn below_knee_note(input: &ReportInput) -> Vec<String> {
     let hours = |mode: &str| duty_hours(input, mode);
-    ["bending", "contact"]
+    FailureMode::ALL
         .iter()
         .filter_map(|failure| {
             let (mut total, mut below) = (0.0, 0.0);
@@ -711,10 +716,9 @@ fn below_knee_note(input: &ReportInput) -> Vec<String> {
                 format!(
                     "{}: {:.1} % of the duty-cycle damage of all gears comes from stress ranges \
                      below the knee of the curve, rated by the line beyond the knee stated above.",
-                    if *failure == "bending" {
-                        "Bending"
-                    } else {
-                        "Contact"
+                    match failure {
+                        FailureMode::Bending => "Bending",
+                        FailureMode::Contact => "Contact",
                     },
                     100.0 * below / total
                 )

@@ -1,8 +1,11 @@
 //! Tables as polars DataFrames and their Parquet and CSV files. Column names carry their units
 //! (DESIGN.md §7); the README explains each.
 
-use crate::fatigue::{limiting_duty_row, DamageColumns, DutyCycleRow, StressColumns};
+use crate::fatigue::{DamageColumns, StressColumns};
 use polars::prelude::*;
+use ptolife_stages::dynamics::vocabulary::GearPosition;
+use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
+use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
 use std::path::Path;
 
@@ -41,8 +44,9 @@ pub struct VibrationColumns {
 /// What the `mesh_force` stage adds to a summary row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshColumns {
-    /// Mesh force of the engaged pair: mean, std, min, p05, p25, median, p75, p95, max \[N\].
-    pub force_n: [f64; 9],
+    /// Mesh force of the engaged pair \[N\]: the summary writes mean, std, min, p05, p25,
+    /// median, p75, p95 and max.
+    pub force_n: SummaryStatistics,
     /// The largest error of its percentiles \[N\].
     pub percentile_bound_n: f64,
     /// Lateral and vertical acceleration of the pinion.
@@ -56,8 +60,8 @@ pub struct MeshColumns {
 pub struct SummaryRow {
     /// `pto540-g01` … `pto1000-g12`, or a user's id.
     pub mode_id: String,
-    /// `540` or `1000`.
-    pub gear_position: String,
+    /// The gear position.
+    pub gear_position: GearPosition,
     /// Table 5 group, if the mode is from Table 5.
     pub group: Option<u32>,
     /// PTO speed \[r/min\].
@@ -83,8 +87,20 @@ pub struct SummaryRow {
     pub damage: Option<DamageColumns>,
 }
 
-const FORCE_STATISTICS: [&str; 9] = [
-    "mean", "std", "min", "p05", "p25", "median", "p75", "p95", "max",
+/// A statistic of the summary by its column's name.
+type Statistic = (&'static str, fn(&SummaryStatistics) -> f64);
+
+/// The mesh-force statistics of the summary, in column order.
+const FORCE_STATISTICS: [Statistic; 9] = [
+    ("mean", |s| s.mean),
+    ("std", |s| s.std),
+    ("min", |s| s.min),
+    ("p05", |s| s.p05),
+    ("p25", |s| s.p25),
+    ("median", |s| s.median),
+    ("p75", |s| s.p75),
+    ("p95", |s| s.p95),
+    ("max", |s| s.max),
 ];
 
 pub(crate) fn polars_error(table: &str) -> impl FnOnce(PolarsError) -> TableError + '_ {
@@ -108,7 +124,7 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
         Column::new(
             "gear_position".into(),
             rows.iter()
-                .map(|r| r.gear_position.as_str())
+                .map(|r| r.gear_position.name())
                 .collect::<Vec<_>>(),
         ),
         Column::new(
@@ -133,10 +149,10 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
     ];
     let mesh: Option<Vec<&MeshColumns>> = rows.iter().map(|r| r.mesh.as_ref()).collect();
     if let Some(mesh) = mesh.filter(|m| !m.is_empty()) {
-        for (i, statistic) in FORCE_STATISTICS.iter().enumerate() {
+        for (statistic, pick) in FORCE_STATISTICS {
             columns.push(Column::new(
                 format!("mesh_force_{statistic}_n").into(),
-                mesh.iter().map(|m| m.force_n[i]).collect::<Vec<f64>>(),
+                mesh.iter().map(|m| pick(&m.force_n)).collect::<Vec<f64>>(),
             ));
         }
         columns.push(Column::new(
@@ -350,7 +366,7 @@ pub fn summary_text(rows: &[SummaryRow]) -> String {
             |m| {
                 format!(
                     "{:>12.1} {:>8.0}–{:<8.0} {:>12.2}",
-                    m.force_n[0], m.force_n[3], m.force_n[7], m.pinion[0].rms
+                    m.force_n.mean, m.force_n.p05, m.force_n.p95, m.pinion[0].rms
                 )
             },
         );
@@ -376,27 +392,28 @@ pub fn summary_text(rows: &[SummaryRow]) -> String {
 /// The duty-cycle lines for the terminal, the limiting gear and failure mode marked: the shortest
 /// life, or when nothing accumulates damage (Miner's original rule below the knee) the smallest
 /// safety factor.
-pub fn duty_cycle_text(rows: &[DutyCycleRow]) -> String {
-    let Some(total) = rows.first().map(|r| r.duty_cycle_hours) else {
+pub fn duty_cycle_text(rows: &[GearDutyCycle]) -> String {
+    let Some(total) = rows.first().map(|r| r.damage.duty_cycle_hours) else {
         return String::new();
     };
-    let limiting = limiting_duty_row(rows);
+    let limiting = limiting_duty_cycle(rows);
     let mut out = format!(
         "\nduty cycle ({total:.0} h)  gear   failure   damage     life [h]   safety factor\n"
     );
-    for (i, r) in rows.iter().enumerate() {
+    for r in rows {
         out.push_str(&format!(
             "{:<20} {:<6} {:<8} {:>9.3e} {:>12.0}   {}\n",
-            if Some(i) == limiting {
+            if limiting.is_some_and(|l| std::ptr::eq(l, r)) {
                 "  limiting →"
             } else {
                 ""
             },
             r.gear,
-            r.failure_mode,
-            r.damage,
-            r.life_hours,
-            r.safety_factor
+            r.failure.name(),
+            r.damage.damage,
+            r.damage.life_hours,
+            r.damage
+                .safety_factor
                 .map_or_else(|| "–".to_string(), |s| format!("{s:.3}")),
         ));
     }
@@ -631,6 +648,8 @@ pub fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, Colu
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ptolife_stages::fatigue::damage::DutyCycleDamage;
+    use ptolife_stages::fatigue::vocabulary::FailureMode;
 
     fn row(id: &str, mesh: bool) -> SummaryRow {
         let v = VibrationColumns {
@@ -640,7 +659,7 @@ mod tests {
         };
         SummaryRow {
             mode_id: id.into(),
-            gear_position: "1000".into(),
+            gear_position: GearPosition::Pto1000,
             group: Some(6),
             pto_speed_rpm: 1000.0,
             pto_torque_nm: 1460.0,
@@ -650,7 +669,7 @@ mod tests {
             pair: "2-4".into(),
             mesh_frequency_hz: 683.3,
             mesh: mesh.then_some(MeshColumns {
-                force_n: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+                force_n: SummaryStatistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap(),
                 percentile_bound_n: 0.5,
                 pinion: [v, v],
                 wheel: [v, v],
@@ -687,16 +706,18 @@ mod tests {
 
     #[test]
     fn the_duty_cycle_text_marks_the_shortest_life() {
-        let row = |gear: &str, life_hours: f64| DutyCycleRow {
+        let row = |gear: &str, life_hours: f64| GearDutyCycle {
             gear: gear.into(),
-            failure_mode: "contact".into(),
-            loaded_hours: 1000.0,
-            duty_cycle_hours: 2000.0,
-            damage: 2000.0 / life_hours,
-            damage_per_hour: 1.0 / life_hours,
-            life_hours,
-            safety_factor: None,
-            failure_probability: None,
+            failure: FailureMode::Contact,
+            damage: DutyCycleDamage {
+                hours: 1000.0,
+                duty_cycle_hours: 2000.0,
+                damage: 2000.0 / life_hours,
+                damage_per_hour: 1.0 / life_hours,
+                life_hours,
+                safety_factor: None,
+                failure_probability: None,
+            },
         };
         let text = duty_cycle_text(&[row("gear1", 5e4), row("gear3", 600.0), row("gear4", 9e5)]);
         let marked: Vec<&str> = text.lines().filter(|l| l.contains("limiting")).collect();
@@ -708,9 +729,10 @@ mod tests {
         assert!(duty_cycle_text(&[]).is_empty());
         // Nothing accumulates damage: the smallest safety factor is marked, and without one
         // nothing.
-        let safe = |gear, s| DutyCycleRow {
-            safety_factor: s,
-            ..row(gear, f64::INFINITY)
+        let safe = |gear, s| {
+            let mut r = row(gear, f64::INFINITY);
+            r.damage.safety_factor = s;
+            r
         };
         let text = duty_cycle_text(&[safe("gear1", Some(2.0)), safe("gear2", Some(1.3))]);
         let marked: Vec<&str> = text.lines().filter(|l| l.contains("limiting")).collect();

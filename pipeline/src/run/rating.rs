@@ -32,8 +32,8 @@ pub(super) fn rating_rows(plan: &Plan, results: &[ModeResult]) -> Vec<RatingRow>
                     rows.push(RatingRow {
                         mode_id: result.row.mode_id.clone(),
                         gear: result.gears[role as usize].clone(),
-                        role: role.name().into(),
-                        failure_mode: failure.name().into(),
+                        role,
+                        failure_mode: failure,
                         symbol,
                         value,
                         unit,

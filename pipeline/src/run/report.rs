@@ -2,50 +2,25 @@
 //! while the modes stream), the limiting tooth's spectrum and rainflow matrix, the paper's tables
 //! beside this run's values, and the parameters a reviewer checks first.
 
-use super::{FromToCells, MeshStiffnessTables, ModeResult, RunError, RunRating};
+use super::{MeshStiffnessTables, ModeResult, RunError, RunRating};
 use crate::plan::{LoadPlan, Plan};
-use ptolife_load_spectra::load_spectrum::cumulative_levels_mpa;
 use ptolife_reports::paper::{PAPER_MODE, TABLE3_SIMULATED, TABLE4_SIMULATED_HZ};
 use ptolife_reports::{
-    limiting_duty_row, write_report, ComparisonTable, FromToMatrix, LimitingSpectrum, ModeTraces,
-    ReportInput, SummaryRow,
+    write_report, ComparisonTable, LimitingSpectrum, ModeTraces, RainflowFigure, ReportInput,
+    SummaryRow,
 };
 use ptolife_stages::dynamics::signal::SignalBlock;
-use ptolife_stages::fatigue::rainflow::RainflowCycle;
+use ptolife_stages::fatigue::damage::limiting_duty_cycle;
 use ptolife_stages::fatigue::rating::LongLife;
 use ptolife_stages::fatigue::sn_curve::SnCurve;
+use ptolife_stages::fatigue::spectrum::cumulative_levels_mpa;
 use ptolife_stages::fatigue::vocabulary::MinerRule;
 use ptolife_stages::statistics::welch_psd;
-use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Classes of a tooth's stress from-to matrix in the report, over its largest stress.
-const STRESS_CLASSES: f64 = 40.0;
-
-/// A tooth's cycles as from-to counts in [`STRESS_CLASSES`] classes from zero to its peak:
-/// (from lower edge, to lower edge, width, count) \[MPa\].
-pub(super) fn stress_from_to(cycles: &[RainflowCycle]) -> FromToCells {
-    let peak = cycles
-        .iter()
-        .map(|c| c.from.value.max(c.to.value))
-        .fold(0.0, f64::max)
-        * 1e-6;
-    if peak <= 0.0 {
-        return Vec::new();
-    }
-    let width = peak / STRESS_CLASSES;
-    let class = |x: f64| ((x * 1e-6 / width).floor() as i64).min(STRESS_CLASSES as i64 - 1);
-    let mut counts: BTreeMap<(i64, i64), f64> = BTreeMap::new();
-    for c in cycles {
-        *counts
-            .entry((class(c.from.value), class(c.to.value)))
-            .or_insert(0.0) += c.count;
-    }
-    counts
-        .into_iter()
-        .map(|((f, t), n)| (f as f64 * width, t as f64 * width, width, n))
-        .collect()
-}
+/// Classes of a tooth's stress from-to matrix in the report and the recording, from zero to its
+/// largest stress.
+pub(super) const STRESS_CLASSES: u32 = 40;
 
 /// The start of the mesh force shown in the report's Fig. 9 \[s\].
 const FORCE_EXCERPT_S: f64 = 0.03;
@@ -133,7 +108,9 @@ pub(super) fn write_run_report(
     // Fig. 9 shows group 6 of each gear position (the paper's), or the first mode of each.
     let mut shown: Vec<&ModeResult> = Vec::new();
     for position in ["pto1000", "pto540"] {
-        let of_position = results.iter().filter(|r| r.row.gear_position == position);
+        let of_position = results
+            .iter()
+            .filter(|r| r.row.gear_position.name() == position);
         let pick = of_position
             .clone()
             .find(|r| r.row.group == Some(6))
@@ -142,7 +119,7 @@ pub(super) fn write_run_report(
     }
     let traces: Vec<ModeTraces> = shown.iter().filter_map(|r| r.traces.clone()).collect();
     // The limiting gear and failure mode, and the mode that gives it most damage.
-    let limit = limiting_duty_row(duty_cycle).map(|i| &duty_cycle[i]);
+    let limit = limiting_duty_cycle(duty_cycle);
     let worst = limit.and_then(|limit| {
         results
             .iter()
@@ -152,8 +129,7 @@ pub(super) fn write_run_report(
                 r.damage
                     .iter()
                     .filter(|g| {
-                        r.gears[g.role as usize] == limit.gear
-                            && g.failure.name() == limit.failure_mode
+                        r.gears[g.role as usize] == limit.gear && g.failure == limit.failure
                     })
                     .map(move |g| (hours * g.damage_per_hour, r, planned, g))
             })
@@ -166,7 +142,7 @@ pub(super) fn write_run_report(
             label: format!(
                 "{} {}, tooth {}, {} ({} h)",
                 limit.gear,
-                limit.failure_mode,
+                limit.failure,
                 g.worst_tooth,
                 r.row.mode_id,
                 fatigue.rating.required_life_h
@@ -184,25 +160,29 @@ pub(super) fn write_run_report(
         r.tooth_from_to
             .iter()
             .find(|(role, failure, _)| *role == g.role && *failure == g.failure)
-            .filter(|(_, _, cells)| !cells.is_empty())
-            .map(|(_, _, cells)| FromToMatrix {
+            .filter(|(_, _, matrix)| !matrix.is_empty())
+            .map(|(_, _, matrix)| RainflowFigure {
                 signal: format!(
                     "the {} {} stress of tooth {}, {}",
-                    limit.gear, limit.failure_mode, g.worst_tooth, r.row.mode_id
+                    limit.gear, limit.failure, g.worst_tooth, r.row.mode_id
                 ),
                 unit: "MPa".into(),
-                cells: cells.clone(),
+                matrix: matrix.clone(),
             })
     });
     let torque_matrix = tooth_matrix.or_else(|| {
         worst
             .map(|(_, r, _, _)| r)
             .or(results.first())
-            .filter(|r| !r.torque_from_to.is_empty())
-            .map(|r| FromToMatrix {
-                signal: format!("the PTO torque, {}", r.row.mode_id),
-                unit: "N·m".into(),
-                cells: r.torque_from_to.clone(),
+            .and_then(|r| {
+                r.torque_from_to
+                    .as_ref()
+                    .filter(|m| !m.is_empty())
+                    .map(|matrix| RainflowFigure {
+                        signal: format!("the PTO torque, {}", r.row.mode_id),
+                        unit: "N·m".into(),
+                        matrix: matrix.clone(),
+                    })
             })
     });
     let validation = validation_tables(results);

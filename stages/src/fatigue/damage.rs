@@ -1,267 +1,12 @@
-//! The `rainflow` stage over the teeth of the engaged pair ([`ToothRainflow`]: one streaming
-//! counter per tooth and failure mode) and the `damage` stage ([`rate_gears`]: Palmgren-Miner damage
-//! of every tooth on its gear's permissible curve, the worst tooth of each gear, life and safety
-//! factor), with the combination of drive modes over a duty cycle ([`rate_duty_cycle`]).
-
-use crate::fatigue::rainflow::{RainflowCounter, RainflowCycle};
+//! The `damage` stage ([`rate_gears`]: Palmgren-Miner damage of every tooth on its gear's
+//! permissible curve, the worst tooth of each gear, life and safety factor), the combination of
+//! drive modes over a duty cycle ([`rate_duty_cycle`]), and which gear limits the design
+//! ([`limiting_duty_cycle`]).
 
 use crate::fatigue::rating::{FatigueRating, PermissibleCurve};
 use crate::fatigue::sn_curve::{safety_factor, SpectrumOnCurve};
-use crate::fatigue::tooth_stress::ToothSample;
+use crate::fatigue::tooth_rainflow::ToothCycles;
 use crate::fatigue::vocabulary::{FailureMode, GearRole};
-use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
-
-/// What the rainflow stage keeps of each tooth's cycles (pyLife's split: the counter finds
-/// cycles, the recording decides what is kept of them).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum CycleRecording {
-    /// Every cycle with its range, mean and sample indices: memory grows with the run.
-    All,
-    /// Counts in stress-range bins of `width_pa`, each cycle rated at its bin's centre: memory
-    /// bounded by the largest range over the width, whatever the run's length.
-    Binned {
-        /// Bin width \[Pa\].
-        width_pa: f64,
-    },
-}
-
-/// Cycle counts of one tooth in stress-range bins `[i·w, (i+1)·w)`, closed cycles and the
-/// residue's apart, as half-cycle counts in a dense array: 8 bytes per bin up to the largest
-/// range seen (120 kB per tooth at 0.1 MPa bins up to 1500 MPa), whatever the run's length.
-/// Counts are exact up to 2³¹ cycles per bin, beyond a thousand hours of any tooth.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct RangeBins {
-    width_pa: f64,
-    /// Per bin: (closed, residue) half cycles.
-    half_counts: Vec<(u32, u32)>,
-    max_range_pa: f64,
-}
-
-impl RangeBins {
-    fn new(width_pa: f64) -> Self {
-        Self {
-            width_pa,
-            ..Self::default()
-        }
-    }
-
-    fn add(&mut self, cycle: &RainflowCycle) {
-        let bin = (cycle.range / self.width_pa) as usize;
-        if bin >= self.half_counts.len() {
-            self.half_counts.resize(bin + 1, (0, 0));
-        }
-        // A cycle counts 1 or ½ (the half policy's residue): an exact number of half cycles.
-        let halves = (2.0 * cycle.count).round() as u32;
-        let entry = &mut self.half_counts[bin];
-        if cycle.from_residue {
-            entry.1 += halves;
-        } else {
-            entry.0 += halves;
-        }
-        self.max_range_pa = self.max_range_pa.max(cycle.range);
-    }
-
-    /// Bin width \[Pa\].
-    pub fn width_pa(&self) -> f64 {
-        self.width_pa
-    }
-
-    /// (lower edge \[Pa\], closed count, residue count) of every bin that holds a cycle, by
-    /// rising range.
-    pub fn bins(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
-        self.half_counts
-            .iter()
-            .enumerate()
-            .filter(|(_, &(closed, residue))| closed + residue > 0)
-            .map(|(i, &(closed, residue))| {
-                (
-                    i as f64 * self.width_pa,
-                    0.5 * f64::from(closed),
-                    0.5 * f64::from(residue),
-                )
-            })
-    }
-
-    /// Bins allocated: the memory the tooth takes, 8 bytes each.
-    pub fn len(&self) -> usize {
-        self.half_counts.len()
-    }
-
-    /// Whether no bin is allocated (no cycle was recorded).
-    pub fn is_empty(&self) -> bool {
-        self.half_counts.is_empty()
-    }
-}
-
-/// The cycles of one tooth as recorded.
-#[derive(Debug, Clone, PartialEq)]
-enum ToothRecord {
-    All(Vec<RainflowCycle>),
-    Binned(RangeBins),
-}
-
-impl ToothRecord {
-    fn new(recording: CycleRecording) -> Self {
-        match recording {
-            CycleRecording::All => ToothRecord::All(Vec::new()),
-            CycleRecording::Binned { width_pa } => ToothRecord::Binned(RangeBins::new(width_pa)),
-        }
-    }
-
-    #[inline]
-    fn add(&mut self, cycle: RainflowCycle) {
-        match self {
-            ToothRecord::All(cycles) => cycles.push(cycle),
-            ToothRecord::Binned(bins) => bins.add(&cycle),
-        }
-    }
-}
-
-/// The rainflow stage of the teeth: every [`ToothSample`] goes to its tooth's counter, and each
-/// cycle is recorded with its tooth.
-#[derive(Debug, Clone)]
-pub struct ToothRainflow {
-    /// `[role][failure][tooth]`.
-    counters: [[Vec<RainflowCounter>; 2]; 2],
-    records: [[Vec<ToothRecord>; 2]; 2],
-}
-
-impl ToothRainflow {
-    /// Counters for `teeth` (pinion, wheel) by `method`, with the turning-point gate
-    /// `hysteresis_pa` for bending and for contact stress \[Pa\], recording as `recording` says.
-    pub fn new(
-        teeth: [u32; 2],
-        method: RainflowMethod,
-        hysteresis_pa: [f64; 2],
-        recording: CycleRecording,
-    ) -> Self {
-        let per_tooth = |role: usize, failure: usize| {
-            (0..teeth[role])
-                .map(|_| RainflowCounter::new(method, hysteresis_pa[failure]))
-                .collect::<Vec<_>>()
-        };
-        let empty = |role: usize| vec![ToothRecord::new(recording); teeth[role] as usize];
-        Self {
-            counters: [0, 1].map(|r| [per_tooth(r, 0), per_tooth(r, 1)]),
-            records: [0, 1].map(|r| [empty(r), empty(r)]),
-        }
-    }
-
-    /// Take in one tooth sample.
-    #[inline]
-    pub fn push(&mut self, sample: ToothSample) {
-        let (r, f, t) = key(sample.role, sample.failure, sample.tooth);
-        let record = &mut self.records[r][f][t];
-        self.counters[r][f][t].push_at(sample.index, sample.stress_pa, &mut |c| record.add(c));
-    }
-
-    /// Close every counter with the residue `policy`.
-    pub fn finish(self, policy: ResiduePolicy) -> ToothCycles {
-        let Self {
-            counters,
-            mut records,
-        } = self;
-        for (r, per_role) in counters.into_iter().enumerate() {
-            for (f, per_failure) in per_role.into_iter().enumerate() {
-                for (t, counter) in per_failure.into_iter().enumerate() {
-                    let record = &mut records[r][f][t];
-                    counter.finish(policy, &mut |c| record.add(c));
-                }
-            }
-        }
-        ToothCycles { records, policy }
-    }
-}
-
-fn key(role: GearRole, failure: FailureMode, tooth: u32) -> (usize, usize, usize) {
-    (role as usize, failure as usize, tooth as usize)
-}
-
-/// The counted cycles of every tooth, as recorded.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ToothCycles {
-    records: [[Vec<ToothRecord>; 2]; 2],
-    /// The residue policy the cycles were closed with.
-    pub policy: ResiduePolicy,
-}
-
-impl ToothCycles {
-    /// Teeth of `role`.
-    pub fn teeth(&self, role: GearRole) -> u32 {
-        self.records[role as usize][0].len() as u32
-    }
-
-    fn record(&self, role: GearRole, failure: FailureMode, tooth: u32) -> &ToothRecord {
-        let (r, f, t) = key(role, failure, tooth);
-        &self.records[r][f][t]
-    }
-
-    /// Every cycle of one tooth, closed ones first, then the residue's; `None` when binned.
-    pub fn all(
-        &self,
-        role: GearRole,
-        failure: FailureMode,
-        tooth: u32,
-    ) -> Option<&[RainflowCycle]> {
-        match self.record(role, failure, tooth) {
-            ToothRecord::All(cycles) => Some(cycles),
-            ToothRecord::Binned(_) => None,
-        }
-    }
-
-    /// The bins of one tooth; `None` when every cycle is kept.
-    pub fn bins(&self, role: GearRole, failure: FailureMode, tooth: u32) -> Option<&RangeBins> {
-        match self.record(role, failure, tooth) {
-            ToothRecord::All(_) => None,
-            ToothRecord::Binned(bins) => Some(bins),
-        }
-    }
-
-    /// (stress range \[Pa\], count) of one tooth, binned cycles at their bin's centre; with
-    /// `residue_only`, of the residue's cycles alone.
-    pub fn spectrum(
-        &self,
-        role: GearRole,
-        failure: FailureMode,
-        tooth: u32,
-        residue_only: bool,
-    ) -> Vec<(f64, f64)> {
-        match self.record(role, failure, tooth) {
-            ToothRecord::All(cycles) => cycles
-                .iter()
-                .filter(|c| !residue_only || c.from_residue)
-                .map(|c| (c.range, c.count))
-                .collect(),
-            ToothRecord::Binned(bins) => bins
-                .bins()
-                .map(|(lower, closed, residue)| {
-                    let count = if residue_only {
-                        residue
-                    } else {
-                        closed + residue
-                    };
-                    (lower + 0.5 * bins.width_pa, count)
-                })
-                .filter(|&(_, n)| n > 0.0)
-                .collect(),
-        }
-    }
-
-    /// Cycles counted on one tooth (full cycles count 1, half cycles 0.5).
-    pub fn count(&self, role: GearRole, failure: FailureMode, tooth: u32) -> f64 {
-        self.spectrum(role, failure, tooth, false)
-            .iter()
-            .fold(0.0, |n, &(_, c)| n + c)
-    }
-
-    /// The largest stress range on one tooth, exact in both recordings \[Pa\].
-    pub fn max_range_pa(&self, role: GearRole, failure: FailureMode, tooth: u32) -> f64 {
-        match self.record(role, failure, tooth) {
-            ToothRecord::All(cycles) => cycles.iter().map(|c| c.range).fold(0.0, f64::max),
-            ToothRecord::Binned(bins) => bins.max_range_pa,
-        }
-    }
-}
 
 /// The damage of one gear in one failure mode over one drive mode: its worst tooth's.
 #[derive(Debug, Clone, PartialEq)]
@@ -384,6 +129,8 @@ type Spectrum = Vec<(f64, f64)>;
 pub struct DutyCycleDamage {
     /// Hours of the duty cycle in which the gear is loaded \[h\].
     pub hours: f64,
+    /// Hours of the whole duty cycle \[h\].
+    pub duty_cycle_hours: f64,
     /// Damage over the whole duty cycle, Σ hours_i·damage_per_hour_i.
     pub damage: f64,
     /// Damage per hour of the duty cycle (all its hours, loaded or not) \[1/h\].
@@ -392,6 +139,34 @@ pub struct DutyCycleDamage {
     pub life_hours: f64,
     /// Safety factor on stress for damage 1 at the required life over the duty cycle's mix.
     pub safety_factor: Option<f64>,
+    /// Probability of failure at the required life, when the rating has a scatter.
+    pub failure_probability: Option<f64>,
+}
+
+/// One gear in one failure mode over the duty cycle: a row of `duty_cycle.*`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearDutyCycle {
+    /// The gear, by its body name.
+    pub gear: String,
+    /// Bending or contact.
+    pub failure: FailureMode,
+    /// Its damage over the duty cycle.
+    pub damage: DutyCycleDamage,
+}
+
+/// The row that limits the design: the shortest finite life, or, when nothing accumulates
+/// damage (Miner's original rule below the knee), the smallest safety factor.
+pub fn limiting_duty_cycle(rows: &[GearDutyCycle]) -> Option<&GearDutyCycle> {
+    let shortest_life = rows
+        .iter()
+        .filter(|r| r.damage.life_hours.is_finite())
+        .min_by(|a, b| a.damage.life_hours.total_cmp(&b.damage.life_hours));
+    shortest_life.or_else(|| {
+        rows.iter()
+            .filter_map(|r| r.damage.safety_factor.map(|s| (r, s)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(r, _)| r)
+    })
 }
 
 /// A gear in one drive mode of a duty cycle: the hours spent there, its damage there and the curve
@@ -428,12 +203,15 @@ pub fn rate_duty_cycle(
             repetitions: required_share * e.hours / e.damage.duration_h,
         })
         .collect();
+    let damage_per_hour = damage / total_hours;
     DutyCycleDamage {
         hours: entries.iter().fold(0.0, |sum, e| sum + e.hours),
+        duty_cycle_hours: total_hours,
         damage,
-        damage_per_hour: damage / total_hours,
+        damage_per_hour,
         life_hours: total_hours * life_of(damage),
         safety_factor: safety_factor(&parts, rating.rule),
+        failure_probability: rating.failure_probability(damage_per_hour),
     }
 }
 
@@ -442,7 +220,9 @@ mod tests {
     use super::*;
     use crate::fatigue::rating::{FactorEnds, LongLife, StrengthConditions};
     use crate::fatigue::sn_curve::SnCurve;
-    use crate::fatigue::vocabulary::MinerRule;
+    use crate::fatigue::tooth_rainflow::{CycleRecording, ToothRainflow};
+    use crate::fatigue::tooth_stress::ToothSample;
+    use crate::fatigue::vocabulary::{MinerRule, RainflowMethod, ResiduePolicy};
     use approx::assert_relative_eq;
 
     fn rating(rule: MinerRule) -> FatigueRating {
@@ -452,6 +232,7 @@ mod tests {
             conditions: StrengthConditions::default(),
             rule,
             required_life_h: 2000.0,
+            scatter: None,
         }
     }
 
@@ -662,6 +443,50 @@ mod tests {
         assert!(
             s > sa.min(sb) && s < sa.max(sb),
             "{s} not between {sa} and {sb}"
+        );
+    }
+
+    #[test]
+    fn the_limiting_row_is_the_shortest_life_else_the_smallest_safety_factor() {
+        let row = |gear: &str, life_hours: f64, safety_factor: Option<f64>| GearDutyCycle {
+            gear: gear.into(),
+            failure: FailureMode::Contact,
+            damage: DutyCycleDamage {
+                hours: 1.0,
+                duty_cycle_hours: 2.0,
+                damage: 0.0,
+                damage_per_hour: 0.0,
+                life_hours,
+                safety_factor,
+                failure_probability: None,
+            },
+        };
+        let rows = [
+            row("gear1", 5e4, Some(0.8)),
+            row("gear3", 600.0, Some(1.2)),
+            row("gear4", f64::INFINITY, Some(0.5)),
+        ];
+        assert_eq!(limiting_duty_cycle(&rows).unwrap().gear, "gear3");
+        let safe = [
+            row("gear1", f64::INFINITY, Some(2.0)),
+            row("gear2", f64::INFINITY, Some(1.3)),
+        ];
+        assert_eq!(limiting_duty_cycle(&safe).unwrap().gear, "gear2");
+        assert!(limiting_duty_cycle(&[row("gear1", f64::INFINITY, None)]).is_none());
+    }
+
+    #[test]
+    fn the_failure_probability_is_the_scatters_at_the_required_lifes_damage() {
+        let mut r = rating(MinerRule::Elementary);
+        assert_eq!(r.failure_probability(1e-3), None);
+        let scatter = crate::fatigue::sn_curve::DamageScatter::new(3.0, 0.01).unwrap();
+        r.scatter = Some(scatter);
+        // Damage 1 at the required life fails with the curve's 1 %.
+        let p = r.failure_probability(1.0 / r.required_life_h).unwrap();
+        assert_relative_eq!(p, 0.01, max_relative = 1e-9);
+        assert_eq!(
+            r.failure_probability(2e-3),
+            Some(scatter.failure_probability(2e-3 * 2000.0))
         );
     }
 }

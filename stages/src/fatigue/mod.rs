@@ -2,8 +2,11 @@
 //! the ISO 6336 rating, and Miner damage per gear, drive mode and duty cycle.
 
 pub mod damage;
+pub mod from_to;
 pub mod rainflow;
 pub mod rating;
 pub mod sn_curve;
+pub mod spectrum;
+pub mod tooth_rainflow;
 pub mod tooth_stress;
 pub mod vocabulary;

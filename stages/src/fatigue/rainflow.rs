@@ -352,77 +352,6 @@ fn close_four_point(stack: &mut Vec<TurningPoint>, record: &mut impl FnMut(Rainf
     }
 }
 
-/// A rainflow matrix: counts of cycles over explicit bin edges in two quantities. A bin is
-/// \[lower, upper), the last also holding its upper edge; cycles outside every bin are summed in
-/// [`RainflowMatrix::outside`] rather than silently dropped.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RainflowMatrix {
-    /// Edges of the rows (ascending, at least two).
-    pub row_edges: Vec<f64>,
-    /// Edges of the columns.
-    pub column_edges: Vec<f64>,
-    /// Cycle counts, `counts[row][column]`.
-    pub counts: Vec<Vec<f64>>,
-    /// Count of the cycles that fall outside the edges.
-    pub outside: f64,
-}
-
-impl RainflowMatrix {
-    fn build(
-        row_edges: &[f64],
-        column_edges: &[f64],
-        cycles: &[RainflowCycle],
-        key: impl Fn(&RainflowCycle) -> (f64, f64),
-    ) -> Self {
-        let mut m = Self {
-            row_edges: row_edges.to_vec(),
-            column_edges: column_edges.to_vec(),
-            counts: vec![
-                vec![0.0; column_edges.len().saturating_sub(1)];
-                row_edges.len().saturating_sub(1)
-            ],
-            outside: 0.0,
-        };
-        for c in cycles {
-            let (r, k) = key(c);
-            match (bin(row_edges, r), bin(column_edges, k)) {
-                (Some(i), Some(j)) => m.counts[i][j] += c.count,
-                _ => m.outside += c.count,
-            }
-        }
-        m
-    }
-
-    /// Range (rows) × mean (columns).
-    pub fn range_mean(cycles: &[RainflowCycle], range_edges: &[f64], mean_edges: &[f64]) -> Self {
-        Self::build(range_edges, mean_edges, cycles, |c| (c.range, c.mean))
-    }
-
-    /// From (rows) × to (columns): where each cycle starts and where it turns.
-    pub fn from_to(cycles: &[RainflowCycle], edges: &[f64]) -> Self {
-        Self::build(edges, edges, cycles, |c| (c.from.value, c.to.value))
-    }
-
-    /// The total count in the bins.
-    pub fn total(&self) -> f64 {
-        self.counts.iter().flatten().sum()
-    }
-}
-
-/// The bin of `x` among ascending `edges`.
-fn bin(edges: &[f64], x: f64) -> Option<usize> {
-    let (first, last) = (*edges.first()?, *edges.last()?);
-    if edges.len() < 2 || !(first..=last).contains(&x) {
-        return None;
-    }
-    Some(
-        edges
-            .partition_point(|&e| e <= x)
-            .saturating_sub(1)
-            .min(edges.len() - 2),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -632,23 +561,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn matrices_bin_every_cycle_once_with_the_stated_edges() {
-        let result = count(&ASTM_SERIES, RainflowMethod::FourPoint, ResiduePolicy::Half);
-        let edges: Vec<f64> = (0..=10).map(f64::from).collect();
-        let m = RainflowMatrix::range_mean(&result.cycles, &edges, &[-5.0, 0.0, 5.0]);
-        assert_eq!(m.total() + m.outside, 4.0);
-        assert_eq!(m.outside, 0.0);
-        // The full cycle −1 → 3: range 4, mean 1 → row [4, 5), column [0, 5].
-        assert_eq!(m.counts[4][1], 1.0);
-        // The half cycle 1 → −3: range 4, mean −1 → row [4, 5), column [−5, 0).
-        assert_eq!(m.counts[4][0], 0.5);
-        let ft = RainflowMatrix::from_to(&result.cycles, &[-4.0, 0.0, 4.0]);
-        assert_eq!(
-            ft.outside, 1.0,
-            "the two half cycles to and from 5 are outside [−4, 4]"
-        );
     }
 }

@@ -10,7 +10,7 @@
 //! law. Beyond the reference the long-life line ([`LongLife`]) decides.
 
 use crate::dynamics::gear::{GearGeometry, GearPair};
-use crate::fatigue::sn_curve::{SnCurve, SnCurveError};
+use crate::fatigue::sn_curve::{DamageScatter, SnCurve, SnCurveError};
 use crate::fatigue::tooth_stress::{NominalRootStress, RimTooThin};
 use crate::fatigue::vocabulary::MinerRule;
 use crate::fatigue::vocabulary::{FailureMode, GearRole};
@@ -351,6 +351,9 @@ pub struct FatigueRating {
     pub rule: MinerRule,
     /// Required life for the safety factor \[h\].
     pub required_life_h: f64,
+    /// Scatter of the life about the curves, for a probability of failure; none by default
+    /// (ISO 6336 gives none).
+    pub scatter: Option<DamageScatter>,
 }
 
 /// Why a pair cannot be rated.
@@ -412,6 +415,13 @@ impl PairRating {
 }
 
 impl FatigueRating {
+    /// The probability of failure at the required life of a gear that accumulates
+    /// `damage_per_hour`; `None` without a scatter.
+    pub fn failure_probability(&self, damage_per_hour: f64) -> Option<f64> {
+        self.scatter
+            .map(|s| s.failure_probability(damage_per_hour * self.required_life_h))
+    }
+
     /// The ratings of both gears of `pair` with the pinion at `pinion_speed_rad_per_s`.
     pub fn for_pair(
         &self,
@@ -486,6 +496,7 @@ mod tests {
             conditions: StrengthConditions::default(),
             rule: MinerRule::Elementary,
             required_life_h: 2000.0,
+            scatter: None,
         }
     }
 

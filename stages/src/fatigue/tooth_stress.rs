@@ -750,8 +750,8 @@ impl ToothStressStage {
 mod tests {
     use super::*;
     use crate::dynamics::gear::{pair_22_41, GearGeometry};
-    use crate::fatigue::damage::{CycleRecording, ToothRainflow};
     use crate::fatigue::rainflow::count_cycles;
+    use crate::fatigue::tooth_rainflow::{CycleRecording, ToothRainflow};
     use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
     use approx::assert_relative_eq;
     use std::sync::Arc;
