@@ -1,34 +1,58 @@
 //! The model against Shao et al. (2022): the 1000 position at group 6 (PTO 1000 r/min, 1460 N·m,
 //! constant load) for Tables 3 and 4, and the Table 5 sweep for the trends of Figs. 9–11.
 
-use ptolife::load_spectra::{table5, DriveMode};
-
-use ptolife::pipeline::{run_drive_mode, ModeRun, ModeSetup};
+use ptolife::pipeline::run::ModeChain;
+use ptolife::pipeline::Plan;
 use ptolife::reports::ComparisonTable;
-use ptolife::stages::dynamics::driveline::ContactModel;
-use ptolife::stages::dynamics::mesh_stiffness::FrictionLaw;
-use ptolife::stages::dynamics::shao2022::Network;
-use ptolife::stages::dynamics::shao2022::Shao2022Parameters;
-use ptolife::stages::dynamics::signal::{Quantity, Signal};
-use ptolife::stages::dynamics::simulate::SimulationSettings;
+use ptolife::stages::dynamics::signal::{Quantity, Signal, SignalBlock};
 use ptolife::stages::dynamics::vocabulary::GearPosition;
 use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
 use std::sync::OnceLock;
 
-fn mode(id: &str) -> DriveMode {
-    table5()
-        .into_iter()
-        .find(|m| m.id == id)
-        .expect("a Table 5 mode")
+/// One drive mode simulated through the plan, `stages: [simulate]`, as a user's run simulates it.
+struct ModeRun {
+    /// Mesh frequency of the engaged pair \[Hz\].
+    mesh_frequency_hz: f64,
+    /// Mean engine torque \[N·m\].
+    engine_torque_nm: f64,
+    /// Every output sample of the analysed window.
+    signals: SignalBlock,
 }
 
-/// Group 6 of the 1000 position, 17-DOF model, the paper's 10 s at 6000 Hz after the default 3 s warm-up;
-/// shared by the tests that read it.
+/// The Table 5 modes `modes` (a `drive_modes.only` list) on the driveline `driveline` (a preset
+/// and its overrides) with the simulation settings `simulation`, simulated one after another.
+fn simulate(modes: &str, driveline: &str, simulation: &str) -> Vec<ModeRun> {
+    let text = format!(
+        "name: validation\n\
+         driveline: {{preset: {driveline}}}\n\
+         drive_modes: {{preset: table5, only: [{modes}]}}\n\
+         simulation: {{{simulation}}}\n\
+         stages: [simulate]\n\
+         rerun: off\n"
+    );
+    let plan = Plan::from_yaml("validation.yaml", &text).expect("a valid pipeline");
+    plan.modes
+        .iter()
+        .map(|planned| ModeRun {
+            mesh_frequency_hz: planned.mesh_frequency_hz(),
+            engine_torque_nm: planned.engine_torque_nm,
+            signals: ModeChain::new(&plan, planned, 0, &planned.mode.id)
+                .and_then(ModeChain::collect_signals)
+                .expect("the mode runs"),
+        })
+        .collect()
+}
+
+/// Group 6 of the 1000 position on `driveline` with `simulation`.
+fn group6_with(driveline: &str, simulation: &str) -> ModeRun {
+    simulate("pto1000-g06", driveline, simulation).remove(0)
+}
+
+/// Group 6 of the 1000 position, 17-DOF model, the paper's 10 s at 6000 Hz after the default 3 s
+/// warm-up; shared by the tests that read it.
 fn group6() -> &'static ModeRun {
     static RUN: OnceLock<ModeRun> = OnceLock::new();
-    RUN.get_or_init(|| {
-        run_drive_mode(&ModeSetup::default(), &mode("pto1000-g06")).expect("group 6 runs")
-    })
+    RUN.get_or_init(|| group6_with("shao2022", ""))
 }
 
 fn stats(run: &ModeRun, signal: &Signal) -> SummaryStatistics {
@@ -50,23 +74,12 @@ fn force_2_4() -> Signal {
     Signal::mesh("2-4", Quantity::MeshForce)
 }
 
-/// Group 6 with `parameters` changed by `change`, and the instantaneous 6000 Hz samples the
-/// paper's ode15s output gives when `filter` is false.
-fn group6_with(change: impl Fn(&mut Shao2022Parameters), filter: bool) -> ModeRun {
-    let mut setup = ModeSetup::default();
-    change(&mut setup.parameters);
-    if !filter {
-        setup.anti_aliasing = None;
-    }
-    run_drive_mode(&setup, &mode("pto1000-g06")).expect("group 6 runs")
-}
+/// Instantaneous 6000 Hz samples, as the paper's ode15s output gives them: no acquisition filter.
+const INSTANTANEOUS: &str = "anti_aliasing: off";
 
 /// The paper's kind of mesh: k(φ) with steps (its Fig. 5) and friction switching at the pitch
 /// point (its Eq. 7, f = ±1).
-fn papers_mesh(p: &mut Shao2022Parameters) {
-    p.mesh_contact = ContactModel::Unloaded;
-    p.friction_law = FrictionLaw::Switch;
-}
+const PAPERS_MESH: &str = "shao2022, mesh_contact: unloaded, friction_regularisation_m_per_s: 0";
 
 #[test]
 fn table4_acceleration_spectrum_peaks_at_the_mesh_frequency_and_its_multiples() {
@@ -104,7 +117,7 @@ fn without_the_filter_a_folded_harmonic_outshines_fm_at_6000_hz() {
     // line is a harmonic above the 3 kHz Nyquist frequency folded back (here 8fm − 6000 Hz =
     // 533 Hz; with the unloaded involutes' steps 10fm − 6000 = 833 Hz), not fm. The filter of
     // the default output removes it (the test above).
-    let run = group6_with(|_| {}, false);
+    let run = group6_with("shao2022", INSTANTANEOUS);
     let fm = run.mesh_frequency_hz;
     let psd = welch_psd(
         run.signals.column(&accel("gear2", true)).unwrap(),
@@ -140,8 +153,8 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
     //  - the paper's simulation's: instantaneous 6000 Hz samples, with ptolife's loaded contact;
     //  - the same with the paper's kind of mesh: stepped k(φ) and switching friction.
     let bench = group6();
-    let instantaneous = group6_with(|_| {}, false);
-    let paper_mesh = group6_with(papers_mesh, false);
+    let instantaneous = group6_with("shao2022", INSTANTANEOUS);
+    let paper_mesh = group6_with(PAPERS_MESH, INSTANTANEOUS);
     let tested = ptolife::reports::paper::TABLE3_TESTED;
     let mut table = ComparisonTable::new();
     for (i, row) in ptolife::reports::paper::TABLE3_SIMULATED.iter().enumerate() {
@@ -312,33 +325,27 @@ fn with_the_papers_stiffness_and_sampling_figs_10_and_11_fall_with_the_group() {
     // no anti-aliasing filter. Then the 1000 position shows the paper's Figs. 10 and 11: spread
     // and RMS lateral acceleration fall from group 1 to 12 (ρ ≤ −0.8, the issue's bound; the
     // sweep gives −1.00 and −0.97). The 540 pair is not the paper's (docs/validation.md).
-    let setup = ModeSetup {
-        anti_aliasing: None,
-        ..ModeSetup::default()
-    };
-    let mut parameters = setup.parameters.clone();
-    parameters.mesh_contact = ptolife::stages::dynamics::driveline::ContactModel::Unloaded;
-    let setup = ModeSetup {
-        parameters,
-        ..setup
-    };
-    let sweep: Vec<TrendRow> = table5()
-        .into_iter()
-        .filter(|m| m.gear_position == GearPosition::Pto1000)
-        .map(|m| {
-            let run = run_drive_mode(&setup, &m).unwrap();
-            let force = stats(&run, &force_2_4());
-            TrendRow {
-                id: m.id.clone(),
-                position: m.gear_position,
-                group: m.group.unwrap(),
-                mean_n: force.mean,
-                spread_n: force.p95 - force.p05,
-                lateral_rms_g: stats(&run, &accel("gear2", true)).rms,
-                transition_s: 0.0,
-            }
-        })
-        .collect();
+    let ids: Vec<String> = (1..=12).map(|g| format!("pto1000-g{g:02}")).collect();
+    let sweep: Vec<TrendRow> = simulate(
+        &ids.join(", "),
+        "shao2022, mesh_contact: unloaded",
+        INSTANTANEOUS,
+    )
+    .into_iter()
+    .zip(ids.iter().zip(1..))
+    .map(|(run, (id, group))| {
+        let force = stats(&run, &force_2_4());
+        TrendRow {
+            id: id.clone(),
+            position: GearPosition::Pto1000,
+            group,
+            mean_n: force.mean,
+            spread_n: force.p95 - force.p05,
+            lateral_rms_g: stats(&run, &accel("gear2", true)).rms,
+            transition_s: 0.0,
+        }
+    })
+    .collect();
     let rows = by_group(&sweep, GearPosition::Pto1000);
     print_sweep(&rows);
     let groups: Vec<f64> = rows.iter().map(|r| f64::from(r.group)).collect();
@@ -353,14 +360,7 @@ fn with_the_papers_stiffness_and_sampling_figs_10_and_11_fall_with_the_group() {
 #[test]
 fn full_and_reduced_models_agree_at_group6() {
     let full = group6();
-    let reduced = run_drive_mode(
-        &ModeSetup {
-            network: Network::Shao2022Reduced,
-            ..ModeSetup::default()
-        },
-        &mode("pto1000-g06"),
-    )
-    .unwrap();
+    let reduced = group6_with("shao2022-reduced", "");
     let (f, r) = (stats(full, &force_2_4()), stats(&reduced, &force_2_4()));
     println!(
         "mesh force 2-4: full mean {:.1} std {:.1}; reduced mean {:.1} std {:.1}",
@@ -393,16 +393,12 @@ fn full_and_reduced_models_agree_at_group6() {
 
 #[test]
 fn halving_the_integration_step_changes_rms_acceleration_and_peak_force_by_under_half_a_percent() {
-    let run = |steps_per_sample| {
-        let setup = ModeSetup {
-            settings: SimulationSettings {
-                duration_s: 2.0,
-                steps_per_sample,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        run_drive_mode(&setup, &mode("pto1000-g06")).unwrap()
+    // 2 s after a 2 s warm-up: a plan refuses a warm-up longer than the analysed window.
+    let run = |steps_per_sample: u32| {
+        group6_with(
+            "shao2022",
+            &format!("duration_s: 2, warmup_s: 2, steps_per_sample: {steps_per_sample}"),
+        )
     };
     let (coarse, fine) = (run(10), run(20));
     for column in [

@@ -5,11 +5,10 @@
 //! signal ([`recording`]). The numerics stay in
 //! `ptolife-stages`, the table layout in `ptolife-reports`.
 //!
-//! Main types: [`Plan`], [`PlanError`], [`RunOptions`], [`RunReport`], and for single modes
-//! [`ModeSetup`] with [`run_drive_mode`].
+//! Main types: [`Plan`], [`PlanError`], [`RunOptions`], [`RunReport`], and for one mode of a
+//! plan [`run::ModeChain`].
 
 pub mod locate;
-mod mode;
 pub mod plan;
 pub mod presets;
 pub mod recording;
@@ -17,6 +16,5 @@ pub mod run;
 pub mod spec;
 mod units;
 
-pub use mode::{run_drive_mode, stream_blocks, EngineModel, ModeError, ModeRun, ModeSetup};
 pub use plan::{Plan, PlanError};
 pub use run::{run, RunError, RunOptions, RunReport};

@@ -220,6 +220,14 @@ pub struct PlannedMode {
     pub rating: PairRating,
 }
 
+impl PlannedMode {
+    /// The engaged pair's mesh frequency at the mode's engine speed \[Hz\].
+    pub fn mesh_frequency_hz(&self) -> f64 {
+        self.model
+            .mesh_frequency_hz(self.engaged_mesh, self.engine_speed_rad_per_s)
+    }
+}
+
 /// A resolved, checked pipeline.
 #[derive(Debug, Clone)]
 pub struct Plan {

@@ -374,6 +374,7 @@ impl Series {
 #[derive(Debug)]
 pub struct ModeRecorder {
     stream: RecordingStream,
+    mode_id: String,
     signals: Vec<(SignalSeries, Series)>,
     /// (role, failure mode, trace, series) of the engaged gears; empty without tooth stresses.
     stresses: Vec<(GearRole, FailureMode, GearStressTrace, Series)>,
@@ -420,10 +421,16 @@ impl ModeRecorder {
         }
         Ok(Self {
             stream,
+            mode_id: mode_id.to_string(),
             signals,
             stresses,
             output_rate_hz,
         })
+    }
+
+    /// The mode it records.
+    pub fn mode_id(&self) -> &str {
+        &self.mode_id
     }
 
     /// Take in one block of output samples.

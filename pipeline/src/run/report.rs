@@ -32,6 +32,7 @@ const SPECTRUM_SEGMENT: usize = 4096;
 /// The first output samples of the signals the report's Figs. 8 and 9 show.
 #[derive(Debug, Default)]
 pub(super) struct TraceRecorder {
+    sample_rate_hz: f64,
     force: usize,
     lateral: usize,
     vertical: usize,
@@ -42,9 +43,11 @@ pub(super) struct TraceRecorder {
 }
 
 impl TraceRecorder {
-    /// A recorder of the columns `force`, `lateral` and `vertical` of the output blocks.
-    pub(super) fn new(force: usize, lateral: usize, vertical: usize) -> Self {
+    /// A recorder of the columns `force`, `lateral` and `vertical` of the output blocks,
+    /// `sample_rate_hz` apart.
+    pub(super) fn new(force: usize, lateral: usize, vertical: usize, sample_rate_hz: f64) -> Self {
         Self {
+            sample_rate_hz,
             force,
             lateral,
             vertical,
@@ -52,7 +55,8 @@ impl TraceRecorder {
         }
     }
 
-    pub(super) fn push(&mut self, block: &SignalBlock, sample_rate_hz: f64) {
+    pub(super) fn push(&mut self, block: &SignalBlock) {
+        let sample_rate_hz = self.sample_rate_hz;
         let wanted = (SPECTRUM_EXCERPT_S * sample_rate_hz) as usize;
         let take = wanted.saturating_sub(self.lateral_g.len()).min(block.len());
         let forces = (FORCE_EXCERPT_S * sample_rate_hz) as usize;
@@ -66,7 +70,8 @@ impl TraceRecorder {
             .extend_from_slice(&block.columns[self.vertical][..take]);
     }
 
-    pub(super) fn finish(self, mode_id: &str, sample_rate_hz: f64) -> ModeTraces {
+    pub(super) fn finish(self, mode_id: &str) -> ModeTraces {
+        let sample_rate_hz = self.sample_rate_hz;
         let segment = SPECTRUM_SEGMENT.min(self.lateral_g.len());
         let psd = |x: &[f64]| {
             welch_psd(x, sample_rate_hz, segment)

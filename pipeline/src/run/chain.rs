@@ -1,0 +1,524 @@
+//! One drive mode's chain of named stages over sample blocks, as DESIGN.md §2 draws it:
+//! `simulate` (with the output sampling), `mesh_force`, `tooth_stress`, `rainflow` and `damage`,
+//! each a method over a block, behind one [`StageTimer`] that fills `timings.csv`. What else
+//! reads the blocks — the signal files, the recording, the report's traces, a test's collector —
+//! is a [`ModeOutput`]: the chain hands each its blocks, times it, and owns none of them.
+
+use super::RunError;
+use crate::plan::{LoadPlan, Plan, PlannedMode};
+use ptolife_load_spectra::load_spectrum::{LoadSpectra, LoadSpectrumStage};
+use ptolife_load_spectra::{
+    derive_seed, DriveExcitation, EngineTorque, LoadTorque, MeasuredLoad, RotaryTillerLoad,
+};
+use ptolife_reports::StageTimings;
+use ptolife_stages::dynamics::mesh_force::{EngagedPair, MeshForceStage, MeshForceSummary};
+use ptolife_stages::dynamics::output_sampler::{AntiAliasingFilter, OutputSampler};
+use ptolife_stages::dynamics::signal::{SignalBlock, SignalLayout};
+use ptolife_stages::dynamics::simulate::{SimulationSettings, Simulator};
+use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
+use ptolife_stages::fatigue::damage::{rate_gears, GearDamage};
+use ptolife_stages::fatigue::tooth_rainflow::{ToothCycles, ToothRainflow};
+use ptolife_stages::fatigue::tooth_stress::{ToothSample, ToothStressModel, ToothStressStage};
+use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The stages and writers `timings.csv` has a column for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Timed {
+    /// `simulate`, warm-up included.
+    Simulate,
+    /// The fine grid down to the output rate, through the anti-aliasing filter.
+    OutputSampling,
+    /// `mesh_force` and the load spectra.
+    MeshForce,
+    /// `tooth_stress` and `rainflow`, which run interleaved.
+    ToothStressRainflow,
+    /// `damage`.
+    Damage,
+    /// Writing `signals/<mode_id>.parquet`.
+    SignalsWrite,
+    /// Writing `cycles/<mode_id>.parquet`.
+    CyclesWrite,
+    /// Sending the mode's series to the recording.
+    Recording,
+}
+
+/// The wall time of each stage and writer of one mode.
+#[derive(Debug, Clone, Default)]
+pub struct StageTimer {
+    timings: StageTimings,
+}
+
+impl StageTimer {
+    /// A timer of mode `label`.
+    pub fn new(label: &str) -> Self {
+        Self {
+            timings: StageTimings {
+                mode_id: label.to_string(),
+                ..StageTimings::default()
+            },
+        }
+    }
+
+    /// Run `work`, adding its wall time to `what`.
+    pub fn time<T>(&mut self, what: Timed, work: impl FnOnce() -> T) -> T {
+        let started = Instant::now();
+        let out = work();
+        let seconds = started.elapsed().as_secs_f64();
+        let t = &mut self.timings;
+        *match what {
+            Timed::Simulate => &mut t.simulate_s,
+            Timed::OutputSampling => &mut t.output_sampling_s,
+            Timed::MeshForce => &mut t.mesh_force_s,
+            Timed::ToothStressRainflow => &mut t.tooth_stress_rainflow_s,
+            Timed::Damage => &mut t.damage_s,
+            Timed::SignalsWrite => &mut t.signals_write_s,
+            Timed::CyclesWrite => &mut t.cycles_write_s,
+            Timed::Recording => &mut t.recording_s,
+        } += seconds;
+        out
+    }
+
+    /// The times so far.
+    pub fn timings(&self) -> &StageTimings {
+        &self.timings
+    }
+}
+
+/// A reader of a mode's output blocks and tooth samples that is not a stage: a file, the
+/// recording, the report's traces.
+pub trait ModeOutput {
+    /// What the timer charges its time to.
+    fn timed(&self) -> Timed;
+
+    /// Take in one block of output samples.
+    fn block(&mut self, block: &SignalBlock) -> Result<(), RunError>;
+
+    /// Take in one tooth sample of the `tooth_stress` stage.
+    fn tooth_sample(&mut self, _sample: &ToothSample) {}
+}
+
+/// Every output block of a mode, kept in memory: the whole signal record, for the validation
+/// tests and the benchmark.
+#[derive(Debug, Clone, Default)]
+pub struct SignalCollector {
+    signals: Option<SignalBlock>,
+}
+
+impl SignalCollector {
+    /// The record; `None` if no block came.
+    pub fn into_signals(self) -> Option<SignalBlock> {
+        self.signals
+    }
+}
+
+impl ModeOutput for SignalCollector {
+    fn timed(&self) -> Timed {
+        Timed::SignalsWrite
+    }
+
+    fn block(&mut self, block: &SignalBlock) -> Result<(), RunError> {
+        match &mut self.signals {
+            Some(all) => all.append(block),
+            None => self.signals = Some(block.clone()),
+        }
+        Ok(())
+    }
+}
+
+/// What one drive mode's stages found.
+#[derive(Debug)]
+pub struct ModeOutcome {
+    /// The engaged pair.
+    pub pair: EngagedPair,
+    /// The `mesh_force` stage's summary.
+    pub mesh: Option<MeshForceSummary>,
+    /// The load spectra of the PTO torque and the mesh force, with `mesh_force`.
+    pub spectra: Option<LoadSpectra>,
+    /// The largest stress of any tooth, `[role][failure]` \[Pa\], with `tooth_stress`.
+    pub stress_peaks_pa: Option<[[f64; 2]; 2]>,
+    /// Every tooth's cycles, with `rainflow`.
+    pub cycles: Option<ToothCycles>,
+    /// Each gear in each failure mode, pinion bending first, with `damage`.
+    pub damage: Vec<GearDamage>,
+    /// Output samples of the analysed window.
+    pub output_samples: usize,
+    /// The stages' and the outputs' wall time.
+    pub timer: StageTimer,
+}
+
+/// The stages of one drive mode in one realization, as the plan has them.
+pub struct ModeChain<'a> {
+    plan: &'a Plan,
+    planned: &'a PlannedMode,
+    pair: EngagedPair,
+    simulate: Simulator<DriveExcitation>,
+    sampler: OutputSampler,
+    /// The analysed window of the fine grid, which the tooth stresses read.
+    window_s: (f64, f64),
+    /// Fine samples per block.
+    block_samples: usize,
+    mesh_force: Option<MeshForceStage>,
+    load_spectrum: Option<LoadSpectrumStage>,
+    tooth_stress: Option<ToothStressStage>,
+    rainflow: Option<ToothRainflow>,
+    timer: StageTimer,
+}
+
+impl<'a> ModeChain<'a> {
+    /// The chain of `planned` in `realization`, its stages those of the plan; `label` names the
+    /// mode in errors and timings.
+    pub fn new(
+        plan: &'a Plan,
+        planned: &'a PlannedMode,
+        realization: u32,
+        label: &str,
+    ) -> Result<Self, RunError> {
+        let model = &planned.model;
+        let driveline = model.driveline();
+        let engaged = &driveline.meshes[planned.engaged_mesh];
+        let pair = EngagedPair {
+            mesh: engaged.name.clone(),
+            pinion: driveline.bodies[engaged.pinion].name.clone(),
+            wheel: driveline.bodies[engaged.wheel].name.clone(),
+        };
+        // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer
+        // grid; the output sampler takes it down to the output grid the other stages read.
+        let factor = fine_grid_factor(plan);
+        let sampler = OutputSampler::new(
+            &Arc::new(SignalLayout::of(model)),
+            factor as usize,
+            plan.settings.sample_count(),
+            plan.anti_aliasing
+                .map(|a| AntiAliasingFilter::design(&a, factor as usize)),
+        );
+        let fine = SimulationSettings {
+            sample_rate_hz: plan.settings.sample_rate_hz * f64::from(factor),
+            steps_per_sample: plan.settings.steps_per_sample / factor,
+            margin_samples: sampler.margin_samples(),
+            ..plan.settings
+        };
+        // Sample times from 0 to the duration, half a fine sample of tolerance, without the
+        // margins the filter needs.
+        let half_sample_s = 0.5 / fine.sample_rate_hz;
+        let window_s = (-half_sample_s, plan.settings.duration_s - half_sample_s);
+        let engine = EngineTorque {
+            mean_nm: planned.engine_torque_nm,
+            harmonics: plan.harmonics.clone(),
+        };
+        let excitation = DriveExcitation::new(engine, load_of(plan, planned, realization, &fine))
+            .expect("the plan checked the harmonic orders");
+        let simulate = Simulator::new(
+            label.to_string(),
+            model.clone(),
+            excitation,
+            plan.governor,
+            planned.engine_speed_rad_per_s,
+            fine,
+        )?;
+        let layout = simulate.layout().clone();
+        let stages = plan.stages;
+        let fatigue = &plan.fatigue;
+        let mesh_force = stages.mesh_force.then(|| {
+            MeshForceStage::new(&layout, &pair).expect("simulate writes the pair's signals")
+        });
+        // The spectra are written for realization 0 only.
+        let load_spectrum = (stages.mesh_force && realization == 0).then(|| {
+            let pinion = driveline
+                .gear_pair(planned.engaged_mesh)
+                .expect("a gear pair")
+                .pinion;
+            LoadSpectrumStage::new(
+                &layout,
+                &pair.force(),
+                planned.mode.pto_torque_nm,
+                planned.engine_torque_nm / pinion.base_radius_m(),
+                fatigue.method,
+            )
+            .expect("simulate writes the load and the pair's force")
+        });
+        let tooth_stress = stages.tooth_stress.then(|| {
+            let teeth = ToothStressModel::new(
+                &driveline
+                    .gear_pair(planned.engaged_mesh)
+                    .expect("the plan built the model from gears"),
+                &driveline.material,
+                model.mesh_stiffness(planned.engaged_mesh).clone(),
+                model.mesh_conditions(planned.engaged_mesh).contact,
+                fatigue.load_factors,
+            )
+            .expect("the plan checked the rims");
+            ToothStressStage::new(&layout, &pair.mesh, &pair.pinion, teeth)
+                .expect("simulate writes the pair's signals")
+        });
+        let rainflow = tooth_stress.as_ref().filter(|_| stages.rainflow).map(|s| {
+            ToothRainflow::new(
+                GearRole::ALL.map(|r| s.model().teeth(r)),
+                fatigue.method,
+                [fatigue.hysteresis_pa; 2],
+                plan.cycles,
+            )
+        });
+        Ok(Self {
+            plan,
+            planned,
+            pair,
+            simulate,
+            sampler,
+            window_s,
+            block_samples: plan.block_samples * factor as usize,
+            mesh_force,
+            load_spectrum,
+            tooth_stress,
+            rainflow,
+            timer: StageTimer::new(label),
+        })
+    }
+
+    /// The engaged pair.
+    pub fn pair(&self) -> &EngagedPair {
+        &self.pair
+    }
+
+    /// The signals of the output blocks.
+    pub fn layout(&self) -> &Arc<SignalLayout> {
+        self.simulate.layout()
+    }
+
+    /// Stream every block of the mode through the stages, keeping every output block: the whole
+    /// signal record, for the validation tests and the benchmark.
+    pub fn collect_signals(self) -> Result<SignalBlock, RunError> {
+        let mut collector = SignalCollector::default();
+        self.run(&mut [&mut collector], &mut |_| {})?;
+        Ok(collector
+            .into_signals()
+            .expect("a plan's duration gives output samples"))
+    }
+
+    /// Stream every block of the mode through the stages and `outputs`; `simulated` is told the
+    /// seconds of driveline time done (warm-up, then each block's).
+    pub fn run(
+        mut self,
+        outputs: &mut [&mut dyn ModeOutput],
+        simulated: &mut dyn FnMut(f64),
+    ) -> Result<ModeOutcome, RunError> {
+        let mut output_samples = 0;
+        let mut warmed_up = false;
+        while let Some(fine) = self.simulate()? {
+            let (block, window) = self.sample(&fine);
+            self.mesh_force(&block);
+            self.tooth_stress(&window, outputs);
+            for output in outputs.iter_mut() {
+                let timed = output.timed();
+                self.timer.time(timed, || output.block(&block))?;
+            }
+            output_samples += block.len();
+            let warmup = if warmed_up {
+                0.0
+            } else {
+                self.plan.settings.warmup_s
+            };
+            warmed_up = true;
+            simulated(warmup + window.len() as f64 / self.simulate.settings().sample_rate_hz);
+        }
+        let mesh = self.mesh_force.take().and_then(MeshForceStage::finish);
+        let stress_peaks_pa = self
+            .tooth_stress
+            .as_ref()
+            .map(|s| GearRole::ALL.map(|r| FailureMode::ALL.map(|f| s.peak_pa(r, f))));
+        let cycles = self.rainflow(outputs);
+        let damage = self.damage(cycles.as_ref());
+        let residue = self.plan.fatigue.residue;
+        Ok(ModeOutcome {
+            pair: self.pair,
+            mesh,
+            spectra: self.load_spectrum.map(|s| s.finish(residue)),
+            stress_peaks_pa,
+            cycles,
+            damage,
+            output_samples,
+            timer: self.timer,
+        })
+    }
+
+    /// `simulate`: the next block of the fine grid; `None` after the last.
+    fn simulate(&mut self) -> Result<Option<SignalBlock>, RunError> {
+        let (simulate, n) = (&mut self.simulate, self.block_samples.max(1));
+        Ok(self
+            .timer
+            .time(Timed::Simulate, || simulate.next_block(n))?)
+    }
+
+    /// The output samples a fine block completes, and its part in the analysed window.
+    fn sample(&mut self, fine: &SignalBlock) -> (SignalBlock, SignalBlock) {
+        let (sampler, (start, end)) = (&mut self.sampler, self.window_s);
+        self.timer.time(Timed::OutputSampling, || {
+            (sampler.push(fine), fine.within(start, end))
+        })
+    }
+
+    /// `mesh_force`, with the load spectra, over output samples.
+    fn mesh_force(&mut self, block: &SignalBlock) {
+        let (stage, spectra) = (&mut self.mesh_force, &mut self.load_spectrum);
+        self.timer.time(Timed::MeshForce, || {
+            if let Some(stage) = stage {
+                stage.push(block);
+            }
+            if let Some(spectra) = spectra {
+                spectra.push(block);
+            }
+        });
+    }
+
+    /// `tooth_stress` over the fine window, each tooth sample straight to `rainflow` and the
+    /// outputs.
+    fn tooth_stress(&mut self, window: &SignalBlock, outputs: &mut [&mut dyn ModeOutput]) {
+        let (stage, rainflow) = (&mut self.tooth_stress, &mut self.rainflow);
+        let Some(stage) = stage else { return };
+        self.timer.time(Timed::ToothStressRainflow, || {
+            stage.push(window, &mut |s| pass_on(s, rainflow, outputs));
+        });
+    }
+
+    /// The last tooth samples, and the `rainflow` stage closed with the plan's residue policy.
+    fn rainflow(&mut self, outputs: &mut [&mut dyn ModeOutput]) -> Option<ToothCycles> {
+        let (stage, rainflow) = (&mut self.tooth_stress, &mut self.rainflow);
+        let residue = self.plan.fatigue.residue;
+        self.timer.time(Timed::ToothStressRainflow, || {
+            if let Some(stage) = stage {
+                stage.finish(&mut |s| pass_on(s, rainflow, outputs));
+            }
+            rainflow.take().map(|counters| counters.finish(residue))
+        })
+    }
+
+    /// `damage`: each gear's worst tooth on its permissible curve of this mode.
+    fn damage(&mut self, cycles: Option<&ToothCycles>) -> Vec<GearDamage> {
+        let (plan, planned) = (self.plan, self.planned);
+        let Some(cycles) = cycles.filter(|_| plan.stages.damage) else {
+            return Vec::new();
+        };
+        self.timer.time(Timed::Damage, || {
+            rate_gears(
+                cycles,
+                &plan.fatigue.rating,
+                |role, failure| planned.rating.curve(role, failure),
+                plan.settings.duration_s,
+            )
+        })
+    }
+}
+
+/// A tooth sample to its counter and to every output.
+fn pass_on(
+    sample: ToothSample,
+    rainflow: &mut Option<ToothRainflow>,
+    outputs: &mut [&mut dyn ModeOutput],
+) {
+    if let Some(counters) = rainflow {
+        counters.push(sample);
+    }
+    for output in outputs.iter_mut() {
+        output.tooth_sample(&sample);
+    }
+}
+
+/// The fine grid over the output rate: the plan's oversampling when the tooth stresses or the
+/// anti-aliasing filter read it, else 1.
+pub fn fine_grid_factor(plan: &Plan) -> u32 {
+    if plan.stages.tooth_stress || plan.anti_aliasing.is_some() {
+        plan.fatigue.oversampling
+    } else {
+        1
+    }
+}
+
+/// The load of `planned`'s mode in `realization`, simulated with `settings`.
+fn load_of(
+    plan: &Plan,
+    planned: &PlannedMode,
+    realization: u32,
+    settings: &SimulationSettings,
+) -> LoadTorque {
+    let mode = &planned.mode;
+    match &plan.load {
+        LoadPlan::Constant => LoadTorque::Constant {
+            torque_nm: mode.pto_torque_nm,
+        },
+        LoadPlan::RotaryTiller(tiller) => LoadTorque::RotaryTiller(RotaryTillerLoad::new(
+            *tiller,
+            mode.pto_torque_nm,
+            derive_seed(plan.seed, &mode.id, realization),
+        )),
+        LoadPlan::Measured { record, playback } => LoadTorque::Measured(MeasuredLoad::new(
+            record.clone(),
+            *playback,
+            settings.analysis_start_s(),
+            rpm_to_rad_per_s(mode.pto_speed_rpm),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Group 6 of the 1000 position for 50 ms after 50 ms, simulated alone.
+    fn group6(extra: &str) -> Plan {
+        let text = format!(
+            "name: t\ndriveline: {{preset: shao2022}}\ndrive_modes: {{preset: table5, only: [pto1000-g06]}}\n\
+             simulation: {{duration_s: 0.05, warmup_s: 0.05{extra}}}\nstages: [simulate]\nrerun: off\n"
+        );
+        Plan::from_yaml("t.yaml", &text).unwrap()
+    }
+
+    #[test]
+    fn a_run_has_the_requested_samples_and_the_engaged_pair() {
+        let plan = group6("");
+        let planned = &plan.modes[0];
+        let chain = ModeChain::new(&plan, planned, 0, "g06").unwrap();
+        assert_eq!(chain.pair().mesh, "2-4");
+        assert_eq!(chain.collect_signals().unwrap().len(), 300);
+        assert!((planned.mesh_frequency_hz() - 683.33).abs() < 0.01);
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_block_size() {
+        let signals = |block_s: &str| {
+            let plan = group6(&format!(", block_s: {block_s}"));
+            ModeChain::new(&plan, &plan.modes[0], 0, "g06")
+                .unwrap()
+                .collect_signals()
+                .unwrap()
+        };
+        let whole = signals("1");
+        // 1, 7 and 64 output samples at 6 kHz.
+        for block_s in ["1.6667e-4", "1.16667e-3", "0.0106667"] {
+            assert_eq!(signals(block_s), whole, "blocks of {block_s} s");
+        }
+    }
+
+    #[test]
+    fn the_timer_adds_each_stages_time_to_its_column() {
+        let mut timer = StageTimer::new("m");
+        let work = || (0..100_000u64).map(std::hint::black_box).sum::<u64>();
+        let x = timer.time(Timed::Damage, work);
+        timer.time(Timed::Damage, work);
+        assert_eq!(x, 4_999_950_000);
+        let t = timer.timings();
+        assert_eq!(t.mode_id, "m");
+        // Some time went to `damage`, none anywhere else.
+        assert!(t.damage_s > 0.0, "{t:?}");
+        let others = [
+            t.simulate_s,
+            t.output_sampling_s,
+            t.mesh_force_s,
+            t.tooth_stress_rainflow_s,
+            t.signals_write_s,
+            t.cycles_write_s,
+            t.recording_s,
+        ];
+        assert!(others.iter().all(|&s| s == 0.0), "{t:?}");
+    }
+}
