@@ -3,14 +3,13 @@
 //! itself back as a pipeline file (`resolved.yaml`) that resolves to the same plan.
 
 use crate::locate::{FieldLocations, Location};
-use crate::presets::{self, PresetKind};
 use crate::recording::{
     budget_decimation, recorded_series, recording_bytes, RECORDING_BUDGET_BYTES,
     RECORDING_LIMIT_BYTES,
 };
 use crate::spec::{
     AntiAliasingSpec, CyclesOutput, DriveModeSpec, DriveModesSpec, DrivelineSpec, DutyCycleSpec,
-    FatigueMaterialSpec, FatigueSpec, GearSpec, HarmonicSpec, LoadKind, LoadSpec, LubricantSpec,
+    FatigueSpec, LoadKind, LoadSpec, LubricantSpec,
     PipelineFile, Positive, RecordingSpec, RerunSpec, SignalsOutput, SnCurveSpec, SoilSpec,
     StrengthSpec,
 };
@@ -41,6 +40,8 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+mod complete;
 
 /// A pipeline that cannot be run as written: which file, which field, where, and what was
 /// expected.
@@ -341,13 +342,6 @@ struct Resolver<'a> {
     base: &'a Path,
 }
 
-/// `base.field = over.field` where the override gives one.
-macro_rules! overlay {
-    ($base:expr, $over:expr; $($field:ident),* $(,)?) => {
-        $( if $over.$field.is_some() { $base.$field = $over.$field; } )*
-    };
-}
-
 impl Resolver<'_> {
     fn error(&self, path: impl Into<String>, message: impl Into<String>) -> PlanError {
         let path = path.into();
@@ -360,10 +354,10 @@ impl Resolver<'_> {
     }
 
     fn resolve(&self, spec: PipelineFile) -> Result<Plan, PlanError> {
+        let spec = self.complete(spec)?;
         let stages = self.stages(&spec.stages)?;
-        let driveline = self.driveline(&spec.driveline)?;
-        let parameters = self.parameters(&driveline)?;
-        let network = driveline.network.expect("resolved");
+        let parameters = self.parameters(&spec.driveline)?;
+        let network = spec.driveline.network.expect("checked by `parameters`");
         let mut mode_specs = self.drive_modes(&spec.drive_modes)?;
         let harmonics = self.harmonics(&spec.excitation.engine)?;
         let sim = &spec.simulation;
@@ -445,18 +439,8 @@ impl Resolver<'_> {
         resolved.outputs.cycles = Some(cycles);
         resolved.excitation.load = load_spec;
         resolved.fatigue = fatigue_spec;
-        resolved.driveline = driveline;
         resolved.drive_modes = DriveModesSpec::List(mode_specs);
-        resolved.excitation.engine = crate::spec::EngineSpec {
-            preset: None,
-            harmonics: Some(harmonics.iter().map(HarmonicSpec::from).collect()),
-        };
-        let output = PathBuf::from(
-            spec.output
-                .clone()
-                .unwrap_or_else(|| format!("out/{}", spec.name)),
-        );
-        resolved.output = Some(output.display().to_string());
+        let output = PathBuf::from(spec.output.clone().expect("phase 1 names the output"));
         Ok(Plan {
             name: spec.name.clone(),
             output,
@@ -920,7 +904,7 @@ impl Resolver<'_> {
                 ),
             ));
         }
-        let material = self.fatigue_material(&spec.material)?;
+        let material = &spec.material;
         let curve = |name: &str, c: &Option<SnCurveSpec>| {
             let path = format!("fatigue.material.{name}");
             let c = c.as_ref().ok_or_else(|| {
@@ -986,7 +970,6 @@ impl Resolver<'_> {
             oversampling: spec.oversampling,
         };
         let resolved = FatigueSpec {
-            material,
             duty_cycle,
             strength,
             ..spec.clone()
@@ -1037,30 +1020,6 @@ impl Resolver<'_> {
             ..spec.clone()
         };
         Ok((conditions, resolved))
-    }
-
-    fn fatigue_material(
-        &self,
-        spec: &FatigueMaterialSpec,
-    ) -> Result<FatigueMaterialSpec, PlanError> {
-        let mut base = match &spec.preset {
-            Some(name) => presets::material(name).ok_or_else(|| {
-                self.error(
-                    "fatigue.material.preset",
-                    format!(
-                        "unknown material preset `{name}`; expected one of {}",
-                        presets::names(PresetKind::Material).join(", ")
-                    ),
-                )
-            })?,
-            None => FatigueMaterialSpec {
-                preset: None,
-                bending: None,
-                contact: None,
-            },
-        };
-        overlay!(base, spec.clone(); bending, contact);
-        Ok(base)
     }
 
     /// The curve through the points of `spec`, each given by its stress or by the slope that
@@ -1175,54 +1134,6 @@ impl Resolver<'_> {
     }
 
     /// The preset (if any) with the file's fields laid over it.
-    fn driveline(&self, spec: &DrivelineSpec) -> Result<DrivelineSpec, PlanError> {
-        let mut base = match &spec.preset {
-            Some(name) => presets::driveline(name).ok_or_else(|| {
-                self.error(
-                    "driveline.preset",
-                    format!(
-                        "unknown driveline preset `{name}`; expected one of {}",
-                        presets::names(PresetKind::Driveline).join(", ")
-                    ),
-                )
-            })?,
-            None => DrivelineSpec::default(),
-        };
-        overlay!(base, spec;
-            network, engine_inertia_kg_m2, load_inertia_kg_m2, clutch_stiffness_nm_per_rad,
-            clutch_damping_nm_s_per_rad, coupling_stiffness_nm_per_rad,
-            coupling_damping_nm_s_per_rad, shaft_stiffness_nm_per_rad, shaft_damping_nm_s_per_rad,
-            spline_stiffness_nm_per_rad, spline_damping_nm_s_per_rad,
-            spline_radial_stiffness_n_per_m, spline_radial_damping_n_s_per_m, mesh_damping_ratio,
-            friction_coefficient, idle_drag_torque_nm, mesh_damping_mass, mesh_contact,
-            friction_regularisation_m_per_s, engine_rated_speed_rpm);
-        if let Some(over) = &spec.material {
-            let m = base.material.get_or_insert_with(Default::default);
-            overlay!(m, over; youngs_modulus_gpa, poisson_ratio, density_kg_per_m3);
-        }
-        if let Some(over) = &spec.support {
-            let s = base.support.get_or_insert_with(Default::default);
-            overlay!(s, over; lateral_stiffness_n_per_m, vertical_stiffness_n_per_m,
-                lateral_damping_n_s_per_m, vertical_damping_n_s_per_m);
-        }
-        if let Some(over) = &spec.gears {
-            if over.len() > 5 {
-                return Err(self.error(
-                    "driveline.gears",
-                    format!("expected gears 1 to 5, got {} gears", over.len()),
-                ));
-            }
-            let gears = base.gears.get_or_insert_with(Vec::new);
-            gears.resize(gears.len().max(over.len()), GearSpec::default());
-            for (g, o) in gears.iter_mut().zip(over) {
-                overlay!(g, o; teeth, module_mm, face_width_mm, pressure_angle_deg,
-                    bore_mm, lumped_mass_kg, lumped_inertia_kg_m2);
-            }
-        }
-        base.preset = None;
-        Ok(base)
-    }
-
     fn parameters(&self, d: &DrivelineSpec) -> Result<Shao2022Parameters, PlanError> {
         let need = |path: &str| {
             self.error(
@@ -1353,36 +1264,12 @@ impl Resolver<'_> {
         })
     }
 
+    /// The drive modes of the complete file, their ids checked.
     fn drive_modes(&self, spec: &DriveModesSpec) -> Result<Vec<DriveModeSpec>, PlanError> {
-        let modes = match spec {
-            DriveModesSpec::List(list) => list.clone(),
-            DriveModesSpec::Preset(p) => {
-                let all = presets::drive_modes(&p.preset).ok_or_else(|| {
-                    self.error(
-                        "drive_modes.preset",
-                        format!(
-                            "unknown drive-mode preset `{}`; expected one of {}",
-                            p.preset,
-                            presets::names(PresetKind::DriveModes).join(", ")
-                        ),
-                    )
-                })?;
-                match &p.only {
-                    None => all,
-                    Some(only) => {
-                        for (i, id) in only.iter().enumerate() {
-                            if !all.iter().any(|m| &m.id == id) {
-                                return Err(self.error(
-                                    format!("drive_modes.only[{i}]"),
-                                    format!("no mode `{id}` in preset {}", p.preset),
-                                ));
-                            }
-                        }
-                        all.into_iter().filter(|m| only.contains(&m.id)).collect()
-                    }
-                }
-            }
+        let DriveModesSpec::List(modes) = spec else {
+            unreachable!("phase 1 expands the drive-mode preset")
         };
+        let modes = modes.clone();
         if modes.is_empty() {
             return Err(self.error("drive_modes", "expected at least one drive mode"));
         }
@@ -1412,19 +1299,10 @@ impl Resolver<'_> {
     }
 
     fn harmonics(&self, spec: &crate::spec::EngineSpec) -> Result<Vec<FiringHarmonic>, PlanError> {
-        let list = match (&spec.harmonics, &spec.preset) {
-            (Some(h), _) => h.clone(),
-            (None, Some(name)) => presets::engine(name).ok_or_else(|| {
-                self.error(
-                    "excitation.engine.preset",
-                    format!(
-                        "unknown engine preset `{name}`; expected one of {}",
-                        presets::names(PresetKind::Engine).join(", ")
-                    ),
-                )
-            })?,
-            (None, None) => Vec::new(),
-        };
+        let list = spec
+            .harmonics
+            .as_deref()
+            .expect("phase 1 expands the engine preset");
         let harmonics: Vec<FiringHarmonic> = list
             .iter()
             .map(|h| FiringHarmonic {
@@ -1593,6 +1471,74 @@ mod tests {
         assert_eq!(again.harmonics, first.harmonics);
     }
 
+    /// The numbers of a `Debug` rendering, and the rendering with each number replaced by `#`.
+    fn numbers(debug: &str) -> (String, Vec<f64>) {
+        let (mut shape, mut values) = (String::new(), Vec::new());
+        let chars: Vec<char> = debug.chars().collect();
+        let mut i = 0;
+        while i < chars.len() {
+            let starts = chars[i].is_ascii_digit()
+                && (i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_'));
+            if !starts {
+                shape.push(chars[i]);
+                i += 1;
+                continue;
+            }
+            let start = i;
+            while i < chars.len()
+                && (chars[i].is_ascii_digit()
+                    || chars[i] == '.'
+                    || chars[i] == 'e'
+                    || (chars[i] == '-' && chars[i - 1] == 'e'))
+            {
+                i += 1;
+            }
+            values.push(chars[start..i].iter().collect::<String>().parse().unwrap());
+            shape.push('#');
+        }
+        (shape, values)
+    }
+
+    /// Equal in structure, and every number to 1e-14 relative: the files write lengths in mm,
+    /// moduli in GPa and angles in degrees, whose conversion to SI can change the last bit.
+    fn assert_same_values(file: impl fmt::Debug, library: impl fmt::Debug) {
+        let (file, library) = (format!("{file:?}"), format!("{library:?}"));
+        let ((fs, fv), (ls, lv)) = (numbers(&file), numbers(&library));
+        assert_eq!(fs, ls);
+        for (x, y) in fv.iter().zip(&lv) {
+            assert!((x - y).abs() <= 1e-14 * y.abs(), "{x} vs {y} in {library}");
+        }
+    }
+
+    #[test]
+    fn the_preset_files_hold_the_libraries_documented_values() {
+        let default = plan(crate::presets::pipeline_text("paper-table5").unwrap()).unwrap();
+        assert_same_values(&default.parameters, Shao2022Parameters::default());
+        let modes: Vec<_> = default.modes.iter().map(|m| &m.mode).collect();
+        assert_same_values(modes, ptolife_load_spectra::table5());
+        assert_same_values(
+            &default.harmonics,
+            EngineTorque::diesel_6cyl(1.0).harmonics,
+        );
+        let rating = &default.fatigue.rating;
+        assert_same_values(
+            rating.bending.points(),
+            SnCurve::bending_18crnimo7_6().points(),
+        );
+        assert_same_values(
+            rating.contact.points(),
+            SnCurve::contact_18crnimo7_6().points(),
+        );
+        let reduced = plan(&MINIMAL.replace("shao2022}", "shao2022-reduced}")).unwrap();
+        assert_eq!(reduced.network, Network::Shao2022Reduced);
+        assert_same_values(&reduced.parameters, Shao2022Parameters::default());
+        let constant = plan(&format!(
+            "{MINIMAL}excitation: {{engine: {{preset: constant}}}}\n"
+        ))
+        .unwrap();
+        assert!(constant.harmonics.is_empty());
+    }
+
     #[test]
     fn an_override_changes_one_gear_and_keeps_the_rest() {
         let text = MINIMAL.replace(
@@ -1721,7 +1667,7 @@ mod tests {
     #[test]
     fn the_recording_resolves_its_sink_and_decimation() {
         // The default run's recording: in the output folder, decimated to the budget.
-        let default = presets::pipeline_text("paper-table5").unwrap();
+        let default = crate::presets::pipeline_text("paper-table5").unwrap();
         let recording = plan(default).unwrap().recording.unwrap();
         assert_eq!(recording.sink, RecordingSink::Save("recording.rrd".into()));
         assert_eq!(recording.decimation, 17);

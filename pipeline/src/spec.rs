@@ -2,7 +2,7 @@
 //! preset can fill given as optional fields. Numbers are checked as they are read, so a bad value
 //! is reported with the line and column of the value itself.
 
-use ptolife_load_spectra::{FiringHarmonic, Playback};
+use ptolife_load_spectra::Playback;
 use ptolife_stages::dynamics::driveline::{ContactModel, DampingMass};
 use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::vocabulary::GearPosition;
@@ -340,16 +340,6 @@ pub struct HarmonicSpec {
     /// Phase at crank angle zero \[rad\].
     #[serde(default)]
     pub phase_rad: f64,
-}
-
-impl From<&FiringHarmonic> for HarmonicSpec {
-    fn from(h: &FiringHarmonic) -> Self {
-        Self {
-            order: Positive(h.order),
-            amplitude_ratio: NonNegative(h.amplitude_ratio),
-            phase_rad: h.phase_rad,
-        }
-    }
 }
 
 /// The PTO load. `kind` selects the model; the other fields belong to one kind each and are

@@ -1,0 +1,2 @@
+# A constant engine torque: no firing pulses.
+harmonics: []

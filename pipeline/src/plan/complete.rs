@@ -1,0 +1,217 @@
+//! Phase 1 of the plan: the user's file with every preset expanded into the section it stands
+//! for, the file's own values laid over it, and the output folder named. What comes out is a
+//! pipeline file that needs no preset to be read; phase 2 ([`super::Resolver::resolve`]) checks it
+//! and turns it into a [`Plan`].
+//!
+//! [`Plan`]: super::Plan
+
+use super::{PlanError, Resolver};
+use crate::presets::{self, PresetKind};
+use crate::spec::{DriveModesSpec, DrivelineSpec, EngineSpec, FatigueMaterialSpec, PipelineFile};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use serde_yaml::Value;
+
+/// How a list of the file meets the preset's list of the same field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lists {
+    /// Item by item: the driveline's gears are numbered by their position.
+    ByPosition,
+    /// Whole: an S-N curve is its points together.
+    Replace,
+}
+
+/// The number of gears a driveline has: 1 to 5, by position.
+const GEARS: usize = 5;
+
+impl Resolver<'_> {
+    /// `spec` with every preset expanded.
+    pub(super) fn complete(&self, mut spec: PipelineFile) -> Result<PipelineFile, PlanError> {
+        spec.output.get_or_insert_with(|| format!("out/{}", spec.name));
+        spec.driveline = self.complete_driveline(spec.driveline)?;
+        spec.drive_modes = self.complete_drive_modes(spec.drive_modes)?;
+        spec.excitation.engine = self.complete_engine(spec.excitation.engine)?;
+        spec.fatigue.material = self.complete_material(spec.fatigue.material)?;
+        Ok(spec)
+    }
+
+    fn complete_driveline(&self, spec: DrivelineSpec) -> Result<DrivelineSpec, PlanError> {
+        if let Some(gears) = &spec.gears {
+            if gears.len() > GEARS {
+                return Err(self.error(
+                    "driveline.gears",
+                    format!("expected gears 1 to {GEARS}, got {} gears", gears.len()),
+                ));
+            }
+        }
+        let Some(name) = spec.preset.clone() else {
+            return Ok(spec);
+        };
+        let base = self.preset::<DrivelineSpec>(
+            PresetKind::Driveline,
+            &name,
+            "driveline.preset",
+            "driveline",
+        )?;
+        let base = self.complete_driveline(base)?;
+        Ok(DrivelineSpec {
+            preset: None,
+            ..laid_over(base, &spec, Lists::ByPosition)
+        })
+    }
+
+    fn complete_drive_modes(&self, spec: DriveModesSpec) -> Result<DriveModesSpec, PlanError> {
+        let DriveModesSpec::Preset(p) = spec else {
+            return Ok(spec);
+        };
+        let all = self.preset::<DriveModesSpec>(
+            PresetKind::DriveModes,
+            &p.preset,
+            "drive_modes.preset",
+            "drive-mode",
+        )?;
+        let DriveModesSpec::List(all) = all else {
+            unreachable!("a drive-mode preset is a list of modes")
+        };
+        let Some(only) = &p.only else {
+            return Ok(DriveModesSpec::List(all));
+        };
+        for (i, id) in only.iter().enumerate() {
+            if !all.iter().any(|m| &m.id == id) {
+                return Err(self.error(
+                    format!("drive_modes.only[{i}]"),
+                    format!("no mode `{id}` in preset {}", p.preset),
+                ));
+            }
+        }
+        Ok(DriveModesSpec::List(
+            all.into_iter().filter(|m| only.contains(&m.id)).collect(),
+        ))
+    }
+
+    fn complete_engine(&self, spec: EngineSpec) -> Result<EngineSpec, PlanError> {
+        match (&spec.preset, &spec.harmonics) {
+            // Harmonics given in full replace the preset's.
+            (Some(name), None) => self.preset::<EngineSpec>(
+                PresetKind::Engine,
+                name,
+                "excitation.engine.preset",
+                "engine",
+            ),
+            _ => Ok(EngineSpec {
+                preset: None,
+                harmonics: Some(spec.harmonics.unwrap_or_default()),
+            }),
+        }
+    }
+
+    fn complete_material(
+        &self,
+        spec: FatigueMaterialSpec,
+    ) -> Result<FatigueMaterialSpec, PlanError> {
+        let Some(name) = &spec.preset else {
+            return Ok(spec);
+        };
+        let base = self.preset::<FatigueMaterialSpec>(
+            PresetKind::Material,
+            name,
+            "fatigue.material.preset",
+            "material",
+        )?;
+        Ok(FatigueMaterialSpec {
+            preset: None,
+            ..laid_over(base, &spec, Lists::Replace)
+        })
+    }
+
+    /// The section preset `name` of `kind` stands for; an unknown name is reported at `path`.
+    fn preset<T: DeserializeOwned>(
+        &self,
+        kind: PresetKind,
+        name: &str,
+        path: &str,
+        what: &str,
+    ) -> Result<T, PlanError> {
+        let text = presets::text(kind, name).ok_or_else(|| {
+            self.error(
+                path,
+                format!(
+                    "unknown {what} preset `{name}`; expected one of {}",
+                    presets::names(kind).join(", ")
+                ),
+            )
+        })?;
+        Ok(serde_yaml::from_str(text)
+            .unwrap_or_else(|e| panic!("embedded preset {name} is a valid {what} section: {e}")))
+    }
+}
+
+/// The fields `over` gives laid over `base`: mappings field by field, lists as `lists` says,
+/// every other value replaced.
+fn laid_over<T: Serialize + DeserializeOwned>(base: T, over: &T, lists: Lists) -> T {
+    let mut merged = serde_yaml::to_value(base).expect("file types serialise");
+    lay_over(
+        &mut merged,
+        serde_yaml::to_value(over).expect("file types serialise"),
+        lists,
+    );
+    serde_yaml::from_value(merged).expect("two sections of one type lay over as that type")
+}
+
+fn lay_over(base: &mut Value, over: Value, lists: Lists) {
+    match (base, over) {
+        (Value::Mapping(base), Value::Mapping(over)) => {
+            for (key, value) in over {
+                match base.get_mut(&key) {
+                    Some(slot) => lay_over(slot, value, lists),
+                    None => {
+                        base.insert(key, value);
+                    }
+                }
+            }
+        }
+        (Value::Sequence(base), Value::Sequence(over)) if lists == Lists::ByPosition => {
+            for (i, value) in over.into_iter().enumerate() {
+                match base.get_mut(i) {
+                    Some(slot) => lay_over(slot, value, lists),
+                    None => base.push(value),
+                }
+            }
+        }
+        (slot, value) => *slot = value,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn yaml(text: &str) -> Value {
+        serde_yaml::from_str(text).unwrap()
+    }
+
+    #[test]
+    fn mappings_lay_over_field_by_field_and_lists_as_told() {
+        let base = || yaml("a: 1\nb: {c: 2, d: 3}\nl: [{x: 1, y: 2}, {x: 3, y: 4}]\n");
+        let over = yaml("b: {d: 30}\nl: [{y: 20}]\ne: 5\n");
+        let mut by_position = base();
+        lay_over(&mut by_position, over.clone(), Lists::ByPosition);
+        assert_eq!(
+            by_position,
+            yaml("a: 1\nb: {c: 2, d: 30}\nl: [{x: 1, y: 20}, {x: 3, y: 4}]\ne: 5\n")
+        );
+        let mut replaced = base();
+        lay_over(&mut replaced, over, Lists::Replace);
+        assert_eq!(
+            replaced,
+            yaml("a: 1\nb: {c: 2, d: 30}\nl: [{y: 20}]\ne: 5\n")
+        );
+    }
+
+    #[test]
+    fn a_longer_list_by_position_adds_items() {
+        let mut base = yaml("[{x: 1}]");
+        lay_over(&mut base, yaml("[{y: 2}, {x: 3}]"), Lists::ByPosition);
+        assert_eq!(base, yaml("[{x: 1, y: 2}, {x: 3}]"));
+    }
+}
