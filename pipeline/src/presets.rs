@@ -4,7 +4,6 @@
 //! the same values (`Shao2022Parameters::default`, `table5`, `EngineTorque::diesel_6cyl`, the
 //! material's `SnCurve`s) are checked against these files by the tests.
 
-
 /// What kind of section a preset fills.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PresetKind {

@@ -27,7 +27,8 @@ const GEARS: usize = 5;
 impl Resolver<'_> {
     /// `spec` with every preset expanded.
     pub(super) fn complete(&self, mut spec: PipelineFile) -> Result<PipelineFile, PlanError> {
-        spec.output.get_or_insert_with(|| format!("out/{}", spec.name));
+        spec.output
+            .get_or_insert_with(|| format!("out/{}", spec.name));
         spec.driveline = self.complete_driveline(spec.driveline)?;
         spec.drive_modes = self.complete_drive_modes(spec.drive_modes)?;
         spec.excitation.engine = self.complete_engine(spec.excitation.engine)?;

@@ -1,0 +1,329 @@
+//! The plan's checks, each with the field and line it reports.
+
+use super::*;
+use ptolife_stages::fatigue::vocabulary::MinerRule;
+
+fn plan(text: &str) -> Result<Plan, PlanError> {
+    Plan::from_yaml("test.yaml", text)
+}
+
+/// The preset is written in mm, GPa and degrees and read back into SI, which can change the
+/// last bit of a value: equal to 1e-14.
+fn assert_gear_close(a: &GearParameters, b: &GearParameters) {
+    let (ga, gb) = (&a.geometry, &b.geometry);
+    assert_eq!(ga.teeth, gb.teeth);
+    for (x, y) in [
+        (ga.module_m, gb.module_m),
+        (ga.face_width_m, gb.face_width_m),
+        (ga.pressure_angle_rad, gb.pressure_angle_rad),
+        (ga.bore_radius_m, gb.bore_radius_m),
+        (a.lumped_mass_kg, b.lumped_mass_kg),
+        (a.lumped_inertia_kg_m2, b.lumped_inertia_kg_m2),
+    ] {
+        assert!((x - y).abs() <= 1e-14 * y.abs(), "{x} vs {y}");
+    }
+}
+
+const MINIMAL: &str = "name: t\ndriveline: {preset: shao2022}\ndrive_modes: {preset: table5, only: [pto1000-g06]}\nstages: [simulate, mesh_force]\n";
+
+#[test]
+fn a_preset_pipeline_resolves_and_its_resolved_file_resolves_to_the_same_plan() {
+    let first = plan(MINIMAL).unwrap();
+    assert_eq!(first.modes.len(), 1);
+    assert!(first.stages.mesh_force);
+    let preset = Shao2022Parameters::default();
+    assert_gear_close(&first.parameters.gear2, &preset.gear2);
+    assert!((first.parameters.material.youngs_modulus_pa / 206.8e9 - 1.0).abs() < 1e-14);
+    assert_eq!(
+        first.parameters.clutch_stiffness_nm_per_rad,
+        preset.clutch_stiffness_nm_per_rad
+    );
+    let again = plan(&first.resolved_yaml()).unwrap();
+    assert_eq!(again.resolved, first.resolved);
+    assert_eq!(again.parameters, first.parameters);
+    assert_eq!(again.harmonics, first.harmonics);
+}
+
+/// The numbers of a `Debug` rendering, and the rendering with each number replaced by `#`.
+fn numbers(debug: &str) -> (String, Vec<f64>) {
+    let (mut shape, mut values) = (String::new(), Vec::new());
+    let chars: Vec<char> = debug.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let starts = chars[i].is_ascii_digit()
+            && (i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_'));
+        if !starts {
+            shape.push(chars[i]);
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < chars.len()
+            && (chars[i].is_ascii_digit()
+                || chars[i] == '.'
+                || chars[i] == 'e'
+                || (chars[i] == '-' && chars[i - 1] == 'e'))
+        {
+            i += 1;
+        }
+        values.push(chars[start..i].iter().collect::<String>().parse().unwrap());
+        shape.push('#');
+    }
+    (shape, values)
+}
+
+/// Equal in structure, and every number to 1e-14 relative: the files write lengths in mm,
+/// moduli in GPa and angles in degrees, whose conversion to SI can change the last bit.
+fn assert_same_values(file: impl fmt::Debug, library: impl fmt::Debug) {
+    let (file, library) = (format!("{file:?}"), format!("{library:?}"));
+    let ((fs, fv), (ls, lv)) = (numbers(&file), numbers(&library));
+    assert_eq!(fs, ls);
+    for (x, y) in fv.iter().zip(&lv) {
+        assert!((x - y).abs() <= 1e-14 * y.abs(), "{x} vs {y} in {library}");
+    }
+}
+
+#[test]
+fn the_preset_files_hold_the_libraries_documented_values() {
+    let default = plan(crate::presets::pipeline_text("paper-table5").unwrap()).unwrap();
+    assert_same_values(&default.parameters, Shao2022Parameters::default());
+    let modes: Vec<_> = default.modes.iter().map(|m| &m.mode).collect();
+    assert_same_values(modes, ptolife_load_spectra::table5());
+    assert_same_values(&default.harmonics, EngineTorque::diesel_6cyl(1.0).harmonics);
+    let rating = &default.fatigue.rating;
+    assert_same_values(
+        rating.bending.points(),
+        SnCurve::bending_18crnimo7_6().points(),
+    );
+    assert_same_values(
+        rating.contact.points(),
+        SnCurve::contact_18crnimo7_6().points(),
+    );
+    let reduced = plan(&MINIMAL.replace("shao2022}", "shao2022-reduced}")).unwrap();
+    assert_eq!(reduced.network, Network::Shao2022Reduced);
+    assert_same_values(&reduced.parameters, Shao2022Parameters::default());
+    let constant = plan(&format!(
+        "{MINIMAL}excitation: {{engine: {{preset: constant}}}}\n"
+    ))
+    .unwrap();
+    assert!(constant.harmonics.is_empty());
+}
+
+#[test]
+fn an_override_changes_one_gear_and_keeps_the_rest() {
+    let text = MINIMAL.replace(
+        "{preset: shao2022}",
+        "\n  preset: shao2022\n  gears:\n    - {}\n    - {face_width_mm: 30}\n",
+    );
+    let p = plan(&text).unwrap();
+    assert!((p.parameters.gear2.geometry.face_width_m - 0.030).abs() < 1e-15);
+    assert_gear_close(&p.parameters.gear1, &Shao2022Parameters::default().gear1);
+    assert_gear_close(&p.parameters.gear4, &Shao2022Parameters::default().gear4);
+}
+
+#[test]
+fn errors_name_the_field_the_line_and_what_was_expected() {
+    let text = "name: t\ndriveline:\n  preset: shao2022\n  gears:\n    - {}\n    - {}\n    - {module_mm: -4}\ndrive_modes: {preset: table5}\nstages: [simulate]\n";
+    let e = plan(text).unwrap_err();
+    assert_eq!(e.path, "driveline.gears[2].module_mm");
+    assert_eq!(e.location.map(|l| l.line), Some(7));
+    assert!(e.message.contains("greater than zero"), "{e}");
+
+    let e = plan(&MINIMAL.replace("name: t", "name: t\nnmae: u")).unwrap_err();
+    assert_eq!(e.location.map(|l| l.line), Some(2));
+    assert!(e.message.contains("unknown field `nmae`"), "{e}");
+}
+
+#[test]
+fn stages_out_of_order_or_unknown_are_refused() {
+    let e = plan(&MINIMAL.replace("mesh_force]", "mesh_force, rainflow]")).unwrap_err();
+    assert_eq!(e.path, "stages[2]");
+    assert!(e.message.contains("expected `tooth_stress`"), "{e}");
+    let e = plan(&MINIMAL.replace("[simulate, mesh_force]", "[mesh_force]")).unwrap_err();
+    assert!(e.message.contains("expected `simulate`"), "{e}");
+    let e = plan(&MINIMAL.replace("mesh_force]", "mesh_farce]")).unwrap_err();
+    assert!(e.message.contains("unknown stage"), "{e}");
+}
+
+#[test]
+fn the_fatigue_section_resolves_presets_and_user_curves() {
+    let p = plan(&MINIMAL.replace("mesh_force]", "mesh_force, tooth_stress, rainflow, damage]"))
+        .unwrap();
+    assert!(p.stages.damage);
+    assert_eq!(p.fatigue.rating.bending, SnCurve::bending_18crnimo7_6());
+    assert_eq!(p.fatigue.rating.rule, MinerRule::Elementary);
+    // Uniform duty cycle of one mode: all of the required life.
+    assert_eq!(p.fatigue.duty_hours, vec![2000.0]);
+    // A curve by stress and slope: 2150 MPa at 1e3, slope 8.74 to 3e6.
+    let text = MINIMAL.replace(
+        "stages:",
+        "fatigue:\n  material:\n    preset: 18CrNiMo7-6-case-carburized\n    bending:\n      points:\n        - { cycles: 1.0e3, stress_mpa: 2150 }\n        - { cycles: 3.0e6, slope: 8.74 }\n  duty_cycle: { hours: { pto1000-g06: 500 } }\nstages:",
+    );
+    let p = plan(&text).unwrap();
+    let (n, s) = p.fatigue.rating.bending.knee();
+    assert_eq!(n, 3e6);
+    // 2150·(1e3/3e6)^(1/8.74) = 859.9 MPa.
+    assert!((s / 859.9e6 - 1.0).abs() < 1e-3, "{s}");
+    assert_eq!(p.fatigue.duty_total_h, 500.0);
+    let again = plan(&p.resolved_yaml()).unwrap();
+    assert_eq!(again.fatigue.rating, p.fatigue.rating);
+}
+
+#[test]
+fn bad_fatigue_input_names_the_field() {
+    let curve = |points: &str| {
+        MINIMAL.replace(
+            "stages:",
+            &format!("fatigue:\n  material:\n    bending:\n      points: {points}\n    contact:\n      points: [{{cycles: 1.0e5, stress_mpa: 2400}}, {{cycles: 5.0e7, stress_mpa: 1500}}]\nstages:"),
+        )
+    };
+    for (points, path, message) in [
+        (
+            "[{cycles: 1.0e3, stress_mpa: 2150}, {cycles: 3.0e6, slope: -8}]",
+            "fatigue.material.bending.points[1].slope",
+            "greater than zero",
+        ),
+        (
+            "[{cycles: 1.0e3, stress_mpa: 0}, {cycles: 3.0e6, stress_mpa: 860}]",
+            "fatigue.material.bending.points[0].stress_mpa",
+            "greater than zero",
+        ),
+        (
+            "[{cycles: 3.0e6, stress_mpa: 2150}, {cycles: 1.0e3, stress_mpa: 860}]",
+            "fatigue.material.bending.points[1].cycles",
+            "cycles must rise",
+        ),
+        (
+            "[{cycles: 1.0e3, stress_mpa: 800}, {cycles: 3.0e6, stress_mpa: 860}]",
+            "fatigue.material.bending.points[1].stress_mpa",
+            "stress must fall",
+        ),
+    ] {
+        let e = plan(&curve(points)).unwrap_err();
+        assert_eq!(e.path, path, "{e}");
+        assert!(e.message.contains(message), "{e}");
+        assert_eq!(e.location.map(|l| l.line), Some(7), "{e}");
+    }
+    let duty = |map: &str| {
+        MINIMAL.replace(
+            "stages:",
+            &format!("fatigue:\n  duty_cycle: {map}\nstages:"),
+        )
+    };
+    let e = plan(&duty("{ shares: { pto1000-g07: 1 } }")).unwrap_err();
+    assert_eq!(e.path, "fatigue.duty_cycle.shares.pto1000-g07");
+    assert!(e.message.contains("no drive mode `pto1000-g07`"), "{e}");
+    let e = plan(&duty("{ shares: { pto1000-g06: -0.5 } }")).unwrap_err();
+    assert!(e.message.contains("zero or more"), "{e}");
+    assert_eq!(e.location.map(|l| l.line), Some(5));
+    let e = plan(&duty("{ preset: uniform, hours: {} }")).unwrap_err();
+    assert!(e.message.contains("exactly one of"), "{e}");
+}
+
+#[test]
+fn cross_field_checks_point_at_the_field() {
+    let text = MINIMAL.replace("stages:", "simulation: {sample_rate_hz: 1000}\nstages:");
+    let e = plan(&text).unwrap_err();
+    assert_eq!(e.path, "simulation.sample_rate_hz");
+    assert_eq!(e.location.map(|l| l.line), Some(4));
+    let text = MINIMAL
+        .replace("preset: shao2022}", "preset: shao2022-reduced}")
+        .replace("only: [pto1000-g06]", "only: [pto540-g06]");
+    let e = plan(&text).unwrap_err();
+    assert!(e.message.contains("1000 position only"), "{e}");
+}
+
+#[test]
+fn the_recording_resolves_its_sink_and_decimation() {
+    // The default run's recording: in the output folder, decimated to the budget.
+    let default = crate::presets::pipeline_text("paper-table5").unwrap();
+    let recording = plan(default).unwrap().recording.unwrap();
+    assert_eq!(recording.sink, RecordingSink::Save("recording.rrd".into()));
+    assert_eq!(recording.decimation, 17);
+    let off = plan(&format!("{MINIMAL}rerun: off\n")).unwrap();
+    assert!(off.recording.is_none());
+    let spawn = plan(&format!("{MINIMAL}rerun: {{spawn: true, decimation: 2}}\n")).unwrap();
+    assert_eq!(
+        spawn.recording,
+        Some(RecordingPlan {
+            sink: RecordingSink::Spawn,
+            decimation: 2
+        })
+    );
+    // Every sample of a 24-mode, 600 s sweep would be tens of GB: refused, with the
+    // smallest decimation that fits the limit.
+    let long =
+        default.replace("duration_s: 10", "duration_s: 600") + "\n" + "outputs: { signals: off }\n";
+    let long = long.replace(
+        "rerun: { save: recording.rrd }",
+        "rerun: { save: recording.rrd, decimation: 1 }",
+    );
+    let e = plan(&long).unwrap_err();
+    assert_eq!(e.path, "rerun.decimation");
+    assert!(e.message.contains("above the limit of 2 GB"), "{e}");
+}
+
+#[test]
+fn the_libraries_rules_are_reported_at_the_files_own_paths() {
+    let with = |section: &str| MINIMAL.replace("stages:", &format!("{section}stages:"));
+    for (section, path, line, message) in [
+        (
+            "excitation:\n  load: { kind: rotary_tiller, flanges: 0 }\n",
+            "excitation.load.flanges",
+            5,
+            "at least 1",
+        ),
+        (
+            "excitation:\n  load:\n    kind: rotary_tiller\n    blades_per_flange: 0\n",
+            "excitation.load.blades_per_flange",
+            7,
+            "at least 1",
+        ),
+        (
+            "excitation:\n  engine:\n    harmonics: [{order: 3, amplitude_ratio: 0.8}, {order: 50, amplitude_ratio: 0.1}]\n",
+            "excitation.engine.harmonics[1].order",
+            6,
+            "multiple of 0.5 between 0.5 and 48",
+        ),
+        (
+            "fatigue: { scatter: { life_ratio_n10_n90: 3, curve_failure_probability: 1.5 } }\n",
+            "fatigue.scatter.curve_failure_probability",
+            4,
+            "between 0 and 1",
+        ),
+        (
+            "fatigue:\n  material:\n    bending: { points: [{cycles: 1.0e3, stress_mpa: 2150}] }\n",
+            "fatigue.material.bending.points",
+            6,
+            "at least two points",
+        ),
+        (
+            "fatigue:\n  strength:\n    work_hardening: { pairing: through_hardened_wheel, wheel_brinell_hb: -200 }\n",
+            "fatigue.strength.work_hardening.wheel_brinell_hb",
+            6,
+            "greater than zero",
+        ),
+    ] {
+        let e = plan(&with(section)).unwrap_err();
+        assert_eq!(e.path, path, "{e}");
+        assert_eq!(e.location.map(|l| l.line), Some(line), "{e}");
+        assert!(e.message.contains(message), "{e}");
+    }
+    // Every field of a tiller has its place in the file, the soil's in its own section.
+    let paths: Vec<String> = TillerField::ALL
+        .into_iter()
+        .map(super::excitation::tiller_field_path)
+        .collect();
+    assert_eq!(
+        paths,
+        [
+            "excitation.load.gearbox_ratio",
+            "excitation.load.flanges",
+            "excitation.load.blades_per_flange",
+            "excitation.load.impact_ratio",
+            "excitation.load.impact_decay",
+            "excitation.load.soil.std_ratio",
+            "excitation.load.soil.corner_hz",
+        ]
+    );
+}
