@@ -1,9 +1,9 @@
-//! `ptolife-pipeline` owns turning a pipeline file into results: the YAML schema ([`spec`]), the
-//! embedded presets ([`presets`]), resolution and checking into a [`Plan`] with every parameter
-//! explicit ([`plan`]), and running it — one rayon task per drive mode, blocks streamed through
-//! the stages, outputs staged and committed whole ([`run`]) — and the Rerun recording of every
-//! signal ([`recording`]). The numerics stay in
-//! `ptolife-stages`, the table layout in `ptolife-reports`.
+//! `ptolife-pipeline` owns turning a pipeline file into results: the file's types ([`spec`]), the
+//! embedded presets ([`presets`]), the plan in two phases — the presets expanded into one complete
+//! file, then that file checked into a [`Plan`] with nothing optional left ([`plan`]) — and
+//! running it: one rayon task per drive mode, each a [`run::ModeChain`] of named stages over
+//! blocks, outputs staged and committed whole ([`run`]), and the Rerun recording of every signal
+//! ([`recording`]). The numerics stay in `ptolife-stages`, the table layout in `ptolife-reports`.
 //!
 //! Main types: [`Plan`], [`PlanError`], [`RunOptions`], [`RunReport`], and for one mode of a
 //! plan [`run::ModeChain`].

@@ -1,28 +1,31 @@
-//! `ptolife-stages` owns ptolife's computations: the involute gear geometry, the time-varying mesh
-//! stiffness by the potential energy method, the lumped-parameter driveline network and its
-//! equations of motion, the time integrator and the streaming `simulate` stage, the fatigue chain
-//! (tooth stress, rainflow counting, S-N curves, Miner damage), and the signal statistics the
-//! validation reads. It owns no files, YAML, threads or logging: those are the pipeline's.
+//! `ptolife-stages` owns ptolife's computations, in two halves joined by one value, the engaged
+//! pair's mesh force. [`dynamics`] is the driveline: involute geometry, the mesh stiffness by the
+//! potential energy method, the lumped-parameter network, its equations of motion, the
+//! integrator, the streaming `simulate` stage with its output sampling, the `mesh_force` stage,
+//! and the signals all of them exchange ([`dynamics::signal`]). [`fatigue`] is the rating: the
+//! tooth stresses by ISO 6336, rainflow counting, from-to matrices, S-N curves and the permissible
+//! stresses, and Miner damage per gear, drive mode and duty cycle. Beside them: the statistics the
+//! summary and the validation read ([`statistics`]), the typed parameter errors ([`parameter`])
+//! and the macro that defines a named vocabulary once ([`vocabulary!`]). It owns no files, YAML,
+//! threads or logging: those are the pipeline's.
 //!
-//! Main types: [`gear::GearPair`], [`mesh_stiffness::MeshStiffness`], [`driveline::Driveline`]
-//! (bodies and elements as data), [`model::DrivelineModel`] (the assembled equations),
-//! [`simulate::Simulator`] (the `simulate` stage, yielding [`simulate::SignalBlock`]s),
-//! [`output_sampler::OutputSampler`] (the output rate from the fine grid, the accelerations
-//! through a data acquisition's anti-aliasing filter),
-//! [`mesh_force::MeshForceStage`] (the `mesh_force` stage: the engaged pair's force and vibration),
-//! [`rainflow::RainflowCounter`] (streaming ASTM E1049 counting with residue policies) and
-//! [`rainflow::RainflowMatrix`], [`sn_curve::SnCurve`] with [`sn_curve::MinerRule`] (damage and the
-//! safety factor on stress) and [`sn_curve::DamageScatter`] (failure probability),
-//! [`rating::FatigueRating`] (the permissible side of ISO 6336: the strength factors of every gear
-//! and its [`rating::PermissibleCurve`]s),
-//! [`tooth_stress::ToothStressStage`] (the `tooth_stress` stage: every tooth's root and flank
-//! stress by ISO 6336-3 method B and ISO 6336-2), [`damage::ToothRainflow`] (the `rainflow`
-//! stage, one counter per tooth) and [`damage::rate_gears`] (the `damage` stage: worst tooth,
-//! life, safety factor) with [`damage::rate_duty_cycle`], [`load_spectrum::LoadSpectrumStage`]
-//! (time at level and the rainflow matrix of PTO torque and mesh force, in bounded memory),
-//! [`shao2022::Shao2022Parameters`] (the paper's driveline presets), [`statistics::SummaryStatistics`],
-//! [`statistics::StreamingPercentiles`] (percentiles in fixed memory, with their error bound) and
-//! [`statistics::welch_psd`].
+//! Main types, dynamics: [`dynamics::gear::GearPair`], [`dynamics::mesh_stiffness::MeshStiffness`],
+//! [`dynamics::driveline::Driveline`] (bodies and elements as data),
+//! [`dynamics::model::DrivelineModel`] (the assembled equations), [`dynamics::simulate::Simulator`]
+//! (the `simulate` stage), [`dynamics::output_sampler::OutputSampler`] (the output rate from the
+//! fine grid, the accelerations through the acquisition's anti-aliasing filter),
+//! [`dynamics::mesh_force::MeshForceStage`], [`dynamics::signal::Signal`] (owner + quantity, its
+//! column name and Rerun path) with [`dynamics::signal::SignalBlock`], and
+//! [`dynamics::shao2022::Shao2022Parameters`] (the paper's driveline, documented value by value).
+//!
+//! Main types, fatigue: [`fatigue::tooth_stress::ToothStressStage`] (every tooth's root and flank
+//! stress), [`fatigue::rainflow::RainflowCounter`] (streaming ASTM E1049 / four-point counting)
+//! and [`fatigue::tooth_rainflow::ToothRainflow`] (the `rainflow` stage, one counter per tooth),
+//! [`fatigue::from_to::FromToMatrix`], [`fatigue::sn_curve::SnCurve`] with
+//! [`fatigue::sn_curve::DamageScatter`], [`fatigue::rating::FatigueRating`] (the permissible side
+//! of ISO 6336), [`fatigue::damage::rate_gears`] (the `damage` stage: worst tooth, life, safety
+//! factor) and [`fatigue::damage::rate_duty_cycle`] (the duty cycle and its limiting row), and
+//! the names of [`fatigue::vocabulary`].
 
 pub mod dynamics;
 pub mod fatigue;
