@@ -1,41 +1,23 @@
-//! The resolved plan: a pipeline file with its presets filled in, every parameter explicit and
-//! checked, and the driveline models assembled, before any simulation starts. A plan writes
-//! itself back as a pipeline file (`resolved.yaml`) that resolves to the same plan.
+//! The plan, in two phases before any simulation starts. Phase 1 ([`complete`]) expands the
+//! presets and writes out every default: the complete file. Phase 2 (here, one file per section:
+//! `driveline`, `excitation`, `fatigue`, `sampling`, `outputs`) checks it, converts it to SI and
+//! assembles the driveline models into a [`Plan`] with nothing optional left. A plan writes
+//! itself back as the complete file plus what phase 2 derived (`resolved.yaml`), which resolves
+//! to the same plan.
 
 use crate::locate::{FieldLocations, Location};
-use crate::recording::{
-    budget_decimation, recorded_series, recording_bytes, RECORDING_BUDGET_BYTES,
-    RECORDING_LIMIT_BYTES,
-};
-use crate::spec::{
-    AntiAliasingSpec, CyclesOutput, DriveModeSpec, DriveModesSpec, DrivelineSpec, DutyCycleSpec,
-    FatigueSpec, LoadKind, LoadSpec, LubricantSpec, PipelineFile, Positive, RecordingSpec,
-    RerunSpec, SignalsOutput, SnCurveSpec, SoilSpec, StrengthSpec,
-};
-use crate::units;
-use ptolife_load_spectra::{
-    DriveMode, EngineTorque, FiringHarmonic, MeasuredRecord, Playback, RecordColumn, RotaryTiller,
-    TillerField,
-};
-use ptolife_stages::dynamics::driveline::Support;
-use ptolife_stages::dynamics::gear::{GearGeometry, GearMaterial};
-use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
-use ptolife_stages::dynamics::model::{DrivelineModel, OperatingPoint};
-use ptolife_stages::dynamics::output_sampler::{AntiAliasing, AntiAliasingFilter};
+use crate::spec::{CyclesOutput, DriveModesSpec, PipelineFile, Positive, RerunSpec};
+use ptolife_load_spectra::{DriveMode, FiringHarmonic, MeasuredRecord, Playback, RotaryTiller};
+use ptolife_stages::dynamics::model::DrivelineModel;
+use ptolife_stages::dynamics::output_sampler::AntiAliasing;
 use ptolife_stages::dynamics::shao2022::Network;
-use ptolife_stages::dynamics::shao2022::{GearParameters, Shao2022Parameters};
-use ptolife_stages::dynamics::signal::SignalLayout;
+use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
-use ptolife_stages::dynamics::vocabulary::GearPosition;
-use ptolife_stages::fatigue::rating::{
-    FatigueRating, LongLife, PairRating, StrengthConditions, WorkHardening,
-};
-use ptolife_stages::fatigue::sn_curve::{DamageScatter, ScatterField, SnCurve, SnCurveField};
+use ptolife_stages::fatigue::rating::{FatigueRating, PairRating};
 use ptolife_stages::fatigue::tooth_rainflow::CycleRecording;
-use ptolife_stages::fatigue::tooth_stress::{LoadFactors, RimThickness};
+use ptolife_stages::fatigue::tooth_stress::LoadFactors;
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
-use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -365,7 +347,7 @@ impl Resolver<'_> {
         let mut mode_specs = self.drive_modes(&spec.drive_modes)?;
         let harmonics = self.harmonics(&spec.excitation.engine)?;
         let sim = &spec.simulation;
-        let (load, load_spec) = self.load(&spec.excitation.load, sim.duration_s.0)?;
+        let load = self.load(&spec.excitation.load, sim.duration_s.0)?;
         if let LoadPlan::Measured { record, .. } = &load {
             for m in &mut mode_specs {
                 m.pto_torque_nm = Positive(record.mean_torque_nm());
@@ -410,23 +392,18 @@ impl Resolver<'_> {
         let anti_aliasing = self.anti_aliasing(&sim.anti_aliasing, &spec.fatigue, &settings)?;
         let block_samples = (sim.block_s.0 * settings.sample_rate_hz).round().max(1.0) as usize;
 
-        let cycles = match spec.outputs.cycles {
-            Some(CyclesOutput::All) if settings.duration_s > ALL_CYCLES_MAX_S => {
-                return Err(self.error(
-                    "outputs.cycles",
-                    format!(
-                        "`all` keeps every cycle in memory, about 1.3 MB per simulated second and \
-                         mode; expected `binned` for a run of more than {ALL_CYCLES_MAX_S} s \
-                         (this one analyses {} s)",
-                        settings.duration_s
-                    ),
-                ))
-            }
-            Some(CyclesOutput::All) => CyclesOutput::All,
-            Some(CyclesOutput::Binned) => CyclesOutput::Binned,
-            None if settings.duration_s <= ALL_CYCLES_DEFAULT_MAX_S => CyclesOutput::All,
-            None => CyclesOutput::Binned,
-        };
+        let cycles = spec.outputs.cycles.expect("phase 1 states the cycles kept");
+        if cycles == CyclesOutput::All && settings.duration_s > ALL_CYCLES_MAX_S {
+            return Err(self.error(
+                "outputs.cycles",
+                format!(
+                    "`all` keeps every cycle in memory, about 1.3 MB per simulated second and \
+                     mode; expected `binned` for a run of more than {ALL_CYCLES_MAX_S} s \
+                     (this one analyses {} s)",
+                    settings.duration_s
+                ),
+            ));
+        }
         let governor = Governor {
             proportional_nm_s_per_rad: sim.governor.proportional_nm_s_per_rad.0,
             integral_nm_per_rad: sim.governor.integral_nm_per_rad.0,
@@ -434,17 +411,18 @@ impl Resolver<'_> {
         // The fine grid must fall on integration steps only when something reads it.
         let steps =
             (stages.tooth_stress || anti_aliasing.is_some()).then_some(sim.steps_per_sample);
-        let (fatigue, fatigue_spec) = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
+        let fatigue = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
         let modes = self.plan_modes(&mode_specs, &parameters, network, &settings, &fatigue)?;
         let signals = self.signals(&spec, &settings, &modes)?;
-        let (recording, rerun_spec) = self.recording(&spec.rerun, &settings, &modes, stages)?;
-        let mut resolved = spec.clone();
-        resolved.rerun = rerun_spec;
-        resolved.outputs.cycles = Some(cycles);
-        resolved.excitation.load = load_spec;
-        resolved.fatigue = fatigue_spec;
-        resolved.drive_modes = DriveModesSpec::List(mode_specs);
+        let recording = self.recording(&spec.rerun, &settings, &modes, stages)?;
         let output = PathBuf::from(spec.output.clone().expect("phase 1 names the output"));
+        // The complete file and what this phase derived from the record and the models, so that
+        // `resolved.yaml` reproduces the run alone.
+        let mut resolved = spec.clone();
+        resolved.drive_modes = DriveModesSpec::List(mode_specs);
+        if let (RerunSpec::Record(file), Some(plan)) = (&mut resolved.rerun, &recording) {
+            file.decimation = Some(plan.decimation);
+        }
         Ok(Plan {
             name: spec.name.clone(),
             output,

@@ -1,13 +1,20 @@
 //! Phase 1 of the plan: the user's file with every preset expanded into the section it stands
-//! for, the file's own values laid over it, and the output folder named. What comes out is a
-//! pipeline file that needs no preset to be read; phase 2 ([`super::Resolver::resolve`]) checks it
-//! and turns it into a [`Plan`].
+//! for (the file's own values laid over it) and every default the file can state written out —
+//! the output folder, the rotary tiller's parameters, the record's absolute path and playback,
+//! the cycles kept, the oil as a viscosity, the duty cycle's shares, the recording's file. What
+//! comes out is the complete file: it reads the same without any preset or default, and it is
+//! `resolved.yaml` but for what phase 2 ([`super::Resolver::resolve`]) derives from the record
+//! and the models. Phase 1 checks only what it needs to expand; phase 2 checks everything.
 //!
 //! [`Plan`]: super::Plan
 
-use super::{PlanError, Resolver};
+use super::{PlanError, Resolver, ALL_CYCLES_DEFAULT_MAX_S, DEFAULT_RECORDING_FILE};
 use crate::presets::{self, PresetKind};
-use crate::spec::{DriveModesSpec, DrivelineSpec, EngineSpec, FatigueMaterialSpec, PipelineFile};
+use crate::spec::{
+    CyclesOutput, DriveModesSpec, DrivelineSpec, DutyCycleSpec, EngineSpec, FatigueMaterialSpec,
+    LoadKind, LoadSpec, LubricantSpec, NonNegative, PipelineFile, Positive, RerunSpec, SoilSpec,
+};
+use ptolife_load_spectra::{Playback, RotaryTiller};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use serde_yaml::Value;
@@ -33,7 +40,108 @@ impl Resolver<'_> {
         spec.drive_modes = self.complete_drive_modes(spec.drive_modes)?;
         spec.excitation.engine = self.complete_engine(spec.excitation.engine)?;
         spec.fatigue.material = self.complete_material(spec.fatigue.material)?;
+        spec.excitation.load = self.complete_load(spec.excitation.load)?;
+        spec.outputs.cycles.get_or_insert(
+            if spec.simulation.duration_s.0 <= ALL_CYCLES_DEFAULT_MAX_S {
+                CyclesOutput::All
+            } else {
+                CyclesOutput::Binned
+            },
+        );
+        let lubricant = &mut spec.fatigue.strength.lubricant;
+        if let LubricantSpec {
+            viscosity_40c_mm2_per_s: None,
+            iso_vg: Some(grade),
+        } = *lubricant
+        {
+            // An ISO VG grade is named by its nominal viscosity at 40 °C.
+            *lubricant = LubricantSpec {
+                viscosity_40c_mm2_per_s: Some(grade),
+                iso_vg: None,
+            };
+        }
+        spec.fatigue.duty_cycle =
+            self.complete_duty_cycle(spec.fatigue.duty_cycle, &spec.drive_modes)?;
+        if let RerunSpec::Record(recording) = &mut spec.rerun {
+            if recording.spawn == Some(false) {
+                recording.spawn = None;
+            }
+            if recording.save.is_none() && recording.spawn.is_none() && recording.connect.is_none()
+            {
+                recording.save = Some(DEFAULT_RECORDING_FILE.to_string());
+            }
+        }
         Ok(spec)
+    }
+
+    /// A rotary tiller's parameters left out take the library's defaults; a record's path becomes
+    /// absolute (it was relative to the pipeline file) and its playback is stated.
+    fn complete_load(&self, spec: LoadSpec) -> Result<LoadSpec, PlanError> {
+        match spec.kind {
+            LoadKind::Constant => Ok(spec),
+            LoadKind::RotaryTiller => {
+                let d = RotaryTiller::default();
+                Ok(LoadSpec {
+                    gearbox_ratio: spec.gearbox_ratio.or(Some(Positive(d.gearbox_ratio))),
+                    flanges: spec.flanges.or(Some(d.flanges)),
+                    blades_per_flange: spec.blades_per_flange.or(Some(d.blades_per_flange)),
+                    impact_ratio: spec.impact_ratio.or(Some(NonNegative(d.impact_ratio))),
+                    impact_decay: spec.impact_decay.or(Some(Positive(d.impact_decay))),
+                    soil: spec.soil.or(Some(SoilSpec {
+                        std_ratio: NonNegative(d.soil_std_ratio),
+                        corner_hz: Positive(d.soil_corner_hz),
+                    })),
+                    ..spec
+                })
+            }
+            LoadKind::Measured => {
+                let file = match &spec.file {
+                    Some(file) => {
+                        let path = self.base.join(file);
+                        let path = path.canonicalize().map_err(|e| {
+                            self.error("excitation.load.file", format!("{}: {e}", path.display()))
+                        })?;
+                        Some(path.display().to_string())
+                    }
+                    None => None,
+                };
+                Ok(LoadSpec {
+                    file,
+                    length: Some(spec.length.unwrap_or(Playback::Repeat)),
+                    ..spec
+                })
+            }
+        }
+    }
+
+    /// `preset: uniform` as a share of 1 for every drive mode.
+    fn complete_duty_cycle(
+        &self,
+        spec: DutyCycleSpec,
+        modes: &DriveModesSpec,
+    ) -> Result<DutyCycleSpec, PlanError> {
+        let (Some(name), None, None) = (&spec.preset, &spec.hours, &spec.shares) else {
+            return Ok(spec);
+        };
+        if name != "uniform" {
+            return Err(self.error(
+                "fatigue.duty_cycle.preset",
+                format!("unknown duty-cycle preset `{name}`; expected uniform"),
+            ));
+        }
+        let DriveModesSpec::List(modes) = modes else {
+            unreachable!("the drive modes are expanded first")
+        };
+        Ok(DutyCycleSpec {
+            preset: None,
+            hours: None,
+            shares: Some(
+                modes
+                    .iter()
+                    .map(|m| (m.id.clone(), NonNegative(1.0)))
+                    .collect(),
+            ),
+        })
     }
 
     fn complete_driveline(&self, spec: DrivelineSpec) -> Result<DrivelineSpec, PlanError> {

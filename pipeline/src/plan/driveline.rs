@@ -1,7 +1,28 @@
 //! The driveline: the file's values in SI as the model's parameters, the drive modes, and one
 //! assembled model per network and gear position.
 
-use super::*;
+use super::FatiguePlan;
+use super::PlanError;
+use super::PlannedMode;
+use super::Resolver;
+use crate::spec::DriveModeSpec;
+use crate::spec::DriveModesSpec;
+use crate::spec::DrivelineSpec;
+use ptolife_load_spectra::DriveMode;
+use ptolife_stages::dynamics::driveline::Support;
+use ptolife_stages::dynamics::gear::GearGeometry;
+use ptolife_stages::dynamics::gear::GearMaterial;
+use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
+use ptolife_stages::dynamics::model::DrivelineModel;
+use ptolife_stages::dynamics::model::OperatingPoint;
+use ptolife_stages::dynamics::shao2022::GearParameters;
+use ptolife_stages::dynamics::shao2022::Network;
+use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
+use ptolife_stages::dynamics::simulate::SimulationSettings;
+use ptolife_stages::dynamics::vocabulary::GearPosition;
+use ptolife_stages::fatigue::tooth_stress::RimThickness;
+use std::collections::BTreeMap;
+use std::sync::Arc;
 
 impl Resolver<'_> {
     /// The preset (if any) with the file's fields laid over it.

@@ -1,15 +1,25 @@
 //! The excitation: the engine's firing harmonics and the PTO load (constant, rotary tiller or a
 //! measured record, read and checked here).
 
-use super::*;
+use super::LoadPlan;
+use super::PlanError;
+use super::Resolver;
+use crate::spec::LoadKind;
+use crate::spec::LoadSpec;
+use crate::units;
+use ptolife_load_spectra::EngineTorque;
+use ptolife_load_spectra::FiringHarmonic;
+use ptolife_load_spectra::MeasuredRecord;
+use ptolife_load_spectra::Playback;
+use ptolife_load_spectra::RecordColumn;
+use ptolife_load_spectra::RotaryTiller;
+use ptolife_load_spectra::TillerField;
+use std::path::Path;
+use std::sync::Arc;
 
 impl Resolver<'_> {
-    /// The load model, its fields checked against its kind, and the load section as resolved.
-    pub(super) fn load(
-        &self,
-        spec: &LoadSpec,
-        duration_s: f64,
-    ) -> Result<(LoadPlan, LoadSpec), PlanError> {
+    /// The load model, its fields checked against its kind.
+    pub(super) fn load(&self, spec: &LoadSpec, duration_s: f64) -> Result<LoadPlan, PlanError> {
         let given = |name: &str, present: bool| present.then(|| name.to_string());
         let tiller_fields = [
             given("gearbox_ratio", spec.gearbox_ratio.is_some()),
@@ -39,37 +49,24 @@ impl Resolver<'_> {
             LoadKind::Constant => {
                 refuse_foreign(&tiller_fields)?;
                 refuse_foreign(&measured_fields)?;
-                Ok((LoadPlan::Constant, spec.clone()))
+                Ok(LoadPlan::Constant)
             }
             LoadKind::RotaryTiller => {
                 refuse_foreign(&measured_fields)?;
-                let d = RotaryTiller::default();
+                let soil = spec.soil.expect("phase 1 states the soil");
                 let tiller = RotaryTiller {
-                    gearbox_ratio: spec.gearbox_ratio.map_or(d.gearbox_ratio, |v| v.0),
-                    flanges: spec.flanges.unwrap_or(d.flanges),
-                    blades_per_flange: spec.blades_per_flange.unwrap_or(d.blades_per_flange),
-                    impact_ratio: spec.impact_ratio.map_or(d.impact_ratio, |v| v.0),
-                    impact_decay: spec.impact_decay.map_or(d.impact_decay, |v| v.0),
-                    soil_std_ratio: spec.soil.map_or(d.soil_std_ratio, |s| s.std_ratio.0),
-                    soil_corner_hz: spec.soil.map_or(d.soil_corner_hz, |s| s.corner_hz.0),
+                    gearbox_ratio: spec.gearbox_ratio.expect("phase 1 states it").0,
+                    flanges: spec.flanges.expect("phase 1 states it"),
+                    blades_per_flange: spec.blades_per_flange.expect("phase 1 states it"),
+                    impact_ratio: spec.impact_ratio.expect("phase 1 states it").0,
+                    impact_decay: spec.impact_decay.expect("phase 1 states it").0,
+                    soil_std_ratio: soil.std_ratio.0,
+                    soil_corner_hz: soil.corner_hz.0,
                 };
                 tiller
                     .validate()
                     .map_err(|e| self.error(tiller_field_path(e.field), e.reason))?;
-                let resolved = LoadSpec {
-                    kind: LoadKind::RotaryTiller,
-                    gearbox_ratio: Some(Positive(tiller.gearbox_ratio)),
-                    flanges: Some(tiller.flanges),
-                    blades_per_flange: Some(tiller.blades_per_flange),
-                    impact_ratio: Some(crate::spec::NonNegative(tiller.impact_ratio)),
-                    impact_decay: Some(Positive(tiller.impact_decay)),
-                    soil: Some(SoilSpec {
-                        std_ratio: crate::spec::NonNegative(tiller.soil_std_ratio),
-                        corner_hz: Positive(tiller.soil_corner_hz),
-                    }),
-                    ..LoadSpec::default()
-                };
-                Ok((LoadPlan::RotaryTiller(tiller), resolved))
+                Ok(LoadPlan::RotaryTiller(tiller))
             }
             LoadKind::Measured => {
                 refuse_foreign(&tiller_fields)?;
@@ -78,12 +75,8 @@ impl Resolver<'_> {
         }
     }
 
-    /// Read and check a measured record; its path in the resolved plan is absolute.
-    fn measured(
-        &self,
-        spec: &LoadSpec,
-        duration_s: f64,
-    ) -> Result<(LoadPlan, LoadSpec), PlanError> {
+    /// Read and check a measured record (its path made absolute by phase 1).
+    fn measured(&self, spec: &LoadSpec, duration_s: f64) -> Result<LoadPlan, PlanError> {
         let field = "excitation.load";
         let missing = |name: &str, what: &str| {
             self.error(
@@ -113,13 +106,10 @@ impl Resolver<'_> {
             Some(s) => Some(units::speed_rad_per_s(&s.unit).map_err(unit("speed"))?),
             None => None,
         };
-        let path = self.base.join(file);
-        let path = path
-            .canonicalize()
-            .map_err(|e| self.error(format!("{field}.file"), format!("{}: {e}", path.display())))?;
+        let path = Path::new(file);
         let mut names = vec![time.column.as_str(), torque.column.as_str()];
         names.extend(spec.speed.as_ref().map(|s| s.column.as_str()));
-        let columns = ptolife_reports::read_columns(&path, &names)
+        let columns = ptolife_reports::read_columns(path, &names)
             .map_err(|e| self.error(format!("{field}.file"), e.to_string()))?;
         let scaled = |i: usize, scale: f64| columns[i].iter().map(|x| x * scale).collect();
         let record = MeasuredRecord::new(
@@ -161,7 +151,7 @@ impl Resolver<'_> {
         if record.mean_speed_rad_per_s().is_some_and(|s| s <= 0.0) {
             return Err(self.error(format!("{field}.speed"), "the record's mean speed is zero"));
         }
-        let playback = spec.length.unwrap_or(Playback::Repeat);
+        let playback = spec.length.expect("phase 1 states the playback");
         if playback == Playback::Truncate && record.span_s() < duration_s {
             return Err(self.error(
                 format!("{field}.length"),
@@ -172,16 +162,10 @@ impl Resolver<'_> {
                 ),
             ));
         }
-        let mut resolved = spec.clone();
-        resolved.file = Some(path.display().to_string());
-        resolved.length = Some(playback);
-        Ok((
-            LoadPlan::Measured {
-                record: Arc::new(record),
-                playback,
-            },
-            resolved,
-        ))
+        Ok(LoadPlan::Measured {
+            record: Arc::new(record),
+            playback,
+        })
     }
 
     pub(super) fn harmonics(

@@ -1,17 +1,32 @@
 //! The fatigue section: S-N curves, strength conditions, load factors, rainflow settings and the
 //! duty cycle, checked into a [`FatiguePlan`].
 
-use super::*;
+use super::FatiguePlan;
+use super::PlanError;
+use super::Resolver;
+use crate::spec::DriveModeSpec;
+use crate::spec::DutyCycleSpec;
+use crate::spec::FatigueSpec;
+use crate::spec::SnCurveSpec;
+use crate::spec::StrengthSpec;
+use ptolife_stages::fatigue::rating::FatigueRating;
+use ptolife_stages::fatigue::rating::LongLife;
+use ptolife_stages::fatigue::rating::StrengthConditions;
+use ptolife_stages::fatigue::rating::WorkHardening;
+use ptolife_stages::fatigue::sn_curve::DamageScatter;
+use ptolife_stages::fatigue::sn_curve::ScatterField;
+use ptolife_stages::fatigue::sn_curve::SnCurve;
+use ptolife_stages::fatigue::sn_curve::SnCurveField;
+use ptolife_stages::fatigue::tooth_stress::LoadFactors;
 
 impl Resolver<'_> {
-    /// The fatigue section resolved: the plan's part and the section with every value written
-    /// out.
+    /// The fatigue section checked into the plan's part.
     pub(super) fn fatigue(
         &self,
         spec: &FatigueSpec,
         modes: &[DriveModeSpec],
         steps_per_sample: Option<u32>,
-    ) -> Result<(FatiguePlan, FatigueSpec), PlanError> {
+    ) -> Result<FatiguePlan, PlanError> {
         if let Some(steps_per_sample) = steps_per_sample
             .filter(|&steps| spec.oversampling == 0 || steps % spec.oversampling != 0)
         {
@@ -32,7 +47,7 @@ impl Resolver<'_> {
             })?;
             self.sn_curve(&path, c)
         };
-        let (conditions, strength) = self.strength(&spec.strength, spec.long_life)?;
+        let conditions = self.strength(&spec.strength, spec.long_life)?;
         let scatter =
             spec.scatter
                 .map(|s| {
@@ -71,10 +86,10 @@ impl Resolver<'_> {
                 ));
             }
         }
-        let (duty_cycle, duty_hours, duty_total_h) =
+        let (duty_hours, duty_total_h) =
             self.duty_cycle(&spec.duty_cycle, modes, spec.required_life_h.0)?;
 
-        let plan = FatiguePlan {
+        Ok(FatiguePlan {
             rating,
             method: spec.rainflow.method,
             hysteresis_pa: spec.rainflow.hysteresis_mpa.0 * 1e6,
@@ -88,27 +103,22 @@ impl Resolver<'_> {
             duty_hours,
             duty_total_h,
             oversampling: spec.oversampling,
-        };
-        let resolved = FatigueSpec {
-            duty_cycle,
-            strength,
-            ..spec.clone()
-        };
-        Ok((plan, resolved))
+        })
     }
 
-    /// The conditions of the strength factors, and the section with the lubricant as a viscosity.
+    /// The conditions of the strength factors.
     fn strength(
         &self,
         spec: &StrengthSpec,
         long_life: LongLife,
-    ) -> Result<(StrengthConditions, StrengthSpec), PlanError> {
+    ) -> Result<StrengthConditions, PlanError> {
         let path = "fatigue.strength";
+        // Phase 1 writes an ISO VG grade as its viscosity; both, or neither, remain.
         let viscosity = match (
             spec.lubricant.viscosity_40c_mm2_per_s,
             spec.lubricant.iso_vg,
         ) {
-            (Some(v), None) | (None, Some(v)) => v.0,
+            (Some(v), None) => v.0,
             _ => {
                 return Err(self.error(
                     format!("{path}.lubricant"),
@@ -125,21 +135,13 @@ impl Resolver<'_> {
                 ));
             }
         }
-        let conditions = StrengthConditions {
+        Ok(StrengthConditions {
             viscosity_40c_mm2_per_s: viscosity,
             flank_roughness_rz_um: spec.flank_roughness_rz_um.0,
             root_roughness_rz_um: spec.root_roughness_rz_um.0,
             work_hardening,
             long_life,
-        };
-        let resolved = StrengthSpec {
-            lubricant: LubricantSpec {
-                viscosity_40c_mm2_per_s: Some(Positive(viscosity)),
-                iso_vg: None,
-            },
-            ..spec.clone()
-        };
-        Ok((conditions, resolved))
+        })
     }
 
     /// The curve through the points of `spec`, each given by its stress or by the slope that
@@ -184,31 +186,17 @@ impl Resolver<'_> {
         })
     }
 
-    /// Hours per mode and in all of the duty cycle, and the section written out as shares or
-    /// hours of every mode.
+    /// Hours per mode and in all of the duty cycle (phase 1 writes the preset as shares).
     fn duty_cycle(
         &self,
         spec: &DutyCycleSpec,
         modes: &[DriveModeSpec],
         required_life_h: f64,
-    ) -> Result<(DutyCycleSpec, Vec<f64>, f64), PlanError> {
+    ) -> Result<(Vec<f64>, f64), PlanError> {
         let path = "fatigue.duty_cycle";
         let (map, kind) = match (&spec.preset, &spec.hours, &spec.shares) {
-            (Some(name), None, None) => {
-                if name != "uniform" {
-                    return Err(self.error(
-                        format!("{path}.preset"),
-                        format!("unknown duty-cycle preset `{name}`; expected uniform"),
-                    ));
-                }
-                let all = modes
-                    .iter()
-                    .map(|m| (m.id.clone(), crate::spec::NonNegative(1.0)))
-                    .collect();
-                (all, "shares")
-            }
-            (None, Some(hours), None) => (hours.clone(), "hours"),
-            (None, None, Some(shares)) => (shares.clone(), "shares"),
+            (None, Some(hours), None) => (hours, "hours"),
+            (None, None, Some(shares)) => (shares, "shares"),
             _ => {
                 return Err(self.error(
                     path,
@@ -245,11 +233,6 @@ impl Resolver<'_> {
                 required_life_h,
             )
         };
-        let resolved = DutyCycleSpec {
-            preset: None,
-            hours: (kind == "hours").then(|| map.clone()),
-            shares: (kind == "shares").then_some(map),
-        };
-        Ok((resolved, hours, total))
+        Ok((hours, total))
     }
 }

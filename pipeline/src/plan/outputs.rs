@@ -1,7 +1,25 @@
 //! What a plan writes beside its tables: the signal files and the Rerun recording, each checked
 //! against its size limit before anything runs.
 
-use super::*;
+use super::PlanError;
+use super::PlannedMode;
+use super::RecordingPlan;
+use super::RecordingSink;
+use super::Resolver;
+use super::SignalsPlan;
+use super::Stages;
+use super::FULL_SIGNALS_LIMIT_BYTES;
+use crate::recording::budget_decimation;
+use crate::recording::recorded_series;
+use crate::recording::recording_bytes;
+use crate::recording::RECORDING_BUDGET_BYTES;
+use crate::recording::RECORDING_LIMIT_BYTES;
+use crate::spec::PipelineFile;
+use crate::spec::RerunSpec;
+use crate::spec::SignalsOutput;
+use ptolife_stages::dynamics::signal::SignalLayout;
+use ptolife_stages::dynamics::simulate::SimulationSettings;
+use std::path::PathBuf;
 
 impl Resolver<'_> {
     /// The recording: one sink, and a decimation that keeps it under
@@ -12,9 +30,9 @@ impl Resolver<'_> {
         settings: &SimulationSettings,
         modes: &[PlannedMode],
         stages: Stages,
-    ) -> Result<(Option<RecordingPlan>, RerunSpec), PlanError> {
+    ) -> Result<Option<RecordingPlan>, PlanError> {
         let RerunSpec::Record(spec) = spec else {
-            return Ok((None, spec.clone()));
+            return Ok(None);
         };
         let spawn = spec.spawn == Some(true);
         let given: Vec<&str> = [
@@ -48,7 +66,7 @@ impl Resolver<'_> {
             }
             RecordingSink::Connect(url.clone())
         } else {
-            let file = spec.save.as_deref().unwrap_or(DEFAULT_RECORDING_FILE);
+            let file = spec.save.as_deref().expect("phase 1 names the file");
             if file.trim().is_empty() || file.ends_with('/') {
                 return Err(self.error(
                     "rerun.save",
@@ -88,19 +106,7 @@ impl Resolver<'_> {
             Some(n) => n,
             None => budget_decimation(series, samples),
         };
-        let resolved = RecordingSpec {
-            save: match &sink {
-                RecordingSink::Save(path) => Some(path.display().to_string()),
-                _ => None,
-            },
-            spawn: spawn.then_some(true),
-            connect: spec.connect.clone().filter(|_| !spawn),
-            decimation: Some(decimation),
-        };
-        Ok((
-            Some(RecordingPlan { sink, decimation }),
-            RerunSpec::Record(resolved),
-        ))
+        Ok(Some(RecordingPlan { sink, decimation }))
     }
 
     /// Which signal samples are written; `full` is refused above [`FULL_SIGNALS_LIMIT_BYTES`].

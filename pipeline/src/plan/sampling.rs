@@ -1,6 +1,12 @@
 //! The acquisition's anti-aliasing filter, checked against the output rate and the warm-up.
 
-use super::*;
+use super::PlanError;
+use super::Resolver;
+use crate::spec::AntiAliasingSpec;
+use crate::spec::FatigueSpec;
+use ptolife_stages::dynamics::output_sampler::AntiAliasing;
+use ptolife_stages::dynamics::output_sampler::AntiAliasingFilter;
+use ptolife_stages::dynamics::simulate::SimulationSettings;
 
 impl Resolver<'_> {
     /// The anti-aliasing filter, checked against the fine grid it reads and the warm-up its

@@ -1,6 +1,9 @@
 //! The plan's checks, each with the field and line it reports.
 
 use super::*;
+use ptolife_load_spectra::{EngineTorque, TillerField};
+use ptolife_stages::dynamics::shao2022::GearParameters;
+use ptolife_stages::fatigue::sn_curve::SnCurve;
 use ptolife_stages::fatigue::vocabulary::MinerRule;
 
 fn plan(text: &str) -> Result<Plan, PlanError> {
