@@ -95,8 +95,14 @@ pub trait ModeOutput {
     /// Take in one block of output samples.
     fn block(&mut self, block: &SignalBlock) -> Result<(), RunError>;
 
-    /// Take in one tooth sample of the `tooth_stress` stage.
-    fn tooth_sample(&mut self, _sample: &ToothSample) {}
+    /// Whether it reads the tooth samples; the chain keeps a block's samples only for those that
+    /// do.
+    fn reads_tooth_samples(&self) -> bool {
+        false
+    }
+
+    /// Take in one block's tooth samples of the `tooth_stress` stage, in the order it gave them.
+    fn tooth_samples(&mut self, _samples: &[ToothSample]) {}
 }
 
 /// Every output block of a mode, kept in memory: the whole signal record, for the validation
@@ -162,6 +168,8 @@ pub struct ModeChain<'a> {
     mesh_force: Option<MeshForceStage>,
     load_spectrum: Option<LoadSpectrumStage>,
     tooth_stress: Option<ToothStressStage>,
+    /// The tooth samples of the current block, kept to hand them on as one slice.
+    tooth_samples: Vec<ToothSample>,
     rainflow: Option<ToothRainflow>,
     timer: StageTimer,
 }
@@ -271,6 +279,7 @@ impl<'a> ModeChain<'a> {
             mesh_force,
             load_spectrum,
             tooth_stress,
+            tooth_samples: Vec::new(),
             rainflow,
             timer: StageTimer::new(label),
         })
@@ -374,20 +383,38 @@ impl<'a> ModeChain<'a> {
     /// `tooth_stress` over the fine window, each tooth sample straight to `rainflow` and the
     /// outputs.
     fn tooth_stress(&mut self, window: &SignalBlock, outputs: &mut [&mut dyn ModeOutput]) {
-        let (stage, rainflow) = (&mut self.tooth_stress, &mut self.rainflow);
-        let Some(stage) = stage else { return };
+        let Some(stage) = &mut self.tooth_stress else {
+            return;
+        };
+        let (rainflow, samples) = (&mut self.rainflow, &mut self.tooth_samples);
+        let keep = outputs.iter().any(|o| o.reads_tooth_samples());
         self.timer.time(Timed::ToothStressRainflow, || {
-            stage.push(window, &mut |s| pass_on(s, rainflow, outputs));
+            samples.clear();
+            stage.push(window, &mut |s| {
+                count_and_keep(s, rainflow, keep.then_some(&mut *samples))
+            });
+            for output in outputs.iter_mut() {
+                output.tooth_samples(samples);
+            }
         });
     }
 
     /// The last tooth samples, and the `rainflow` stage closed with the plan's residue policy.
     fn rainflow(&mut self, outputs: &mut [&mut dyn ModeOutput]) -> Option<ToothCycles> {
-        let (stage, rainflow) = (&mut self.tooth_stress, &mut self.rainflow);
+        let (stage, rainflow, samples) = (
+            &mut self.tooth_stress,
+            &mut self.rainflow,
+            &mut self.tooth_samples,
+        );
         let residue = self.plan.fatigue.residue;
+        let keep = outputs.iter().any(|o| o.reads_tooth_samples());
         self.timer.time(Timed::ToothStressRainflow, || {
             if let Some(stage) = stage {
-                stage.finish(&mut |s| pass_on(s, rainflow, outputs));
+                samples.clear();
+                stage.finish(&mut |s| count_and_keep(s, rainflow, keep.then_some(&mut *samples)));
+                for output in outputs.iter_mut() {
+                    output.tooth_samples(samples);
+                }
             }
             rainflow.take().map(|counters| counters.finish(residue))
         })
@@ -407,20 +434,6 @@ impl<'a> ModeChain<'a> {
                 plan.settings.duration_s,
             )
         })
-    }
-}
-
-/// A tooth sample to its counter and to every output.
-fn pass_on(
-    sample: ToothSample,
-    rainflow: &mut Option<ToothRainflow>,
-    outputs: &mut [&mut dyn ModeOutput],
-) {
-    if let Some(counters) = rainflow {
-        counters.push(sample);
-    }
-    for output in outputs.iter_mut() {
-        output.tooth_sample(&sample);
     }
 }
 
@@ -457,6 +470,21 @@ fn load_of(
             settings.analysis_start_s(),
             rpm_to_rad_per_s(mode.pto_speed_rpm),
         )),
+    }
+}
+
+/// A tooth sample to its counter, and to the block's samples that the outputs read after, when
+/// one does.
+fn count_and_keep(
+    sample: ToothSample,
+    rainflow: &mut Option<ToothRainflow>,
+    samples: Option<&mut Vec<ToothSample>>,
+) {
+    if let Some(counters) = rainflow {
+        counters.push(sample);
+    }
+    if let Some(samples) = samples {
+        samples.push(sample);
     }
 }
 

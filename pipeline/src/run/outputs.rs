@@ -71,8 +71,12 @@ impl ModeOutput for ModeRecorder {
         Ok(self.push(block)?)
     }
 
-    fn tooth_sample(&mut self, sample: &ToothSample) {
-        self.stress(sample);
+    fn reads_tooth_samples(&self) -> bool {
+        true
+    }
+
+    fn tooth_samples(&mut self, samples: &[ToothSample]) {
+        samples.iter().for_each(|s| self.stress(s));
     }
 }
 
