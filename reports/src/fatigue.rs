@@ -3,7 +3,7 @@
 //! tooth, or their range bins), `spectra/<mode_id>.parquet` (the load spectra), and the stress
 //! and damage columns of the summary.
 
-use crate::tables::{polars_error, TableError};
+use crate::error::{polars_error, TableError};
 use polars::prelude::*;
 use ptolife_stages::fatigue::damage::GearDutyCycle;
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole, ResiduePolicy};

@@ -16,6 +16,7 @@
 //! [`figures`]).
 
 mod comparison;
+mod error;
 mod fatigue;
 pub mod figures;
 pub mod paper;
@@ -23,6 +24,7 @@ mod report;
 mod tables;
 
 pub use comparison::ComparisonTable;
+pub use error::TableError;
 pub use fatigue::{
     cycles_frame, damage_frame, duty_cycle_frame, rating_frame, spectra_frame, CycleColumns,
     DamageColumns, DamageRow, RatingRow, SpectraColumns, StressColumns,
@@ -33,6 +35,5 @@ pub use report::{
 pub use tables::{
     duty_cycle_text, mesh_stiffness_frame, read_column, read_columns, signals_frame, summary_frame,
     summary_text, timings_frame, write_csv, write_parquet, ColumnError, MeshColumns,
-    MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow, TableError,
-    VibrationColumns,
+    MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
 };

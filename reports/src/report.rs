@@ -3,9 +3,10 @@
 //! lays out what the pipeline hands it; it computes nothing but the shares and the limiting row.
 
 use crate::comparison::ComparisonTable;
+use crate::error::TableError;
 use crate::fatigue::{DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
-use crate::tables::{MeshStiffnessCurve, SummaryRow, TableError};
+use crate::tables::{MeshStiffnessCurve, SummaryRow};
 use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;

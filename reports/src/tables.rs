@@ -1,6 +1,7 @@
 //! Tables as polars DataFrames and their Parquet and CSV files. Column names carry their units
 //! (DESIGN.md §7); the README explains each.
 
+use crate::error::{polars_error, TableError};
 use crate::fatigue::{DamageColumns, StressColumns};
 use polars::prelude::*;
 use ptolife_stages::dynamics::vocabulary::GearPosition;
@@ -8,27 +9,6 @@ use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
 use std::path::Path;
-
-/// Why a table could not be built or written.
-#[derive(Debug, thiserror::Error)]
-pub enum TableError {
-    /// Building the DataFrame or encoding it failed.
-    #[error("table {table}: {source}")]
-    Polars {
-        /// Which table.
-        table: String,
-        /// The polars error.
-        source: PolarsError,
-    },
-    /// The file could not be created.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-}
 
 /// Acceleration statistics of one gear in one direction \[g\].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,13 +82,6 @@ const FORCE_STATISTICS: [Statistic; 9] = [
     ("p95", |s| s.p95),
     ("max", |s| s.max),
 ];
-
-pub(crate) fn polars_error(table: &str) -> impl FnOnce(PolarsError) -> TableError + '_ {
-    move |source| TableError::Polars {
-        table: table.into(),
-        source,
-    }
-}
 
 /// The summary table, rows in the given order. The mesh-force and acceleration columns, the
 /// stress columns and the damage columns are each there when every row has them.
