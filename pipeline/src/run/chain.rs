@@ -317,7 +317,9 @@ impl<'a> ModeChain<'a> {
         while let Some(fine) = self.simulate()? {
             let (block, window) = self.sample(&fine);
             self.mesh_force(&block);
-            self.tooth_stress(&window, outputs);
+            if let Some(window) = &window {
+                self.tooth_stress(window, outputs);
+            }
             for output in outputs.iter_mut() {
                 let timed = output.timed();
                 self.timer.time(timed, || output.block(&block))?;
@@ -329,7 +331,9 @@ impl<'a> ModeChain<'a> {
                 self.plan.settings.warmup_s
             };
             warmed_up = true;
-            simulated(warmup + window.len() as f64 / self.simulate.settings().sample_rate_hz);
+            let (start, end) = self.window_s;
+            let analysed = fine.range_within(start, end).len();
+            simulated(warmup + analysed as f64 / self.simulate.settings().sample_rate_hz);
         }
         let mesh = self.mesh_force.take().and_then(MeshForceStage::finish);
         let stress_peaks_pa = self
@@ -359,11 +363,13 @@ impl<'a> ModeChain<'a> {
             .time(Timed::Simulate, || simulate.next_block(n))?)
     }
 
-    /// The output samples a fine block completes, and its part in the analysed window.
-    fn sample(&mut self, fine: &SignalBlock) -> (SignalBlock, SignalBlock) {
+    /// The output samples a fine block completes, and, when the tooth stresses read it, its part
+    /// in the analysed window.
+    fn sample(&mut self, fine: &SignalBlock) -> (SignalBlock, Option<SignalBlock>) {
         let (sampler, (start, end)) = (&mut self.sampler, self.window_s);
+        let read = self.tooth_stress.is_some();
         self.timer.time(Timed::OutputSampling, || {
-            (sampler.push(fine), fine.within(start, end))
+            (sampler.push(fine), read.then(|| fine.within(start, end)))
         })
     }
 

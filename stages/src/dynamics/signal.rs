@@ -287,11 +287,16 @@ impl SignalBlock {
         self.time_s.is_empty()
     }
 
-    /// The samples at times from `start_s` (inclusive) to `end_s` (exclusive).
-    pub fn within(&self, start_s: f64, end_s: f64) -> SignalBlock {
+    /// The indices of the samples at times from `start_s` (inclusive) to `end_s` (exclusive).
+    pub fn range_within(&self, start_s: f64, end_s: f64) -> std::ops::Range<usize> {
         let first = self.time_s.partition_point(|&t| t < start_s);
         let last = self.time_s.partition_point(|&t| t < end_s);
-        let range = first..last.max(first);
+        first..last.max(first)
+    }
+
+    /// The samples at times from `start_s` (inclusive) to `end_s` (exclusive).
+    pub fn within(&self, start_s: f64, end_s: f64) -> SignalBlock {
+        let range = self.range_within(start_s, end_s);
         SignalBlock {
             layout: self.layout.clone(),
             time_s: self.time_s[range.clone()].to_vec(),
