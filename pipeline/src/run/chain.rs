@@ -95,12 +95,6 @@ pub trait ModeOutput {
     /// Take in one block of output samples.
     fn block(&mut self, block: &SignalBlock) -> Result<(), RunError>;
 
-    /// Whether it reads the tooth samples; the chain keeps a block's samples only for those that
-    /// do.
-    fn reads_tooth_samples(&self) -> bool {
-        false
-    }
-
     /// Take in one block's tooth samples of the `tooth_stress` stage, in the order it gave them.
     fn tooth_samples(&mut self, _samples: &[ToothSample]) {}
 }
@@ -386,44 +380,45 @@ impl<'a> ModeChain<'a> {
         });
     }
 
-    /// `tooth_stress` over the fine window, each tooth sample straight to `rainflow` and the
-    /// outputs.
+    /// `tooth_stress` over the fine window; its samples to `rainflow` and the outputs.
     fn tooth_stress(&mut self, window: &SignalBlock, outputs: &mut [&mut dyn ModeOutput]) {
-        let Some(stage) = &mut self.tooth_stress else {
-            return;
-        };
-        let (rainflow, samples) = (&mut self.rainflow, &mut self.tooth_samples);
-        let keep = outputs.iter().any(|o| o.reads_tooth_samples());
+        let (stage, samples) = (&mut self.tooth_stress, &mut self.tooth_samples);
+        let Some(stage) = stage else { return };
         self.timer.time(Timed::ToothStressRainflow, || {
             samples.clear();
-            stage.push(window, &mut |s| {
-                count_and_keep(s, rainflow, keep.then_some(&mut *samples))
-            });
-            for output in outputs.iter_mut() {
-                output.tooth_samples(samples);
-            }
+            stage.push(window, &mut |s| samples.push(s));
         });
+        self.pass_on(outputs);
     }
 
     /// The last tooth samples, and the `rainflow` stage closed with the plan's residue policy.
     fn rainflow(&mut self, outputs: &mut [&mut dyn ModeOutput]) -> Option<ToothCycles> {
-        let (stage, rainflow, samples) = (
-            &mut self.tooth_stress,
-            &mut self.rainflow,
-            &mut self.tooth_samples,
-        );
-        let residue = self.plan.fatigue.residue;
-        let keep = outputs.iter().any(|o| o.reads_tooth_samples());
-        self.timer.time(Timed::ToothStressRainflow, || {
-            if let Some(stage) = stage {
+        let (stage, samples) = (&mut self.tooth_stress, &mut self.tooth_samples);
+        if let Some(stage) = stage {
+            self.timer.time(Timed::ToothStressRainflow, || {
                 samples.clear();
-                stage.finish(&mut |s| count_and_keep(s, rainflow, keep.then_some(&mut *samples)));
-                for output in outputs.iter_mut() {
-                    output.tooth_samples(samples);
-                }
-            }
+                stage.finish(&mut |s| samples.push(s));
+            });
+            self.pass_on(outputs);
+        }
+        let (rainflow, residue) = (&mut self.rainflow, self.plan.fatigue.residue);
+        self.timer.time(Timed::ToothStressRainflow, || {
             rainflow.take().map(|counters| counters.finish(residue))
         })
+    }
+
+    /// A block's tooth samples, in the order the stage gave them, to the `rainflow` stage and to
+    /// every output: one tight loop each, which costs less than one closure doing all.
+    fn pass_on(&mut self, outputs: &mut [&mut dyn ModeOutput]) {
+        let (rainflow, samples) = (&mut self.rainflow, &self.tooth_samples);
+        self.timer.time(Timed::ToothStressRainflow, || {
+            if let Some(counters) = rainflow {
+                samples.iter().for_each(|&s| counters.push(s));
+            }
+            for output in outputs.iter_mut() {
+                output.tooth_samples(samples);
+            }
+        });
     }
 
     /// `damage`: each gear's worst tooth on its permissible curve of this mode.
@@ -476,21 +471,6 @@ fn load_of(
             settings.analysis_start_s(),
             rpm_to_rad_per_s(mode.pto_speed_rpm),
         )),
-    }
-}
-
-/// A tooth sample to its counter, and to the block's samples that the outputs read after, when
-/// one does.
-fn count_and_keep(
-    sample: ToothSample,
-    rainflow: &mut Option<ToothRainflow>,
-    samples: Option<&mut Vec<ToothSample>>,
-) {
-    if let Some(counters) = rainflow {
-        counters.push(sample);
-    }
-    if let Some(samples) = samples {
-        samples.push(sample);
     }
 }
 

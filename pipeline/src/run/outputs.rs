@@ -71,10 +71,6 @@ impl ModeOutput for ModeRecorder {
         Ok(self.push(block)?)
     }
 
-    fn reads_tooth_samples(&self) -> bool {
-        true
-    }
-
     fn tooth_samples(&mut self, samples: &[ToothSample]) {
         samples.iter().for_each(|s| self.stress(s));
     }
