@@ -668,12 +668,17 @@ mod tests {
         );
         assert!(frame.column("accel_vertical_max_g_wheel").is_ok());
         assert!(frame.column("mesh_force_p95_n").is_ok());
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("summary.parquet");
+        // std's temporary folder rather than the tempfile crate: as a dev-dependency it turns on
+        // features of rustix that polars and rerun depend on, and the test build would compile
+        // both a second time.
+        let dir = std::env::temp_dir().join(format!("ptolife-reports-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("summary.parquet");
         write_parquet(&mut frame, &path).unwrap();
         let back = ParquetReader::new(File::open(&path).unwrap())
             .finish()
             .unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
         assert!(back.equals_missing(&frame));
     }
 
