@@ -1,6 +1,7 @@
 //! ptolife's integration tests, in one binary (every extra test binary is another link of the
 //! whole dependency tree).
 
+mod build;
 mod cli;
 mod fatigue;
 mod field;
