@@ -1,8 +1,9 @@
 //! Four-point rainflow counting with cycle indices on a 10-million-sample random walk, streamed in
-//! blocks of 65 536 samples, on one thread. Target of issue 4: ≥ 50 million samples per second.
+//! blocks of 65 536 samples, on one thread, and the turning-point search alone. Targets: issue 4
+//! ≥ 50 million samples per second, issue 15 ≥ 150.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use ptolife_stages::fatigue::rainflow::RainflowCounter;
+use ptolife_stages::fatigue::rainflow::{RainflowCounter, TurningPoints};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::hint::black_box;
 
@@ -40,6 +41,17 @@ fn four_point_10m(c: &mut Criterion) {
             }
             let residue = counter.finish(ResiduePolicy::Half, &mut record);
             black_box((total_range, residue.len()))
+        })
+    });
+    // The kernel's two parts apart: the turning points alone, whose count is all that is kept.
+    group.bench_function("turning_points_random_walk_10M", |b| {
+        b.iter(|| {
+            let mut found = 0u64;
+            let mut finder = TurningPoints::new(0.0);
+            for block in signal.chunks(65_536) {
+                finder.push(block, &mut |_| found += 1);
+            }
+            black_box((found, finder.finish()))
         })
     });
     group.finish();

@@ -4,6 +4,10 @@
 //! range (peak to valley, not an amplitude), a mean, a count and where they start and end.
 
 use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
+/// Samples the turning-point search tests at once where the signal has no plateau: one bit of a
+/// `u64` each.
+const STRICT_RUN: usize = 64;
+
 /// A reversal of the signal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurningPoint {
@@ -59,11 +63,25 @@ impl TurningPoints {
             self.take(value, out);
             rest = tail;
         }
-        // From then on a sample either extends the current extreme or turns the signal back, and
-        // the loop keeps its state in locals.
+        // Without a gate, runs of samples with no plateau take the fast path.
+        while !rest.is_empty() {
+            if self.hysteresis == 0.0 {
+                rest = self.push_strict_runs(rest, out);
+            }
+            let (now, later) = rest.split_at(rest.len().min(STRICT_RUN));
+            self.push_each(now, out);
+            rest = later;
+        }
+    }
+
+    /// Each of `samples`, once the signal has left its first value by more than the gate.
+    #[inline]
+    fn push_each(&mut self, samples: &[f64], out: &mut impl FnMut(TurningPoint)) {
+        // A sample either extends the current extreme or turns the signal back, and the loop
+        // keeps its state in locals.
         let (mut extreme, mut direction, mut index) =
             (self.extreme, self.direction, self.next_index);
-        for &value in rest {
+        for &value in samples {
             let here = TurningPoint { value, index };
             index += 1;
             let beyond = direction * (value - extreme.value);
@@ -77,6 +95,67 @@ impl TurningPoints {
             }
         }
         (self.extreme, self.direction, self.next_index) = (extreme, direction, index);
+    }
+
+    /// Without a gate, and while no two successive samples are equal (or not finite), a sample is
+    /// a turning point exactly where the signal's step changes sign. Whole runs of
+    /// [`STRICT_RUN`] samples are tested for that at once, without a branch per sample (half the
+    /// samples of a rough signal turn it, and a branch on it is mispredicted half the time); the
+    /// turning points are then read off a bit mask. Returns the samples not taken: a run with a
+    /// plateau, the tail shorter than a run, or all of them while a plateau is pending.
+    fn push_strict_runs<'a>(
+        &mut self,
+        samples: &'a [f64],
+        out: &mut impl FnMut(TurningPoint),
+    ) -> &'a [f64] {
+        let mut rest = samples;
+        // The extreme must be the last sample: no plateau pending.
+        if self.extreme.index + 1 != self.next_index {
+            return rest;
+        }
+        while let Some((run, later)) = rest.split_first_chunk::<STRICT_RUN>() {
+            let before = self.extreme;
+            let mut step = [0.0; STRICT_RUN];
+            step[0] = run[0] - before.value;
+            for k in 1..STRICT_RUN {
+                step[k] = run[k] - run[k - 1];
+            }
+            let mut strict = true;
+            let mut turns = 0u64;
+            let mut falling = self.direction < 0.0;
+            for (k, &d) in step.iter().enumerate() {
+                strict &= d.abs() > 0.0;
+                let falls = d < 0.0;
+                turns |= u64::from(falls != falling) << k;
+                falling = falls;
+            }
+            if !strict {
+                break;
+            }
+            // Bit k: the sample before step k, `before` for k = 0, is a turning point.
+            while turns != 0 {
+                let k = turns.trailing_zeros() as usize;
+                turns &= turns - 1;
+                let point = if k == 0 {
+                    before
+                } else {
+                    TurningPoint {
+                        value: run[k - 1],
+                        index: self.next_index + k as u64 - 1,
+                    }
+                };
+                out(point);
+                self.last = Some(point.value);
+            }
+            self.direction = if falling { -1.0 } else { 1.0 };
+            self.next_index += STRICT_RUN as u64;
+            self.extreme = TurningPoint {
+                value: run[STRICT_RUN - 1],
+                index: self.next_index - 1,
+            };
+            rest = later;
+        }
+        rest
     }
 
     /// Take in one sample at `index`, for a signal known to repeat its previous value at every
@@ -452,6 +531,89 @@ mod tests {
                 (x * 8.0).round() / 8.0
             })
             .collect()
+    }
+
+    /// The turning points of `signal` pushed in blocks of the sizes `splits` gives in turn, and
+    /// pushed one sample at a time through [`TurningPoints::push_at`], which takes each sample on
+    /// its own (the search as it was before the fast path for runs without plateaus).
+    fn turning_points_both_ways(
+        signal: &[f64],
+        hysteresis: f64,
+        splits: &[usize],
+    ) -> (Vec<TurningPoint>, Vec<TurningPoint>) {
+        let mut blocks = Vec::new();
+        let mut finder = TurningPoints::new(hysteresis);
+        let (mut rest, mut k) = (signal, 0);
+        while !rest.is_empty() {
+            let (block, later) = rest.split_at(splits[k % splits.len()].min(rest.len()));
+            finder.push(block, &mut |p| blocks.push(p));
+            (rest, k) = (later, k + 1);
+        }
+        blocks.extend(finder.finish());
+        let mut each = Vec::new();
+        let mut finder = TurningPoints::new(hysteresis);
+        for (i, &x) in signal.iter().enumerate() {
+            finder.push_at(i as u64, x, &mut |p| each.push(p));
+        }
+        each.extend(finder.finish());
+        (blocks, each)
+    }
+
+    #[test]
+    fn runs_without_plateaus_find_the_turning_points_sample_by_sample_finds() {
+        // Rough signals (a turn every other sample), smooth ones (long runs one way), plateaus
+        // (values on a 1/8 grid), and the values a run must hand back: NaN and infinities.
+        let mut s = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        for case in 0..60 {
+            let n = 500 + (next() % 3000) as usize;
+            let mut x = 0.0;
+            let mut signal: Vec<f64> = (0..n)
+                .map(|i| {
+                    let step = (next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                    x += match case % 4 {
+                        0 => step,
+                        1 => step + 0.3 * (i as f64 * 0.01).sin(),
+                        _ => step,
+                    };
+                    if case % 4 == 2 {
+                        (x * 8.0).round() / 8.0
+                    } else {
+                        x
+                    }
+                })
+                .collect();
+            if case % 4 == 3 {
+                for _ in 0..3 {
+                    let i = (next() % n as u64) as usize;
+                    signal[i] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][i % 3];
+                }
+            }
+            let splits = [
+                1 + (next() % 300) as usize,
+                64,
+                1 + (next() % 7) as usize,
+                65_536,
+            ];
+            for hysteresis in [0.0, 0.05] {
+                let (blocks, each) = turning_points_both_ways(&signal, hysteresis, &splits);
+                assert!(
+                    blocks.len() == each.len()
+                        && blocks.iter().zip(&each).all(|(a, b)| {
+                            a.index == b.index && a.value.to_bits() == b.value.to_bits()
+                        }),
+                    "case {case}, gate {hysteresis}: {} vs {} turning points",
+                    blocks.len(),
+                    each.len()
+                );
+                assert!(each.len() > 10, "case {case} turns");
+            }
+        }
     }
 
     #[test]
