@@ -8,16 +8,12 @@
 use ptolife::pipeline::plan::Plan;
 use ptolife::pipeline::presets;
 use ptolife::pipeline::run::{run, RunOptions};
+use ptolife::stages::statistics::SummaryStatistics;
 use std::time::Instant;
 
-fn median(mut x: Vec<f64>) -> f64 {
-    x.sort_by(f64::total_cmp);
-    let n = x.len();
-    if n % 2 == 1 {
-        x[n / 2]
-    } else {
-        0.5 * (x[n / 2 - 1] + x[n / 2])
-    }
+/// The median of `x`, which has at least one value.
+fn median(x: Vec<f64>) -> f64 {
+    SummaryStatistics::of(&x).expect("at least one run").median
 }
 
 fn main() {

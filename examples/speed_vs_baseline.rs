@@ -15,6 +15,7 @@
 //! cargo run --release --example speed_vs_baseline -- /tmp/base/target/release/ptolife [N]
 //! ```
 
+use ptolife::stages::statistics::SummaryStatistics;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -31,14 +32,9 @@ const SINGLE_CASE: &str = "name: single-case\n\
 /// Simulated seconds of the single case, warm-up included.
 const SINGLE_CASE_SIMULATED_S: f64 = 11.0;
 
-fn median(mut x: Vec<f64>) -> f64 {
-    x.sort_by(f64::total_cmp);
-    let n = x.len();
-    if n % 2 == 1 {
-        x[n / 2]
-    } else {
-        0.5 * (x[n / 2 - 1] + x[n / 2])
-    }
+/// The median of `x`, which has at least one value.
+fn median(x: Vec<f64>) -> f64 {
+    SummaryStatistics::of(&x).expect("at least one run").median
 }
 
 /// The wall time of `binary run [pipeline] --out out`, which must succeed.

@@ -309,7 +309,9 @@ impl<'a> ModeChain<'a> {
         let mut output_samples = 0;
         let mut warmed_up = false;
         while let Some(fine) = self.simulate()? {
-            let (block, window) = self.sample(&fine);
+            let (start, end) = self.window_s;
+            let analysed = fine.range_within(start, end);
+            let (block, window) = self.sample(&fine, analysed.clone());
             self.mesh_force(&block);
             if let Some(window) = &window {
                 self.tooth_stress(window, outputs);
@@ -325,9 +327,7 @@ impl<'a> ModeChain<'a> {
                 self.plan.settings.warmup_s
             };
             warmed_up = true;
-            let (start, end) = self.window_s;
-            let analysed = fine.range_within(start, end).len();
-            simulated(warmup + analysed as f64 / self.simulate.settings().sample_rate_hz);
+            simulated(warmup + analysed.len() as f64 / self.simulate.settings().sample_rate_hz);
         }
         let mesh = self.mesh_force.take().and_then(MeshForceStage::finish);
         let stress_peaks_pa = self
@@ -357,13 +357,17 @@ impl<'a> ModeChain<'a> {
             .time(Timed::Simulate, || simulate.next_block(n))?)
     }
 
-    /// The output samples a fine block completes, and, when the tooth stresses read it, its part
-    /// in the analysed window.
-    fn sample(&mut self, fine: &SignalBlock) -> (SignalBlock, Option<SignalBlock>) {
-        let (sampler, (start, end)) = (&mut self.sampler, self.window_s);
+    /// The output samples a fine block completes, and, when the tooth stresses read it, its
+    /// samples `analysed` (its part in the analysed window).
+    fn sample(
+        &mut self,
+        fine: &SignalBlock,
+        analysed: std::ops::Range<usize>,
+    ) -> (SignalBlock, Option<SignalBlock>) {
+        let sampler = &mut self.sampler;
         let read = self.tooth_stress.is_some();
         self.timer.time(Timed::OutputSampling, || {
-            (sampler.push(fine), read.then(|| fine.within(start, end)))
+            (sampler.push(fine), read.then(|| fine.samples(analysed)))
         })
     }
 

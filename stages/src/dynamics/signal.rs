@@ -296,7 +296,11 @@ impl SignalBlock {
 
     /// The samples at times from `start_s` (inclusive) to `end_s` (exclusive).
     pub fn within(&self, start_s: f64, end_s: f64) -> SignalBlock {
-        let range = self.range_within(start_s, end_s);
+        self.samples(self.range_within(start_s, end_s))
+    }
+
+    /// The samples at the indices `range`.
+    pub fn samples(&self, range: std::ops::Range<usize>) -> SignalBlock {
         SignalBlock {
             layout: self.layout.clone(),
             time_s: self.time_s[range.clone()].to_vec(),
