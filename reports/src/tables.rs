@@ -8,6 +8,7 @@ use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 /// Acceleration statistics of one gear in one direction \[g\].
@@ -393,43 +394,50 @@ pub fn duty_cycle_text(rows: &[GearDutyCycle]) -> String {
     out
 }
 
-fn create(path: &Path) -> Result<File, TableError> {
-    File::create(path).map_err(|source| TableError::Io {
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> TableError + '_ {
+    move |source| TableError::Io {
         path: path.display().to_string(),
         source,
-    })
+    }
+}
+
+/// `path` created for writing through a buffer: polars' Parquet writer puts the footer's every
+/// field in a write of its own (about six thousand one-byte writes for a summary table).
+fn create(path: &Path) -> Result<BufWriter<File>, TableError> {
+    File::create(path)
+        .map(|file| BufWriter::with_capacity(1 << 16, file))
+        .map_err(io_error(path))
 }
 
 /// Write `frame` to `path` as Parquet, on the calling thread: the pipeline already runs one
 /// drive mode per core, and handing each file to polars' own pool made the writes queue behind
 /// one another.
 pub fn write_parquet(frame: &mut DataFrame, path: &Path) -> Result<(), TableError> {
-    let file = create(path)?;
-    ParquetWriter::new(file)
+    let mut file = create(path)?;
+    ParquetWriter::new(&mut file)
         .set_parallel(false)
         .finish(frame)
-        .map(|_| ())
-        .map_err(polars_error(&path.display().to_string()))
+        .map_err(polars_error(&path.display().to_string()))?;
+    file.flush().map_err(io_error(path))
 }
 
 /// A Parquet file written frame by frame (one row group each), so that a table too large to
 /// hold, or held only to be written, never exists whole in memory.
 pub struct ParquetStream {
-    path: String,
-    writer: polars::io::parquet::write::BatchedWriter<File>,
+    path: std::path::PathBuf,
+    writer: polars::io::parquet::write::BatchedWriter<BufWriter<File>>,
 }
 
 impl ParquetStream {
     /// Create `path` for frames of `schema`.
     pub fn create(path: &Path, schema: &Schema) -> Result<Self, TableError> {
         let file = create(path)?;
-        let label = path.display().to_string();
         let writer = ParquetWriter::new(file)
             .set_parallel(false)
             .batched(schema)
-            .map_err(polars_error(&label))?;
+            .map_err(polars_error(&path.display().to_string()))?;
         Ok(Self {
-            path: label,
+            path: path.to_path_buf(),
             writer,
         })
     }
@@ -441,15 +449,28 @@ impl ParquetStream {
         }
         self.writer
             .write_batch(frame)
-            .map_err(polars_error(&self.path))
+            .map_err(polars_error(&self.path.display().to_string()))
     }
 
-    /// Write the footer.
+    /// Write the footer. The buffer is flushed when the writer drops, which cannot report an
+    /// error: a file shorter than the bytes the writer counted is the error it would have been.
     pub fn finish(self) -> Result<(), TableError> {
-        self.writer
-            .finish()
-            .map(|_| ())
-            .map_err(polars_error(&self.path))
+        let label = self.path.display().to_string();
+        let written = self.writer.finish().map_err(polars_error(&label))?;
+        drop(self.writer);
+        let on_disk = std::fs::metadata(&self.path)
+            .map_err(io_error(&self.path))?
+            .len();
+        if on_disk == written {
+            Ok(())
+        } else {
+            Err(TableError::Io {
+                path: label,
+                source: std::io::Error::other(format!(
+                    "{on_disk} of {written} bytes reached the file"
+                )),
+            })
+        }
     }
 }
 
@@ -516,7 +537,8 @@ pub fn write_csv(frame: &mut DataFrame, path: &Path) -> Result<(), TableError> {
     CsvWriter::new(&mut file)
         .include_header(true)
         .finish(frame)
-        .map_err(polars_error(&path.display().to_string()))
+        .map_err(polars_error(&path.display().to_string()))?;
+    file.flush().map_err(io_error(path))
 }
 
 /// Why a column could not be read from a data file.
