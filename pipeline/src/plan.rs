@@ -208,6 +208,13 @@ pub struct PlannedMode {
 }
 
 impl PlannedMode {
+    /// Integration steps the mode takes in `plan` (on its fine grid when the tooth stresses or
+    /// the anti-aliasing filter read one): its cost, to schedule the costliest modes first.
+    pub fn estimated_steps(&self, plan: &Plan) -> f64 {
+        plan.settings
+            .estimated_steps(self.model.mesh_jumps_per_s(self.engine_speed_rad_per_s))
+    }
+
     /// The engaged pair's mesh frequency at the mode's engine speed \[Hz\].
     pub fn mesh_frequency_hz(&self) -> f64 {
         self.model

@@ -1,9 +1,9 @@
-//! Running a plan: one rayon task per drive mode, each a [`ModeChain`] of the plan's stages over
-//! sample blocks ([`chain`]) with the mode's writers beside it ([`outputs`]); the run's tables
-//! once every mode is done ([`results`], [`rating`], the report's input in [`report`]); a
-//! progress bar ([`progress`]); every output written into a staging folder ([`staging`]) that
-//! replaces the output folder only when the whole run has succeeded, and the recording's stream
-//! opened before and closed after ([`session`]).
+//! Running a plan: one task per drive mode and realization, the costliest first, each a
+//! [`ModeChain`] of the plan's stages over sample blocks ([`chain`]) with the mode's writers
+//! beside it ([`outputs`]); the run's tables once every mode is done ([`results`], [`rating`],
+//! the report's input in [`report`]); a progress bar ([`progress`]); every output written into a
+//! staging folder ([`staging`]) that replaces the output folder only when the whole run has
+//! succeeded, and the recording's stream opened before and closed after ([`session`]).
 
 pub mod chain;
 mod outputs;
@@ -30,7 +30,6 @@ use ptolife_stages::fatigue::damage::{GearDamage, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
 use ptolife_stages::fatigue::tooth_stress::stress_signal;
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
-use rayon::prelude::*;
 use report::{write_run_report, TraceRecorder, STRESS_CLASSES};
 use rerun::RecordingStream;
 use results::{
@@ -39,6 +38,8 @@ use results::{
 use session::RecordingSession;
 use staging::Staging;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// How to run a plan.
@@ -148,6 +149,36 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
     })
 }
 
+/// `run` of every task on `pool`, the costliest (by `cost`) first, each thread taking the next
+/// task when it is done with one: the run then ends on a short task, where an even split of the
+/// list can leave one thread idle behind another's long tail. The results in the order of
+/// `tasks`.
+fn longest_first<T: Sync, R: Send>(
+    pool: &rayon::ThreadPool,
+    tasks: &[T],
+    cost: impl Fn(&T) -> f64,
+    run: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
+    let mut order: Vec<usize> = (0..tasks.len()).collect();
+    // Stable: tasks of equal cost keep their order, realization 0 of every mode first.
+    order.sort_by(|&a, &b| cost(&tasks[b]).total_cmp(&cost(&tasks[a])));
+    let next = AtomicUsize::new(0);
+    let done: Vec<Mutex<Option<R>>> = tasks.iter().map(|_| Mutex::new(None)).collect();
+    pool.broadcast(|_| {
+        while let Some(&i) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+            let result = run(&tasks[i]);
+            *done[i].lock().expect("no task panics while holding it") = Some(result);
+        }
+    });
+    done.into_iter()
+        .map(|slot| {
+            slot.into_inner()
+                .expect("no task panicked")
+                .expect("every task ran")
+        })
+        .collect()
+}
+
 /// The rows a run wrote, for its report.
 struct RunTables {
     rows: Vec<SummaryRow>,
@@ -179,15 +210,20 @@ fn write_everything(
         .num_threads(options.threads.unwrap_or(0))
         .build()
         .map_err(|e| RunError::Threads(e.to_string()))?;
-    // Realization 0 of every mode first, so that the modes' outputs come early.
     let tasks: Vec<(usize, u32)> = (0..plan.realizations)
         .flat_map(|r| (0..plan.modes.len()).map(move |m| (m, r)))
         .collect();
-    let results: Vec<Result<ModeResult, RunError>> = pool.install(|| {
-        tasks
-            .par_iter()
-            .map(|&(m, r)| run_mode(plan, &plan.modes[m], r, dir, recording, &progress))
-            .collect()
+    // A core no task needs runs a task's simulation beside its other stages.
+    let beside = pool.current_num_threads() > tasks.len();
+    let cost = |&(m, _): &(usize, u32)| plan.modes[m].estimated_steps(plan);
+    let results = longest_first(&pool, &tasks, cost, |&(m, r)| {
+        let context = ModeContext {
+            dir,
+            recording,
+            progress: &progress,
+            beside,
+        };
+        run_mode(plan, &plan.modes[m], r, &context)
     });
     progress.finish();
     let mut results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -268,14 +304,28 @@ pub(super) struct ModeResult {
 
 /// Simulate one mode in one realization through the plan's stages; in realization 0, write its
 /// signals, cycles and spectra and record it.
+/// Where a mode's task writes and reports, and how it runs.
+#[derive(Clone, Copy)]
+struct ModeContext<'a> {
+    dir: &'a Path,
+    recording: Option<&'a RecordingStream>,
+    progress: &'a Progress,
+    /// Whether the simulation runs on a thread of its own ([`ModeChain::with_simulation_beside`]).
+    beside: bool,
+}
+
 fn run_mode(
     plan: &Plan,
     planned: &PlannedMode,
     realization: u32,
-    dir: &Path,
-    recording: Option<&RecordingStream>,
-    progress: &Progress,
+    context: &ModeContext,
 ) -> Result<ModeResult, RunError> {
+    let ModeContext {
+        dir,
+        recording,
+        progress,
+        beside,
+    } = *context;
     let mode = &planned.mode;
     let label = if plan.realizations > 1 {
         format!("{} #{realization}", mode.id)
@@ -284,7 +334,10 @@ fn run_mode(
     };
     let writes = realization == 0;
     let factor = chain::fine_grid_factor(plan);
-    let chain = ModeChain::new(plan, planned, realization, &label)?;
+    let mut chain = ModeChain::new(plan, planned, realization, &label)?;
+    if beside {
+        chain = chain.with_simulation_beside();
+    }
     let pair = chain.pair().clone();
     let gears = [pair.pinion.clone(), pair.wheel.clone()];
     let layout = chain.layout().clone();
@@ -425,5 +478,55 @@ impl RunError {
             self,
             RunError::Output { .. } | RunError::Threads(_) | RunError::RecordingInput { .. }
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_costliest_tasks_run_first_and_every_task_once() {
+        let costs = [3.0, 9.0, 1.0, 9.0, 5.0, 0.5, 7.0];
+        let tasks: Vec<usize> = (0..costs.len()).collect();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let started = Mutex::new(Vec::new());
+        let results = longest_first(
+            &one,
+            &tasks,
+            |&t| costs[t],
+            |&t| {
+                started.lock().unwrap().push(t);
+                10 * t
+            },
+        );
+        // On one thread: by falling cost, ties in their order; the results in the tasks' order.
+        assert_eq!(started.into_inner().unwrap(), [1, 3, 6, 4, 0, 2, 5]);
+        assert_eq!(results, [0, 10, 20, 30, 40, 50, 60]);
+        let many: Vec<usize> = (0..200).collect();
+        for threads in [2, 3, 8] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let runs = Mutex::new(vec![0; many.len()]);
+            let results = longest_first(
+                &pool,
+                &many,
+                |&t| (t % 17) as f64,
+                |&t| {
+                    runs.lock().unwrap()[t] += 1;
+                    t
+                },
+            );
+            assert!(
+                runs.into_inner().unwrap().iter().all(|&n| n == 1),
+                "{threads} threads"
+            );
+            assert_eq!(results, many);
+        }
     }
 }

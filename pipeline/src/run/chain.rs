@@ -65,7 +65,12 @@ impl StageTimer {
     pub fn time<T>(&mut self, what: Timed, work: impl FnOnce() -> T) -> T {
         let started = Instant::now();
         let out = work();
-        let seconds = started.elapsed().as_secs_f64();
+        self.add(what, started.elapsed().as_secs_f64());
+        out
+    }
+
+    /// Add `seconds` of wall time, measured elsewhere (on another thread), to `what`.
+    pub fn add(&mut self, what: Timed, seconds: f64) {
         let t = &mut self.timings;
         *match what {
             Timed::Simulate => &mut t.simulate_s,
@@ -77,7 +82,6 @@ impl StageTimer {
             Timed::CyclesWrite => &mut t.cycles_write_s,
             Timed::Recording => &mut t.recording_s,
         } += seconds;
-        out
     }
 
     /// The times so far.
@@ -148,23 +152,35 @@ pub struct ModeOutcome {
     pub timer: StageTimer,
 }
 
-/// The stages of one drive mode in one realization, as the plan has them.
+/// The stages of one drive mode in one realization, as the plan has them: the simulator, and
+/// what reads its blocks.
 pub struct ModeChain<'a> {
+    simulate: Simulator<DriveExcitation>,
+    /// Fine samples per block.
+    block_samples: usize,
+    /// Whether `simulate` runs on a thread of its own, a block ahead of the other stages.
+    beside: bool,
+    downstream: Downstream<'a>,
+}
+
+/// Every stage after `simulate`, block by block.
+struct Downstream<'a> {
     plan: &'a Plan,
     planned: &'a PlannedMode,
     pair: EngagedPair,
-    simulate: Simulator<DriveExcitation>,
     sampler: OutputSampler,
     /// The analysed window of the fine grid, which the tooth stresses read.
     window_s: (f64, f64),
-    /// Fine samples per block.
-    block_samples: usize,
+    /// The fine grid's rate \[Hz\].
+    fine_rate_hz: f64,
     mesh_force: Option<MeshForceStage>,
     load_spectrum: Option<LoadSpectrumStage>,
     tooth_stress: Option<ToothStressStage>,
     /// The tooth samples of the current block, kept to hand them on as one slice.
     tooth_samples: Vec<ToothSample>,
     rainflow: Option<ToothRainflow>,
+    output_samples: usize,
+    warmed_up: bool,
     timer: StageTimer,
 }
 
@@ -263,25 +279,39 @@ impl<'a> ModeChain<'a> {
             )
         });
         Ok(Self {
-            plan,
-            planned,
-            pair,
-            simulate,
-            sampler,
-            window_s,
             block_samples: plan.block_samples * factor as usize,
-            mesh_force,
-            load_spectrum,
-            tooth_stress,
-            tooth_samples: Vec::new(),
-            rainflow,
-            timer: StageTimer::new(label),
+            beside: false,
+            downstream: Downstream {
+                plan,
+                planned,
+                pair,
+                sampler,
+                window_s,
+                fine_rate_hz: simulate.settings().sample_rate_hz,
+                mesh_force,
+                load_spectrum,
+                tooth_stress,
+                tooth_samples: Vec::new(),
+                rainflow,
+                output_samples: 0,
+                warmed_up: false,
+                timer: StageTimer::new(label),
+            },
+            simulate,
         })
+    }
+
+    /// The same chain with `simulate` on a thread of its own, a block ahead of the other stages:
+    /// for a core that would otherwise idle (a plan of fewer modes than threads, a long single
+    /// run). The results are the same; only the wall time changes.
+    pub fn with_simulation_beside(mut self) -> Self {
+        self.beside = true;
+        self
     }
 
     /// The engaged pair.
     pub fn pair(&self) -> &EngagedPair {
-        &self.pair
+        &self.downstream.pair
     }
 
     /// The signals of the output blocks.
@@ -302,33 +332,88 @@ impl<'a> ModeChain<'a> {
     /// Stream every block of the mode through the stages and `outputs`; `simulated` is told the
     /// seconds of driveline time done (warm-up, then each block's).
     pub fn run(
-        mut self,
+        self,
         outputs: &mut [&mut dyn ModeOutput],
         simulated: &mut dyn FnMut(f64),
     ) -> Result<ModeOutcome, RunError> {
-        let mut output_samples = 0;
-        let mut warmed_up = false;
-        while let Some(fine) = self.simulate()? {
-            let (start, end) = self.window_s;
-            let analysed = fine.range_within(start, end);
-            let (block, window) = self.sample(&fine, analysed.clone());
-            self.mesh_force(&block);
-            if let Some(window) = &window {
-                self.tooth_stress(window, outputs);
+        let Self {
+            mut simulate,
+            block_samples,
+            beside,
+            mut downstream,
+        } = self;
+        let n = block_samples.max(1);
+        if !beside {
+            while let Some(fine) = downstream
+                .timer
+                .time(Timed::Simulate, || simulate.next_block(n))?
+            {
+                downstream.block(&fine, outputs, simulated)?;
             }
-            for output in outputs.iter_mut() {
-                let timed = output.timed();
-                self.timer.time(timed, || output.block(&block))?;
-            }
-            output_samples += block.len();
-            let warmup = if warmed_up {
-                0.0
-            } else {
-                self.plan.settings.warmup_s
-            };
-            warmed_up = true;
-            simulated(warmup + analysed.len() as f64 / self.simulate.settings().sample_rate_hz);
+            return downstream.finish(outputs);
         }
+        // Two blocks in flight: enough to keep both threads busy, and memory stays bounded.
+        let (sender, receiver) = std::sync::mpsc::sync_channel(2);
+        std::thread::scope(|scope| {
+            let simulation = scope.spawn(move || {
+                let mut seconds = 0.0;
+                loop {
+                    let started = Instant::now();
+                    let next = simulate.next_block(n);
+                    seconds += started.elapsed().as_secs_f64();
+                    let last = !matches!(next, Ok(Some(_)));
+                    // A closed channel: the other stages stopped at an error of their own.
+                    if sender.send(next).is_err() || last {
+                        return seconds;
+                    }
+                }
+            });
+            for next in receiver {
+                let Some(fine) = next? else { break };
+                downstream.block(&fine, outputs, simulated)?;
+            }
+            let seconds = simulation
+                .join()
+                .expect("the simulation thread does not panic");
+            downstream.timer.add(Timed::Simulate, seconds);
+            downstream.finish(outputs)
+        })
+    }
+}
+
+impl Downstream<'_> {
+    /// One block of the fine grid through every stage and output.
+    fn block(
+        &mut self,
+        fine: &SignalBlock,
+        outputs: &mut [&mut dyn ModeOutput],
+        simulated: &mut dyn FnMut(f64),
+    ) -> Result<(), RunError> {
+        let (start, end) = self.window_s;
+        let analysed = fine.range_within(start, end);
+        let analysed_s = analysed.len() as f64 / self.fine_rate_hz;
+        let (block, window) = self.sample(fine, analysed);
+        self.mesh_force(&block);
+        if let Some(window) = &window {
+            self.tooth_stress(window, outputs);
+        }
+        for output in outputs.iter_mut() {
+            let timed = output.timed();
+            self.timer.time(timed, || output.block(&block))?;
+        }
+        self.output_samples += block.len();
+        let warmup = if self.warmed_up {
+            0.0
+        } else {
+            self.plan.settings.warmup_s
+        };
+        self.warmed_up = true;
+        simulated(warmup + analysed_s);
+        Ok(())
+    }
+
+    /// The stages closed once the last block is through.
+    fn finish(mut self, outputs: &mut [&mut dyn ModeOutput]) -> Result<ModeOutcome, RunError> {
         let mesh = self.mesh_force.take().and_then(MeshForceStage::finish);
         let stress_peaks_pa = self
             .tooth_stress
@@ -344,17 +429,9 @@ impl<'a> ModeChain<'a> {
             stress_peaks_pa,
             cycles,
             damage,
-            output_samples,
+            output_samples: self.output_samples,
             timer: self.timer,
         })
-    }
-
-    /// `simulate`: the next block of the fine grid; `None` after the last.
-    fn simulate(&mut self) -> Result<Option<SignalBlock>, RunError> {
-        let (simulate, n) = (&mut self.simulate, self.block_samples.max(1));
-        Ok(self
-            .timer
-            .time(Timed::Simulate, || simulate.next_block(n))?)
     }
 
     /// The output samples a fine block completes, and, when the tooth stresses read it, its
@@ -514,6 +591,30 @@ mod tests {
         // 1, 7 and 64 output samples at 6 kHz.
         for block_s in ["1.6667e-4", "1.16667e-3", "0.0106667"] {
             assert_eq!(signals(block_s), whole, "blocks of {block_s} s");
+        }
+    }
+
+    #[test]
+    fn the_simulation_on_a_thread_of_its_own_gives_the_same_signals_and_errors() {
+        let plan = group6(", block_s: 0.01");
+        let chain = || ModeChain::new(&plan, &plan.modes[0], 0, "g06").unwrap();
+        assert_eq!(
+            chain().with_simulation_beside().collect_signals().unwrap(),
+            chain().collect_signals().unwrap()
+        );
+        // One step per 30 kHz sample, 3.3e-5 s: outside RK4's stability region for the
+        // supports (see `Rk4`), so the integration diverges within the first blocks.
+        let unstable = group6(", steps_per_sample: 5");
+        for beside in [false, true] {
+            let mut chain = ModeChain::new(&unstable, &unstable.modes[0], 0, "g06").unwrap();
+            if beside {
+                chain = chain.with_simulation_beside();
+            }
+            match chain.run(&mut [], &mut |_| {}) {
+                Err(RunError::Simulation(e)) => assert!(e.to_string().contains("g06"), "{e}"),
+                Err(e) => panic!("expected the divergence, got {e}"),
+                Ok(_) => panic!("expected the divergence"),
+            }
         }
     }
 

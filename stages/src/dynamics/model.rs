@@ -371,6 +371,20 @@ impl DrivelineModel {
         self.meshes[index].pinion_teeth * engine_speed_rad_per_s * ratio / TAU
     }
 
+    /// Jumps of every mesh's k(φ) or friction direction per second with the engine at
+    /// `engine_speed_rad_per_s`: each costs the integrator one extra step, which makes a mode's
+    /// cost grow with its speed.
+    pub fn mesh_jumps_per_s(&self, engine_speed_rad_per_s: f64) -> f64 {
+        self.meshes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                m.table.jump_phases().len() as f64
+                    * self.mesh_frequency_hz(i, engine_speed_rad_per_s)
+            })
+            .sum()
+    }
+
     /// Accelerations `acc` = M⁻¹·f(q, q̇) under `inputs`; when `meshes` is given, the state of
     /// every mesh is written into it.
     pub fn accelerations(

@@ -96,6 +96,15 @@ impl SimulationSettings {
         (self.warmup_s * self.sample_rate_hz).round() as usize
     }
 
+    /// Integration steps a run of these settings takes over the warm-up, the margins and the
+    /// window, given the mesh jumps per second (each one more step; see
+    /// [`DrivelineModel::mesh_jumps_per_s`]): the measure of its cost.
+    pub fn estimated_steps(&self, mesh_jumps_per_s: f64) -> f64 {
+        let samples = self.warmup_samples() + self.sample_count() + self.margin_samples;
+        let simulated_s = samples as f64 / self.sample_rate_hz;
+        simulated_s * (self.sample_rate_hz * f64::from(self.steps_per_sample) + mesh_jumps_per_s)
+    }
+
     /// Integration step \[s\].
     pub fn step_s(&self) -> f64 {
         1.0 / (self.sample_rate_hz * f64::from(self.steps_per_sample))
@@ -814,5 +823,73 @@ mod tests {
         let mean = force.iter().sum::<f64>() / force.len() as f64;
         let expected = (1460.0 * 22.0 / 41.0) / (0.066 * 20f64.to_radians().cos());
         assert!((mean / expected - 1.0).abs() < 0.01, "{mean} vs {expected}");
+    }
+
+    /// RK4 that counts its steps.
+    struct CountingRk4 {
+        rk4: Rk4,
+        steps: std::rc::Rc<std::cell::Cell<usize>>,
+    }
+
+    impl Integrator for CountingRk4 {
+        fn step<S: OdeSystem>(&mut self, system: &S, t_s: f64, dt_s: f64, y: &mut [f64]) {
+            self.steps.set(self.steps.get() + 1);
+            self.rk4.step(system, t_s, dt_s, y);
+        }
+        fn step_from<S: OdeSystem>(
+            &mut self,
+            system: &S,
+            t_s: f64,
+            dt_s: f64,
+            y: &mut [f64],
+            derivative: &[f64],
+        ) {
+            self.steps.set(self.steps.get() + 1);
+            self.rk4.step_from(system, t_s, dt_s, y, derivative);
+        }
+    }
+
+    #[test]
+    fn the_estimated_steps_are_the_steps_taken() {
+        let settings = SimulationSettings {
+            duration_s: 0.2,
+            warmup_s: 0.05,
+            margin_samples: 30,
+            ..Default::default()
+        };
+        let (excitation, speed) = group6();
+        // Unloaded contact with the friction switch: both meshes' tables jump.
+        let model = Arc::new(
+            DrivelineModel::new(Shao2022Parameters::default().full(GearPosition::Pto1000)).unwrap(),
+        );
+        let jumps_per_s = model.mesh_jumps_per_s(speed);
+        // Two meshes, each with a stiffness jump at either end of the double contact and the
+        // friction switch at the pitch point, at 559 and 683 Hz: 3 · (559 + 683) = 3727.
+        assert!((jumps_per_s - 3727.3).abs() < 1.0, "{jumps_per_s}");
+        let steps = std::rc::Rc::new(std::cell::Cell::new(0));
+        let counting = CountingRk4 {
+            rk4: Rk4::default(),
+            steps: steps.clone(),
+        };
+        let mut sim = Simulator::with_integrator(
+            "pto1000-g06",
+            model,
+            excitation,
+            Governor::default(),
+            speed,
+            settings,
+            counting,
+        )
+        .unwrap();
+        while sim.next_block(600).unwrap().is_some() {}
+        let estimated = settings.estimated_steps(jumps_per_s);
+        // The estimate counts one sample period more than is integrated (the first analysed
+        // sample is the warm-up's last state) and takes the mesh frequencies at the nominal speed;
+        // jumps that fall within a few margins of one another share a step. 0.5 % covers these.
+        let taken = steps.get() as f64;
+        assert!(
+            (taken / estimated - 1.0).abs() < 5e-3,
+            "{taken} steps taken, {estimated} estimated"
+        );
     }
 }
