@@ -16,7 +16,7 @@ pub(crate) fn ptolife(args: &[&str]) -> Output {
 }
 
 /// A fresh folder for one test. It lives under cargo's target tmp dir with a fixed name, so each
-/// run replaces the last one's (the default sweep alone writes 384 MB of signals).
+/// run replaces the last one's (the default sweep writes about 220 MB).
 pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
     if dir.exists() {
@@ -78,11 +78,19 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
         "summary.csv",
         "mesh_stiffness.csv",
         "timings.csv",
-        "signals/pto1000-g06.parquet",
-        "signals/pto540-g12.parquet",
+        "report.html",
+        "recording.rrd",
     ] {
         assert!(out.join(file).is_file(), "{file}");
     }
+    // The signal files are an option (`outputs.signals`); what a design review needs stays
+    // within issue 15's budget of 250 MB.
+    assert!(!out.join("signals").exists());
+    let written = folder_bytes(out);
+    assert!(
+        written < 250_000_000,
+        "the default run wrote {written} bytes"
+    );
     let leftovers: Vec<_> = std::fs::read_dir(out.parent().unwrap())
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -195,6 +203,49 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
         })
         .collect();
     assert_figs9_to_11(&rows);
+}
+
+/// Every byte of the files under `dir`.
+fn folder_bytes(dir: &Path) -> u64 {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_dir() {
+                folder_bytes(&e.path())
+            } else {
+                e.metadata().unwrap().len()
+            }
+        })
+        .sum()
+}
+
+#[test]
+fn the_streamed_percentiles_are_within_their_bound_of_the_written_signals() {
+    // Group 6 of the 1000 position as the default sweep runs it, with every signal sample written.
+    let dir = scratch("percentiles");
+    let pipeline = dir.join("g06.yaml");
+    std::fs::write(
+        &pipeline,
+        "name: g06\ndriveline: { preset: shao2022 }\n\
+         drive_modes: { preset: table5, only: [pto1000-g06] }\n\
+         outputs: { signals: full }\nstages: [simulate, mesh_force]\nrerun: off\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let result = ptolife(&[
+        "run",
+        pipeline.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let summary = read_csv(&out.join("summary.csv"));
+    let g6 = 0;
     let signals =
         ParquetReader::new(std::fs::File::open(out.join("signals/pto1000-g06.parquet")).unwrap())
             .finish()

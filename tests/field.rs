@@ -2,7 +2,7 @@
 //! component, the governor under every load kind, a measured record played back with its load
 //! spectra, streaming invariance of a minute-long run, Monte Carlo realizations, and bad records.
 
-use crate::cli::{default_sweep, f64s, pipeline_file, ptolife, read_csv, scratch, strings};
+use crate::cli::{f64s, pipeline_file, ptolife, read_csv, scratch, strings};
 use polars::prelude::*;
 use ptolife::load_spectra::{RotaryTiller, RotaryTillerLoad};
 use ptolife::stages::dynamics::speed::rad_per_s_to_rpm;
@@ -44,7 +44,7 @@ fn a_rotary_tiller_shows_its_blade_passing_and_the_configured_soil_std() {
     let (file, out) = pipeline_file(
         "tiller-spectrum",
         &format!(
-            "{TILLER}simulation: {{ duration_s: 60, warmup_s: 3, sample_rate_hz: 2000, steps_per_sample: 30 }}\nstages: [simulate]\n"
+            "{TILLER}simulation: {{ duration_s: 60, warmup_s: 3, sample_rate_hz: 2000, steps_per_sample: 30 }}\noutputs: {{ signals: full }}\nstages: [simulate]\n"
         ),
     );
     run_ok(&["run", file.to_str().unwrap()]);
@@ -106,7 +106,15 @@ fn a_rotary_tiller_shows_its_blade_passing_and_the_configured_soil_std() {
 
 #[test]
 fn under_the_constant_load_the_governor_holds_every_modes_mean_speed() {
-    let out = default_sweep();
+    // The default sweep's simulation (the same integration as with every stage), every 10th
+    // sample written.
+    let (file, out) = pipeline_file(
+        "governor",
+        "name: governor\noutput: OUT\ndriveline: { preset: shao2022 }\n\
+         drive_modes: { preset: table5 }\noutputs: { signals: decimated }\n\
+         stages: [simulate]\nrerun: off\n",
+    );
+    run_ok(&["run", file.to_str().unwrap()]);
     let summary = read_csv(&out.join("summary.csv"));
     for (id, nominal) in strings(&summary, "mode_id")
         .iter()
@@ -378,7 +386,7 @@ fn bad_records_and_runs_too_long_to_keep_exit_2_naming_what_is_wrong() {
     // An hour keeps neither every signal nor every cycle; Monte Carlo needs a random load.
     for (extra, expected) in [
         (
-            "simulation: { duration_s: 3600 }\n",
+            "simulation: { duration_s: 3600 }\noutputs: { signals: full }\n",
             "outputs.signals: `full` would write",
         ),
         (

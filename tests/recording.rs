@@ -83,6 +83,7 @@ fn read_recording(path: &Path) -> BTreeMap<String, Entity> {
 const ONE_MODE: &str = "name: one-mode\noutput: OUT\ndriveline: { preset: shao2022 }\n\
 drive_modes: { preset: table5, only: [pto1000-g06] }\n\
 simulation: { duration_s: 0.5, warmup_s: 0.2 }\n\
+outputs: { signals: full }\n\
 stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\n";
 
 /// The entity paths of one mode of the shao2022 network in the 1000 position, below the mode.

@@ -12,8 +12,9 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputsSpec {
-    /// `full` (default): `signals/<mode_id>.parquet` with every sample, refused above
-    /// 2 GB of signals per run; `decimated`: every `decimation`-th sample; `off`: none.
+    /// `off` (default): no signal files, the recording and the report show the signals;
+    /// `full`: `signals/<mode_id>.parquet` with every sample, refused above 2 GB of signals
+    /// per run (the default sweep's are 392 MB); `decimated`: every `decimation`-th sample.
     pub signals: SignalsOutput,
     /// Keep every this-many-th sample with `signals: decimated` (default 10).
     pub decimation: u32,
@@ -27,7 +28,7 @@ pub struct OutputsSpec {
 impl Default for OutputsSpec {
     fn default() -> Self {
         Self {
-            signals: SignalsOutput::Full,
+            signals: SignalsOutput::Off,
             decimation: 10,
             cycles: None,
         }
