@@ -60,7 +60,7 @@ fn main() {
             "codec", "row group", "write ms", "MB/s", "size MB", "read ms"
         );
         for (name, codec) in codecs {
-            for rows in [frame.height().min(1 << 18), frame.height().min(1 << 20)] {
+            for rows in [frame.height().div_ceil(8), frame.height()] {
                 let out = scratch.join("out.parquet");
                 let mut write_s = Vec::new();
                 let mut read_s = Vec::new();

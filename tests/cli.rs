@@ -16,7 +16,7 @@ pub(crate) fn ptolife(args: &[&str]) -> Output {
 }
 
 /// A fresh folder for one test. It lives under cargo's target tmp dir with a fixed name, so each
-/// run replaces the last one's (the default sweep writes about 220 MB).
+/// run replaces the last one's (the default sweep writes about 211 MB).
 pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
     if dir.exists() {

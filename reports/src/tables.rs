@@ -429,10 +429,20 @@ pub struct ParquetStream {
 }
 
 impl ParquetStream {
-    /// Create `path` for frames of `schema`.
+    /// Create `path` for frames of `schema`, compressed with polars' default (zstd).
     pub fn create(path: &Path, schema: &Schema) -> Result<Self, TableError> {
+        Self::with_compression(path, schema, ParquetCompression::default())
+    }
+
+    /// Create `path` for frames of `schema`, compressed with `compression`.
+    pub fn with_compression(
+        path: &Path,
+        schema: &Schema,
+        compression: ParquetCompression,
+    ) -> Result<Self, TableError> {
         let file = create(path)?;
         let writer = ParquetWriter::new(file)
+            .with_compression(compression)
             .set_parallel(false)
             .batched(schema)
             .map_err(polars_error(&path.display().to_string()))?;
@@ -479,7 +489,9 @@ impl ParquetStream {
 const SIGNALS_ROW_GROUP_BYTES: usize = 16 << 20;
 
 /// `signals/<mode_id>.parquet` written in row groups of [`SIGNALS_ROW_GROUP_BYTES`], so that a
-/// long run never holds its signals: `time_s` first, then one `f64` column per name.
+/// long run never holds its signals: `time_s` first, then one `f64` column per name. LZ4, not
+/// zstd: simulated floats barely compress, and for one mode's 20 MB zstd saved a fifth of the
+/// size (15.8 MB against 20.1) at twice the write time (83 ms against 38; `examples/parquet_codecs`).
 pub struct SignalsWriter {
     names: Vec<String>,
     /// `time_s`, then one buffer per name.
@@ -497,7 +509,7 @@ impl SignalsWriter {
         Ok(Self {
             names: names.to_vec(),
             buffered: vec![Vec::new(); names.len() + 1],
-            stream: ParquetStream::create(path, &schema)?,
+            stream: ParquetStream::with_compression(path, &schema, ParquetCompression::Lz4Raw)?,
         })
     }
 
