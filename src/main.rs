@@ -3,8 +3,8 @@
 
 use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
-use ptolife_pipeline::{run, Plan, RunOptions};
-use ptolife_reports::{duty_cycle_text, summary_text};
+use ptolife_pipeline::{run, run_study, Pipeline, RunError, RunOptions};
+use ptolife_reports::{duty_cycle_text, summary_text, variant_verdicts, VariantsReport};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::path::PathBuf;
@@ -92,7 +92,7 @@ enum Failure {
     Run(String),
 }
 
-fn load(pipeline: Option<&PathBuf>) -> Result<Plan, Failure> {
+fn load(pipeline: Option<&PathBuf>) -> Result<Pipeline, Failure> {
     let (label, text) = match pipeline {
         Some(path) => (
             path.display().to_string(),
@@ -106,7 +106,16 @@ fn load(pipeline: Option<&PathBuf>) -> Result<Plan, Failure> {
                 .to_string(),
         ),
     };
-    Plan::from_yaml(&label, &text).map_err(|e| Failure::Input(e.to_string()))
+    Pipeline::from_yaml(&label, &text).map_err(|e| Failure::Input(e.to_string()))
+}
+
+/// A run's error as the exit status says it: bad input (2) or a failed run (1).
+fn failure(e: RunError) -> Failure {
+    if e.is_input() {
+        Failure::Input(e.to_string())
+    } else {
+        Failure::Run(e.to_string())
+    }
 }
 
 fn execute(command: Command) -> Result<(), Failure> {
@@ -119,19 +128,34 @@ fn execute(command: Command) -> Result<(), Failure> {
             if threads == Some(0) {
                 return Err(Failure::Input("--threads: expected at least 1".into()));
             }
-            let plan = load(pipeline.as_ref())?;
             let options = RunOptions {
                 output: out,
                 threads,
                 progress: true,
             };
-            let report = run(&plan, &options).map_err(|e| {
-                if e.is_input() {
-                    Failure::Input(e.to_string())
-                } else {
-                    Failure::Run(e.to_string())
+            let plan = match load(pipeline.as_ref())? {
+                Pipeline::Plan(plan) => plan,
+                Pipeline::Study(study) => {
+                    let report = run_study(&study, &options).map_err(failure)?;
+                    for line in variant_verdicts(&VariantsReport {
+                        name: &study.name,
+                        version: env!("CARGO_PKG_VERSION"),
+                        date: "",
+                        variants: &report.outcomes,
+                        rows: &report.rows,
+                    }) {
+                        println!("{line}");
+                    }
+                    println!(
+                        "\n{} variants in {:.1} s\nwrote {}",
+                        report.variants.len(),
+                        report.elapsed.as_secs_f64(),
+                        report.output.display()
+                    );
+                    return Ok(());
                 }
-            })?;
+            };
+            let report = run(&plan, &options).map_err(failure)?;
             print!("{}", summary_text(&report.rows));
             print!("{}", duty_cycle_text(&report.duty_cycle));
             let total = |f: fn(&ptolife_reports::StageTimings) -> f64| {
@@ -154,8 +178,10 @@ fn execute(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Validate { pipeline } => {
-            let plan = load(Some(&pipeline))?;
-            print!("{}", plan.resolved_yaml());
+            match load(Some(&pipeline))? {
+                Pipeline::Plan(plan) => print!("{}", plan.resolved_yaml()),
+                Pipeline::Study(study) => print!("{}", study.resolved_yaml()),
+            }
             Ok(())
         }
         Command::Schema => {

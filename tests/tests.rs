@@ -8,3 +8,4 @@ mod field;
 mod paper_validation;
 mod recording;
 mod report;
+mod variants;

@@ -3,10 +3,11 @@
 //! file, then that file checked into a [`Plan`] with nothing optional left ([`plan`]) — and
 //! running it: one rayon task per drive mode, each a [`run::ModeChain`] of named stages over
 //! blocks, outputs staged and committed whole ([`run`]), and the Rerun recording of every signal
-//! ([`recording`]). The numerics stay in `ptolife-stages`, the table layout in `ptolife-reports`.
+//! ([`recording`]); several designs of one file compared ([`study`]). The numerics stay in
+//! `ptolife-stages`, the table layout in `ptolife-reports`.
 //!
-//! Main types: [`Plan`], [`PlanError`], [`RunOptions`], [`RunReport`], and for one mode of a
-//! plan [`run::ModeChain`].
+//! Main types: [`Pipeline`] (a [`Plan`] or a [`Study`]), [`PlanError`], [`RunOptions`],
+//! [`RunReport`], [`StudyReport`], and for one mode of a plan [`run::ModeChain`].
 
 pub mod locate;
 pub mod plan;
@@ -14,7 +15,9 @@ pub mod presets;
 pub mod recording;
 pub mod run;
 pub mod spec;
+pub mod study;
 mod units;
 
 pub use plan::{Plan, PlanError};
 pub use run::{run, RunError, RunOptions, RunReport};
+pub use study::{run_study, Pipeline, Study, StudyReport};

@@ -427,6 +427,8 @@ impl Resolver<'_> {
         // `resolved.yaml` reproduces the run alone.
         let mut resolved = spec.clone();
         resolved.drive_modes = DriveModesSpec::List(mode_specs);
+        // A plan is one design: a study keeps its variants (`crate::study`).
+        resolved.variants = None;
         if let (RerunSpec::Record(file), Some(plan)) = (&mut resolved.rerun, &recording) {
             file.decimation = Some(plan.decimation);
         }

@@ -14,6 +14,9 @@ mod results;
 mod session;
 mod staging;
 
+pub(crate) use report::utc_date;
+pub(crate) use staging::Staging;
+
 pub use chain::{ModeChain, ModeOutcome, ModeOutput, SignalCollector, StageTimer, Timed};
 
 use crate::plan::{Plan, PlannedMode, SignalsPlan};
@@ -36,7 +39,6 @@ use results::{
     record_run_summary, summary_row, write_damage, write_mesh_stiffness, MeshStiffnessTables,
 };
 use session::RecordingSession;
-use staging::Staging;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -109,11 +111,13 @@ pub struct RunReport {
     pub timings: Vec<StageTimings>,
     /// With the damage stage: each gear in each failure mode over the duty cycle.
     pub duty_cycle: Vec<GearDutyCycle>,
+    /// With the damage stage: each gear in each failure mode and drive mode (`damage.*`).
+    pub damage: Vec<DamageRow>,
     /// Wall time of the whole run.
     pub elapsed: Duration,
 }
 
-fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+pub(crate) fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io {
         path: path.display().to_string(),
         source,
@@ -145,6 +149,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
         rows: tables.rows,
         timings: tables.timings,
         duty_cycle: tables.duty_cycle,
+        damage: tables.damage,
         elapsed: started.elapsed(),
     })
 }
@@ -184,6 +189,7 @@ struct RunTables {
     rows: Vec<SummaryRow>,
     timings: Vec<StageTimings>,
     duty_cycle: Vec<GearDutyCycle>,
+    damage: Vec<DamageRow>,
 }
 
 fn write_everything(
@@ -275,6 +281,7 @@ fn write_everything(
         rows,
         timings,
         duty_cycle,
+        damage,
     })
 }
 

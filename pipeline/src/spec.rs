@@ -87,6 +87,14 @@ pub struct PipelineFile {
     /// `{spawn: true}`, `{connect: URL}` or `off`.
     #[serde(default)]
     pub rerun: RerunSpec,
+    /// Designs compared in one run: `{name: overrides}`, the first the reference. Each variant is
+    /// the complete file with its overrides laid over it (mappings field by field,
+    /// `driveline.gears` item by item, every other list whole), run over the same drive modes and
+    /// duty cycle into `<output>/<name>/`; `comparison.csv` and the report compare them. A variant
+    /// may not change `name`, `output`, `drive_modes`, `stages` or `fatigue.duty_cycle`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Option<std::collections::BTreeMap<String, serde_json::Value>>")]
+    pub variants: Option<serde_yaml::Mapping>,
 }
 
 /// The word `off`.

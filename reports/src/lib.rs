@@ -13,7 +13,8 @@
 //! [`mesh_stiffness_frame`], [`StageTimings`] with [`timings_frame`], [`write_parquet`],
 //! [`write_csv`], [`read_columns`] (columns of a CSV or Parquet file), [`ComparisonTable`],
 //! [`ReportInput`] with [`write_report`] (`report.html` and `report.md`, figures from
-//! [`figures`]).
+//! [`figures`]), [`VariantRow`] with [`variants_frame`] and [`write_variants_report`] (designs
+//! side by side).
 
 mod comparison;
 mod error;
@@ -22,6 +23,7 @@ pub mod figures;
 pub mod paper;
 mod report;
 mod tables;
+mod variants;
 
 pub use comparison::ComparisonTable;
 pub use error::TableError;
@@ -36,4 +38,8 @@ pub use tables::{
     duty_cycle_text, mesh_stiffness_frame, read_column, read_columns, signals_frame, summary_frame,
     summary_text, timings_frame, write_csv, write_parquet, ColumnError, MeshColumns,
     MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
+};
+pub use variants::{
+    variant_rows, variant_verdicts, variants_frame, write_variants_report, VariantOutcome,
+    VariantRow, VariantsReport,
 };

@@ -105,7 +105,7 @@ fn sci(x: Option<f64>) -> String {
     }
 }
 
-fn fixed(x: f64, digits: usize) -> String {
+pub(crate) fn fixed(x: f64, digits: usize) -> String {
     if x.is_finite() {
         format!("{x:.digits$}")
     } else if x.is_infinite() {
@@ -116,15 +116,15 @@ fn fixed(x: f64, digits: usize) -> String {
 }
 
 /// A table as header cells and rows of cells, written as HTML or Markdown alike.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
+pub(crate) struct Table {
+    pub(crate) header: Vec<String>,
+    pub(crate) rows: Vec<Vec<String>>,
     /// Rows to highlight (the limiting one).
-    marked: Vec<usize>,
+    pub(crate) marked: Vec<usize>,
 }
 
 impl Table {
-    fn html(&self, id: &str) -> String {
+    pub(crate) fn html(&self, id: &str) -> String {
         let mut out = format!("<table id=\"{id}\">\n<thead><tr>");
         for h in &self.header {
             let _ = write!(out, "<th>{}</th>", escape(h));
@@ -146,7 +146,7 @@ impl Table {
         out
     }
 
-    fn markdown(&self) -> String {
+    pub(crate) fn markdown(&self) -> String {
         let mut out = format!("| {} |\n", self.header.join(" | "));
         let _ = writeln!(out, "|{}", "---|".repeat(self.header.len()));
         for (i, row) in self.rows.iter().enumerate() {
@@ -166,7 +166,7 @@ impl Table {
     }
 }
 
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -558,7 +558,7 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
     Ok(out)
 }
 
-const CSS: &str = "body{font-family:sans-serif;max-width:800px;margin:2em auto;color:#222;line-height:1.4}\
+pub(crate) const CSS: &str = "body{font-family:sans-serif;max-width:800px;margin:2em auto;color:#222;line-height:1.4}\
 table{border-collapse:collapse;margin:1em 0;font-size:11px;display:block;overflow-x:auto;max-width:100%}th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}\
 th{background:#eee}td:first-child,th:first-child{text-align:left;white-space:nowrap}tr.limiting td{background:#fde0c5;font-weight:bold}\
 figure{margin:1.5em 0}figcaption{font-size:13px;color:#444}svg{max-width:100%;height:auto}h1{font-size:24px}h2{font-size:19px;margin-top:1.6em}";
@@ -728,7 +728,7 @@ fn below_knee_note(input: &ReportInput) -> Vec<String> {
         .collect()
 }
 
-fn write_file(path: &Path, text: &str) -> Result<(), TableError> {
+pub(crate) fn write_file(path: &Path, text: &str) -> Result<(), TableError> {
     std::fs::write(path, text).map_err(|source| TableError::Io {
         path: path.display().to_string(),
         source,

@@ -380,7 +380,7 @@ fn report_parameters(plan: &Plan) -> Vec<(String, String)> {
 }
 
 /// `YYYY-MM-DD` of `time` in UTC (civil-from-days, H. Hinnant's algorithm).
-fn utc_date(time: std::time::SystemTime) -> String {
+pub(crate) fn utc_date(time: std::time::SystemTime) -> String {
     let days = time
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs() / 86_400) as i64;

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 /// A folder beside the output folder that receives every file of the run; [`Staging::commit`]
 /// puts it in the output folder's place, and dropping it uncommitted deletes it, so a failed run
 /// leaves neither partial files nor a changed output folder.
-pub(super) struct Staging {
+pub(crate) struct Staging {
     path: PathBuf,
     output: PathBuf,
     committed: bool,
@@ -16,7 +16,7 @@ pub(super) struct Staging {
 impl Staging {
     /// Make the staging folder beside `output`; a folder that cannot be made or written is an
     /// [`RunError::Output`].
-    pub(super) fn new(output: &Path) -> Result<Self, RunError> {
+    pub(crate) fn new(output: &Path) -> Result<Self, RunError> {
         Self::make(output).map_err(|e| match e {
             RunError::Io { path, source } => RunError::Output { path, source },
             other => other,
@@ -45,12 +45,12 @@ impl Staging {
         })
     }
 
-    pub(super) fn path(&self) -> &Path {
+    pub(crate) fn path(&self) -> &Path {
         &self.path
     }
 
     /// Swap the staging folder in for the output folder.
-    pub(super) fn commit(mut self) -> Result<(), RunError> {
+    pub(crate) fn commit(mut self) -> Result<(), RunError> {
         let old = self.path.with_file_name(format!(
             "{}.replaced",
             self.path

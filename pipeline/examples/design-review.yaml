@@ -1,0 +1,27 @@
+# A design review in one run: the default run says the 540 pinion (gear 1) pits first. Three
+# designs over the 540 position's twelve Table 5 groups, the required 2000 h shared equally:
+# the preset (baseline), gears 1 and 3 widened to 36 mm, and a clutch shaft half again as stiff.
+# Each variant's outputs go to out/design-review/<variant>/; comparison.csv and report.html in
+# out/design-review/ compare them with the first.
+name: design-review
+output: out/design-review
+driveline: { preset: shao2022 }
+drive_modes:
+  preset: table5
+  only: [pto540-g01, pto540-g02, pto540-g03, pto540-g04, pto540-g05, pto540-g06,
+         pto540-g07, pto540-g08, pto540-g09, pto540-g10, pto540-g11, pto540-g12]
+fatigue:
+  required_life_h: 2000
+  duty_cycle: { preset: uniform }
+stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]
+rerun: off                    # a recording per variant: { save: recording.rrd }
+variants:
+  baseline: {}
+  wider-540:
+    driveline:
+      gears:
+        - { face_width_mm: 36 }   # gear 1
+        - {}                      # gear 2 as in the preset
+        - { face_width_mm: 36 }   # gear 3
+  stiffer-clutch:
+    driveline: { clutch_stiffness_nm_per_rad: 3.0e4 }

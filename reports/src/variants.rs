@@ -1,0 +1,346 @@
+//! Designs side by side: the rows of `comparison.*` (each variant's gears over the duty cycle,
+//! against the first variant) and the study's `report.html`/`report.md`, which opens with them.
+
+use crate::error::{polars_error, TableError};
+use crate::report::{escape, fixed, write_file, Table};
+use polars::prelude::*;
+use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
+use ptolife_stages::fatigue::vocabulary::FailureMode;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One gear in one failure mode of one variant over the duty cycle, against the first variant: a
+/// row of `comparison.*`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariantRow {
+    /// The variant's name.
+    pub variant: String,
+    /// The gear, by its body name.
+    pub gear: String,
+    /// Bending or contact.
+    pub failure_mode: FailureMode,
+    /// Duty-cycle hours to damage 1 \[h\].
+    pub life_hours: f64,
+    /// Safety factor on stress at the required life over the duty cycle.
+    pub safety_factor: Option<f64>,
+    /// The drive mode with the largest share of the gear's duty-cycle damage; `None` when it
+    /// accumulates none.
+    pub limiting_mode: Option<String>,
+    /// The required life \[h\].
+    pub required_life_h: f64,
+    /// Life over the first variant's for the same gear and failure mode (1 when both are
+    /// infinite).
+    pub life_ratio: f64,
+    /// Safety factor minus the first variant's, when both have one.
+    pub safety_factor_change: Option<f64>,
+}
+
+impl VariantRow {
+    /// Whether the gear lasts the required life.
+    pub fn meets_required_life(&self) -> bool {
+        self.life_hours >= self.required_life_h
+    }
+}
+
+/// What one variant's run gave over the duty cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariantOutcome {
+    /// The variant's name.
+    pub name: String,
+    /// Each gear in each failure mode over the duty cycle.
+    pub duty_cycle: Vec<GearDutyCycle>,
+    /// For each of those rows, the drive mode with the largest share of its damage.
+    pub limiting_modes: Vec<Option<String>>,
+}
+
+/// The comparison rows of `variants` against the first.
+pub fn variant_rows(variants: &[VariantOutcome], required_life_h: f64) -> Vec<VariantRow> {
+    let Some(first) = variants.first() else {
+        return Vec::new();
+    };
+    let reference = &first.duty_cycle;
+    let mut rows = Vec::new();
+    for v in variants {
+        let name = &v.name;
+        for (row, limiting_mode) in v.duty_cycle.iter().zip(&v.limiting_modes) {
+            let same = reference
+                .iter()
+                .find(|r| r.gear == row.gear && r.failure == row.failure);
+            let (life, safety) = (row.damage.life_hours, row.damage.safety_factor);
+            let life_ratio = match same.map(|r| r.damage.life_hours) {
+                Some(l) if l.is_infinite() && life.is_infinite() => 1.0,
+                Some(l) => life / l,
+                None => f64::NAN,
+            };
+            rows.push(VariantRow {
+                variant: name.clone(),
+                gear: row.gear.clone(),
+                failure_mode: row.failure,
+                life_hours: life,
+                safety_factor: safety,
+                limiting_mode: limiting_mode.clone(),
+                required_life_h,
+                life_ratio,
+                safety_factor_change: same
+                    .and_then(|r| r.damage.safety_factor)
+                    .zip(safety)
+                    .map(|(r, s)| s - r),
+            });
+        }
+    }
+    rows
+}
+
+/// `comparison.*`: one row per variant × gear × failure mode.
+pub fn variants_frame(rows: &[VariantRow]) -> Result<DataFrame, TableError> {
+    let text = |name: &str, f: fn(&VariantRow) -> &str| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
+    };
+    let number = |name: &str, f: fn(&VariantRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
+    };
+    let optional = |name: &str, f: fn(&VariantRow) -> Option<f64>| {
+        Column::new(
+            name.into(),
+            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
+        )
+    };
+    DataFrame::new_infer_height(vec![
+        text("variant", |r| &r.variant),
+        text("gear", |r| &r.gear),
+        text("failure_mode", |r| r.failure_mode.name()),
+        number("life_hours", |r| r.life_hours),
+        optional("safety_factor", |r| r.safety_factor),
+        Column::new(
+            "limiting_mode".into(),
+            rows.iter()
+                .map(|r| r.limiting_mode.as_deref())
+                .collect::<Vec<Option<&str>>>(),
+        ),
+        number("required_life_h", |r| r.required_life_h),
+        Column::new(
+            "meets_required_life".into(),
+            rows.iter()
+                .map(VariantRow::meets_required_life)
+                .collect::<Vec<bool>>(),
+        ),
+        number("life_ratio", |r| r.life_ratio),
+        optional("safety_factor_change", |r| r.safety_factor_change),
+    ])
+    .map_err(polars_error("comparison"))
+}
+
+/// What the study's report is made of.
+#[derive(Debug, Clone)]
+pub struct VariantsReport<'a> {
+    /// The study's name.
+    pub name: &'a str,
+    /// ptolife's version.
+    pub version: &'a str,
+    /// The date of the run.
+    pub date: &'a str,
+    /// Each variant's outcome, the first the reference.
+    pub variants: &'a [VariantOutcome],
+    /// The comparison rows.
+    pub rows: &'a [VariantRow],
+}
+
+/// One line per variant: its limiting gear, life and safety factor, and whether (by what margin)
+/// it meets the required life.
+pub fn variant_verdicts(report: &VariantsReport) -> Vec<String> {
+    report
+        .variants
+        .iter()
+        .map(|v| (&v.name, &v.duty_cycle))
+        .map(|(name, duty)| match limiting_duty_cycle(duty) {
+            None => format!("{name}: no damage computed."),
+            Some(d) => {
+                let required = report
+                    .rows
+                    .iter()
+                    .find(|r| &r.variant == name)
+                    .map_or(f64::NAN, |r| r.required_life_h);
+                let margin = d.damage.life_hours / required;
+                format!(
+                    "{name}: limiting {} in {}, life {} h, safety factor {}; {} the required {} h \
+                     (life {}× the required).",
+                    d.gear,
+                    d.failure,
+                    fixed(d.damage.life_hours, 0),
+                    d.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
+                    if margin >= 1.0 { "meets" } else { "fails" },
+                    fixed(required, 0),
+                    fixed(margin, 2)
+                )
+            }
+        })
+        .collect()
+}
+
+fn comparison_table(rows: &[VariantRow]) -> Table {
+    Table {
+        header: [
+            "variant",
+            "gear",
+            "failure mode",
+            "life [h]",
+            "safety factor",
+            "limiting drive mode",
+            "meets required life",
+            "life / first",
+            "Δ safety factor",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.variant.clone(),
+                    r.gear.clone(),
+                    r.failure_mode.name().to_string(),
+                    fixed(r.life_hours, 0),
+                    r.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
+                    r.limiting_mode.clone().unwrap_or_else(|| "—".into()),
+                    if r.meets_required_life() { "yes" } else { "no" }.into(),
+                    fixed(r.life_ratio, 3),
+                    r.safety_factor_change
+                        .map_or("—".into(), |s| format!("{s:+.3}")),
+                ]
+            })
+            .collect(),
+        marked: rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| !r.meets_required_life())
+            .map(|(i, _)| i)
+            .collect(),
+    }
+}
+
+/// Write the study's `report.html` and `report.md` into `dir`: the verdict of each variant, the
+/// comparison, then a link to each variant's own report (in its folder); returns the Markdown.
+pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<String, TableError> {
+    let title = format!("ptolife design comparison: {}", report.name);
+    let verdicts = variant_verdicts(report);
+    let table = comparison_table(report.rows);
+    let mut html = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\
+         <style>{css}</style></head><body>\n<h1>{t}</h1>\n<p>ptolife {}, run on {}. Every \
+         parameter: <a href=\"resolved.yaml\">resolved.yaml</a>; the table: \
+         <a href=\"comparison.csv\">comparison.csv</a>.</p>\n<ul>\n",
+        report.version,
+        report.date,
+        t = escape(&title),
+        css = crate::report::CSS,
+    );
+    let mut md = format!(
+        "# {title}\n\nptolife {}, run on {}. Every parameter: [resolved.yaml](resolved.yaml); \
+         the table: [comparison.csv](comparison.csv).\n\n",
+        report.version, report.date
+    );
+    for v in &verdicts {
+        let _ = writeln!(html, "<li><strong>{}</strong></li>", escape(v));
+        let _ = writeln!(md, "- **{v}**");
+    }
+    html.push_str("</ul>\n<h2>Comparison over the duty cycle</h2>\n");
+    html.push_str(&table.html("comparison"));
+    let _ = write!(
+        md,
+        "\n## Comparison over the duty cycle\n\n{}\n",
+        table.markdown()
+    );
+    html.push_str(
+        "<p>Rows that fail the required life are marked. “life / first” and “Δ safety \
+         factor” compare each variant with the first.</p>\n<h2>Each variant</h2>\n<ul>\n",
+    );
+    md.push_str(
+        "Rows that fail the required life are marked in the HTML. “life / first” and “Δ safety \
+         factor” compare each variant with the first.\n\n## Each variant\n\n",
+    );
+    for name in report.variants.iter().map(|v| &v.name) {
+        let _ = writeln!(
+            html,
+            "<li><a href=\"{name}/report.html\">{}</a></li>",
+            escape(name)
+        );
+        let _ = writeln!(md, "- [{name}]({name}/report.md)");
+    }
+    html.push_str("</ul>\n</body></html>\n");
+    write_file(&dir.join("report.html"), &html)?;
+    write_file(&dir.join("report.md"), &md)?;
+    Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ptolife_stages::fatigue::damage::DutyCycleDamage;
+
+    fn row(gear: &str, failure: FailureMode, life: f64, safety: f64) -> GearDutyCycle {
+        GearDutyCycle {
+            gear: gear.into(),
+            failure,
+            damage: DutyCycleDamage {
+                hours: 100.0,
+                duty_cycle_hours: 100.0,
+                damage: 100.0 / life,
+                damage_per_hour: 1.0 / life,
+                life_hours: life,
+                safety_factor: Some(safety),
+                failure_probability: None,
+            },
+        }
+    }
+
+    #[test]
+    fn each_variant_is_compared_with_the_first() {
+        let variants = vec![
+            VariantOutcome {
+                name: "baseline".to_string(),
+                duty_cycle: vec![
+                    row("gear1", FailureMode::Contact, 1000.0, 0.9),
+                    row("gear3", FailureMode::Bending, f64::INFINITY, 1.5),
+                ],
+                limiting_modes: vec![Some("pto540-g01".to_string()), None],
+            },
+            VariantOutcome {
+                name: "wider".to_string(),
+                duty_cycle: vec![
+                    row("gear1", FailureMode::Contact, 4000.0, 1.05),
+                    row("gear3", FailureMode::Bending, f64::INFINITY, 1.7),
+                ],
+                limiting_modes: vec![Some("pto540-g01".to_string()), None],
+            },
+        ];
+        let rows = variant_rows(&variants, 2000.0);
+        assert_eq!(rows.len(), 4);
+        assert_eq!(
+            (rows[0].life_ratio, rows[0].safety_factor_change),
+            (1.0, Some(0.0))
+        );
+        assert_eq!(rows[1].life_ratio, 1.0, "both infinite");
+        assert_eq!(rows[2].life_ratio, 4.0);
+        assert!((rows[2].safety_factor_change.unwrap() - 0.15).abs() < 1e-12);
+        assert!(!rows[0].meets_required_life() && rows[2].meets_required_life());
+        let frame = variants_frame(&rows).unwrap();
+        assert_eq!(frame.shape(), (4, 10));
+        let verdicts = variant_verdicts(&VariantsReport {
+            name: "t",
+            version: "0",
+            date: "today",
+            variants: &variants,
+            rows: &rows,
+        });
+        assert!(
+            verdicts[0].contains("fails the required 2000 h (life 0.50×"),
+            "{}",
+            verdicts[0]
+        );
+        assert!(
+            verdicts[1].contains("meets the required 2000 h (life 2.00×"),
+            "{}",
+            verdicts[1]
+        );
+    }
+}
