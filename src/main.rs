@@ -143,12 +143,20 @@ fn execute(command: Command) -> Result<(), Failure> {
                         date: "",
                         variants: &report.outcomes,
                         rows: &report.rows,
+                        sensitivity: &report.sensitivity,
                     }) {
                         println!("{line}");
                     }
+                    for row in report.sensitivity.iter().filter(|r| r.flips_verdict()) {
+                        println!(
+                            "sensitivity: {} from {} to {} flips the verdict on {} {}",
+                            row.parameter, row.low, row.high, row.gear, row.failure_mode
+                        );
+                    }
                     println!(
-                        "\n{} variants in {:.1} s\nwrote {}",
+                        "\n{} variant(s) and {} sensitivity run(s) in {:.1} s\nwrote {}",
                         report.variants.len(),
+                        2 * report.sensitivity.len(),
                         report.elapsed.as_secs_f64(),
                         report.output.display()
                     );

@@ -12,12 +12,7 @@ fatigue: { required_life_h: 2000, duty_cycle: { preset: uniform } }\n\
 stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\nrerun: off\nvariants:\n";
 
 fn run_ok(file: &Path) {
-    let result = ptolife(&["run", file.to_str().unwrap()]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
+    crate::field::run_ok(&["run", file.to_str().unwrap()]);
 }
 
 #[test]
@@ -119,4 +114,105 @@ fn a_bad_variant_exits_2_naming_the_variant_the_field_and_the_line_and_writes_no
         "{stderr}"
     );
     assert!(!out.exists());
+}
+
+/// Group 6 of the 1000 position, 1 s after 0.5 s, with a sensitivity section.
+fn sensitivity_pipeline(name: &str, parameters: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    pipeline_file(
+        name,
+        &format!(
+            "name: sens\noutput: OUT\ndriveline: {{ preset: shao2022 }}\n\
+             drive_modes: {{ preset: table5, only: [pto1000-g06] }}\n\
+             simulation: {{ duration_s: 1, warmup_s: 0.5 }}\n\
+             stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\nrerun: off\n\
+             sensitivity:\n{parameters}"
+        ),
+    )
+}
+
+#[test]
+fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_follows_the_formula_where_it_does(
+) {
+    let (file, out) = sensitivity_pipeline(
+        "sensitivity",
+        "  parameters:\n    - { path: driveline.idle_drag_torque_nm, low: 1, high: 4 }\n\
+         \x20   - { path: \"driveline.gears[1].face_width_mm\", low: 24, high: 28 }\n",
+    );
+    run_ok(&file);
+    let table = read_csv(&out.join("sensitivity.csv"));
+    assert_eq!(
+        strings(&table, "parameter"),
+        [
+            "driveline.idle_drag_torque_nm",
+            "driveline.gears[1].face_width_mm"
+        ]
+    );
+    // Group 6 of the 1000 position: gear 2 pits first.
+    assert_eq!(strings(&table, "gear"), ["gear2", "gear2"]);
+    let (life, safety) = (
+        f64s(&table, "life_elasticity"),
+        f64s(&table, "safety_factor_elasticity"),
+    );
+    // The idle pair (1-3) drags with 1 to 4 N·m against 784 N·m through the engaged pair: its
+    // effect on the engaged mesh force is below a part in a thousand of the torque, so both
+    // elasticities are below 1e-2.
+    assert!(
+        life[0].abs() < 1e-2 && safety[0].abs() < 1e-3,
+        "{life:?} {safety:?}"
+    );
+    // σH ∝ √(F/b) gives S ∝ b^½ at a fixed force. A narrower gear 2 also makes the mesh softer,
+    // which changes the dynamic force by a few per cent over this range: 0.4 to 0.6.
+    assert!((0.4..0.6).contains(&safety[1]), "{safety:?}");
+    assert!(
+        life[1] > 2.0,
+        "the life rises steeply with the width: {life:?}"
+    );
+    for end in ["low", "high"] {
+        let point = out.join(format!("sensitivity/driveline-idle_drag_torque_nm-{end}"));
+        assert!(point.join("duty_cycle.csv").is_file() && !point.join("cycles").exists());
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## Sensitivity of the verdict"));
+    assert!(out.join("figures/sensitivity-tornado.svg").is_file());
+    // resolved.yaml states every point's values and runs the same study.
+    let resolved = std::fs::read_to_string(out.join("resolved.yaml")).unwrap();
+    assert!(
+        resolved.contains("low: 24.0") && resolved.contains("high: 4.0"),
+        "{resolved}"
+    );
+}
+
+#[test]
+fn a_bad_sensitivity_parameter_exits_2_naming_it() {
+    for (parameter, expected) in [
+        (
+            "{ path: driveline.no_such_field, relative: 0.1 }",
+            "no number at `driveline.no_such_field`",
+        ),
+        (
+            "{ path: driveline.friction_coefficient }",
+            "expected `low` and `high`, or `relative`, or `absolute`",
+        ),
+        (
+            "{ path: driveline.friction_coefficient, low: 0.08, high: 0.04 }",
+            "a finite low below the high",
+        ),
+        (
+            "{ path: driveline.engine_inertia_kg_m2, low: -1, high: 2 }",
+            "`driveline.engine_inertia_kg_m2` = -1 (low)",
+        ),
+    ] {
+        let (file, out) = sensitivity_pipeline(
+            "sensitivity-bad",
+            &format!("  parameters:\n    - {parameter}\n"),
+        );
+        let result = ptolife(&["run", file.to_str().unwrap()]);
+        assert_eq!(result.status.code(), Some(2), "{parameter}");
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert!(
+            stderr.contains("sensitivity.parameters[0]") && stderr.contains(expected),
+            "{parameter}: {stderr}"
+        );
+        assert!(!out.exists());
+    }
 }

@@ -2,7 +2,8 @@
 # designs over the 540 position's twelve Table 5 groups, the required 2000 h shared equally:
 # the preset (baseline), gears 1 and 3 widened to 36 mm, and a clutch shaft half again as stiff.
 # Each variant's outputs go to out/design-review/<variant>/; comparison.csv and report.html in
-# out/design-review/ compare them with the first.
+# out/design-review/ compare them with the first; sensitivity.csv and the tornado chart show
+# which assumption moves the baseline's verdict.
 name: design-review
 output: out/design-review
 driveline: { preset: shao2022 }
@@ -25,3 +26,6 @@ variants:
         - { face_width_mm: 36 }   # gear 3
   stiffer-clutch:
     driveline: { clutch_stiffness_nm_per_rad: 3.0e4 }
+# Every assumed parameter of docs/parameters.md at the ends of its plausible range, one at a time
+# about the baseline (36 more runs of the twelve modes): sensitivity.csv and the tornado chart.
+sensitivity: {}

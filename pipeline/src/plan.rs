@@ -429,6 +429,7 @@ impl Resolver<'_> {
         resolved.drive_modes = DriveModesSpec::List(mode_specs);
         // A plan is one design: a study keeps its variants (`crate::study`).
         resolved.variants = None;
+        resolved.sensitivity = None;
         if let (RerunSpec::Record(file), Some(plan)) = (&mut resolved.rerun, &recording) {
             file.decimation = Some(plan.decimation);
         }

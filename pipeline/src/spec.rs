@@ -95,6 +95,46 @@ pub struct PipelineFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "Option<std::collections::BTreeMap<String, serde_json::Value>>")]
     pub variants: Option<serde_yaml::Mapping>,
+    /// One parameter at a time around the baseline (the first variant): each run at a low and a
+    /// high value; `sensitivity.csv` and the report's tornado chart show what moves the limiting
+    /// gear's life and safety factor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<SensitivitySpec>,
+}
+
+/// The `sensitivity` section.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SensitivitySpec {
+    /// The parameters; default: every assumed parameter of `docs/parameters.md` with its
+    /// plausible range (`ptolife validate` lists them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<Vec<SensitivityParameterSpec>>,
+}
+
+/// One parameter of a sensitivity study: a field path of the complete file holding a number, and
+/// either its `low` and `high` values, or a `relative` (0.3: ±30 %) or `absolute` step about its
+/// value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SensitivityParameterSpec {
+    /// Field path, `driveline.friction_coefficient`, `driveline.gears[0].lumped_mass_kg`.
+    pub path: String,
+    /// The low value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub low: Option<f64>,
+    /// The high value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub high: Option<f64>,
+    /// ± this fraction of the value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relative: Option<Positive>,
+    /// ± this much, in the field's unit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub absolute: Option<Positive>,
+    /// Why this range (the defaults say where it comes from).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
 }
 
 /// The word `off`.

@@ -1,16 +1,22 @@
 //! Designs compared in one run: a pipeline file's `variants:` section resolved into one [`Plan`]
 //! per variant ([`Study`]), each the complete file with the variant's overrides laid over it, and
-//! run one after the other into `<output>/<variant>/` with `comparison.*` and a report that
-//! compares them ([`run_study`]). A file without `variants` is one plan ([`Pipeline::Plan`]).
+//! its `sensitivity:` section into a plan per parameter and end ([`sensitivity`]); run one after
+//! the other into `<output>/<variant>/` and `<output>/sensitivity/<point>/`, with `comparison.*`,
+//! `sensitivity.*` and a report that compares them ([`run_study`]). A file with neither is one
+//! plan ([`Pipeline::Plan`]).
+
+pub mod sensitivity;
 
 use crate::locate::FieldLocations;
 use crate::plan::{Plan, PlanError};
 use crate::run::{io_error, run, RunError, RunOptions, RunReport, Staging};
+use crate::spec::SensitivitySpec;
 use ptolife_reports::{
-    variant_rows, variants_frame, write_csv, write_parquet, write_variants_report, DamageRow,
-    VariantOutcome, VariantRow, VariantsReport,
+    sensitivity_frame, variant_rows, variants_frame, write_csv, write_parquet,
+    write_variants_report, DamageRow, SensitivityRow, VariantOutcome, VariantRow, VariantsReport,
 };
-use ptolife_stages::fatigue::damage::GearDutyCycle;
+use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
+use sensitivity::SensitivityPoint;
 use serde_yaml::{Mapping, Value};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -29,10 +35,20 @@ impl Pipeline {
     /// Parse and resolve the pipeline `text` read from `file`, every variant with it.
     pub fn from_yaml(file: &str, text: &str) -> Result<Self, PlanError> {
         let plan = Plan::from_yaml(file, text)?;
-        match Study::variants_of(text) {
-            None => Ok(Pipeline::Plan(plan)),
-            Some(variants) => Study::of(file, text, plan, variants).map(Pipeline::Study),
+        let document: Value = serde_yaml::from_str(text).expect("parsed as a pipeline above");
+        let variants = match document.get("variants") {
+            Some(Value::Mapping(m)) => Some(m.clone()),
+            _ => None,
+        };
+        let sensitivity = document.get("sensitivity").map(|s| {
+            serde_yaml::from_value::<Option<SensitivitySpec>>(s.clone())
+                .expect("parsed as a pipeline above")
+                .unwrap_or_default()
+        });
+        if variants.is_none() && sensitivity.is_none() {
+            return Ok(Pipeline::Plan(plan));
         }
+        Study::of(file, text, plan, variants, sensitivity).map(Pipeline::Study)
     }
 }
 
@@ -52,8 +68,11 @@ pub struct Study {
     pub name: String,
     /// The study's folder; each variant's is in it.
     pub output: PathBuf,
-    /// The variants, in the file's order.
+    /// The variants, in the file's order; without a `variants` section, the file itself as
+    /// `baseline`.
     pub variants: Vec<Variant>,
+    /// The sensitivity points about the first variant.
+    pub sensitivity: Vec<SensitivityPoint>,
     /// The complete file with its `variants` section.
     resolved: Value,
 }
@@ -70,31 +89,39 @@ const FIXED_FIELDS: [&str; 6] = [
 ];
 
 impl Study {
-    /// The `variants` section of `text`, when it has one (`text` already parsed as a pipeline).
-    fn variants_of(text: &str) -> Option<Mapping> {
-        let value: Value = serde_yaml::from_str(text).ok()?;
-        match value.get("variants")? {
-            Value::Mapping(m) => Some(m.clone()),
-            _ => None,
-        }
-    }
-
-    fn of(file: &str, text: &str, base: Plan, variants: Mapping) -> Result<Self, PlanError> {
-        let locations = FieldLocations::of(text);
-        let error = |path: String, message: String| PlanError {
-            file: file.into(),
-            location: locations.find(&path),
-            path,
-            message,
+    fn of(
+        file: &str,
+        text: &str,
+        base: Plan,
+        variants: Option<Mapping>,
+        sensitivity: Option<SensitivitySpec>,
+    ) -> Result<Self, PlanError> {
+        let context = PlanContext {
+            file,
+            locations: FieldLocations::of(text),
+            name: base.name.clone(),
+            output: base.output.clone(),
         };
+        let error = |path: String, message: String| context.error(path, message);
         if !base.stages.damage {
             return Err(error(
-                "variants".into(),
-                "expected `stages` to reach `damage`: variants are compared by their lives and \
+                if variants.is_some() {
+                    "variants"
+                } else {
+                    "sensitivity"
+                }
+                .into(),
+                "expected `stages` to reach `damage`: designs are compared by their lives and \
                  safety factors"
                     .into(),
             ));
         }
+        let given = variants.is_some();
+        let variants = variants.unwrap_or_else(|| {
+            let mut only = Mapping::new();
+            only.insert(Value::from("baseline"), Value::Mapping(Mapping::new()));
+            only
+        });
         if variants.is_empty() {
             return Err(error(
                 "variants".into(),
@@ -148,10 +175,7 @@ impl Study {
             }
             let mut merged = complete.clone();
             lay_over_variant(&mut merged, Value::Mapping(over), "");
-            merged["name"] = Value::String(format!("{}/{name}", base.name));
-            merged["output"] = Value::String(base.output.join(&name).display().to_string());
-            let text = serde_yaml::to_string(&merged).expect("a YAML value serialises");
-            let plan = Plan::from_yaml(file, &text).map_err(|e| {
+            let plan = context.resolve(merged, &name).map_err(|e| {
                 let path = if e.path.is_empty() {
                     at.clone()
                 } else {
@@ -161,12 +185,41 @@ impl Study {
             })?;
             planned.push(Variant { name, plan });
         }
+        let sensitivity_points = match &sensitivity {
+            Some(spec) => {
+                let baseline =
+                    serde_yaml::to_value(&planned[0].plan.resolved).expect("the plan serialises");
+                sensitivity::points(spec, &baseline, &context)?
+            }
+            None => Vec::new(),
+        };
         let mut resolved = complete;
-        resolved["variants"] = Value::Mapping(variants);
+        if given {
+            resolved["variants"] = Value::Mapping(variants);
+        }
+        if sensitivity.is_some() {
+            // Every point as its values, the defaults written out.
+            let parameters = sensitivity_points
+                .iter()
+                .map(|p| crate::spec::SensitivityParameterSpec {
+                    path: p.path.clone(),
+                    low: Some(p.values[0]),
+                    high: Some(p.values[1]),
+                    relative: None,
+                    absolute: None,
+                    reason: (!p.reason.is_empty()).then(|| p.reason.clone()),
+                })
+                .collect();
+            resolved["sensitivity"] = serde_yaml::to_value(SensitivitySpec {
+                parameters: Some(parameters),
+            })
+            .expect("the section serialises");
+        }
         Ok(Study {
             name: base.name.clone(),
             output: base.output.clone(),
             variants: planned,
+            sensitivity: sensitivity_points,
             resolved,
         })
     }
@@ -181,6 +234,79 @@ impl Study {
             serde_yaml::to_string(&self.resolved).expect("the study serialises")
         )
     }
+}
+
+/// What resolving a variant or a sensitivity point needs of the study's file.
+pub(crate) struct PlanContext<'a> {
+    file: &'a str,
+    locations: FieldLocations,
+    /// The file's `name` and output folder.
+    name: String,
+    output: PathBuf,
+}
+
+impl PlanContext<'_> {
+    /// An error at `path` of the study's file.
+    fn error(&self, path: String, message: String) -> PlanError {
+        PlanError {
+            file: self.file.into(),
+            location: self.locations.find(&path),
+            path,
+            message,
+        }
+    }
+
+    /// The plan of the complete file `doc`, named and placed as `<name>/<folder>`.
+    fn resolve(&self, mut doc: Value, folder: &str) -> Result<Plan, PlanError> {
+        doc["name"] = Value::String(format!("{}/{folder}", self.name));
+        doc["output"] = Value::String(self.output.join(folder).display().to_string());
+        let text = serde_yaml::to_string(&doc).expect("a YAML value serialises");
+        Plan::from_yaml(self.file, &text)
+    }
+
+    /// The plan of a sensitivity point: the stages to `damage`, no signals, no recording (a
+    /// point's tables are what the study reads of it).
+    fn resolve_point(&self, mut doc: Value, folder: &str) -> Result<Plan, PlanError> {
+        doc["stages"] = serde_yaml::to_value(&crate::plan::STAGE_CHAIN[..5]).expect("names");
+        doc["rerun"] = Value::from("off");
+        doc["outputs"]["signals"] = Value::from("off");
+        self.resolve(doc, &format!("sensitivity/{folder}"))
+    }
+}
+
+/// The value at field path `path` (`a.b[2].c`) of `doc`.
+pub(crate) fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
+    path_steps(path).try_fold(doc, |v, step| match step {
+        Step::Key(k) => v.get(k),
+        Step::Index(i) => v.get(i),
+    })
+}
+
+/// The same, to change it.
+pub(crate) fn value_at_mut<'v>(doc: &'v mut Value, path: &str) -> Option<&'v mut Value> {
+    path_steps(path).try_fold(doc, |v, step| match step {
+        Step::Key(k) => v.get_mut(k),
+        Step::Index(i) => v.get_mut(i),
+    })
+}
+
+enum Step<'p> {
+    Key(&'p str),
+    Index(usize),
+}
+
+/// `a.b[2].c` as `a`, `b`, 2, `c`; an index that is not a number ends the path at nothing.
+fn path_steps(path: &str) -> impl Iterator<Item = Step<'_>> {
+    path.split('.').flat_map(|part| {
+        let (key, indices) = part.split_once('[').unwrap_or((part, ""));
+        std::iter::once(Step::Key(key)).chain(indices.split('[').filter(|s| !s.is_empty()).map(
+            |i| {
+                i.trim_end_matches(']')
+                    .parse()
+                    .map_or(Step::Index(usize::MAX), Step::Index)
+            },
+        ))
+    })
 }
 
 /// A name that is one folder, on any system.
@@ -233,6 +359,8 @@ pub struct StudyReport {
     pub outcomes: Vec<VariantOutcome>,
     /// The rows of `comparison.*`.
     pub rows: Vec<VariantRow>,
+    /// The rows of `sensitivity.*`.
+    pub sensitivity: Vec<SensitivityRow>,
     /// The whole study's wall time.
     pub elapsed: Duration,
 }
@@ -274,10 +402,16 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
         .collect();
     let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
     let rows = variant_rows(&compared, required_life_h);
+    let sensitivity = run_sensitivity(study, &compared[0], staging.path(), options)?;
     let dir = staging.path();
     let mut frame = variants_frame(&rows)?;
     write_parquet(&mut frame, &dir.join("comparison.parquet"))?;
     write_csv(&mut frame, &dir.join("comparison.csv"))?;
+    if !sensitivity.is_empty() {
+        let mut frame = sensitivity_frame(&sensitivity)?;
+        write_parquet(&mut frame, &dir.join("sensitivity.parquet"))?;
+        write_csv(&mut frame, &dir.join("sensitivity.csv"))?;
+    }
     let resolved = dir.join("resolved.yaml");
     std::fs::write(&resolved, study.resolved_yaml()).map_err(io_error(&resolved))?;
     let date = crate::run::utc_date(std::time::SystemTime::now());
@@ -288,6 +422,7 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
             date: &date,
             variants: &compared,
             rows: &rows,
+            sensitivity: &sensitivity,
         },
         dir,
     )?;
@@ -297,8 +432,62 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
         variants,
         outcomes: compared,
         rows,
+        sensitivity,
         elapsed: started.elapsed(),
     })
+}
+
+/// Every sensitivity point of `study` at both ends, into `dir/sensitivity/<point>/` (its tables
+/// and `resolved.yaml`; its cycles, which the study does not read, are not kept), and the
+/// baseline's limiting row at each.
+fn run_sensitivity(
+    study: &Study,
+    baseline: &VariantOutcome,
+    dir: &std::path::Path,
+    options: &RunOptions,
+) -> Result<Vec<SensitivityRow>, RunError> {
+    let Some(limiting) = limiting_duty_cycle(&baseline.duty_cycle) else {
+        return Ok(Vec::new());
+    };
+    let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
+    let mut rows = Vec::new();
+    for point in &study.sensitivity {
+        let mut ends = [(f64::NAN, None); 2];
+        for (end, plan) in point.plans.iter().enumerate() {
+            let folder = dir.join("sensitivity").join(point.folder(end));
+            let report = run(
+                plan,
+                &RunOptions {
+                    output: Some(folder.clone()),
+                    ..options.clone()
+                },
+            )?;
+            let cycles = folder.join("cycles");
+            if cycles.exists() {
+                std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
+            }
+            let same = report
+                .duty_cycle
+                .iter()
+                .find(|r| r.gear == limiting.gear && r.failure == limiting.failure);
+            ends[end] = same.map_or((f64::NAN, None), |r| {
+                (r.damage.life_hours, r.damage.safety_factor)
+            });
+        }
+        rows.push(SensitivityRow {
+            parameter: point.path.clone(),
+            reason: point.reason.clone(),
+            value: point.value,
+            low: point.values[0],
+            high: point.values[1],
+            gear: limiting.gear.clone(),
+            failure_mode: limiting.failure,
+            life_hours: [limiting.damage.life_hours, ends[0].0, ends[1].0],
+            safety_factor: [limiting.damage.safety_factor, ends[0].1, ends[1].1],
+            required_life_h,
+        });
+    }
+    Ok(rows)
 }
 
 /// The drive mode with the largest share of `row`'s duty-cycle damage (hours × damage per hour);
@@ -408,5 +597,54 @@ mod tests {
         assert_eq!(e.path, "variants", "{e}");
         let e = study("  scalar: 3\n").unwrap_err();
         assert_eq!(e.path, "variants.scalar", "{e}");
+    }
+
+    #[test]
+    fn the_default_sensitivity_is_every_assumed_parameter_at_its_range() {
+        let text = BASE.replace("rerun: off\n", "rerun: off\nsensitivity: {}\n");
+        let Pipeline::Study(s) = Pipeline::from_yaml("s.yaml", &text).unwrap() else {
+            panic!("a file with a sensitivity section is a study")
+        };
+        assert_eq!(s.variants.len(), 1);
+        assert_eq!(s.variants[0].name, "baseline");
+        assert_eq!(s.sensitivity.len(), sensitivity::DEFAULT_PARAMETERS.len());
+        let friction = s
+            .sensitivity
+            .iter()
+            .find(|p| p.path == "driveline.friction_coefficient")
+            .unwrap();
+        assert_eq!((friction.value, friction.values), (0.06, [0.04, 0.08]));
+        let mass = &s.sensitivity[0];
+        assert_eq!(mass.path, "driveline.gears[0].lumped_mass_kg");
+        assert!(
+            (mass.values[0] - 0.7 * 3.8).abs() < 1e-12
+                && (mass.values[1] - 1.3 * 3.8).abs() < 1e-12
+        );
+        // Each end is a plan of its own, with the parameter changed and nothing else.
+        let gear1 = |p: &Plan| p.resolved.driveline.gears.clone().unwrap()[0].clone();
+        let (low, base) = (gear1(&mass.plans[0]), gear1(&s.variants[0].plan));
+        assert_eq!(low.lumped_mass_kg.unwrap().0, mass.values[0]);
+        assert_eq!(low.teeth, base.teeth);
+        assert!(!mass.plans[0].stages.report && mass.plans[0].recording.is_none());
+        assert_eq!(
+            mass.plans[1].output,
+            PathBuf::from("out/s/sensitivity/driveline-gears-0-lumped_mass_kg-high")
+        );
+    }
+
+    #[test]
+    fn field_paths_reach_into_maps_and_lists() {
+        let mut doc: Value = serde_yaml::from_str("a: {b: [{c: 1}, {c: 2.5}]}\nd: 3\n").unwrap();
+        assert_eq!(
+            value_at(&doc, "a.b[1].c").and_then(Value::as_f64),
+            Some(2.5)
+        );
+        assert_eq!(value_at(&doc, "d").and_then(Value::as_f64), Some(3.0));
+        assert!(value_at(&doc, "a.b[2].c").is_none() && value_at(&doc, "a.b[x]").is_none());
+        *value_at_mut(&mut doc, "a.b[0].c").unwrap() = Value::from(7.0);
+        assert_eq!(
+            value_at(&doc, "a.b[0].c").and_then(Value::as_f64),
+            Some(7.0)
+        );
     }
 }

@@ -521,6 +521,81 @@ pub fn damage_bars(modes: &[(String, [f64; 2])]) -> Result<Figure, FigureError> 
     )
 }
 
+/// The tornado chart of a sensitivity study: for each parameter (largest swing first) a bar from
+/// the limiting row's safety factor at the parameter's low end to its high end, the baseline's as
+/// a line, and S = 1 (the verdict) dashed. `parameters`: name and `[baseline, low, high]`.
+pub fn tornado(parameters: &[(String, [Option<f64>; 3])]) -> Result<Figure, FigureError> {
+    let mut bars: Vec<(&str, f64, f64, f64)> = parameters
+        .iter()
+        .filter_map(|(name, s)| match *s {
+            [Some(base), Some(low), Some(high)] => Some((name.as_str(), base, low, high)),
+            _ => None,
+        })
+        .collect();
+    bars.sort_by(|a, b| (b.3 - b.2).abs().total_cmp(&(a.3 - a.2).abs()));
+    let n = bars.len().max(1);
+    let values = bars.iter().flat_map(|b| [b.1, b.2, b.3]).chain([1.0]);
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v), h.max(v))
+    });
+    let pad = 0.05 * (hi - lo).max(1e-3);
+    let height = 80 + 22 * n as u32;
+    draw(
+        "sensitivity-tornado",
+        "Safety factor of the limiting gear at each parameter's low (light) and high (dark) end; \
+         the baseline solid, S = 1 dashed"
+            .into(),
+        height,
+        |root| {
+            let mut chart = ChartBuilder::on(root)
+                .margin(8)
+                .x_label_area_size(40)
+                .y_label_area_size(300)
+                .build_cartesian_2d(lo - pad..hi + pad, -0.5f64..n as f64 - 0.5)?;
+            // The largest swing on top.
+            let row = |i: usize| (n - 1 - i) as f64;
+            chart
+                .configure_mesh()
+                .x_desc("safety factor S")
+                .max_light_lines(0)
+                .y_labels(n)
+                .y_label_formatter(&|y| {
+                    let from_top = n as f64 - 1.0 - y;
+                    bars.get(from_top.round().max(0.0) as usize)
+                        .filter(|_| (y - y.round()).abs() < 1e-6)
+                        .map(|b| b.0.to_string())
+                        .unwrap_or_default()
+                })
+                .y_label_style((FONT, 10))
+                .disable_y_mesh()
+                .draw()?;
+            for (i, &(_, base, low, high)) in bars.iter().enumerate() {
+                let y = row(i);
+                chart.draw_series([
+                    Rectangle::new(
+                        [(base, y - 0.35), (low, y + 0.35)],
+                        COLOURS[1].mix(0.45).filled(),
+                    ),
+                    Rectangle::new([(base, y - 0.35), (high, y + 0.35)], COLOURS[1].filled()),
+                ])?;
+            }
+            if let Some(&(_, base, _, _)) = bars.first() {
+                chart.draw_series(LineSeries::new(
+                    [(base, -0.5), (base, n as f64 - 0.5)],
+                    BLACK.stroke_width(1),
+                ))?;
+            }
+            chart.draw_series(DashedLineSeries::new(
+                [(1.0, -0.5), (1.0, n as f64 - 0.5)],
+                6,
+                4,
+                RED.stroke_width(1),
+            ))?;
+            Ok(())
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

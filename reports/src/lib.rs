@@ -40,6 +40,6 @@ pub use tables::{
     MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
 };
 pub use variants::{
-    variant_rows, variant_verdicts, variants_frame, write_variants_report, VariantOutcome,
-    VariantRow, VariantsReport,
+    sensitivity_frame, variant_rows, variant_verdicts, variants_frame, write_variants_report,
+    SensitivityRow, VariantOutcome, VariantRow, VariantsReport,
 };

@@ -130,6 +130,165 @@ pub fn variants_frame(rows: &[VariantRow]) -> Result<DataFrame, TableError> {
     .map_err(polars_error("comparison"))
 }
 
+/// One parameter of a sensitivity study: the baseline's limiting gear and failure mode at the
+/// parameter's low and high value: a row of `sensitivity.*`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivityRow {
+    /// Field path of the parameter.
+    pub parameter: String,
+    /// Why this range.
+    pub reason: String,
+    /// The baseline's value, the low and the high.
+    pub value: f64,
+    /// The low value.
+    pub low: f64,
+    /// The high value.
+    pub high: f64,
+    /// The baseline's limiting gear.
+    pub gear: String,
+    /// Its failure mode.
+    pub failure_mode: FailureMode,
+    /// Its duty-cycle life at the baseline, the low and the high value \[h\].
+    pub life_hours: [f64; 3],
+    /// Its safety factor at the baseline, the low and the high value.
+    pub safety_factor: [Option<f64>; 3],
+    /// The required life \[h\].
+    pub required_life_h: f64,
+}
+
+impl SensitivityRow {
+    /// d ln(y) / d ln(p) between the low and the high end: ln(y_high/y_low) / ln(high/low), or
+    /// over (high − low)/value when the parameter is not positive; `None` when y is not finite
+    /// and positive at both ends.
+    fn elasticity(&self, low: f64, high: f64) -> Option<f64> {
+        let ends_fine = low.is_finite() && high.is_finite() && low > 0.0 && high > 0.0;
+        let step = if self.low > 0.0 && self.value > 0.0 {
+            (self.high / self.low).ln()
+        } else {
+            (self.high - self.low) / self.value
+        };
+        (ends_fine && step != 0.0).then(|| (high / low).ln() / step)
+    }
+
+    /// The life's elasticity with respect to the parameter.
+    pub fn life_elasticity(&self) -> Option<f64> {
+        self.elasticity(self.life_hours[1], self.life_hours[2])
+    }
+
+    /// The safety factor's elasticity with respect to the parameter.
+    pub fn safety_factor_elasticity(&self) -> Option<f64> {
+        match self.safety_factor {
+            [_, Some(low), Some(high)] => self.elasticity(low, high),
+            _ => None,
+        }
+    }
+
+    /// Whether the verdict (the required life met or not) differs at either end from the
+    /// baseline's.
+    pub fn flips_verdict(&self) -> bool {
+        let meets = |life: f64| life >= self.required_life_h;
+        let base = meets(self.life_hours[0]);
+        meets(self.life_hours[1]) != base || meets(self.life_hours[2]) != base
+    }
+}
+
+/// `sensitivity.*`: one row per parameter.
+pub fn sensitivity_frame(rows: &[SensitivityRow]) -> Result<DataFrame, TableError> {
+    let text = |name: &str, f: fn(&SensitivityRow) -> &str| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
+    };
+    let number = |name: &str, f: &dyn Fn(&SensitivityRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
+    };
+    let optional = |name: &str, f: &dyn Fn(&SensitivityRow) -> Option<f64>| {
+        Column::new(
+            name.into(),
+            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
+        )
+    };
+    DataFrame::new_infer_height(vec![
+        text("parameter", |r| &r.parameter),
+        number("value", &|r| r.value),
+        number("low", &|r| r.low),
+        number("high", &|r| r.high),
+        text("gear", |r| &r.gear),
+        text("failure_mode", |r| r.failure_mode.name()),
+        number("life_hours", &|r| r.life_hours[0]),
+        number("life_hours_low", &|r| r.life_hours[1]),
+        number("life_hours_high", &|r| r.life_hours[2]),
+        optional("safety_factor", &|r| r.safety_factor[0]),
+        optional("safety_factor_low", &|r| r.safety_factor[1]),
+        optional("safety_factor_high", &|r| r.safety_factor[2]),
+        optional("life_elasticity", &SensitivityRow::life_elasticity),
+        optional(
+            "safety_factor_elasticity",
+            &SensitivityRow::safety_factor_elasticity,
+        ),
+        Column::new(
+            "flips_verdict".into(),
+            rows.iter()
+                .map(SensitivityRow::flips_verdict)
+                .collect::<Vec<bool>>(),
+        ),
+        text("reason", |r| &r.reason),
+    ])
+    .map_err(polars_error("sensitivity"))
+}
+
+/// `x` to six significant digits, in its shortest form (0.7 × 3.8 shows as 2.66).
+fn significant(x: f64) -> String {
+    format!("{x:.5e}")
+        .parse::<f64>()
+        .map_or_else(|_| x.to_string(), |r| r.to_string())
+}
+
+fn sensitivity_table(rows: &[SensitivityRow]) -> Table {
+    let optional = |x: Option<f64>, digits: usize| x.map_or("—".into(), |x| fixed(x, digits));
+    Table {
+        header: [
+            "parameter",
+            "value",
+            "low … high",
+            "life [h] low … high",
+            "safety factor low … high",
+            "elasticity of life",
+            "elasticity of S",
+            "flips the verdict",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.parameter.clone(),
+                    significant(r.value),
+                    format!("{} … {}", significant(r.low), significant(r.high)),
+                    format!(
+                        "{} … {}",
+                        fixed(r.life_hours[1], 0),
+                        fixed(r.life_hours[2], 0)
+                    ),
+                    format!(
+                        "{} … {}",
+                        optional(r.safety_factor[1], 3),
+                        optional(r.safety_factor[2], 3)
+                    ),
+                    optional(r.life_elasticity(), 2),
+                    optional(r.safety_factor_elasticity(), 3),
+                    if r.flips_verdict() { "yes" } else { "no" }.into(),
+                ]
+            })
+            .collect(),
+        marked: rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.flips_verdict())
+            .map(|(i, _)| i)
+            .collect(),
+    }
+}
+
 /// What the study's report is made of.
 #[derive(Debug, Clone)]
 pub struct VariantsReport<'a> {
@@ -143,6 +302,8 @@ pub struct VariantsReport<'a> {
     pub variants: &'a [VariantOutcome],
     /// The comparison rows.
     pub rows: &'a [VariantRow],
+    /// The sensitivity rows, largest swing of the safety factor first.
+    pub sensitivity: &'a [SensitivityRow],
 }
 
 /// One line per variant: its limiting gear, life and safety factor, and whether (by what margin)
@@ -252,12 +413,61 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
     );
     html.push_str(
         "<p>Rows that fail the required life are marked. “life / first” and “Δ safety \
-         factor” compare each variant with the first.</p>\n<h2>Each variant</h2>\n<ul>\n",
+         factor” compare each variant with the first.</p>\n",
     );
     md.push_str(
         "Rows that fail the required life are marked in the HTML. “life / first” and “Δ safety \
-         factor” compare each variant with the first.\n\n## Each variant\n\n",
+         factor” compare each variant with the first.\n\n",
     );
+    if let Some(first) = report.sensitivity.first() {
+        let table = sensitivity_table(report.sensitivity);
+        let intro =
+            format!(
+            "One parameter at a time about {}: {} in {} (the limiting row), its life and safety \
+             factor at each end of the parameter's range (sensitivity.csv gives the reason for \
+             each). Rows whose range flips the verdict on the required {} h are marked.",
+            report.variants.first().map_or("the baseline", |v| v.name.as_str()),
+            first.gear,
+            first.failure_mode,
+            fixed(first.required_life_h, 0)
+        );
+        let tornado = crate::figures::tornado(
+            &report
+                .sensitivity
+                .iter()
+                .map(|r| (r.parameter.clone(), r.safety_factor))
+                .collect::<Vec<_>>(),
+        )
+        .map_err(|e| TableError::Io {
+            path: "figures/sensitivity-tornado.svg".into(),
+            source: std::io::Error::other(e.message),
+        })?;
+        let figures = dir.join("figures");
+        std::fs::create_dir_all(&figures).map_err(|source| TableError::Io {
+            path: figures.display().to_string(),
+            source,
+        })?;
+        write_file(&figures.join(format!("{}.svg", tornado.id)), &tornado.svg)?;
+        let _ = write!(
+            html,
+            "<h2>Sensitivity of the verdict</h2>\n<p>{}</p>\n<figure id=\"{}\">{}<figcaption>{}\
+             </figcaption></figure>\n{}",
+            escape(&intro),
+            tornado.id,
+            tornado.svg,
+            escape(&tornado.caption),
+            table.html("sensitivity")
+        );
+        let _ = write!(
+            md,
+            "## Sensitivity of the verdict\n\n{intro}\n\n![{c}](figures/{}.svg)\n\n*{c}*\n\n{}\n",
+            tornado.id,
+            table.markdown(),
+            c = tornado.caption
+        );
+    }
+    html.push_str("<h2>Each variant</h2>\n<ul>\n");
+    md.push_str("## Each variant\n\n");
     for name in report.variants.iter().map(|v| &v.name) {
         let _ = writeln!(
             html,
@@ -331,6 +541,7 @@ mod tests {
             date: "today",
             variants: &variants,
             rows: &rows,
+            sensitivity: &[],
         });
         assert!(
             verdicts[0].contains("fails the required 2000 h (life 0.50×"),
