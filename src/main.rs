@@ -144,8 +144,23 @@ fn execute(command: Command) -> Result<(), Failure> {
                         variants: &report.outcomes,
                         rows: &report.rows,
                         sensitivity: &report.sensitivity,
+                        uncertainty: None,
                     }) {
                         println!("{line}");
+                    }
+                    for row in &report.uncertainty {
+                        let n = row.lives_h.len();
+                        let life = |p| row.life_percentile(p, n).unwrap_or(f64::NAN);
+                        println!(
+                            "uncertainty: {} {} life P10 {:.0} h, P50 {:.0} h, P90 {:.0} h; P(fail {} h) {:.3}",
+                            row.gear,
+                            row.failure_mode,
+                            life(0.1),
+                            life(0.5),
+                            life(0.9),
+                            row.required_life_h,
+                            row.failure_probability(n)
+                        );
                     }
                     for row in report.sensitivity.iter().filter(|r| r.flips_verdict()) {
                         println!(

@@ -216,3 +216,82 @@ fn a_bad_sensitivity_parameter_exits_2_naming_it() {
         assert!(!out.exists());
     }
 }
+
+/// Group 6 of the 1000 position with an uncertainty section of `samples` samples.
+fn uncertainty_pipeline(
+    name: &str,
+    samples: u32,
+    parameters: &str,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    pipeline_file(
+        name,
+        &format!(
+            "name: unc\noutput: OUT\ndriveline: {{ preset: shao2022 }}\n\
+             drive_modes: {{ preset: table5, only: [pto1000-g06] }}\n\
+             simulation: {{ duration_s: 1, warmup_s: 0.5 }}\n\
+             fatigue: {{ scatter: {{ life_ratio_n10_n90: 3 }} }}\n\
+             stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\nrerun: off\n\
+             uncertainty:\n  samples: {samples}\n  seed: 5\n  parameters:\n{parameters}"
+        ),
+    )
+}
+
+#[test]
+fn with_no_spread_every_sample_is_the_baseline_and_the_percentiles_are_ordered() {
+    let (file, out) = uncertainty_pipeline(
+        "uncertainty-still",
+        4,
+        "    - { path: driveline.friction_coefficient, distribution: uniform, low: 0.06, high: 0.06 }\n\
+         \x20   - { path: \"driveline.gears[1].face_width_mm\", distribution: normal, std: 0 }\n",
+    );
+    run_ok(&file);
+    let baseline = read_csv(&out.join("baseline/duty_cycle.csv"));
+    let table = read_csv(&out.join("uncertainty.csv"));
+    let life = f64s(&baseline, "life_hours");
+    for (column, estimate) in [
+        "life_hours_p10",
+        "life_hours_p50",
+        "life_hours_p90",
+        "life_hours_p50_half",
+    ]
+    .map(|c| (c, f64s(&table, c)))
+    {
+        // The same plan as the baseline's, so the same bytes: equal to the last digit.
+        assert_eq!(estimate, life, "{column}");
+    }
+    let probability = f64s(&table, "failure_probability");
+    assert_eq!(probability, f64s(&baseline, "failure_probability"));
+}
+
+#[test]
+fn uncertain_parameters_spread_the_life_in_order_and_a_seed_repeats_it_bit_for_bit() {
+    let parameters = "    - { path: \"driveline.gears[1].face_width_mm\", distribution: normal, std: 1.5, low: 24, high: 32 }\n\
+                      \x20   - { path: driveline.shaft_stiffness_nm_per_rad, distribution: log_normal, sigma: 0.2 }\n";
+    let (file, out) = uncertainty_pipeline("uncertainty-spread", 8, parameters);
+    run_ok(&file);
+    let first = std::fs::read(out.join("uncertainty.csv")).unwrap();
+    let table = read_csv(&out.join("uncertainty.csv"));
+    let (p10, p50, p90) = (
+        f64s(&table, "life_hours_p10"),
+        f64s(&table, "life_hours_p50"),
+        f64s(&table, "life_hours_p90"),
+    );
+    for i in 0..p10.len() {
+        assert!(p10[i] <= p50[i] && p50[i] <= p90[i], "row {i}");
+    }
+    // Gear 2's width spreads its contact life: P90 above P10 by more than the 1 % a mere
+    // rounding would give.
+    let gear = strings(&table, "gear");
+    let failure = strings(&table, "failure_mode");
+    let row = (0..gear.len())
+        .find(|&i| gear[i] == "gear2" && failure[i] == "contact")
+        .unwrap();
+    assert!(p90[row] > 1.01 * p10[row], "{} … {}", p10[row], p90[row]);
+    assert!(out.join("figures/uncertainty-life.svg").is_file());
+    assert!(std::fs::read_to_string(out.join("report.md"))
+        .unwrap()
+        .contains("## Uncertainty of the life"));
+    let again = crate::field::run_ok(&["run", file.to_str().unwrap()]);
+    assert!(again.contains("wrote"));
+    assert_eq!(std::fs::read(out.join("uncertainty.csv")).unwrap(), first);
+}

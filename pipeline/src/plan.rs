@@ -430,6 +430,7 @@ impl Resolver<'_> {
         // A plan is one design: a study keeps its variants (`crate::study`).
         resolved.variants = None;
         resolved.sensitivity = None;
+        resolved.uncertainty = None;
         if let (RerunSpec::Record(file), Some(plan)) = (&mut resolved.rerun, &recording) {
             file.decimation = Some(plan.decimation);
         }

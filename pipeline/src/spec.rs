@@ -100,6 +100,74 @@ pub struct PipelineFile {
     /// gear's life and safety factor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<SensitivitySpec>,
+    /// Uncertain parameters sampled by Latin hypercube about the baseline (the first variant):
+    /// `uncertainty.csv` gives each gear's life percentiles and the probability of failing the
+    /// required life, the S-N scatter of `fatigue.scatter` included.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
+}
+
+/// The `uncertainty` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySpec {
+    /// Samples through the whole chain (default 32).
+    #[serde(default = "default_uncertainty_samples")]
+    pub samples: u32,
+    /// Seed of the Latin hypercube (default 1).
+    #[serde(default = "default_uncertainty_seed")]
+    pub seed: u64,
+    /// The uncertain parameters.
+    pub parameters: Vec<UncertainParameterSpec>,
+}
+
+fn default_uncertainty_samples() -> u32 {
+    32
+}
+
+fn default_uncertainty_seed() -> u64 {
+    1
+}
+
+/// How an uncertain parameter is distributed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum DistributionKind {
+    /// `mean` (default: the baseline's value) and `std`.
+    Normal,
+    /// `median` (default: the baseline's value) and `sigma`, the standard deviation of ln x.
+    LogNormal,
+    /// Between `low` and `high`.
+    Uniform,
+}
+
+/// One uncertain parameter: a field path of the complete file holding a number, its distribution,
+/// and optional bounds (`low`, `high`) it is truncated to.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UncertainParameterSpec {
+    /// Field path, `driveline.friction_coefficient`.
+    pub path: String,
+    /// The distribution.
+    pub distribution: DistributionKind,
+    /// Mean of a normal distribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean: Option<f64>,
+    /// Standard deviation of a normal distribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub std: Option<NonNegative>,
+    /// Median of a log-normal distribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub median: Option<Positive>,
+    /// Standard deviation of ln x of a log-normal distribution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<NonNegative>,
+    /// Lower bound (the uniform distribution's lower end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub low: Option<f64>,
+    /// Upper bound (the uniform distribution's upper end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub high: Option<f64>,
 }
 
 /// The `sensitivity` section.

@@ -6,20 +6,23 @@
 //! plan ([`Pipeline::Plan`]).
 
 pub mod sensitivity;
+pub mod uncertainty;
 
 use crate::locate::FieldLocations;
 use crate::plan::{Plan, PlanError};
 use crate::run::{io_error, run, RunError, RunOptions, RunReport, Staging};
-use crate::spec::SensitivitySpec;
+use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
-    sensitivity_frame, variant_rows, variants_frame, write_csv, write_parquet,
-    write_variants_report, DamageRow, SensitivityRow, VariantOutcome, VariantRow, VariantsReport,
+    sensitivity_frame, uncertainty_frame, variant_rows, variants_frame, write_csv, write_parquet,
+    write_variants_report, DamageRow, SensitivityRow, UncertaintyRow, VariantOutcome, VariantRow,
+    VariantsReport,
 };
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use sensitivity::SensitivityPoint;
 use serde_yaml::{Mapping, Value};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
+use uncertainty::UncertaintyStudy;
 
 /// What a pipeline file asks for: one design, or several compared.
 #[derive(Debug, Clone)]
@@ -45,10 +48,24 @@ impl Pipeline {
                 .expect("parsed as a pipeline above")
                 .unwrap_or_default()
         });
-        if variants.is_none() && sensitivity.is_none() {
+        let uncertainty = document.get("uncertainty").map(|s| {
+            serde_yaml::from_value::<UncertaintySpec>(s.clone())
+                .expect("parsed as a pipeline above")
+        });
+        if variants.is_none() && sensitivity.is_none() && uncertainty.is_none() {
             return Ok(Pipeline::Plan(plan));
         }
-        Study::of(file, text, plan, variants, sensitivity).map(Pipeline::Study)
+        Study::of(
+            file,
+            text,
+            plan,
+            Sections {
+                variants,
+                sensitivity,
+                uncertainty,
+            },
+        )
+        .map(Pipeline::Study)
     }
 }
 
@@ -73,8 +90,17 @@ pub struct Study {
     pub variants: Vec<Variant>,
     /// The sensitivity points about the first variant.
     pub sensitivity: Vec<SensitivityPoint>,
+    /// The uncertainty samples about the first variant.
+    pub uncertainty: Option<UncertaintyStudy>,
     /// The complete file with its `variants` section.
     resolved: Value,
+}
+
+/// The study sections of a pipeline file.
+struct Sections {
+    variants: Option<Mapping>,
+    sensitivity: Option<SensitivitySpec>,
+    uncertainty: Option<UncertaintySpec>,
 }
 
 /// Top-level fields a variant may not change: every variant runs the same drive modes and duty
@@ -89,13 +115,12 @@ const FIXED_FIELDS: [&str; 6] = [
 ];
 
 impl Study {
-    fn of(
-        file: &str,
-        text: &str,
-        base: Plan,
-        variants: Option<Mapping>,
-        sensitivity: Option<SensitivitySpec>,
-    ) -> Result<Self, PlanError> {
+    fn of(file: &str, text: &str, base: Plan, sections: Sections) -> Result<Self, PlanError> {
+        let Sections {
+            variants,
+            sensitivity,
+            uncertainty,
+        } = sections;
         let context = PlanContext {
             file,
             locations: FieldLocations::of(text),
@@ -104,13 +129,15 @@ impl Study {
         };
         let error = |path: String, message: String| context.error(path, message);
         if !base.stages.damage {
+            let section = if variants.is_some() {
+                "variants"
+            } else if sensitivity.is_some() {
+                "sensitivity"
+            } else {
+                "uncertainty"
+            };
             return Err(error(
-                if variants.is_some() {
-                    "variants"
-                } else {
-                    "sensitivity"
-                }
-                .into(),
+                section.into(),
                 "expected `stages` to reach `damage`: designs are compared by their lives and \
                  safety factors"
                     .into(),
@@ -185,14 +212,16 @@ impl Study {
             })?;
             planned.push(Variant { name, plan });
         }
+        let baseline =
+            serde_yaml::to_value(&planned[0].plan.resolved).expect("the plan serialises");
         let sensitivity_points = match &sensitivity {
-            Some(spec) => {
-                let baseline =
-                    serde_yaml::to_value(&planned[0].plan.resolved).expect("the plan serialises");
-                sensitivity::points(spec, &baseline, &context)?
-            }
+            Some(spec) => sensitivity::points(spec, &baseline, &context)?,
             None => Vec::new(),
         };
+        let uncertainty_study = uncertainty
+            .as_ref()
+            .map(|spec| uncertainty::study(spec, &baseline, &context))
+            .transpose()?;
         let mut resolved = complete;
         if given {
             resolved["variants"] = Value::Mapping(variants);
@@ -215,11 +244,15 @@ impl Study {
             })
             .expect("the section serialises");
         }
+        if let Some(spec) = uncertainty {
+            resolved["uncertainty"] = serde_yaml::to_value(spec).expect("the section serialises");
+        }
         Ok(Study {
             name: base.name.clone(),
             output: base.output.clone(),
             variants: planned,
             sensitivity: sensitivity_points,
+            uncertainty: uncertainty_study,
             resolved,
         })
     }
@@ -264,13 +297,13 @@ impl PlanContext<'_> {
         Plan::from_yaml(self.file, &text)
     }
 
-    /// The plan of a sensitivity point: the stages to `damage`, no signals, no recording (a
-    /// point's tables are what the study reads of it).
+    /// The plan of a sensitivity point or an uncertainty sample, in `folder` of the study's: the
+    /// stages to `damage`, no signals, no recording (its tables are what the study reads of it).
     fn resolve_point(&self, mut doc: Value, folder: &str) -> Result<Plan, PlanError> {
         doc["stages"] = serde_yaml::to_value(&crate::plan::STAGE_CHAIN[..5]).expect("names");
         doc["rerun"] = Value::from("off");
         doc["outputs"]["signals"] = Value::from("off");
-        self.resolve(doc, &format!("sensitivity/{folder}"))
+        self.resolve(doc, folder)
     }
 }
 
@@ -361,6 +394,8 @@ pub struct StudyReport {
     pub rows: Vec<VariantRow>,
     /// The rows of `sensitivity.*`.
     pub sensitivity: Vec<SensitivityRow>,
+    /// The rows of `uncertainty.*`.
+    pub uncertainty: Vec<UncertaintyRow>,
     /// The whole study's wall time.
     pub elapsed: Duration,
 }
@@ -403,7 +438,13 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
     let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
     let rows = variant_rows(&compared, required_life_h);
     let sensitivity = run_sensitivity(study, &compared[0], staging.path(), options)?;
+    let uncertainty = run_uncertainty(study, &compared[0], staging.path(), options)?;
     let dir = staging.path();
+    if let Some((rows, _)) = &uncertainty {
+        let mut frame = uncertainty_frame(rows)?;
+        write_parquet(&mut frame, &dir.join("uncertainty.parquet"))?;
+        write_csv(&mut frame, &dir.join("uncertainty.csv"))?;
+    }
     let mut frame = variants_frame(&rows)?;
     write_parquet(&mut frame, &dir.join("comparison.parquet"))?;
     write_csv(&mut frame, &dir.join("comparison.csv"))?;
@@ -423,6 +464,7 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
             variants: &compared,
             rows: &rows,
             sensitivity: &sensitivity,
+            uncertainty: uncertainty.as_ref().map(|(rows, i)| (rows.as_slice(), *i)),
         },
         dir,
     )?;
@@ -433,6 +475,7 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
         outcomes: compared,
         rows,
         sensitivity,
+        uncertainty: uncertainty.map(|(rows, _)| rows).unwrap_or_default(),
         elapsed: started.elapsed(),
     })
 }
@@ -488,6 +531,72 @@ fn run_sensitivity(
         });
     }
     Ok(rows)
+}
+
+/// Every uncertainty sample of `study` into `dir/uncertainty/sample-NNN/` (its tables and
+/// `resolved.yaml`, not its cycles); each of the baseline's gears and failure modes over the
+/// samples, and the index of the baseline's limiting one.
+fn run_uncertainty(
+    study: &Study,
+    baseline: &VariantOutcome,
+    dir: &std::path::Path,
+    options: &RunOptions,
+) -> Result<Option<(Vec<UncertaintyRow>, usize)>, RunError> {
+    let Some(uncertainty) = &study.uncertainty else {
+        return Ok(None);
+    };
+    let mut duty = Vec::new();
+    for (i, sample) in uncertainty.samples.iter().enumerate() {
+        let folder = dir.join("uncertainty").join(UncertaintyStudy::folder(i));
+        let report = run(
+            &sample.plan,
+            &RunOptions {
+                output: Some(folder.clone()),
+                ..options.clone()
+            },
+        )?;
+        let cycles = folder.join("cycles");
+        if cycles.exists() {
+            std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
+        }
+        duty.push(report.duty_cycle);
+    }
+    let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
+    let rows: Vec<UncertaintyRow> = baseline
+        .duty_cycle
+        .iter()
+        .map(|row| {
+            let same: Vec<_> = duty
+                .iter()
+                .map(|d| {
+                    d.iter()
+                        .find(|r| r.gear == row.gear && r.failure == row.failure)
+                        .map(|r| r.damage)
+                })
+                .collect();
+            let probabilities: Option<Vec<f64>> = same
+                .iter()
+                .map(|d| d.and_then(|d| d.failure_probability))
+                .collect();
+            UncertaintyRow {
+                gear: row.gear.clone(),
+                failure_mode: row.failure,
+                lives_h: same
+                    .iter()
+                    .map(|d| d.map_or(f64::NAN, |d| d.life_hours))
+                    .collect(),
+                failure_probabilities: probabilities,
+                required_life_h,
+            }
+        })
+        .collect();
+    let limiting = limiting_duty_cycle(&baseline.duty_cycle)
+        .and_then(|l| {
+            rows.iter()
+                .position(|r| r.gear == l.gear && r.failure_mode == l.failure)
+        })
+        .unwrap_or(0);
+    Ok(Some((rows, limiting)))
 }
 
 /// The drive mode with the largest share of `row`'s duty-cycle damage (hours × damage per hour);
@@ -645,6 +754,35 @@ mod tests {
         assert_eq!(
             value_at(&doc, "a.b[0].c").and_then(Value::as_f64),
             Some(7.0)
+        );
+    }
+
+    #[test]
+    fn uncertain_parameters_are_checked_before_anything_runs() {
+        let with = |section: &str| {
+            let text = BASE.replace(
+                "rerun: off\n",
+                &format!("rerun: off\nuncertainty:\n{section}"),
+            );
+            Pipeline::from_yaml("s.yaml", &text).map(|_| ())
+        };
+        let e = with(
+            "  parameters:\n    - { path: driveline.friction_coefficient, distribution: normal }\n",
+        )
+        .unwrap_err();
+        assert_eq!(e.path, "uncertainty.parameters[0].std", "{e}");
+        let e = with("  parameters:\n    - { path: driveline.nothing, distribution: uniform, low: 0, high: 1 }\n")
+            .unwrap_err();
+        assert_eq!(e.path, "uncertainty.parameters[0].path", "{e}");
+        let e = with("  samples: 1\n  parameters:\n    - { path: driveline.friction_coefficient, distribution: log_normal, sigma: 0.1 }\n")
+            .unwrap_err();
+        assert_eq!(e.path, "uncertainty.samples", "{e}");
+        // A sample outside what the plan accepts names the sample and its values.
+        let e = with("  samples: 4\n  parameters:\n    - { path: driveline.engine_inertia_kg_m2, distribution: uniform, low: -2, high: -1 }\n")
+            .unwrap_err();
+        assert!(
+            e.path == "uncertainty" && e.message.contains("driveline.engine_inertia_kg_m2 = -"),
+            "{e}"
         );
     }
 }

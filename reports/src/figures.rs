@@ -596,6 +596,68 @@ pub fn tornado(parameters: &[(String, [Option<f64>; 3])]) -> Result<Figure, Figu
     )
 }
 
+/// The histogram of a row's life over the samples of an uncertainty study, on a log axis (20
+/// bins between the extremes of the finite lives), with the required life dashed.
+pub fn life_histogram(row: &str, lives_h: &[f64], required_h: f64) -> Result<Figure, FigureError> {
+    let finite: Vec<f64> = lives_h
+        .iter()
+        .copied()
+        .filter(|l| l.is_finite() && *l > 0.0)
+        .collect();
+    let (lo, hi) = finite
+        .iter()
+        .chain([&required_h])
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v.log10()), h.max(v.log10()))
+        });
+    let (lo, hi) = (lo - 0.05, hi + 0.05);
+    const BINS: usize = 20;
+    let width = (hi - lo) / BINS as f64;
+    let mut counts = [0u32; BINS];
+    for l in &finite {
+        counts[(((l.log10() - lo) / width) as usize).min(BINS - 1)] += 1;
+    }
+    let top = counts.iter().copied().max().unwrap_or(1).max(1);
+    draw(
+        "uncertainty-life",
+        format!(
+            "Duty-cycle life of {row} over the {} samples ({} without damage left out); the required \
+             life dashed",
+            lives_h.len(),
+            lives_h.len() - finite.len()
+        ),
+        HEIGHT,
+        |root| {
+            let mut chart = ChartBuilder::on(root)
+                .margin(8)
+                .x_label_area_size(40)
+                .y_label_area_size(50)
+                .build_cartesian_2d(lo..hi, 0.0..f64::from(top) * 1.1)?;
+            chart
+                .configure_mesh()
+                .x_desc("life [h]")
+                .y_desc("samples")
+                .x_label_formatter(&|x| format!("{:.0}", 10f64.powf(*x)))
+                .max_light_lines(0)
+                .draw()?;
+            chart.draw_series(counts.iter().enumerate().map(|(i, &c)| {
+                let x = lo + i as f64 * width;
+                Rectangle::new([(x, 0.0), (x + 0.95 * width, f64::from(c))], COLOURS[0].filled())
+            }))?;
+            chart.draw_series(DashedLineSeries::new(
+                [
+                    (required_h.log10(), 0.0),
+                    (required_h.log10(), f64::from(top) * 1.1),
+                ],
+                6,
+                4,
+                RED.stroke_width(1),
+            ))?;
+            Ok(())
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

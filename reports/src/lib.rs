@@ -40,6 +40,7 @@ pub use tables::{
     MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
 };
 pub use variants::{
-    sensitivity_frame, variant_rows, variant_verdicts, variants_frame, write_variants_report,
-    SensitivityRow, VariantOutcome, VariantRow, VariantsReport,
+    sensitivity_frame, uncertainty_frame, variant_rows, variant_verdicts, variants_frame,
+    write_variants_report, SensitivityRow, UncertaintyRow, VariantOutcome, VariantRow,
+    VariantsReport,
 };

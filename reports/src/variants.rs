@@ -289,6 +289,136 @@ fn sensitivity_table(rows: &[SensitivityRow]) -> Table {
     }
 }
 
+/// One gear in one failure mode over the samples of an uncertainty study: a row of
+/// `uncertainty.*`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UncertaintyRow {
+    /// The gear.
+    pub gear: String,
+    /// Its failure mode.
+    pub failure_mode: FailureMode,
+    /// Its duty-cycle life in each sample, in the samples' order \[h\].
+    pub lives_h: Vec<f64>,
+    /// Its probability of failure at the required life in each sample, with the S-N scatter of
+    /// `fatigue.scatter`; `None` without a scatter.
+    pub failure_probabilities: Option<Vec<f64>>,
+    /// The required life \[h\].
+    pub required_life_h: f64,
+}
+
+impl UncertaintyRow {
+    /// The `p`-quantile of the life over the first `n` samples.
+    pub fn life_percentile(&self, p: f64, n: usize) -> Option<f64> {
+        ptolife_stages::uncertainty::percentile(&self.lives_h[..n.min(self.lives_h.len())], p)
+    }
+
+    /// The probability of failing the required life over the first `n` samples: the mean of the
+    /// samples' failure probabilities with an S-N scatter (the parameters' uncertainty and the
+    /// material's together), else the share of samples whose life falls short.
+    pub fn failure_probability(&self, n: usize) -> f64 {
+        let n = n.min(self.lives_h.len()).max(1);
+        match &self.failure_probabilities {
+            Some(p) => p[..n].iter().sum::<f64>() / n as f64,
+            None => {
+                self.lives_h[..n]
+                    .iter()
+                    .filter(|&&l| l < self.required_life_h)
+                    .count() as f64
+                    / n as f64
+            }
+        }
+    }
+}
+
+/// `uncertainty.*`: one row per gear and failure mode, the estimates over all N samples and, for
+/// convergence, over the first N/2.
+pub fn uncertainty_frame(rows: &[UncertaintyRow]) -> Result<DataFrame, TableError> {
+    let n = |r: &UncertaintyRow| r.lives_h.len();
+    let half = |r: &UncertaintyRow| r.lives_h.len() / 2;
+    let column = |name: &str, f: &dyn Fn(&UncertaintyRow) -> Option<f64>| {
+        Column::new(
+            name.into(),
+            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
+        )
+    };
+    DataFrame::new_infer_height(vec![
+        Column::new(
+            "gear".into(),
+            rows.iter().map(|r| r.gear.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "failure_mode".into(),
+            rows.iter()
+                .map(|r| r.failure_mode.name())
+                .collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "samples".into(),
+            rows.iter().map(|r| n(r) as u32).collect::<Vec<u32>>(),
+        ),
+        column("life_hours_p10", &|r| r.life_percentile(0.1, n(r))),
+        column("life_hours_p50", &|r| r.life_percentile(0.5, n(r))),
+        column("life_hours_p90", &|r| r.life_percentile(0.9, n(r))),
+        column("required_life_h", &|r| Some(r.required_life_h)),
+        column("failure_probability", &|r| {
+            Some(r.failure_probability(n(r)))
+        }),
+        column("life_hours_p50_half", &|r| r.life_percentile(0.5, half(r))),
+        column("failure_probability_half", &|r| {
+            Some(r.failure_probability(half(r)))
+        }),
+        Column::new(
+            "with_sn_scatter".into(),
+            rows.iter()
+                .map(|r| r.failure_probabilities.is_some())
+                .collect::<Vec<bool>>(),
+        ),
+    ])
+    .map_err(polars_error("uncertainty"))
+}
+
+fn uncertainty_table(rows: &[UncertaintyRow]) -> Table {
+    let life = |x: Option<f64>| x.map_or("—".into(), |x| fixed(x, 0));
+    Table {
+        header: [
+            "gear",
+            "failure mode",
+            "life P10 [h]",
+            "P50",
+            "P90",
+            "P(fail required life)",
+            "P50 / P(fail) from N/2",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                let (n, half) = (r.lives_h.len(), r.lives_h.len() / 2);
+                vec![
+                    r.gear.clone(),
+                    r.failure_mode.name().to_string(),
+                    life(r.life_percentile(0.1, n)),
+                    life(r.life_percentile(0.5, n)),
+                    life(r.life_percentile(0.9, n)),
+                    fixed(r.failure_probability(n), 3),
+                    format!(
+                        "{} / {}",
+                        life(r.life_percentile(0.5, half)),
+                        fixed(r.failure_probability(half), 3)
+                    ),
+                ]
+            })
+            .collect(),
+        marked: rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.failure_probability(r.lives_h.len()) > 0.1)
+            .map(|(i, _)| i)
+            .collect(),
+    }
+}
+
 /// What the study's report is made of.
 #[derive(Debug, Clone)]
 pub struct VariantsReport<'a> {
@@ -302,8 +432,10 @@ pub struct VariantsReport<'a> {
     pub variants: &'a [VariantOutcome],
     /// The comparison rows.
     pub rows: &'a [VariantRow],
-    /// The sensitivity rows, largest swing of the safety factor first.
+    /// The sensitivity rows.
     pub sensitivity: &'a [SensitivityRow],
+    /// The uncertainty rows, and the index of the baseline's limiting one.
+    pub uncertainty: Option<(&'a [UncertaintyRow], usize)>,
 }
 
 /// One line per variant: its limiting gear, life and safety factor, and whether (by what margin)
@@ -466,6 +598,68 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
             c = tornado.caption
         );
     }
+    if let Some((rows, limiting)) = report.uncertainty {
+        let table = uncertainty_table(rows);
+        let n = rows.first().map_or(0, |r| r.lives_h.len());
+        let intro =
+            format!(
+            "{n} samples of the uncertain parameters (Latin hypercube) through the whole chain \
+             about {}. P(fail) is the probability of failing the required life: {}. The last \
+             column is the same estimate from the first N/2 samples, for convergence. Rows with \
+             P(fail) above 0.1 are marked.",
+            report.variants.first().map_or("the baseline", |v| v.name.as_str()),
+            if rows.first().is_some_and(|r| r.failure_probabilities.is_some()) {
+                "the mean over the samples of each one's failure probability under the S-N \
+                 scatter of fatigue.scatter"
+            } else {
+                "the share of samples whose life falls short (no fatigue.scatter given)"
+            }
+        );
+        let _ = write!(
+            html,
+            "<h2>Uncertainty of the life</h2>\n<p>{}</p>\n{}",
+            escape(&intro),
+            table.html("uncertainty")
+        );
+        let _ = write!(
+            md,
+            "## Uncertainty of the life\n\n{intro}\n\n{}\n",
+            table.markdown()
+        );
+        if let Some(row) = rows.get(limiting) {
+            let histogram = crate::figures::life_histogram(
+                &format!("{} {}", row.gear, row.failure_mode),
+                &row.lives_h,
+                row.required_life_h,
+            )
+            .map_err(|e| TableError::Io {
+                path: "figures/uncertainty-life.svg".into(),
+                source: std::io::Error::other(e.message),
+            })?;
+            let figures = dir.join("figures");
+            std::fs::create_dir_all(&figures).map_err(|source| TableError::Io {
+                path: figures.display().to_string(),
+                source,
+            })?;
+            write_file(
+                &figures.join(format!("{}.svg", histogram.id)),
+                &histogram.svg,
+            )?;
+            let _ = writeln!(
+                html,
+                "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",
+                histogram.id,
+                histogram.svg,
+                escape(&histogram.caption)
+            );
+            let _ = writeln!(
+                md,
+                "![{c}](figures/{}.svg)\n\n*{c}*\n",
+                histogram.id,
+                c = histogram.caption
+            );
+        }
+    }
     html.push_str("<h2>Each variant</h2>\n<ul>\n");
     md.push_str("## Each variant\n\n");
     for name in report.variants.iter().map(|v| &v.name) {
@@ -542,6 +736,7 @@ mod tests {
             variants: &variants,
             rows: &rows,
             sensitivity: &[],
+            uncertainty: None,
         });
         assert!(
             verdicts[0].contains("fails the required 2000 h (life 0.50×"),

@@ -30,5 +30,7 @@
 pub mod dynamics;
 pub mod fatigue;
 pub mod parameter;
+pub mod random;
 pub mod statistics;
+pub mod uncertainty;
 pub mod vocabulary;

@@ -230,23 +230,25 @@ fn point(
     let resolve = |end: usize| {
         let mut doc = baseline.clone();
         *value_at_mut(&mut doc, &p.path).expect("found above") = Value::from(values[end]);
-        context.resolve_point(doc, &folder(end)).map_err(|e| {
-            context.error(
-                at.to_string(),
-                format!(
-                    "`{}` = {} ({}): {}{}",
-                    p.path,
-                    values[end],
-                    ["low", "high"][end],
-                    if e.path.is_empty() {
-                        String::new()
-                    } else {
-                        format!("{}: ", e.path)
-                    },
-                    e.message
-                ),
-            )
-        })
+        context
+            .resolve_point(doc, &format!("sensitivity/{}", folder(end)))
+            .map_err(|e| {
+                context.error(
+                    at.to_string(),
+                    format!(
+                        "`{}` = {} ({}): {}{}",
+                        p.path,
+                        values[end],
+                        ["low", "high"][end],
+                        if e.path.is_empty() {
+                            String::new()
+                        } else {
+                            format!("{}: ", e.path)
+                        },
+                        e.message
+                    ),
+                )
+            })
     };
     Ok(SensitivityPoint {
         path: p.path.clone(),
