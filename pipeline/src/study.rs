@@ -307,6 +307,23 @@ impl PlanContext<'_> {
     }
 }
 
+impl PlanContext<'_> {
+    /// The number at field path `path` of `baseline`, which `at` (a section's item) names; an
+    /// error at `<at>.path` when there is none.
+    fn number_at(&self, baseline: &Value, path: &str, at: &str) -> Result<f64, PlanError> {
+        value_at(baseline, path)
+            .and_then(Value::as_f64)
+            .ok_or_else(|| {
+                self.error(
+                    format!("{at}.path"),
+                    format!(
+                        "no number at `{path}` in the complete file (`ptolife validate` prints it)"
+                    ),
+                )
+            })
+    }
+}
+
 /// The value at field path `path` (`a.b[2].c`) of `doc`.
 pub(crate) fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
     path_steps(path).try_fold(doc, |v, step| match step {
@@ -480,6 +497,27 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
     })
 }
 
+/// One sensitivity point or uncertainty sample into `folder`: its tables and `resolved.yaml`;
+/// its cycles, which the study does not read, are not kept.
+fn run_point(
+    plan: &Plan,
+    folder: &std::path::Path,
+    options: &RunOptions,
+) -> Result<RunReport, RunError> {
+    let report = run(
+        plan,
+        &RunOptions {
+            output: Some(folder.to_path_buf()),
+            ..options.clone()
+        },
+    )?;
+    let cycles = folder.join("cycles");
+    if cycles.exists() {
+        std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
+    }
+    Ok(report)
+}
+
 /// Every sensitivity point of `study` at both ends, into `dir/sensitivity/<point>/` (its tables
 /// and `resolved.yaml`; its cycles, which the study does not read, are not kept), and the
 /// baseline's limiting row at each.
@@ -497,18 +535,11 @@ fn run_sensitivity(
     for point in &study.sensitivity {
         let mut ends = [(f64::NAN, None); 2];
         for (end, plan) in point.plans.iter().enumerate() {
-            let folder = dir.join("sensitivity").join(point.folder(end));
-            let report = run(
+            let report = run_point(
                 plan,
-                &RunOptions {
-                    output: Some(folder.clone()),
-                    ..options.clone()
-                },
+                &dir.join("sensitivity").join(point.folder(end)),
+                options,
             )?;
-            let cycles = folder.join("cycles");
-            if cycles.exists() {
-                std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
-            }
             let same = report
                 .duty_cycle
                 .iter()
@@ -548,17 +579,7 @@ fn run_uncertainty(
     let mut duty = Vec::new();
     for (i, sample) in uncertainty.samples.iter().enumerate() {
         let folder = dir.join("uncertainty").join(UncertaintyStudy::folder(i));
-        let report = run(
-            &sample.plan,
-            &RunOptions {
-                output: Some(folder.clone()),
-                ..options.clone()
-            },
-        )?;
-        let cycles = folder.join("cycles");
-        if cycles.exists() {
-            std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
-        }
+        let report = run_point(&sample.plan, &folder, options)?;
         duty.push(report.duty_cycle);
     }
     let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;

@@ -511,6 +511,16 @@ fn comparison_table(rows: &[VariantRow]) -> Table {
     }
 }
 
+/// `figure` as `dir/figures/<id>.svg`.
+fn write_figure(dir: &Path, figure: &crate::figures::Figure) -> Result<(), TableError> {
+    let figures = dir.join("figures");
+    std::fs::create_dir_all(&figures).map_err(|source| TableError::Io {
+        path: figures.display().to_string(),
+        source,
+    })?;
+    write_file(&figures.join(format!("{}.svg", figure.id)), &figure.svg)
+}
+
 /// Write the study's `report.html` and `report.md` into `dir`: the verdict of each variant, the
 /// comparison, then a link to each variant's own report (in its folder); returns the Markdown.
 pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<String, TableError> {
@@ -574,12 +584,7 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
             path: "figures/sensitivity-tornado.svg".into(),
             source: std::io::Error::other(e.message),
         })?;
-        let figures = dir.join("figures");
-        std::fs::create_dir_all(&figures).map_err(|source| TableError::Io {
-            path: figures.display().to_string(),
-            source,
-        })?;
-        write_file(&figures.join(format!("{}.svg", tornado.id)), &tornado.svg)?;
+        write_figure(dir, &tornado)?;
         let _ = write!(
             html,
             "<h2>Sensitivity of the verdict</h2>\n<p>{}</p>\n<figure id=\"{}\">{}<figcaption>{}\
@@ -636,15 +641,7 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
                 path: "figures/uncertainty-life.svg".into(),
                 source: std::io::Error::other(e.message),
             })?;
-            let figures = dir.join("figures");
-            std::fs::create_dir_all(&figures).map_err(|source| TableError::Io {
-                path: figures.display().to_string(),
-                source,
-            })?;
-            write_file(
-                &figures.join(format!("{}.svg", histogram.id)),
-                &histogram.svg,
-            )?;
+            write_figure(dir, &histogram)?;
             let _ = writeln!(
                 html,
                 "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",

@@ -197,15 +197,7 @@ fn point(
     baseline: &Value,
     context: &PlanContext,
 ) -> Result<SensitivityPoint, PlanError> {
-    let Some(value) = value_at(baseline, &p.path).and_then(Value::as_f64) else {
-        return Err(context.error(
-            format!("{at}.path"),
-            format!(
-                "no number at `{}` in the complete file (`ptolife validate` prints it)",
-                p.path
-            ),
-        ));
-    };
+    let value = context.number_at(baseline, &p.path, at)?;
     let values = match (p.low, p.high, p.relative, p.absolute) {
         (Some(l), Some(h), None, None) => [l, h],
         (None, None, Some(r), None) => [value * (1.0 - r.0), value * (1.0 + r.0)],

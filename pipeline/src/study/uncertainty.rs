@@ -1,7 +1,7 @@
 //! The `uncertainty` section: the uncertain parameters' distributions about the baseline,
 //! sampled by Latin hypercube, every sample a plan of its own ([`UncertaintyStudy`]).
 
-use super::{value_at, value_at_mut, PlanContext};
+use super::{value_at_mut, PlanContext};
 use crate::plan::{Plan, PlanError};
 use crate::spec::{DistributionKind, UncertaintySpec};
 use ptolife_stages::uncertainty::{latin_hypercube, Distribution, ParameterDistribution};
@@ -59,15 +59,7 @@ pub(super) fn study(
     let mut parameters = Vec::new();
     for (i, p) in spec.parameters.iter().enumerate() {
         let at = format!("uncertainty.parameters[{i}]");
-        let Some(value) = value_at(baseline, &p.path).and_then(Value::as_f64) else {
-            return Err(context.error(
-                format!("{at}.path"),
-                format!(
-                    "no number at `{}` in the complete file (`ptolife validate` prints it)",
-                    p.path
-                ),
-            ));
-        };
+        let value = context.number_at(baseline, &p.path, &at)?;
         let need = |field: &str, x: Option<f64>| {
             x.ok_or_else(|| {
                 context.error(
