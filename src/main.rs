@@ -134,8 +134,18 @@ fn execute(command: Command) -> Result<(), Failure> {
                 progress: true,
             };
             let plan = match load(pipeline.as_ref())? {
-                Pipeline::Plan(plan) => plan,
+                Pipeline::Plan(plan) => {
+                    eprintln!("{}", plan.cost());
+                    plan
+                }
                 Pipeline::Study(study) => {
+                    eprintln!(
+                        "{} variant(s), {} sensitivity run(s), {} uncertainty sample(s): {}",
+                        study.variants.len(),
+                        2 * study.sensitivity.len(),
+                        study.uncertainty.as_ref().map_or(0, |u| u.samples.len()),
+                        study.cost()
+                    );
                     let report = run_study(&study, &options).map_err(failure)?;
                     for line in variant_verdicts(&VariantsReport {
                         name: &study.name,

@@ -18,6 +18,6 @@ pub mod spec;
 pub mod study;
 mod units;
 
-pub use plan::{Plan, PlanError};
+pub use plan::{Plan, PlanCost, PlanError};
 pub use run::{run, RunError, RunOptions, RunReport};
 pub use study::{run_study, Pipeline, Study, StudyReport};

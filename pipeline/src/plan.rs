@@ -222,6 +222,54 @@ impl PlannedMode {
     }
 }
 
+/// CPU time of the whole chain per integration step \[s\]: the default sweep's 11.4 s of CPU
+/// over its 24 modes' 2.0e7 estimated steps, on the 2-core VM of issue 15's measurements (the
+/// single 17-DOF case without the fatigue chain takes 0.42 µs). Another machine differs; the
+/// estimate says what a run will cost relative to another.
+pub const CPU_S_PER_STEP: f64 = 0.57e-6;
+
+/// The size of a run before it starts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlanCost {
+    /// Modes × realizations.
+    pub cases: usize,
+    /// Driveline time they simulate, warm-up included \[s\].
+    pub simulated_s: f64,
+    /// Estimated CPU time \[s\].
+    pub cpu_s: f64,
+}
+
+impl std::ops::Add for PlanCost {
+    type Output = PlanCost;
+    fn add(self, other: PlanCost) -> PlanCost {
+        PlanCost {
+            cases: self.cases + other.cases,
+            simulated_s: self.simulated_s + other.simulated_s,
+            cpu_s: self.cpu_s + other.cpu_s,
+        }
+    }
+}
+
+impl fmt::Display for PlanCost {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        let seconds = |s: f64| {
+            if s < 10.0 {
+                format!("{s:.1}")
+            } else {
+                format!("{s:.0}")
+            }
+        };
+        write!(
+            f,
+            "{} case{} ({} s of driveline time), about {} s of CPU",
+            self.cases,
+            if self.cases == 1 { "" } else { "s" },
+            seconds(self.simulated_s),
+            seconds(self.cpu_s)
+        )
+    }
+}
+
 /// A resolved, checked pipeline.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -315,6 +363,23 @@ impl Plan {
             base,
         }
         .resolve(spec)
+    }
+
+    /// What the plan will cost: its cases (modes × realizations), the driveline seconds they
+    /// simulate (warm-up included) and the CPU time that takes at [`CPU_S_PER_STEP`].
+    pub fn cost(&self) -> PlanCost {
+        let cases = self.modes.len() * self.realizations as usize;
+        let steps: f64 = self
+            .modes
+            .iter()
+            .map(|m| m.estimated_steps(self))
+            .sum::<f64>()
+            * f64::from(self.realizations);
+        PlanCost {
+            cases,
+            simulated_s: cases as f64 * (self.settings.warmup_s + self.settings.duration_s),
+            cpu_s: steps * CPU_S_PER_STEP,
+        }
     }
 
     /// The plan as a pipeline file, every parameter explicit.

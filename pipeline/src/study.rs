@@ -9,7 +9,7 @@ pub mod sensitivity;
 pub mod uncertainty;
 
 use crate::locate::FieldLocations;
-use crate::plan::{Plan, PlanError};
+use crate::plan::{Plan, PlanCost, PlanError};
 use crate::run::{io_error, run, RunError, RunOptions, RunReport, Staging};
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
@@ -255,6 +255,23 @@ impl Study {
             uncertainty: uncertainty_study,
             resolved,
         })
+    }
+
+    /// What the whole study will cost: every variant, sensitivity point and uncertainty sample.
+    pub fn cost(&self) -> PlanCost {
+        let variants = self.variants.iter().map(|v| v.plan.cost());
+        let points = self
+            .sensitivity
+            .iter()
+            .flat_map(|p| p.plans.iter().map(Plan::cost));
+        let samples = self
+            .uncertainty
+            .iter()
+            .flat_map(|u| u.samples.iter().map(|s| s.plan.cost()));
+        variants
+            .chain(points)
+            .chain(samples)
+            .fold(PlanCost::default(), |a, b| a + b)
     }
 
     /// The study as a pipeline file: the complete file and its `variants` (each variant's own

@@ -330,3 +330,16 @@ fn the_libraries_rules_are_reported_at_the_files_own_paths() {
         ]
     );
 }
+
+#[test]
+fn the_cost_of_a_plan_is_its_cases_and_their_integration_steps() {
+    let text = crate::presets::pipeline_text("paper-table5").unwrap();
+    let plan = Plan::from_yaml("preset", text).unwrap();
+    let cost = plan.cost();
+    assert_eq!(cost.cases, 24);
+    assert!((cost.simulated_s - 24.0 * 13.0).abs() < 1e-9);
+    // 60 000 steps per simulated second and the mesh jumps (a few thousand a second): between
+    // 60 000 and 70 000 steps per second at 0.57 µs.
+    let per_second = cost.cpu_s / cost.simulated_s / CPU_S_PER_STEP;
+    assert!((60_000.0..70_000.0).contains(&per_second), "{per_second}");
+}
