@@ -5,8 +5,10 @@
 //! and the signals all of them exchange ([`dynamics::signal`]). [`fatigue`] is the rating: the
 //! tooth stresses by ISO 6336, rainflow counting, from-to matrices, S-N curves and the permissible
 //! stresses, and Miner damage per gear, drive mode and duty cycle. Beside them: the statistics the
-//! summary and the validation read ([`statistics`]), the typed parameter errors ([`parameter`])
-//! and the macro that defines a named vocabulary once ([`vocabulary!`]). It owns no files, YAML,
+//! summary and the validation read ([`statistics`]), the distributions and Latin hypercube of an
+//! uncertainty study ([`uncertainty`]), the one random stream ([`random::SplitMix64`]), the typed
+//! parameter errors ([`parameter`]) and the macro that defines a named vocabulary once
+//! ([`vocabulary!`]). It owns no files, YAML,
 //! threads or logging: those are the pipeline's.
 //!
 //! Main types, dynamics: [`dynamics::gear::GearPair`], [`dynamics::mesh_stiffness::MeshStiffness`],
