@@ -3,7 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
-use ptolife_pipeline::{run, run_study, Pipeline, RunError, RunOptions};
+use ptolife_pipeline::{calibrate, run, run_study, Pipeline, RunError, RunOptions};
 use ptolife_reports::{duty_cycle_text, summary_text, variant_verdicts, VariantsReport};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
@@ -28,6 +28,22 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads (default: one per core). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Fit the pipeline's `calibration.unknowns` to a bench's statistics; writes the calibrated
+    /// pipeline (`calibrated.yaml`) and every target before and after (`calibration.csv`).
+    Calibrate {
+        /// The pipeline file (YAML) with a `calibration` section.
+        pipeline: PathBuf,
+        /// The targets: CSV `mode_id,statistic,value[,weight]`, a statistic a column of
+        /// `summary.csv`.
+        #[arg(long)]
+        targets: PathBuf,
+        /// Output folder (default: `<output>-calibration`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -207,6 +223,80 @@ fn execute(command: Command) -> Result<(), Failure> {
                 total(|t| t.cycles_write_s),
                 total(|t| t.recording_s),
                 report.output.display()
+            );
+            Ok(())
+        }
+        Command::Calibrate {
+            pipeline,
+            targets,
+            out,
+            threads,
+        } => {
+            let read = |path: &PathBuf| {
+                std::fs::read_to_string(path)
+                    .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))
+            };
+            let (text, targets_text) = (read(&pipeline)?, read(&targets)?);
+            let label = pipeline.display().to_string();
+            let targets = calibrate::read_targets(&targets.display().to_string(), &targets_text)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let plan = ptolife_pipeline::Plan::from_yaml(&label, &text)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let out = out.unwrap_or_else(|| {
+                let mut name = plan.output.clone().into_os_string();
+                name.push("-calibration");
+                PathBuf::from(name)
+            });
+            let work = out.with_file_name(format!(
+                ".{}.runs-{}",
+                out.file_name()
+                    .map_or("calibration".into(), |n| n.to_string_lossy()),
+                std::process::id()
+            ));
+            let result = calibrate::calibrate(&label, &text, &targets, &work, threads);
+            let _ = std::fs::remove_dir_all(&work);
+            let report = result.map_err(|e| match e {
+                calibrate::CalibrationError::Input(e) => Failure::Input(e.to_string()),
+                other => Failure::Run(other.to_string()),
+            })?;
+            std::fs::create_dir_all(&out)
+                .map_err(|e| Failure::Input(format!("{}: {e}", out.display())))?;
+            for (name, text) in [
+                ("calibrated.yaml", report.calibrated_yaml.clone()),
+                ("calibration.csv", report.targets_csv()),
+            ] {
+                std::fs::write(out.join(name), text)
+                    .map_err(|e| Failure::Run(format!("{}: {e}", out.join(name).display())))?;
+            }
+            for u in &report.unknowns {
+                println!(
+                    "{} = {} (was {}, bounds {} … {}){}",
+                    u.path,
+                    u.values[1],
+                    u.values[0],
+                    u.bounds[0],
+                    u.bounds[1],
+                    if u.at_bound() { ": at a bound" } else { "" }
+                );
+            }
+            print!("{}", report.targets_csv());
+            for t in report.unmet() {
+                println!(
+                    "cannot meet {} {} within {:.0} %: measured {}, best {} ({:+.1} %)",
+                    t.target.mode_id,
+                    t.target.statistic,
+                    100.0 * report.tolerance,
+                    t.target.value,
+                    t.simulated[1],
+                    100.0 * t.error()
+                );
+            }
+            println!(
+                "objective {:.4e} → {:.4e} in {} runs\nwrote {}",
+                report.objective[0],
+                report.objective[1],
+                report.evaluations,
+                out.display()
             );
             Ok(())
         }

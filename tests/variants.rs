@@ -295,3 +295,129 @@ fn uncertain_parameters_spread_the_life_in_order_and_a_seed_repeats_it_bit_for_b
     assert!(again.contains("wrote"));
     assert_eq!(std::fs::read(out.join("uncertainty.csv")).unwrap(), first);
 }
+
+/// Group 6 of the 1000 position, 0.3 s after 0.2 s, through `mesh_force`.
+const CALIBRATION_BASE: &str = "output: OUT\n\
+drive_modes: { preset: table5, only: [pto1000-g06] }\n\
+simulation: { duration_s: 0.3, warmup_s: 0.2 }\nstages: [simulate, mesh_force]\nrerun: off\n";
+
+/// Targets from a run with the mesh damping ratio at 0.10 and gear 2's lumped mass at 5 kg.
+fn synthetic_targets(dir: &str) -> std::path::PathBuf {
+    let (file, out) = pipeline_file(
+        dir,
+        &format!(
+            "name: truth\n{CALIBRATION_BASE}driveline:\n  preset: shao2022\n  mesh_damping_ratio: 0.10\n  gears: [{{}}, {{ lumped_mass_kg: 5.0 }}]\n"
+        ),
+    );
+    run_ok(&file);
+    let summary = read_csv(&out.join("summary.csv"));
+    let mut text = String::from(
+        "# a synthetic bench: the model itself at known values\nmode_id,statistic,value\n",
+    );
+    for column in [
+        "accel_lateral_rms_g_pinion",
+        "accel_vertical_rms_g_pinion",
+        "mesh_force_std_n",
+        "accel_lateral_rms_g_wheel",
+    ] {
+        text.push_str(&format!(
+            "pto1000-g06,{column},{}\n",
+            f64s(&summary, column)[0]
+        ));
+    }
+    let targets = out.with_file_name("targets.csv");
+    std::fs::write(&targets, text).unwrap();
+    targets
+}
+
+#[test]
+fn calibration_finds_the_values_a_synthetic_bench_was_simulated_with() {
+    let targets = synthetic_targets("calibration-truth");
+    let (file, out) = pipeline_file(
+        "calibration-fit",
+        &format!(
+            "name: fit\n{CALIBRATION_BASE}driveline: {{ preset: shao2022 }}\ncalibration:\n  unknowns:\n\
+             \x20   - {{ path: driveline.mesh_damping_ratio, low: 0.03, high: 0.15 }}\n\
+             \x20   - {{ path: \"driveline.gears[1].lumped_mass_kg\", low: 2.0, high: 6.0 }}\n"
+        ),
+    );
+    crate::field::run_ok(&[
+        "calibrate",
+        file.to_str().unwrap(),
+        "--targets",
+        targets.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    // From 0.07 and 3.8 kg. The four statistics are deterministic functions of the two
+    // unknowns, so the fit is limited by the simplex's tolerance: 0.5 % leaves a margin of ten.
+    let calibrated = std::fs::read_to_string(out.join("calibrated.yaml")).unwrap();
+    let fitted = |path: &str| -> f64 {
+        let line = calibrated
+            .lines()
+            .find(|l| l.starts_with(&format!("# {path} = ")))
+            .unwrap_or_else(|| panic!("{path} in the header:\n{calibrated}"));
+        line.split(" = ")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!((fitted("driveline.mesh_damping_ratio") / 0.10 - 1.0).abs() < 5e-3);
+    assert!((fitted("driveline.gears[1].lumped_mass_kg") / 5.0 - 1.0).abs() < 5e-3);
+    let table = read_csv(&out.join("calibration.csv"));
+    assert!(f64s(&table, "error_after").iter().all(|e| e.abs() < 1e-3));
+    // The calibrated pipeline resolves as it is.
+    crate::field::run_ok(&["validate", out.join("calibrated.yaml").to_str().unwrap()]);
+}
+
+#[test]
+fn calibration_keeps_its_bounds_and_says_which_targets_it_cannot_meet() {
+    let targets = synthetic_targets("calibration-truth-bounded");
+    // Gear 2's mass may not reach the 5 kg the targets were simulated with.
+    let (file, out) = pipeline_file(
+        "calibration-bounded",
+        &format!(
+            "name: fit\n{CALIBRATION_BASE}driveline: {{ preset: shao2022 }}\ncalibration:\n  max_iterations: 30\n  unknowns:\n\
+             \x20   - {{ path: \"driveline.gears[1].lumped_mass_kg\", low: 2.0, high: 4.0 }}\n"
+        ),
+    );
+    let stdout = crate::field::run_ok(&[
+        "calibrate",
+        file.to_str().unwrap(),
+        "--targets",
+        targets.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let fitted: f64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("driveline.gears[1].lumped_mass_kg = "))
+        .and_then(|l| l.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((2.0..=4.0).contains(&fitted), "{fitted}");
+    assert!(
+        stdout.contains("at a bound") && stdout.contains("cannot meet"),
+        "{stdout}"
+    );
+    // A target of a mode the pipeline does not run is refused before anything runs.
+    let bad = out.with_file_name("bad-targets.csv");
+    std::fs::write(
+        &bad,
+        "mode_id,statistic,value\npto540-g01,mesh_force_std_n,100\n",
+    )
+    .unwrap();
+    let result = ptolife(&[
+        "calibrate",
+        file.to_str().unwrap(),
+        "--targets",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&result.stderr).contains("pto540-g01"));
+}

@@ -9,6 +9,7 @@
 //! Main types: [`Pipeline`] (a [`Plan`] or a [`Study`]), [`PlanError`], [`RunOptions`],
 //! [`RunReport`], [`StudyReport`], and for one mode of a plan [`run::ModeChain`].
 
+pub mod calibrate;
 pub mod locate;
 pub mod plan;
 pub mod presets;

@@ -496,6 +496,7 @@ impl Resolver<'_> {
         resolved.variants = None;
         resolved.sensitivity = None;
         resolved.uncertainty = None;
+        resolved.calibration = None;
         if let (RerunSpec::Record(file), Some(plan)) = (&mut resolved.rerun, &recording) {
             file.decimation = Some(plan.decimation);
         }

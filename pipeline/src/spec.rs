@@ -105,6 +105,45 @@ pub struct PipelineFile {
     /// required life, the S-N scatter of `fatigue.scatter` included.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uncertainty: Option<UncertaintySpec>,
+    /// The unknowns `ptolife calibrate` fits to a bench's statistics.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<CalibrationSpec>,
+}
+
+/// The `calibration` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationSpec {
+    /// The unknowns, at most four: Nelder–Mead needs a few evaluations per unknown and
+    /// iteration, each a run of the targets' drive modes.
+    pub unknowns: Vec<UnknownSpec>,
+    /// Nelder–Mead iterations at most (default 60).
+    #[serde(default = "default_calibration_iterations")]
+    pub max_iterations: u32,
+    /// A target is met when the fit is within this fraction of it (default 0.05).
+    #[serde(default = "default_calibration_tolerance")]
+    pub tolerance: Positive,
+}
+
+fn default_calibration_iterations() -> u32 {
+    60
+}
+
+fn default_calibration_tolerance() -> Positive {
+    Positive(0.05)
+}
+
+/// One unknown of a calibration: a field path of the complete file holding a number, and the
+/// bounds the fit keeps it in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UnknownSpec {
+    /// Field path, `driveline.mesh_damping_ratio`.
+    pub path: String,
+    /// Lower bound.
+    pub low: f64,
+    /// Upper bound.
+    pub high: f64,
 }
 
 /// The `uncertainty` section.

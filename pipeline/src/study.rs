@@ -342,7 +342,7 @@ impl PlanContext<'_> {
 }
 
 /// The value at field path `path` (`a.b[2].c`) of `doc`.
-pub(crate) fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
+pub fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
     path_steps(path).try_fold(doc, |v, step| match step {
         Step::Key(k) => v.get(k),
         Step::Index(i) => v.get(i),
@@ -350,7 +350,7 @@ pub(crate) fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
 }
 
 /// The same, to change it.
-pub(crate) fn value_at_mut<'v>(doc: &'v mut Value, path: &str) -> Option<&'v mut Value> {
+pub fn value_at_mut<'v>(doc: &'v mut Value, path: &str) -> Option<&'v mut Value> {
     path_steps(path).try_fold(doc, |v, step| match step {
         Step::Key(k) => v.get_mut(k),
         Step::Index(i) => v.get_mut(i),

@@ -36,8 +36,9 @@ pub use report::{
 };
 pub use tables::{
     duty_cycle_text, mesh_stiffness_frame, read_column, read_columns, signals_frame, summary_frame,
-    summary_text, timings_frame, write_csv, write_parquet, ColumnError, MeshColumns,
-    MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
+    summary_number, summary_text, timings_frame, write_csv, write_parquet, ColumnError,
+    MeshColumns, MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow,
+    VibrationColumns,
 };
 pub use variants::{
     sensitivity_frame, uncertainty_frame, variant_rows, variant_verdicts, variants_frame,

@@ -542,6 +542,15 @@ impl SignalsWriter {
     }
 }
 
+/// The number in `column` of the summary row of `mode_id` (a boolean as 0 or 1); `None` when
+/// the summary has no such row, no such column, or no number there.
+pub fn summary_number(rows: &[SummaryRow], mode_id: &str, column: &str) -> Option<f64> {
+    let row = rows.iter().position(|r| r.mode_id == mode_id)?;
+    let frame = summary_frame(rows).ok()?;
+    let values = frame.column(column).ok()?.cast(&DataType::Float64).ok()?;
+    values.f64().ok()?.get(row)
+}
+
 /// Write `frame` to `path` as CSV with a header. Floats are written in their shortest exact form,
 /// so the same numbers give the same bytes.
 pub fn write_csv(frame: &mut DataFrame, path: &Path) -> Result<(), TableError> {
