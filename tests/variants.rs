@@ -50,6 +50,30 @@ fn a_variant_equal_to_the_first_gives_the_same_outputs_and_no_change() {
         .all(|&d| d == 0.0));
     assert!(out.join("comparison.parquet").is_file());
     assert!(out.join("a/report.html").is_file() && out.join("b/report.html").is_file());
+    // A case gives the same bytes whatever else runs beside it: variant b run alone, from its
+    // own resolved.yaml, writes b's tables again.
+    let alone = out.with_file_name("b-alone");
+    crate::field::run_ok(&[
+        "run",
+        out.join("b/resolved.yaml").to_str().unwrap(),
+        "--out",
+        alone.to_str().unwrap(),
+    ]);
+    for table in [
+        "summary.csv",
+        "damage.csv",
+        "duty_cycle.csv",
+        "cycles/pto540-g12.parquet",
+    ] {
+        let (study, single) = (
+            std::fs::read(out.join("b").join(table)).unwrap(),
+            std::fs::read(alone.join(table)).unwrap(),
+        );
+        assert!(
+            study == single,
+            "{table}: the study's and the single run's differ"
+        );
+    }
     // The study's resolved.yaml runs the same study.
     let resolved = std::fs::read_to_string(out.join("resolved.yaml")).unwrap();
     assert!(resolved.contains("variants:") && resolved.contains("clutch_stiffness_nm_per_rad"));

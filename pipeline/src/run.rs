@@ -126,32 +126,88 @@ pub(crate) fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError +
 
 /// Run `plan`, writing its outputs (DESIGN.md §7) into the output folder.
 pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
-    let started = Instant::now();
     let output = options
         .output
         .clone()
         .unwrap_or_else(|| plan.output.clone());
-    let staging = Staging::new(&output)?;
-    let recording = RecordingSession::open(plan, &output, staging.path())?;
-    let tables = write_everything(
-        plan,
-        options,
-        staging.path(),
-        recording.as_ref().map(RecordingSession::stream),
-    )?;
-    let recording = recording.map(RecordingSession::close).transpose()?;
-    staging.commit()?;
-    if let Some(recording) = recording {
-        recording.commit()?;
+    let mut reports = run_all(&[(plan, output)], options)?;
+    Ok(reports.pop().expect("one plan, one report"))
+}
+
+/// A case of one run: plan, drive mode and realization, by index.
+type Case = (usize, usize, u32);
+
+/// Run several plans, each into its output folder, as one set of cases on one thread pool: the
+/// costliest case first over all of them, so that a study's variants, points and samples share
+/// the cores to the end. Each plan's folder is staged and committed as `run` does; a failed case
+/// commits none.
+pub fn run_all(
+    plans: &[(&Plan, PathBuf)],
+    options: &RunOptions,
+) -> Result<Vec<RunReport>, RunError> {
+    let started = Instant::now();
+    let mut prepared = Vec::new();
+    for (plan, output) in plans {
+        let staging = Staging::new(output)?;
+        let recording = RecordingSession::open(plan, output, staging.path())?;
+        let stiffness = write_prologue(plan, staging.path())?;
+        let progress = Progress::new(plan, options.progress);
+        prepared.push((staging, recording, stiffness, progress));
     }
-    Ok(RunReport {
-        output,
-        rows: tables.rows,
-        timings: tables.timings,
-        duty_cycle: tables.duty_cycle,
-        damage: tables.damage,
-        elapsed: started.elapsed(),
-    })
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| RunError::Threads(e.to_string()))?;
+    let cases: Vec<Case> = plans
+        .iter()
+        .enumerate()
+        .flat_map(|(p, (plan, _))| {
+            (0..plan.realizations).flat_map(move |r| (0..plan.modes.len()).map(move |m| (p, m, r)))
+        })
+        .collect();
+    // A core no case needs runs a case's simulation beside its other stages.
+    let beside = pool.current_num_threads() > cases.len();
+    let cost = |&(p, m, _): &Case| plans[p].0.modes[m].estimated_steps(plans[p].0);
+    let results = longest_first(&pool, &cases, cost, |&(p, m, r)| {
+        let (staging, recording, _, progress) = &prepared[p];
+        let context = ModeContext {
+            dir: staging.path(),
+            recording: recording.as_ref().map(RecordingSession::stream),
+            progress,
+            beside,
+        };
+        run_mode(plans[p].0, &plans[p].0.modes[m], r, &context)
+    });
+    let mut results = results.into_iter();
+    let mut reports = Vec::new();
+    for ((plan, output), (staging, recording, stiffness, progress)) in plans.iter().zip(prepared) {
+        progress.finish();
+        let own = results
+            .by_ref()
+            .take(plan.modes.len() * plan.realizations as usize)
+            .collect::<Result<Vec<_>, _>>()?;
+        let tables = write_epilogue(
+            plan,
+            own,
+            &stiffness,
+            staging.path(),
+            recording.as_ref().map(RecordingSession::stream),
+        )?;
+        let recording = recording.map(RecordingSession::close).transpose()?;
+        staging.commit()?;
+        if let Some(recording) = recording {
+            recording.commit()?;
+        }
+        reports.push(RunReport {
+            output: output.clone(),
+            rows: tables.rows,
+            timings: tables.timings,
+            duty_cycle: tables.duty_cycle,
+            damage: tables.damage,
+            elapsed: started.elapsed(),
+        });
+    }
+    Ok(reports)
 }
 
 /// `run` of every task on `pool`, the costliest (by `cost`) first, each thread taking the next
@@ -192,12 +248,9 @@ struct RunTables {
     damage: Vec<DamageRow>,
 }
 
-fn write_everything(
-    plan: &Plan,
-    options: &RunOptions,
-    dir: &Path,
-    recording: Option<&RecordingStream>,
-) -> Result<RunTables, RunError> {
+/// What a run writes before its first mode: `resolved.yaml`, `mesh_stiffness.csv` and the
+/// folders of the per-mode files.
+fn write_prologue(plan: &Plan, dir: &Path) -> Result<MeshStiffnessTables, RunError> {
     let resolved = dir.join("resolved.yaml");
     std::fs::write(&resolved, plan.resolved_yaml()).map_err(io_error(&resolved))?;
     let stiffness = write_mesh_stiffness(plan, &dir.join("mesh_stiffness.csv"))?;
@@ -211,28 +264,19 @@ fn write_everything(
             std::fs::create_dir_all(&path).map_err(io_error(&path))?;
         }
     }
-    let progress = Progress::new(plan, options.progress);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| RunError::Threads(e.to_string()))?;
-    let tasks: Vec<(usize, u32)> = (0..plan.realizations)
-        .flat_map(|r| (0..plan.modes.len()).map(move |m| (m, r)))
-        .collect();
-    // A core no task needs runs a task's simulation beside its other stages.
-    let beside = pool.current_num_threads() > tasks.len();
-    let cost = |&(m, _): &(usize, u32)| plan.modes[m].estimated_steps(plan);
-    let results = longest_first(&pool, &tasks, cost, |&(m, r)| {
-        let context = ModeContext {
-            dir,
-            recording,
-            progress: &progress,
-            beside,
-        };
-        run_mode(plan, &plan.modes[m], r, &context)
-    });
-    progress.finish();
-    let mut results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    Ok(stiffness)
+}
+
+/// What a run writes once its modes are done, `results` in case order (every mode of
+/// realization 0, then of 1, …): the rating, damage and duty-cycle tables, the report, the
+/// recording's summary, the summary and the timings.
+fn write_epilogue(
+    plan: &Plan,
+    mut results: Vec<ModeResult>,
+    stiffness: &MeshStiffnessTables,
+    dir: &Path,
+    recording: Option<&RecordingStream>,
+) -> Result<RunTables, RunError> {
     // results[r·modes + m] is mode m in realization r.
     let others = results.split_off(plan.modes.len());
     let realizations: Vec<Vec<&ModeResult>> = results
@@ -263,7 +307,7 @@ fn write_everything(
                 damage: &damage,
                 duty_cycle: &duty_cycle,
             },
-            &stiffness,
+            stiffness,
             dir,
         )?)
     } else {

@@ -1,16 +1,17 @@
 //! Designs compared in one run: a pipeline file's `variants:` section resolved into one [`Plan`]
 //! per variant ([`Study`]), each the complete file with the variant's overrides laid over it, and
-//! its `sensitivity:` section into a plan per parameter and end ([`sensitivity`]); run one after
-//! the other into `<output>/<variant>/` and `<output>/sensitivity/<point>/`, with `comparison.*`,
-//! `sensitivity.*` and a report that compares them ([`run_study`]). A file with neither is one
-//! plan ([`Pipeline::Plan`]).
+//! its `sensitivity:` section into a plan per parameter and end ([`sensitivity`]) and its
+//! `uncertainty:` section into a plan per sample ([`uncertainty`]); all of them run as one set of
+//! cases into `<output>/<variant>/`, `sensitivity/<point>/` and `uncertainty/<sample>/`, with
+//! `comparison.*`, `sensitivity.*`, `uncertainty.*` and a report that compares them
+//! ([`run_study`]). A file with none of these sections is one plan ([`Pipeline::Plan`]).
 
 pub mod sensitivity;
 pub mod uncertainty;
 
 use crate::locate::FieldLocations;
 use crate::plan::{Plan, PlanCost, PlanError};
-use crate::run::{io_error, run, RunError, RunOptions, RunReport, Staging};
+use crate::run::{io_error, run_all, RunError, RunOptions, RunReport, Staging};
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
     sensitivity_frame, uncertainty_frame, variant_rows, variants_frame, write_csv, write_parquet,
@@ -434,9 +435,10 @@ pub struct StudyReport {
     pub elapsed: Duration,
 }
 
-/// Run every variant of `study` into its folder, then write `comparison.csv`/`.parquet`,
-/// `report.html`/`.md` and `resolved.yaml` beside them; the study's folder replaces the old one
-/// only when all of it succeeded.
+/// Run every variant, sensitivity point and uncertainty sample of `study` into its folder, as one
+/// set of cases, then write `comparison.*`, `sensitivity.*`, `uncertainty.*`, `report.html`/`.md`
+/// and `resolved.yaml` beside them; the study's folder replaces the old one only when all of it
+/// succeeded.
 pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, RunError> {
     let started = Instant::now();
     let output = options
@@ -444,17 +446,50 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
         .clone()
         .unwrap_or_else(|| study.output.clone());
     let staging = Staging::new(&output)?;
-    let mut variants = Vec::new();
-    for variant in &study.variants {
-        let report = run(
-            &variant.plan,
-            &RunOptions {
-                output: Some(staging.path().join(&variant.name)),
-                ..options.clone()
-            },
-        )?;
-        variants.push((variant.name.clone(), report));
+    let dir = staging.path();
+    // Every plan of the study, its cases on one pool.
+    let mut plans: Vec<(&Plan, PathBuf)> = study
+        .variants
+        .iter()
+        .map(|v| (&v.plan, dir.join(&v.name)))
+        .collect();
+    for point in &study.sensitivity {
+        for (end, plan) in point.plans.iter().enumerate() {
+            plans.push((plan, dir.join("sensitivity").join(point.folder(end))));
+        }
     }
+    for (i, sample) in study
+        .uncertainty
+        .iter()
+        .flat_map(|u| u.samples.iter().enumerate())
+    {
+        plans.push((
+            &sample.plan,
+            dir.join("uncertainty").join(UncertaintyStudy::folder(i)),
+        ));
+    }
+    let mut reports = run_all(&plans, options)?.into_iter();
+    // The points' and samples' cycles, which the study does not read, are not kept.
+    for (_, folder) in &plans[study.variants.len()..] {
+        let cycles = folder.join("cycles");
+        if cycles.exists() {
+            std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
+        }
+    }
+    let variants: Vec<(String, RunReport)> = study
+        .variants
+        .iter()
+        .map(|v| (v.name.clone(), reports.next().expect("a report per plan")))
+        .collect();
+    let point_reports: Vec<[RunReport; 2]> = study
+        .sensitivity
+        .iter()
+        .map(|_| {
+            let mut next = || reports.next().expect("a report per plan");
+            [next(), next()]
+        })
+        .collect();
+    let sample_reports: Vec<RunReport> = reports.collect();
     let compared: Vec<VariantOutcome> = study
         .variants
         .iter()
@@ -471,9 +506,8 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
         .collect();
     let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
     let rows = variant_rows(&compared, required_life_h);
-    let sensitivity = run_sensitivity(study, &compared[0], staging.path(), options)?;
-    let uncertainty = run_uncertainty(study, &compared[0], staging.path(), options)?;
-    let dir = staging.path();
+    let sensitivity = sensitivity_rows(study, &compared[0], &point_reports);
+    let uncertainty = uncertainty_rows(study, &compared[0], &sample_reports);
     if let Some((rows, _)) = &uncertainty {
         let mut frame = uncertainty_frame(rows)?;
         write_parquet(&mut frame, &dir.join("uncertainty.parquet"))?;
@@ -514,49 +548,21 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
     })
 }
 
-/// One sensitivity point or uncertainty sample into `folder`: its tables and `resolved.yaml`;
-/// its cycles, which the study does not read, are not kept.
-fn run_point(
-    plan: &Plan,
-    folder: &std::path::Path,
-    options: &RunOptions,
-) -> Result<RunReport, RunError> {
-    let report = run(
-        plan,
-        &RunOptions {
-            output: Some(folder.to_path_buf()),
-            ..options.clone()
-        },
-    )?;
-    let cycles = folder.join("cycles");
-    if cycles.exists() {
-        std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
-    }
-    Ok(report)
-}
-
-/// Every sensitivity point of `study` at both ends, into `dir/sensitivity/<point>/` (its tables
-/// and `resolved.yaml`; its cycles, which the study does not read, are not kept), and the
-/// baseline's limiting row at each.
-fn run_sensitivity(
+/// The baseline's limiting row at both ends of every sensitivity point of `study`, from the
+/// points' runs (`reports`, in the points' order).
+fn sensitivity_rows(
     study: &Study,
     baseline: &VariantOutcome,
-    dir: &std::path::Path,
-    options: &RunOptions,
-) -> Result<Vec<SensitivityRow>, RunError> {
+    reports: &[[RunReport; 2]],
+) -> Vec<SensitivityRow> {
     let Some(limiting) = limiting_duty_cycle(&baseline.duty_cycle) else {
-        return Ok(Vec::new());
+        return Vec::new();
     };
     let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
     let mut rows = Vec::new();
-    for point in &study.sensitivity {
+    for (point, ends_run) in study.sensitivity.iter().zip(reports) {
         let mut ends = [(f64::NAN, None); 2];
-        for (end, plan) in point.plans.iter().enumerate() {
-            let report = run_point(
-                plan,
-                &dir.join("sensitivity").join(point.folder(end)),
-                options,
-            )?;
+        for (end, report) in ends_run.iter().enumerate() {
             let same = report
                 .duty_cycle
                 .iter()
@@ -578,27 +584,18 @@ fn run_sensitivity(
             required_life_h,
         });
     }
-    Ok(rows)
+    rows
 }
 
-/// Every uncertainty sample of `study` into `dir/uncertainty/sample-NNN/` (its tables and
-/// `resolved.yaml`, not its cycles); each of the baseline's gears and failure modes over the
-/// samples, and the index of the baseline's limiting one.
-fn run_uncertainty(
+/// Each of the baseline's gears and failure modes over the uncertainty samples of `study`, from
+/// the samples' runs (`reports`), and the index of the baseline's limiting one.
+fn uncertainty_rows(
     study: &Study,
     baseline: &VariantOutcome,
-    dir: &std::path::Path,
-    options: &RunOptions,
-) -> Result<Option<(Vec<UncertaintyRow>, usize)>, RunError> {
-    let Some(uncertainty) = &study.uncertainty else {
-        return Ok(None);
-    };
-    let mut duty = Vec::new();
-    for (i, sample) in uncertainty.samples.iter().enumerate() {
-        let folder = dir.join("uncertainty").join(UncertaintyStudy::folder(i));
-        let report = run_point(&sample.plan, &folder, options)?;
-        duty.push(report.duty_cycle);
-    }
+    reports: &[RunReport],
+) -> Option<(Vec<UncertaintyRow>, usize)> {
+    study.uncertainty.as_ref()?;
+    let duty: Vec<&Vec<GearDutyCycle>> = reports.iter().map(|r| &r.duty_cycle).collect();
     let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
     let rows: Vec<UncertaintyRow> = baseline
         .duty_cycle
@@ -634,7 +631,7 @@ fn run_uncertainty(
                 .position(|r| r.gear == l.gear && r.failure_mode == l.failure)
         })
         .unwrap_or(0);
-    Ok(Some((rows, limiting)))
+    Some((rows, limiting))
 }
 
 /// The drive mode with the largest share of `row`'s duty-cycle damage (hours × damage per hour);
