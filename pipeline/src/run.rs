@@ -151,9 +151,12 @@ pub fn run_all(
         let staging = Staging::new(output)?;
         let recording = RecordingSession::open(plan, output, staging.path())?;
         let stiffness = write_prologue(plan, staging.path())?;
-        let progress = Progress::new(plan, options.progress);
-        prepared.push((staging, recording, stiffness, progress));
+        prepared.push((staging, recording, stiffness));
     }
+    let progress = Progress::new(
+        &plans.iter().map(|(plan, _)| *plan).collect::<Vec<_>>(),
+        options.progress,
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads.unwrap_or(0))
         .build()
@@ -169,19 +172,27 @@ pub fn run_all(
     let beside = pool.current_num_threads() > cases.len();
     let cost = |&(p, m, _): &Case| plans[p].0.modes[m].estimated_steps(plans[p].0);
     let results = longest_first(&pool, &cases, cost, |&(p, m, r)| {
-        let (staging, recording, _, progress) = &prepared[p];
+        let (staging, recording, _) = &prepared[p];
+        // A study's plans are named `<name>/<variant>` (or `<name>/sensitivity/<point>`, …):
+        // their cases show as `<variant>/<mode>`.
+        let case_prefix = plans[p]
+            .0
+            .name
+            .split_once('/')
+            .map_or(String::new(), |(_, rest)| format!("{rest}/"));
         let context = ModeContext {
             dir: staging.path(),
             recording: recording.as_ref().map(RecordingSession::stream),
-            progress,
+            progress: &progress,
+            case_prefix: &case_prefix,
             beside,
         };
         run_mode(plans[p].0, &plans[p].0.modes[m], r, &context)
     });
+    progress.finish();
     let mut results = results.into_iter();
     let mut reports = Vec::new();
-    for ((plan, output), (staging, recording, stiffness, progress)) in plans.iter().zip(prepared) {
-        progress.finish();
+    for ((plan, output), (staging, recording, stiffness)) in plans.iter().zip(prepared) {
         let own = results
             .by_ref()
             .take(plan.modes.len() * plan.realizations as usize)
@@ -361,6 +372,8 @@ struct ModeContext<'a> {
     dir: &'a Path,
     recording: Option<&'a RecordingStream>,
     progress: &'a Progress,
+    /// What the progress bar shows before the mode's label: the plan's place in a study.
+    case_prefix: &'a str,
     /// Whether the simulation runs on a thread of its own ([`ModeChain::with_simulation_beside`]).
     beside: bool,
 }
@@ -375,8 +388,10 @@ fn run_mode(
         dir,
         recording,
         progress,
+        case_prefix,
         beside,
     } = *context;
+    let case = |label: &str| format!("{case_prefix}{label}");
     let mode = &planned.mode;
     let label = if plan.realizations > 1 {
         format!("{} #{realization}", mode.id)
@@ -420,7 +435,10 @@ fn run_mode(
             plan.settings.sample_rate_hz,
         )
     });
-    progress.started(&label, plan.settings.warmup_s + plan.settings.duration_s);
+    progress.started(
+        &case(&label),
+        plan.settings.warmup_s + plan.settings.duration_s,
+    );
     let mut outputs: Vec<&mut dyn ModeOutput> = Vec::new();
     if let Some(traces) = &mut traces {
         outputs.push(traces);
@@ -431,12 +449,13 @@ fn run_mode(
     if let Some(signals) = &mut signals {
         outputs.push(signals);
     }
-    let mut outcome = chain.run(&mut outputs, &mut |s| progress.simulated(&label, s))?;
+    let key = case(&label);
+    let mut outcome = chain.run(&mut outputs, &mut |s| progress.simulated(&key, s))?;
     drop(outputs);
     if let Some(signals) = signals {
         signals.finish()?;
     }
-    progress.mode_done(&label);
+    progress.mode_done(&key);
     let mut timer = std::mem::take(&mut outcome.timer);
     if let (Some(cycles), true) = (&outcome.cycles, writes) {
         let path = dir.join("cycles").join(format!("{}.parquet", mode.id));

@@ -1,4 +1,5 @@
-//! The progress bar on stderr: simulated seconds over all runs, and each running mode's.
+//! The progress bar on stderr: the cases done and the simulated seconds over every plan of a run
+//! (a study's variants, points and samples together), and each running case's.
 
 use crate::plan::Plan;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -22,9 +23,18 @@ impl Progress {
     /// Resolution of the bar: a millisecond of simulated time.
     const UNITS_PER_S: f64 = 1000.0;
 
-    pub(super) fn new(plan: &Plan, wanted: bool) -> Self {
-        let runs = plan.modes.len() * plan.realizations as usize;
-        let total_s = runs as f64 * (plan.settings.warmup_s + plan.settings.duration_s);
+    pub(super) fn new(plans: &[&Plan], wanted: bool) -> Self {
+        let runs = plans
+            .iter()
+            .map(|p| p.modes.len() * p.realizations as usize)
+            .sum();
+        let total_s = plans
+            .iter()
+            .map(|p| {
+                (p.modes.len() * p.realizations as usize) as f64
+                    * (p.settings.warmup_s + p.settings.duration_s)
+            })
+            .sum::<f64>();
         let bar = ProgressBar::with_draw_target(
             Some((total_s * Self::UNITS_PER_S) as u64),
             if wanted && std::io::stderr().is_terminal() {
@@ -93,5 +103,31 @@ impl Progress {
 
     pub(super) fn finish(&self) {
         self.bar.finish_and_clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bar_counts_the_cases_of_every_plan() {
+        let text = |modes: &str| {
+            format!(
+                "name: t\ndriveline: {{preset: shao2022}}\ndrive_modes: {{preset: table5, only: [{modes}]}}\n\
+                 simulation: {{duration_s: 2, warmup_s: 1}}\nstages: [simulate]\nrerun: off\n"
+            )
+        };
+        let one = Plan::from_yaml("a.yaml", &text("pto540-g01")).unwrap();
+        let two = Plan::from_yaml("b.yaml", &text("pto540-g01, pto1000-g06")).unwrap();
+        let progress = Progress::new(&[&one, &two], false);
+        assert_eq!(progress.runs, 3);
+        assert!((progress.total_s - 9.0).abs() < 1e-12);
+        progress.started("b/pto540-g01", 3.0);
+        progress.started("pto540-g01", 3.0);
+        // The same mode of two plans is two cases.
+        assert_eq!(progress.running().len(), 2);
+        progress.mode_done("b/pto540-g01");
+        assert_eq!(progress.done.load(Ordering::Relaxed), 1);
     }
 }
