@@ -3,7 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
-use ptolife_pipeline::{calibrate, run, run_study, Pipeline, RunError, RunOptions};
+use ptolife_pipeline::{calibrate, run, run_study, shard, Pipeline, RunError, RunOptions};
 use ptolife_reports::{duty_cycle_text, summary_text, variant_verdicts, VariantsReport};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
@@ -46,6 +46,18 @@ enum Command {
         /// Worker threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
+    },
+    /// The cases of a pipeline with their ids and estimated cost, the plan's hash, and with
+    /// `--shards N` a balanced assignment to N shards (the array size to submit).
+    Plan {
+        /// The pipeline file (YAML).
+        pipeline: PathBuf,
+        /// Print JSON, for scripts.
+        #[arg(long)]
+        json: bool,
+        /// Assign the cases to this many shards.
+        #[arg(long, default_value_t = 1)]
+        shards: usize,
     },
     /// Resolve and check a pipeline without running it; print the resolved plan.
     Validate {
@@ -298,6 +310,61 @@ fn execute(command: Command) -> Result<(), Failure> {
                 report.evaluations,
                 out.display()
             );
+            Ok(())
+        }
+        Command::Plan {
+            pipeline,
+            json,
+            shards,
+        } => {
+            if shards == 0 {
+                return Err(Failure::Input("--shards: expected at least 1".into()));
+            }
+            let loaded = load(Some(&pipeline))?;
+            let resolved = match &loaded {
+                Pipeline::Plan(plan) => plan.resolved_yaml(),
+                Pipeline::Study(study) => study.resolved_yaml(),
+            };
+            let hash = shard::plan_hash(&resolved);
+            let cases = shard::cases(&loaded);
+            let assigned = shard::assign(&cases, shards);
+            let mut shard_of = vec![0; cases.len()];
+            for (k, members) in assigned.iter().enumerate() {
+                for &i in members {
+                    shard_of[i] = k;
+                }
+            }
+            let load: Vec<f64> = assigned
+                .iter()
+                .map(|m| m.iter().map(|&i| cases[i].cost_s).sum())
+                .collect();
+            if json {
+                let value = serde_json::json!({
+                    "version": env!("CARGO_PKG_VERSION"),
+                    "hash": hash,
+                    "shards": shards,
+                    "shard_cost_s": load,
+                    "cases": cases.iter().zip(&shard_of).map(|(c, k)| serde_json::json!({
+                        "id": c.id, "cost_s": c.cost_s, "shard": k,
+                    })).collect::<Vec<_>>(),
+                });
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&value).expect("JSON serialises")
+                );
+            } else {
+                println!("plan {hash} (ptolife {})", env!("CARGO_PKG_VERSION"));
+                for (c, k) in cases.iter().zip(&shard_of) {
+                    println!("{:<60} {:>9.1} s  shard {k}", c.id, c.cost_s);
+                }
+                println!(
+                    "{} cases, about {:.0} s of CPU; {shards} shard(s) (an array of {shards}, indices 0–{}), the largest about {:.0} s",
+                    cases.len(),
+                    cases.iter().map(|c| c.cost_s).sum::<f64>(),
+                    shards - 1,
+                    load.iter().copied().fold(0.0, f64::max)
+                );
+            }
             Ok(())
         }
         Command::Validate { pipeline } => {

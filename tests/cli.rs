@@ -626,3 +626,40 @@ fn a_run_states_its_cases_and_their_cost_before_it_starts() {
         "{stderr}"
     );
 }
+
+#[test]
+fn the_plan_command_lists_the_cases_their_shards_and_the_plans_hash() {
+    let (file, _) = pipeline_file(
+        "plan",
+        &SHORT.replace(
+            "only: [pto1000-g06]",
+            "only: [pto1000-g06, pto540-g01, pto540-g12]",
+        ),
+    );
+    let result = ptolife(&["plan", file.to_str().unwrap(), "--json", "--shards", "2"]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let plan: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
+    // The hash is the sha256 of the resolved plan `validate` prints.
+    let validate = ptolife(&["validate", file.to_str().unwrap()]);
+    let resolved = String::from_utf8(validate.stdout).unwrap();
+    assert_eq!(
+        plan["hash"].as_str().unwrap(),
+        ptolife::pipeline::shard::plan_hash(&resolved)
+    );
+    let cases = plan["cases"].as_array().unwrap();
+    let ids: Vec<&str> = cases.iter().map(|c| c["id"].as_str().unwrap()).collect();
+    assert_eq!(ids, ["pto540-g01/0", "pto540-g12/0", "pto1000-g06/0"]);
+    // Three cases of about equal cost over two shards: two in one, one in the other.
+    let mut per_shard = [0; 2];
+    for c in cases {
+        per_shard[c["shard"].as_u64().unwrap() as usize] += 1;
+    }
+    per_shard.sort_unstable();
+    assert_eq!(per_shard, [1, 2]);
+    let bad = ptolife(&["plan", file.to_str().unwrap(), "--shards", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

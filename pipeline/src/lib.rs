@@ -15,6 +15,7 @@ pub mod plan;
 pub mod presets;
 pub mod recording;
 pub mod run;
+pub mod shard;
 pub mod spec;
 pub mod study;
 mod units;
