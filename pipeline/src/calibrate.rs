@@ -4,14 +4,13 @@
 //! bounds hold by construction: the simplex moves in u, and each unknown is
 //! low + (high − low)·(1 + sin u)/2.
 
-use crate::locate::FieldLocations;
 use crate::plan::{Plan, PlanError};
 use crate::run::{run, RunError, RunOptions};
 use crate::spec::{CalibrationSpec, DriveModesSpec};
-use crate::study::{value_at, value_at_mut};
+use crate::study::{value_at_mut, PlanContext};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
-use ptolife_reports::summary_number;
+use ptolife_reports::summary_numbers;
 use serde_yaml::Value;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -246,10 +245,16 @@ impl Fit<'_> {
                 progress: false,
             },
         )?;
-        self.targets
+        let wanted: Vec<(&str, &str)> = self
+            .targets
             .iter()
-            .map(|t| {
-                summary_number(&report.rows, &t.mode_id, &t.statistic).ok_or_else(|| {
+            .map(|t| (t.mode_id.as_str(), t.statistic.as_str()))
+            .collect();
+        summary_numbers(&report.rows, &wanted)
+            .into_iter()
+            .zip(self.targets)
+            .map(|(value, t)| {
+                value.ok_or_else(|| {
                     CalibrationError::Optimiser(format!(
                         "no number `{}` in the summary of {}",
                         t.statistic, t.mode_id
@@ -299,13 +304,8 @@ pub fn calibrate(
     threads: Option<usize>,
 ) -> Result<CalibrationReport, CalibrationError> {
     let base = Plan::from_yaml(file, text)?;
-    let locations = FieldLocations::of(text);
-    let error = |path: String, message: String| PlanError {
-        file: file.into(),
-        location: locations.find(&path),
-        path,
-        message,
-    };
+    let context = PlanContext::new(file, text, &base);
+    let error = |path: String, message: String| context.error(path, message);
     let document: Value = serde_yaml::from_str(text).expect("parsed as a pipeline above");
     let Some(spec) = document
         .get("calibration")
@@ -332,16 +332,7 @@ pub fn calibrate(
     let mut start = Vec::new();
     for (i, u) in spec.unknowns.iter().enumerate() {
         let at = format!("calibration.unknowns[{i}]");
-        let Some(x) = value_at(&doc, &u.path).and_then(Value::as_f64) else {
-            return Err(error(
-                format!("{at}.path"),
-                format!(
-                    "no number at `{}` in the complete file (`ptolife validate` prints it)",
-                    u.path
-                ),
-            )
-            .into());
-        };
+        let x = context.number_at(&doc, &u.path, &at)?;
         if !(u.low.is_finite() && u.high.is_finite() && u.low < u.high) {
             return Err(error(
                 at,

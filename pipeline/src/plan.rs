@@ -29,6 +29,8 @@ mod fatigue;
 mod outputs;
 mod sampling;
 
+pub(crate) use complete::{lay_over, Lists};
+
 /// A pipeline that cannot be run as written: which file, which field, where, and what was
 /// expected.
 #[derive(Debug, Clone, PartialEq, Eq)]

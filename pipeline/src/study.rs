@@ -10,7 +10,7 @@ pub mod sensitivity;
 pub mod uncertainty;
 
 use crate::locate::FieldLocations;
-use crate::plan::{Plan, PlanCost, PlanError};
+use crate::plan::{lay_over, Lists, Plan, PlanCost, PlanError};
 use crate::run::{io_error, run_all, RunError, RunOptions, RunReport, Staging};
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
@@ -122,12 +122,7 @@ impl Study {
             sensitivity,
             uncertainty,
         } = sections;
-        let context = PlanContext {
-            file,
-            locations: FieldLocations::of(text),
-            name: base.name.clone(),
-            output: base.output.clone(),
-        };
+        let context = PlanContext::new(file, text, &base);
         let error = |path: String, message: String| context.error(path, message);
         if !base.stages.damage {
             let section = if variants.is_some() {
@@ -202,7 +197,7 @@ impl Study {
                 }
             }
             let mut merged = complete.clone();
-            lay_over_variant(&mut merged, Value::Mapping(over), "");
+            lay_over_variant(&mut merged, over);
             let plan = context.resolve(merged, &name).map_err(|e| {
                 let path = if e.path.is_empty() {
                     at.clone()
@@ -296,9 +291,19 @@ pub(crate) struct PlanContext<'a> {
     output: PathBuf,
 }
 
-impl PlanContext<'_> {
+impl<'a> PlanContext<'a> {
+    /// The context of `base`, resolved from `text` read from `file`.
+    pub(crate) fn new(file: &'a str, text: &str, base: &Plan) -> Self {
+        PlanContext {
+            file,
+            locations: FieldLocations::of(text),
+            name: base.name.clone(),
+            output: base.output.clone(),
+        }
+    }
+
     /// An error at `path` of the study's file.
-    fn error(&self, path: String, message: String) -> PlanError {
+    pub(crate) fn error(&self, path: String, message: String) -> PlanError {
         PlanError {
             file: self.file.into(),
             location: self.locations.find(&path),
@@ -328,7 +333,12 @@ impl PlanContext<'_> {
 impl PlanContext<'_> {
     /// The number at field path `path` of `baseline`, which `at` (a section's item) names; an
     /// error at `<at>.path` when there is none.
-    fn number_at(&self, baseline: &Value, path: &str, at: &str) -> Result<f64, PlanError> {
+    pub(crate) fn number_at(
+        &self,
+        baseline: &Value,
+        path: &str,
+        at: &str,
+    ) -> Result<f64, PlanError> {
         value_at(baseline, path)
             .and_then(Value::as_f64)
             .ok_or_else(|| {
@@ -385,34 +395,25 @@ fn is_folder_name(s: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
 }
 
-/// `over` laid over `base`: mappings field by field, the driveline's gears item by item (they are
-/// numbered by their position), every other list whole (an S-N curve, the firing harmonics).
-fn lay_over_variant(base: &mut Value, over: Value, path: &str) {
-    match (base, over) {
-        (Value::Mapping(base), Value::Mapping(over)) => {
-            for (key, value) in over {
-                let inner = match &key {
-                    Value::String(k) if path.is_empty() => k.clone(),
-                    Value::String(k) => format!("{path}.{k}"),
-                    _ => path.to_string(),
-                };
-                match base.get_mut(&key) {
-                    Some(slot) => lay_over_variant(slot, value, &inner),
-                    None => {
-                        base.insert(key, value);
-                    }
-                }
+/// `over` laid over the complete file `base` as phase 1 lays a file over its presets: mappings
+/// field by field, the driveline's lists (its gears, numbered by position) item by item, every
+/// other list whole (an S-N curve, the firing harmonics).
+fn lay_over_variant(base: &mut Value, over: Mapping) {
+    let Value::Mapping(base) = base else {
+        unreachable!("a complete file is a mapping")
+    };
+    for (key, value) in over {
+        let lists = if key.as_str() == Some("driveline") {
+            Lists::ByPosition
+        } else {
+            Lists::Replace
+        };
+        match base.get_mut(&key) {
+            Some(slot) => lay_over(slot, value, lists),
+            None => {
+                base.insert(key, value);
             }
         }
-        (Value::Sequence(base), Value::Sequence(over)) if path == "driveline.gears" => {
-            for (i, value) in over.into_iter().enumerate() {
-                match base.get_mut(i) {
-                    Some(slot) => lay_over_variant(slot, value, &format!("{path}[{i}]")),
-                    None => base.push(value),
-                }
-            }
-        }
-        (slot, value) => *slot = value,
     }
 }
 

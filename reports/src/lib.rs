@@ -36,7 +36,7 @@ pub use report::{
 };
 pub use tables::{
     duty_cycle_text, mesh_stiffness_frame, read_column, read_columns, signals_frame, summary_frame,
-    summary_number, summary_text, timings_frame, write_csv, write_parquet, ColumnError,
+    summary_numbers, summary_text, timings_frame, write_csv, write_parquet, ColumnError,
     MeshColumns, MeshStiffnessCurve, ParquetStream, SignalsWriter, StageTimings, SummaryRow,
     VibrationColumns,
 };

@@ -542,13 +542,23 @@ impl SignalsWriter {
     }
 }
 
-/// The number in `column` of the summary row of `mode_id` (a boolean as 0 or 1); `None` when
-/// the summary has no such row, no such column, or no number there.
-pub fn summary_number(rows: &[SummaryRow], mode_id: &str, column: &str) -> Option<f64> {
-    let row = rows.iter().position(|r| r.mode_id == mode_id)?;
-    let frame = summary_frame(rows).ok()?;
-    let values = frame.column(column).ok()?.cast(&DataType::Float64).ok()?;
-    values.f64().ok()?.get(row)
+/// The numbers of the summary rows at `(mode_id, column)` each (a boolean as 0 or 1), the
+/// summary laid out once; `None` where there is no such row, column or number.
+pub fn summary_numbers(rows: &[SummaryRow], wanted: &[(&str, &str)]) -> Vec<Option<f64>> {
+    let frame = summary_frame(rows).ok();
+    wanted
+        .iter()
+        .map(|&(mode_id, column)| {
+            let row = rows.iter().position(|r| r.mode_id == mode_id)?;
+            let values = frame
+                .as_ref()?
+                .column(column)
+                .ok()?
+                .cast(&DataType::Float64)
+                .ok()?;
+            values.f64().ok()?.get(row)
+        })
+        .collect()
 }
 
 /// Write `frame` to `path` as CSV with a header. Floats are written in their shortest exact form,

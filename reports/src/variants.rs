@@ -2,7 +2,7 @@
 //! against the first variant) and the study's `report.html`/`report.md`, which opens with them.
 
 use crate::error::{polars_error, TableError};
-use crate::report::{escape, fixed, write_file, Table};
+use crate::report::{escape, fixed, write_file, ReportError, Table};
 use polars::prelude::*;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::vocabulary::FailureMode;
@@ -523,7 +523,7 @@ fn write_figure(dir: &Path, figure: &crate::figures::Figure) -> Result<(), Table
 
 /// Write the study's `report.html` and `report.md` into `dir`: the verdict of each variant, the
 /// comparison, then a link to each variant's own report (in its folder); returns the Markdown.
-pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<String, TableError> {
+pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<String, ReportError> {
     let title = format!("ptolife design comparison: {}", report.name);
     let verdicts = variant_verdicts(report);
     let table = comparison_table(report.rows);
@@ -579,11 +579,7 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
                 .iter()
                 .map(|r| (r.parameter.clone(), r.safety_factor))
                 .collect::<Vec<_>>(),
-        )
-        .map_err(|e| TableError::Io {
-            path: "figures/sensitivity-tornado.svg".into(),
-            source: std::io::Error::other(e.message),
-        })?;
+        )?;
         write_figure(dir, &tornado)?;
         let _ = write!(
             html,
@@ -636,11 +632,7 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
                 &format!("{} {}", row.gear, row.failure_mode),
                 &row.lives_h,
                 row.required_life_h,
-            )
-            .map_err(|e| TableError::Io {
-                path: "figures/uncertainty-life.svg".into(),
-                source: std::io::Error::other(e.message),
-            })?;
+            )?;
             write_figure(dir, &histogram)?;
             let _ = writeln!(
                 html,

@@ -21,7 +21,7 @@ use serde_yaml::Value;
 
 /// How a list of the file meets the preset's list of the same field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Lists {
+pub(crate) enum Lists {
     /// Item by item: the driveline's gears are numbered by their position.
     ByPosition,
     /// Whole: an S-N curve is its points together.
@@ -267,7 +267,9 @@ fn laid_over<T: Serialize + DeserializeOwned>(base: T, over: &T, lists: Lists) -
     serde_yaml::from_value(merged).expect("two sections of one type lay over as that type")
 }
 
-fn lay_over(base: &mut Value, over: Value, lists: Lists) {
+/// `over` laid over `base`: mappings field by field, lists as `lists` says, every other value
+/// replaced (also a study's variants over the complete file, `crate::study`).
+pub(crate) fn lay_over(base: &mut Value, over: Value, lists: Lists) {
     match (base, over) {
         (Value::Mapping(base), Value::Mapping(over)) => {
             for (key, value) in over {
