@@ -30,6 +30,28 @@ enum Command {
         /// Worker threads (default: one per core). Results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// Run only shard K of N (K from 0) into a shard folder (`--out`, default
+        /// `<output>-shards/shard-<K>`), for `ptolife merge`.
+        #[arg(long, value_name = "K/N", conflicts_with = "shard_from_env")]
+        shard: Option<shard::ShardIndex>,
+        /// Run the shard a scheduler's array task is: SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX
+        /// or AWS_BATCH_JOB_ARRAY_INDEX, the count from PTOLIFE_SHARD_COUNT or the array's size.
+        #[arg(long)]
+        shard_from_env: bool,
+        /// With a shard: keep the cases the shard folder's manifest already vouches for.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Merge the shard folders of one plan into what a single run writes: the tables, the
+    /// report and the recording. Refused (exit 2, nothing written) unless they cover the plan
+    /// exactly once, with one hash and version and every file intact.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder, instead of the plan's `output`.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Fit the pipeline's `calibration.unknowns` to a bench's statistics; writes the calibrated
     /// pipeline (`calibrated.yaml`) and every target before and after (`calibration.csv`).
@@ -137,6 +159,108 @@ fn load(pipeline: Option<&PathBuf>) -> Result<Pipeline, Failure> {
     Pipeline::from_yaml(&label, &text).map_err(|e| Failure::Input(e.to_string()))
 }
 
+/// Run shard `index` of `pipeline` into `out` (default `<output>-shards/shard-<K>`).
+fn run_shard(
+    pipeline: &Pipeline,
+    index: shard::ShardIndex,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    resume: bool,
+) -> Result<(), Failure> {
+    let output = match pipeline {
+        Pipeline::Plan(plan) => &plan.output,
+        Pipeline::Study(study) => &study.output,
+    };
+    let out = out.unwrap_or_else(|| {
+        let mut name = output.clone().into_os_string();
+        name.push("-shards");
+        PathBuf::from(name).join(format!("shard-{}", index.index))
+    });
+    let options = shard::ShardOptions {
+        out,
+        threads,
+        progress: true,
+        resume,
+    };
+    let report = shard::run_shard(pipeline, index, &options).map_err(failure)?;
+    let cases = &report.manifest.cases;
+    println!(
+        "shard {index}: {} case(s) ({} run, {} kept from before) in {:.1} s\nplan {}\nwrote {}",
+        cases.len(),
+        report.ran,
+        cases.len() - report.ran,
+        report.elapsed.as_secs_f64(),
+        report.manifest.plan_hash,
+        report.out.display()
+    );
+    Ok(())
+}
+
+/// What `run` prints of a plan's run: the summary, the duty cycle, the times.
+fn print_run(report: &ptolife_pipeline::RunReport) {
+    print!("{}", summary_text(&report.rows));
+    print!("{}", duty_cycle_text(&report.duty_cycle));
+    let total =
+        |f: fn(&ptolife_reports::StageTimings) -> f64| report.timings.iter().map(f).sum::<f64>();
+    println!(
+        "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, output sampling {:.2} s, mesh_force {:.2} s, tooth_stress + rainflow {:.1} s, damage {:.1} s, writing signals {:.1} s and cycles {:.1} s, recording {:.1} s)\nwrote {}",
+        report.rows.len(),
+        report.elapsed.as_secs_f64(),
+        total(|t| t.simulate_s),
+        total(|t| t.output_sampling_s),
+        total(|t| t.mesh_force_s),
+        total(|t| t.tooth_stress_rainflow_s),
+        total(|t| t.damage_s),
+        total(|t| t.signals_write_s),
+        total(|t| t.cycles_write_s),
+        total(|t| t.recording_s),
+        report.output.display()
+    );
+}
+
+/// What `run` prints of a study: each variant's verdict, the uncertainty and the flipping
+/// sensitivities.
+fn print_study(report: &ptolife_pipeline::StudyReport) {
+    for line in variant_verdicts(&VariantsReport {
+        name: &report.name,
+        version: env!("CARGO_PKG_VERSION"),
+        date: "",
+        variants: &report.outcomes,
+        rows: &report.rows,
+        sensitivity: &report.sensitivity,
+        uncertainty: None,
+    }) {
+        println!("{line}");
+    }
+    for row in &report.uncertainty {
+        let n = row.lives_h.len();
+        let life = |p| row.life_percentile(p, n).unwrap_or(f64::NAN);
+        println!(
+            "uncertainty: {} {} life P10 {:.0} h, P50 {:.0} h, P90 {:.0} h; P(fail {} h) {:.3}",
+            row.gear,
+            row.failure_mode,
+            life(0.1),
+            life(0.5),
+            life(0.9),
+            row.required_life_h,
+            row.failure_probability(n)
+        );
+    }
+    for row in report.sensitivity.iter().filter(|r| r.flips_verdict()) {
+        println!(
+            "sensitivity: {} from {} to {} flips the verdict on {} {}",
+            row.parameter, row.low, row.high, row.gear, row.failure_mode
+        );
+    }
+    println!(
+        "\n{} variant(s) and {} sensitivity run(s) in {:.1} s\nwrote {}",
+        report.variants.len(),
+        2 * report.sensitivity.len(),
+        report.elapsed.as_secs_f64(),
+        report.output.display()
+    );
+}
+
 /// A run's error as the exit status says it: bad input (2) or a failed run (1).
 fn failure(e: RunError) -> Failure {
     if e.is_input() {
@@ -152,19 +276,39 @@ fn execute(command: Command) -> Result<(), Failure> {
             pipeline,
             out,
             threads,
+            shard,
+            shard_from_env,
+            resume,
         } => {
             if threads == Some(0) {
                 return Err(Failure::Input("--threads: expected at least 1".into()));
+            }
+            let shard = match (shard, shard_from_env) {
+                (Some(k), _) => Some(k),
+                (None, true) => Some(
+                    shard::ShardIndex::from_env(|name| std::env::var(name).ok())
+                        .map_err(|e| Failure::Input(e.to_string()))?,
+                ),
+                (None, false) => None,
+            };
+            if resume && shard.is_none() {
+                return Err(Failure::Input(
+                    "--resume: only a shard resumes (give --shard K/N or --shard-from-env)".into(),
+                ));
+            }
+            let loaded = load(pipeline.as_ref())?;
+            if let Some(index) = shard {
+                return run_shard(&loaded, index, out, threads, resume);
             }
             let options = RunOptions {
                 output: out,
                 threads,
                 progress: true,
             };
-            let plan = match load(pipeline.as_ref())? {
+            match loaded {
                 Pipeline::Plan(plan) => {
                     eprintln!("{}", plan.cost());
-                    plan
+                    print_run(&run(&plan, &options).map_err(failure)?);
                 }
                 Pipeline::Study(study) => {
                     eprintln!(
@@ -174,68 +318,21 @@ fn execute(command: Command) -> Result<(), Failure> {
                         study.uncertainty.as_ref().map_or(0, |u| u.samples.len()),
                         study.cost()
                     );
-                    let report = run_study(&study, &options).map_err(failure)?;
-                    for line in variant_verdicts(&VariantsReport {
-                        name: &study.name,
-                        version: env!("CARGO_PKG_VERSION"),
-                        date: "",
-                        variants: &report.outcomes,
-                        rows: &report.rows,
-                        sensitivity: &report.sensitivity,
-                        uncertainty: None,
-                    }) {
-                        println!("{line}");
-                    }
-                    for row in &report.uncertainty {
-                        let n = row.lives_h.len();
-                        let life = |p| row.life_percentile(p, n).unwrap_or(f64::NAN);
-                        println!(
-                            "uncertainty: {} {} life P10 {:.0} h, P50 {:.0} h, P90 {:.0} h; P(fail {} h) {:.3}",
-                            row.gear,
-                            row.failure_mode,
-                            life(0.1),
-                            life(0.5),
-                            life(0.9),
-                            row.required_life_h,
-                            row.failure_probability(n)
-                        );
-                    }
-                    for row in report.sensitivity.iter().filter(|r| r.flips_verdict()) {
-                        println!(
-                            "sensitivity: {} from {} to {} flips the verdict on {} {}",
-                            row.parameter, row.low, row.high, row.gear, row.failure_mode
-                        );
-                    }
-                    println!(
-                        "\n{} variant(s) and {} sensitivity run(s) in {:.1} s\nwrote {}",
-                        report.variants.len(),
-                        2 * report.sensitivity.len(),
-                        report.elapsed.as_secs_f64(),
-                        report.output.display()
-                    );
-                    return Ok(());
+                    print_study(&run_study(&study, &options).map_err(failure)?);
                 }
+            }
+            Ok(())
+        }
+        Command::Merge { shards, out } => {
+            let options = RunOptions {
+                output: out,
+                threads: None,
+                progress: false,
             };
-            let report = run(&plan, &options).map_err(failure)?;
-            print!("{}", summary_text(&report.rows));
-            print!("{}", duty_cycle_text(&report.duty_cycle));
-            let total = |f: fn(&ptolife_reports::StageTimings) -> f64| {
-                report.timings.iter().map(f).sum::<f64>()
-            };
-            println!(
-                "\n{} drive modes in {:.1} s (stage time summed over modes: simulate {:.1} s, output sampling {:.2} s, mesh_force {:.2} s, tooth_stress + rainflow {:.1} s, damage {:.1} s, writing signals {:.1} s and cycles {:.1} s, recording {:.1} s)\nwrote {}",
-                report.rows.len(),
-                report.elapsed.as_secs_f64(),
-                total(|t| t.simulate_s),
-                total(|t| t.output_sampling_s),
-                total(|t| t.mesh_force_s),
-                total(|t| t.tooth_stress_rainflow_s),
-                total(|t| t.damage_s),
-                total(|t| t.signals_write_s),
-                total(|t| t.cycles_write_s),
-                total(|t| t.recording_s),
-                report.output.display()
-            );
+            match shard::merge(&shards, &options).map_err(failure)? {
+                shard::Merged::Plan(report) => print_run(&report),
+                shard::Merged::Study(report) => print_study(&report),
+            }
             Ok(())
         }
         Command::Calibrate {
@@ -321,11 +418,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 return Err(Failure::Input("--shards: expected at least 1".into()));
             }
             let loaded = load(Some(&pipeline))?;
-            let resolved = match &loaded {
-                Pipeline::Plan(plan) => plan.resolved_yaml(),
-                Pipeline::Study(study) => study.resolved_yaml(),
-            };
-            let hash = shard::plan_hash(&resolved);
+            let hash = shard::plan_hash(&loaded.resolved_yaml());
             let cases = shard::cases(&loaded);
             let assigned = shard::assign(&cases, shards);
             let mut shard_of = vec![0; cases.len()];
@@ -368,10 +461,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Validate { pipeline } => {
-            match load(Some(&pipeline))? {
-                Pipeline::Plan(plan) => print!("{}", plan.resolved_yaml()),
-                Pipeline::Study(study) => print!("{}", study.resolved_yaml()),
-            }
+            print!("{}", load(Some(&pipeline))?.resolved_yaml());
             Ok(())
         }
         Command::Schema => {

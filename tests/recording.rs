@@ -11,9 +11,9 @@ use std::path::Path;
 
 /// What a recording holds under one entity path.
 #[derive(Debug, Default)]
-struct Entity {
+pub(crate) struct Entity {
     /// Scalar values in time order, with their times \[s\].
-    points: Vec<(f64, f64)>,
+    pub(crate) points: Vec<(f64, f64)>,
     /// Names of the components logged, static or not.
     components: Vec<String>,
     /// The shape of a tensor logged there.
@@ -76,7 +76,7 @@ fn read_recording_and_layout(path: &Path) -> (BTreeMap<String, Entity>, usize) {
     (entities, layout)
 }
 
-fn read_recording(path: &Path) -> BTreeMap<String, Entity> {
+pub(crate) fn read_recording(path: &Path) -> BTreeMap<String, Entity> {
     read_recording_and_layout(path).0
 }
 

@@ -3,6 +3,7 @@
 
 mod build;
 mod cli;
+mod cluster;
 mod fatigue;
 mod field;
 mod paper_validation;

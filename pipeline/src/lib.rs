@@ -3,7 +3,8 @@
 //! file, then that file checked into a [`Plan`] with nothing optional left ([`plan`]) — and
 //! running it: one rayon task per drive mode, each a [`run::ModeChain`] of named stages over
 //! blocks, outputs staged and committed whole ([`run`]), and the Rerun recording of every signal
-//! ([`recording`]); several designs of one file compared ([`study`]). The numerics stay in
+//! ([`recording`]); several designs of one file compared ([`study`]); a run split into shards
+//! for a cluster's job array and merged back ([`shard`]). The numerics stay in
 //! `ptolife-stages`, the table layout in `ptolife-reports`.
 //!
 //! Main types: [`Pipeline`] (a [`Plan`] or a [`Study`]), [`PlanError`], [`RunOptions`],

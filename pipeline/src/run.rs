@@ -83,6 +83,10 @@ pub enum RunError {
         /// What happened.
         source: std::io::Error,
     },
+    /// A shard cannot be run or merged as asked: bad input (a folder of another plan, a missing
+    /// or corrupt shard), found before anything is written.
+    #[error("{0}")]
+    ShardInput(String),
     /// The thread pool could not be built.
     #[error("--threads: {0}")]
     Threads(String),
@@ -134,8 +138,75 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
     Ok(reports.pop().expect("one plan, one report"))
 }
 
-/// A case of one run: plan, drive mode and realization, by index.
-type Case = (usize, usize, u32);
+/// One case of a run: a plan (by its index among the run's plans), one of its drive modes (by
+/// index) and a realization.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct CaseRef {
+    pub(crate) plan: usize,
+    pub(crate) mode: usize,
+    pub(crate) realization: u32,
+}
+
+/// Every case of `plans` in the order their results are laid out: plan by plan, in each every
+/// mode of realization 0, then of 1, …
+pub(crate) fn all_cases(plans: &[&Plan]) -> Vec<CaseRef> {
+    plans
+        .iter()
+        .enumerate()
+        .flat_map(|(plan, p)| {
+            (0..p.realizations).flat_map(move |realization| {
+                (0..p.modes.len()).map(move |mode| CaseRef {
+                    plan,
+                    mode,
+                    realization,
+                })
+            })
+        })
+        .collect()
+}
+
+/// The folders of the files a drive mode writes in realization 0, each `<folder>/<mode_id>.parquet`.
+pub(crate) const MODE_FOLDERS: [&str; 3] = ["signals", "cycles", "spectra"];
+
+/// The file of `mode_id` in one of [`MODE_FOLDERS`], relative to the run's folder.
+pub(crate) fn mode_file(folder: &str, mode_id: &str) -> PathBuf {
+    Path::new(folder).join(format!("{mode_id}.parquet"))
+}
+
+/// The folder of the per-mode recordings a shard writes (`<folder>/<mode_id>.rrd`).
+pub(crate) const MODE_RECORDINGS: &str = "recording";
+
+/// Where the results of a run's cases come from.
+pub(crate) enum CaseSource<'a> {
+    /// Simulated here, on the run's pool.
+    Simulate,
+    /// Read back, as a merge of shards does: given a plan's index, the folder its per-mode files
+    /// go to and its recording, that plan's results in case order ([`all_cases`]).
+    Recorded(&'a RecordedCases<'a>),
+}
+
+/// What [`CaseSource::Recorded`] calls for each plan.
+pub(crate) type RecordedCases<'a> =
+    dyn Fn(usize, &Path, Option<&RecordingStream>) -> Result<Vec<ModeResult>, RunError> + 'a;
+
+/// Where the cases of one plan write: its per-mode files, its recording.
+pub(crate) struct CaseTarget<'a> {
+    pub(crate) plan: &'a Plan,
+    pub(crate) dir: &'a Path,
+    pub(crate) recording: CaseRecording<'a>,
+}
+
+/// Where a case's recorded series go.
+#[derive(Clone, Copy)]
+pub(crate) enum CaseRecording<'a> {
+    /// Not recorded.
+    Off,
+    /// Into the run's one stream.
+    Shared(&'a RecordingStream),
+    /// Into a file of the mode's own, `<dir>/recording/<mode_id>.rrd` (a shard's, for the merge
+    /// to put together).
+    PerMode,
+}
 
 /// Run several plans, each into its output folder, as one set of cases on one thread pool: the
 /// costliest case first over all of them, so that a study's variants, points and samples share
@@ -145,6 +216,15 @@ pub fn run_all(
     plans: &[(&Plan, PathBuf)],
     options: &RunOptions,
 ) -> Result<Vec<RunReport>, RunError> {
+    run_all_from(plans, options, &CaseSource::Simulate)
+}
+
+/// [`run_all`] with the cases' results from `source`.
+pub(crate) fn run_all_from(
+    plans: &[(&Plan, PathBuf)],
+    options: &RunOptions,
+    source: &CaseSource,
+) -> Result<Vec<RunReport>, RunError> {
     let started = Instant::now();
     let mut prepared = Vec::new();
     for (plan, output) in plans {
@@ -153,43 +233,31 @@ pub fn run_all(
         let stiffness = write_prologue(plan, staging.path())?;
         prepared.push((staging, recording, stiffness));
     }
-    let progress = Progress::new(
-        &plans.iter().map(|(plan, _)| *plan).collect::<Vec<_>>(),
-        options.progress,
-    );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| RunError::Threads(e.to_string()))?;
-    let cases: Vec<Case> = plans
-        .iter()
-        .enumerate()
-        .flat_map(|(p, (plan, _))| {
-            (0..plan.realizations).flat_map(move |r| (0..plan.modes.len()).map(move |m| (p, m, r)))
-        })
-        .collect();
-    // A core no case needs runs a case's simulation beside its other stages.
-    let beside = pool.current_num_threads() > cases.len();
-    let cost = |&(p, m, _): &Case| plans[p].0.modes[m].estimated_steps(plans[p].0);
-    let results = longest_first(&pool, &cases, cost, |&(p, m, r)| {
-        let (staging, recording, _) = &prepared[p];
-        // A study's plans are named `<name>/<variant>` (or `<name>/sensitivity/<point>`, …):
-        // their cases show as `<variant>/<mode>`.
-        let case_prefix = plans[p]
-            .0
-            .name
-            .split_once('/')
-            .map_or(String::new(), |(_, rest)| format!("{rest}/"));
-        let context = ModeContext {
-            dir: staging.path(),
-            recording: recording.as_ref().map(RecordingSession::stream),
-            progress: &progress,
-            case_prefix: &case_prefix,
-            beside,
-        };
-        run_mode(plans[p].0, &plans[p].0.modes[m], r, &context)
-    });
-    progress.finish();
+    let results = match source {
+        CaseSource::Simulate => {
+            let targets: Vec<CaseTarget> = plans
+                .iter()
+                .zip(&prepared)
+                .map(|((plan, _), (staging, recording, _))| CaseTarget {
+                    plan,
+                    dir: staging.path(),
+                    recording: recording
+                        .as_ref()
+                        .map_or(CaseRecording::Off, |r| CaseRecording::Shared(r.stream())),
+                })
+                .collect();
+            let plans: Vec<&Plan> = plans.iter().map(|(plan, _)| *plan).collect();
+            simulate_cases(&targets, &all_cases(&plans), options)?
+        }
+        CaseSource::Recorded(read) => {
+            let mut all = Vec::new();
+            for (p, (staging, recording, _)) in prepared.iter().enumerate() {
+                let stream = recording.as_ref().map(RecordingSession::stream);
+                all.extend(read(p, staging.path(), stream)?.into_iter().map(Ok));
+            }
+            all
+        }
+    };
     let mut results = results.into_iter();
     let mut reports = Vec::new();
     for ((plan, output), (staging, recording, stiffness)) in plans.iter().zip(prepared) {
@@ -219,6 +287,60 @@ pub fn run_all(
         });
     }
     Ok(reports)
+}
+
+/// Simulate `cases` of `targets`' plans on one pool (`options.threads`), the costliest first,
+/// with one progress bar over them; their results in the order of `cases`.
+pub(crate) fn simulate_cases(
+    targets: &[CaseTarget],
+    cases: &[CaseRef],
+    options: &RunOptions,
+) -> Result<Vec<Result<ModeResult, RunError>>, RunError> {
+    let progress = Progress::new(
+        &cases
+            .iter()
+            .map(|c| {
+                let settings = &targets[c.plan].plan.settings;
+                settings.warmup_s + settings.duration_s
+            })
+            .collect::<Vec<_>>(),
+        options.progress,
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| RunError::Threads(e.to_string()))?;
+    // A core no case needs runs a case's simulation beside its other stages.
+    let beside = pool.current_num_threads() > cases.len();
+    let cost = |c: &CaseRef| {
+        let plan = targets[c.plan].plan;
+        plan.modes[c.mode].estimated_steps(plan)
+    };
+    let results = longest_first(&pool, cases, cost, |c| {
+        let target = &targets[c.plan];
+        // A study's plans are named `<name>/<variant>` (or `<name>/sensitivity/<point>`, …):
+        // their cases show as `<variant>/<mode>`.
+        let case_prefix = target
+            .plan
+            .name
+            .split_once('/')
+            .map_or(String::new(), |(_, rest)| format!("{rest}/"));
+        let context = ModeContext {
+            dir: target.dir,
+            recording: target.recording,
+            progress: &progress,
+            case_prefix: &case_prefix,
+            beside,
+        };
+        run_mode(
+            target.plan,
+            &target.plan.modes[c.mode],
+            c.realization,
+            &context,
+        )
+    });
+    progress.finish();
+    Ok(results)
 }
 
 /// `run` of every task on `pool`, the costliest (by `cost`) first, each thread taking the next
@@ -265,17 +387,24 @@ fn write_prologue(plan: &Plan, dir: &Path) -> Result<MeshStiffnessTables, RunErr
     let resolved = dir.join("resolved.yaml");
     std::fs::write(&resolved, plan.resolved_yaml()).map_err(io_error(&resolved))?;
     let stiffness = write_mesh_stiffness(plan, &dir.join("mesh_stiffness.csv"))?;
-    for (wanted, folder) in [
-        (plan.signals != SignalsPlan::Off, "signals"),
-        (plan.stages.rainflow, "cycles"),
-        (plan.stages.mesh_force, "spectra"),
-    ] {
+    create_mode_folders(plan, dir)?;
+    Ok(stiffness)
+}
+
+/// The folders in `dir` of the files `plan`'s modes write ([`MODE_FOLDERS`]).
+pub(crate) fn create_mode_folders(plan: &Plan, dir: &Path) -> Result<(), RunError> {
+    let wanted = [
+        plan.signals != SignalsPlan::Off,
+        plan.stages.rainflow,
+        plan.stages.mesh_force,
+    ];
+    for (wanted, folder) in wanted.into_iter().zip(MODE_FOLDERS) {
         if wanted {
             let path = dir.join(folder);
             std::fs::create_dir_all(&path).map_err(io_error(&path))?;
         }
     }
-    Ok(stiffness)
+    Ok(())
 }
 
 /// What a run writes once its modes are done, `results` in case order (every mode of
@@ -347,10 +476,15 @@ pub(super) struct RunRating<'a> {
     duty_cycle: &'a [GearDutyCycle],
 }
 
-/// What one drive mode produced in one realization.
-pub(super) struct ModeResult {
+/// What one drive mode produced in one realization: what the run's tables, report and recording
+/// need of it once every mode is done (a shard's case record).
+#[derive(serde::Serialize, serde::Deserialize)]
+pub(crate) struct ModeResult {
     row: SummaryRow,
-    timings: StageTimings,
+    /// Wall times, which no two runs share: a shard keeps them in its manifest, so that the
+    /// record's bytes are the case's alone.
+    #[serde(skip)]
+    pub(crate) timings: StageTimings,
     /// The engaged pinion's and wheel's names.
     gears: [String; 2],
     /// With the damage stage: each gear in each failure mode, pinion bending first.
@@ -364,13 +498,11 @@ pub(super) struct ModeResult {
     tooth_from_to: Vec<(GearRole, FailureMode, FromToMatrix)>,
 }
 
-/// Simulate one mode in one realization through the plan's stages; in realization 0, write its
-/// signals, cycles and spectra and record it.
 /// Where a mode's task writes and reports, and how it runs.
 #[derive(Clone, Copy)]
 struct ModeContext<'a> {
     dir: &'a Path,
-    recording: Option<&'a RecordingStream>,
+    recording: CaseRecording<'a>,
     progress: &'a Progress,
     /// What the progress bar shows before the mode's label: the plan's place in a study.
     case_prefix: &'a str,
@@ -378,6 +510,8 @@ struct ModeContext<'a> {
     beside: bool,
 }
 
+/// Simulate one mode in one realization through the plan's stages; in realization 0, write its
+/// signals, cycles and spectra and record it.
 fn run_mode(
     plan: &Plan,
     planned: &PlannedMode,
@@ -409,11 +543,24 @@ fn run_mode(
     let layout = chain.layout().clone();
     let mut signals = match plan.signals.decimation().filter(|_| writes) {
         Some(n) => Some(SignalsOutput::create(
-            &dir.join("signals").join(format!("{}.parquet", mode.id)),
+            &dir.join(mode_file("signals", &mode.id)),
             layout.names(),
             n,
         )?),
         None => None,
+    };
+    // A recording of the mode's own, for a shard.
+    let own_recording = match (recording, &plan.recording) {
+        (CaseRecording::PerMode, Some(_)) if writes => Some(RecordingSession::per_mode(
+            plan,
+            &dir.join(MODE_RECORDINGS).join(format!("{}.rrd", mode.id)),
+        )?),
+        _ => None,
+    };
+    let recording = match recording {
+        CaseRecording::Shared(stream) => Some(stream),
+        CaseRecording::PerMode => own_recording.as_ref().map(RecordingSession::stream),
+        CaseRecording::Off => None,
     };
     let mut recorder = match recording.filter(|_| writes).zip(plan.recording.as_ref()) {
         Some((stream, recording)) => Some(ModeRecorder::new(
@@ -458,7 +605,7 @@ fn run_mode(
     progress.mode_done(&key);
     let mut timer = std::mem::take(&mut outcome.timer);
     if let (Some(cycles), true) = (&outcome.cycles, writes) {
-        let path = dir.join("cycles").join(format!("{}.parquet", mode.id));
+        let path = dir.join(mode_file("cycles", &mode.id));
         timer.time(Timed::CyclesWrite, || {
             write_cycles(cycles, &gears, factor, &path)
         })?;
@@ -483,12 +630,15 @@ fn run_mode(
     }
     let mut torque_from_to = None;
     if let Some(spectra) = outcome.spectra.take() {
-        let path = dir.join("spectra").join(format!("{}.parquet", mode.id));
+        let path = dir.join(mode_file("spectra", &mode.id));
         let period_s = 1.0 / plan.settings.sample_rate_hz;
         write_spectra(&outcome, &spectra, &gears, period_s, &path)?;
         if plan.stages.report {
             torque_from_to = Some(spectra.torque_from_to);
         }
+    }
+    if let Some(own) = own_recording {
+        own.close()?;
     }
     Ok(ModeResult {
         row: summary_row(plan, planned, &outcome),
@@ -546,7 +696,10 @@ impl RunError {
     pub fn is_input(&self) -> bool {
         matches!(
             self,
-            RunError::Output { .. } | RunError::Threads(_) | RunError::RecordingInput { .. }
+            RunError::Output { .. }
+                | RunError::Threads(_)
+                | RunError::RecordingInput { .. }
+                | RunError::ShardInput(_)
         )
     }
 }

@@ -1,11 +1,25 @@
-//! The cases of a pipeline as a scheduler sees them (issue 17): each with a stable id
-//! (`[variant/]mode/realization`, a study's points and samples under `sensitivity/<point>/` and
-//! `uncertainty/<sample>/`) and its estimated cost, the plan's hash (sha256 of its complete
-//! `resolved.yaml`), and a balanced assignment of the cases to `N` shards.
+//! A pipeline's run split over a cluster's job array (issue 17): the cases as a scheduler sees
+//! them, each with a stable id (`[<folder>/]<mode>/<realization>`, the folder a study's plan
+//! has in the output: `<variant>`, `sensitivity/<point>`, `uncertainty/<sample>`) and its
+//! estimated cost; the plan's hash (sha256 of its complete `resolved.yaml`); a balanced
+//! assignment of the cases to `N` shards; which shard a task is ([`index`]); the shard folder
+//! and its manifest ([`manifest`]); running one shard ([`execute`]) and merging the shards into
+//! what a single run writes ([`merge`]).
 
-use crate::plan::{Plan, CPU_S_PER_STEP};
+pub mod execute;
+pub mod index;
+pub mod manifest;
+pub mod merge;
+
+pub use execute::{run_shard, ShardOptions, ShardReport};
+pub use index::{ShardIndex, ShardIndexError};
+pub use merge::{merge, Merged};
+
+use crate::plan::CPU_S_PER_STEP;
+use crate::run::{all_cases, CaseRef};
 use crate::study::Pipeline;
 use sha2::{Digest, Sha256};
+use std::path::Path;
 
 /// One case of a pipeline.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,50 +28,49 @@ pub struct Case {
     pub id: String,
     /// Its estimated CPU time \[s\].
     pub cost_s: f64,
+    /// Which plan of [`Pipeline::plans`], mode and realization it is.
+    pub(crate) at: CaseRef,
 }
 
-/// Every case of `pipeline`, in the order a single-machine run lists them.
+/// Every case of `pipeline`, in the order a single-machine run lays out their results.
 pub fn cases(pipeline: &Pipeline) -> Vec<Case> {
-    let plans: Vec<&Plan> = match pipeline {
-        Pipeline::Plan(plan) => vec![plan],
-        Pipeline::Study(study) => study
-            .variants
-            .iter()
-            .map(|v| &v.plan)
-            .chain(study.sensitivity.iter().flat_map(|p| p.plans.iter()))
-            .chain(
-                study
-                    .uncertainty
-                    .iter()
-                    .flat_map(|u| u.samples.iter().map(|s| &s.plan)),
-            )
-            .collect(),
-    };
-    plans
+    let plans = pipeline.plans();
+    let refs: Vec<_> = plans.iter().map(|(plan, _)| *plan).collect();
+    all_cases(&refs)
         .into_iter()
-        .flat_map(|plan| {
-            // A study's plans are named `<name>/<place>`; a single plan's cases have no prefix.
-            let prefix = plan
-                .name
-                .split_once('/')
-                .map_or(String::new(), |(_, rest)| format!("{rest}/"));
-            (0..plan.realizations).flat_map(move |r| {
-                let prefix = prefix.clone();
-                plan.modes.iter().map(move |m| Case {
-                    id: format!("{prefix}{}/{r}", m.mode.id),
-                    cost_s: m.estimated_steps(plan) * CPU_S_PER_STEP,
-                })
-            })
+        .map(|at| {
+            let (plan, folder) = &plans[at.plan];
+            let mode = &plan.modes[at.mode];
+            Case {
+                id: case_id(folder, &mode.mode.id, at.realization),
+                cost_s: mode.estimated_steps(plan) * CPU_S_PER_STEP,
+                at,
+            }
         })
+        .collect()
+}
+
+/// `<folder>/<mode>/<realization>`, or `<mode>/<realization>` for a single plan's.
+fn case_id(folder: &Path, mode_id: &str, realization: u32) -> String {
+    let folder = folder.to_string_lossy();
+    if folder.is_empty() {
+        format!("{mode_id}/{realization}")
+    } else {
+        format!("{folder}/{mode_id}/{realization}")
+    }
+}
+
+/// sha256 of `bytes`, in hex.
+pub(crate) fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
         .collect()
 }
 
 /// sha256 of `resolved_yaml`, in hex: what every shard of one plan must agree on.
 pub fn plan_hash(resolved_yaml: &str) -> String {
-    Sha256::digest(resolved_yaml.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    sha256_hex(resolved_yaml.as_bytes())
 }
 
 /// `cases` over `shards` shards, balanced by cost: the costliest case first, each to the shard
@@ -93,6 +106,11 @@ mod tests {
             .map(|(i, &c)| Case {
                 id: format!("m{i}/0"),
                 cost_s: c,
+                at: CaseRef {
+                    plan: 0,
+                    mode: i,
+                    realization: 0,
+                },
             })
             .collect()
     }

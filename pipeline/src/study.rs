@@ -11,7 +11,7 @@ pub mod uncertainty;
 
 use crate::locate::FieldLocations;
 use crate::plan::{lay_over, Lists, Plan, PlanCost, PlanError};
-use crate::run::{io_error, run_all, RunError, RunOptions, RunReport, Staging};
+use crate::run::{io_error, run_all_from, CaseSource, RunError, RunOptions, RunReport, Staging};
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
     sensitivity_frame, uncertainty_frame, variant_rows, variants_frame, write_csv, write_parquet,
@@ -21,7 +21,7 @@ use ptolife_reports::{
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use sensitivity::SensitivityPoint;
 use serde_yaml::{Mapping, Value};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use uncertainty::UncertaintyStudy;
 
@@ -36,6 +36,25 @@ pub enum Pipeline {
 }
 
 impl Pipeline {
+    /// Every plan the pipeline runs, each with its folder relative to the output folder (empty
+    /// for a single plan): the variants, then each sensitivity point's two ends, then the
+    /// uncertainty samples. A plan's cases are `<folder>/<mode>/<realization>`.
+    pub fn plans(&self) -> Vec<(&Plan, PathBuf)> {
+        match self {
+            Pipeline::Plan(plan) => vec![(plan, PathBuf::new())],
+            Pipeline::Study(study) => study.plans(),
+        }
+    }
+
+    /// The complete file, every preset expanded and every default explicit: what the pipeline's
+    /// hash is of.
+    pub fn resolved_yaml(&self) -> String {
+        match self {
+            Pipeline::Plan(plan) => plan.resolved_yaml(),
+            Pipeline::Study(study) => study.resolved_yaml(),
+        }
+    }
+
     /// Parse and resolve the pipeline `text` read from `file`, every variant with it.
     pub fn from_yaml(file: &str, text: &str) -> Result<Self, PlanError> {
         let plan = Plan::from_yaml(file, text)?;
@@ -116,6 +135,32 @@ const FIXED_FIELDS: [&str; 6] = [
 ];
 
 impl Study {
+    /// Every plan of the study with its folder in the output folder: the variants, then each
+    /// sensitivity point's two ends, then the uncertainty samples.
+    pub fn plans(&self) -> Vec<(&Plan, PathBuf)> {
+        let mut plans: Vec<(&Plan, PathBuf)> = self
+            .variants
+            .iter()
+            .map(|v| (&v.plan, PathBuf::from(&v.name)))
+            .collect();
+        for point in &self.sensitivity {
+            for (end, plan) in point.plans.iter().enumerate() {
+                plans.push((plan, Path::new("sensitivity").join(point.folder(end))));
+            }
+        }
+        for (i, sample) in self
+            .uncertainty
+            .iter()
+            .flat_map(|u| u.samples.iter().enumerate())
+        {
+            plans.push((
+                &sample.plan,
+                Path::new("uncertainty").join(UncertaintyStudy::folder(i)),
+            ));
+        }
+        plans
+    }
+
     fn of(file: &str, text: &str, base: Plan, sections: Sections) -> Result<Self, PlanError> {
         let Sections {
             variants,
@@ -420,6 +465,8 @@ fn lay_over_variant(base: &mut Value, over: Mapping) {
 /// What a study wrote.
 #[derive(Debug)]
 pub struct StudyReport {
+    /// The study's name.
+    pub name: String,
     /// The study's folder.
     pub output: PathBuf,
     /// Each variant's run, in the file's order.
@@ -441,6 +488,15 @@ pub struct StudyReport {
 /// and `resolved.yaml` beside them; the study's folder replaces the old one only when all of it
 /// succeeded.
 pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, RunError> {
+    run_study_from(study, options, &CaseSource::Simulate)
+}
+
+/// [`run_study`] with the cases' results from `source`.
+pub(crate) fn run_study_from(
+    study: &Study,
+    options: &RunOptions,
+    source: &CaseSource,
+) -> Result<StudyReport, RunError> {
     let started = Instant::now();
     let output = options
         .output
@@ -449,27 +505,12 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
     let staging = Staging::new(&output)?;
     let dir = staging.path();
     // Every plan of the study, its cases on one pool.
-    let mut plans: Vec<(&Plan, PathBuf)> = study
-        .variants
-        .iter()
-        .map(|v| (&v.plan, dir.join(&v.name)))
+    let plans: Vec<(&Plan, PathBuf)> = study
+        .plans()
+        .into_iter()
+        .map(|(plan, folder)| (plan, dir.join(folder)))
         .collect();
-    for point in &study.sensitivity {
-        for (end, plan) in point.plans.iter().enumerate() {
-            plans.push((plan, dir.join("sensitivity").join(point.folder(end))));
-        }
-    }
-    for (i, sample) in study
-        .uncertainty
-        .iter()
-        .flat_map(|u| u.samples.iter().enumerate())
-    {
-        plans.push((
-            &sample.plan,
-            dir.join("uncertainty").join(UncertaintyStudy::folder(i)),
-        ));
-    }
-    let mut reports = run_all(&plans, options)?.into_iter();
+    let mut reports = run_all_from(&plans, options, source)?.into_iter();
     // The points' and samples' cycles, which the study does not read, are not kept.
     for (_, folder) in &plans[study.variants.len()..] {
         let cycles = folder.join("cycles");
@@ -539,6 +580,7 @@ pub fn run_study(study: &Study, options: &RunOptions) -> Result<StudyReport, Run
     )?;
     staging.commit()?;
     Ok(StudyReport {
+        name: study.name.clone(),
         output,
         variants,
         outcomes: compared,

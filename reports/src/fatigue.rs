@@ -10,7 +10,7 @@ use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole, ResiduePolicy};
 
 /// What the `tooth_stress` stage adds to a summary row: the largest stress of any tooth over the
 /// analysed window, pinion then wheel \[MPa\].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StressColumns {
     /// Largest root stress.
     pub bending_max_mpa: [f64; 2],
@@ -19,7 +19,7 @@ pub struct StressColumns {
 }
 
 /// What the `damage` stage adds to a summary row, pinion then wheel.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DamageColumns {
     /// Bending damage per operating hour of the worst tooth \[1/h\].
     pub bending_damage_per_hour: [f64; 2],

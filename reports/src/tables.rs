@@ -12,7 +12,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 /// Acceleration statistics of one gear in one direction \[g\].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VibrationColumns {
     /// Root mean square.
     pub rms: f64,
@@ -23,7 +23,7 @@ pub struct VibrationColumns {
 }
 
 /// What the `mesh_force` stage adds to a summary row.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeshColumns {
     /// Mesh force of the engaged pair \[N\]: the summary writes mean, std, min, p05, p25,
     /// median, p75, p95 and max.
@@ -37,7 +37,7 @@ pub struct MeshColumns {
 }
 
 /// One row of `summary.parquet` / `summary.csv`: one drive mode.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SummaryRow {
     /// `pto540-g01` … `pto1000-g12`, or a user's id.
     pub mode_id: String,
@@ -275,7 +275,7 @@ pub fn mesh_stiffness_frame(curves: &[MeshStiffnessCurve]) -> Result<DataFrame, 
 
 /// Wall time of each stage for one drive mode \[s\]: `timings.csv`, apart from the summary
 /// because it differs from run to run.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct StageTimings {
     /// The mode.
     pub mode_id: String,

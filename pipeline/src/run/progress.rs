@@ -1,7 +1,6 @@
 //! The progress bar on stderr: the cases done and the simulated seconds over every plan of a run
 //! (a study's variants, points and samples together), and each running case's.
 
-use crate::plan::Plan;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -23,18 +22,10 @@ impl Progress {
     /// Resolution of the bar: a millisecond of simulated time.
     const UNITS_PER_S: f64 = 1000.0;
 
-    pub(super) fn new(plans: &[&Plan], wanted: bool) -> Self {
-        let runs = plans
-            .iter()
-            .map(|p| p.modes.len() * p.realizations as usize)
-            .sum();
-        let total_s = plans
-            .iter()
-            .map(|p| {
-                (p.modes.len() * p.realizations as usize) as f64
-                    * (p.settings.warmup_s + p.settings.duration_s)
-            })
-            .sum::<f64>();
+    /// A bar over cases that simulate `durations_s` each.
+    pub(super) fn new(durations_s: &[f64], wanted: bool) -> Self {
+        let runs = durations_s.len();
+        let total_s = durations_s.iter().sum::<f64>();
         let bar = ProgressBar::with_draw_target(
             Some((total_s * Self::UNITS_PER_S) as u64),
             if wanted && std::io::stderr().is_terminal() {
@@ -111,16 +102,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_bar_counts_the_cases_of_every_plan() {
-        let text = |modes: &str| {
-            format!(
-                "name: t\ndriveline: {{preset: shao2022}}\ndrive_modes: {{preset: table5, only: [{modes}]}}\n\
-                 simulation: {{duration_s: 2, warmup_s: 1}}\nstages: [simulate]\nrerun: off\n"
-            )
-        };
-        let one = Plan::from_yaml("a.yaml", &text("pto540-g01")).unwrap();
-        let two = Plan::from_yaml("b.yaml", &text("pto540-g01, pto1000-g06")).unwrap();
-        let progress = Progress::new(&[&one, &two], false);
+    fn the_bar_counts_every_case_and_its_seconds() {
+        let progress = Progress::new(&[3.0, 3.0, 3.0], false);
         assert_eq!(progress.runs, 3);
         assert!((progress.total_s - 9.0).abs() < 1e-12);
         progress.started("b/pto540-g01", 3.0);

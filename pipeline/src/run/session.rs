@@ -109,6 +109,26 @@ impl RecordingSession {
         Ok(Some(session))
     }
 
+    /// A recording of one mode of `plan` alone, saved to `path` (a shard's, which the merge
+    /// puts together; it needs no layout of its own).
+    pub(super) fn per_mode(plan: &Plan, path: &Path) -> Result<Self, RunError> {
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| recording_input(path, e))?;
+        }
+        let stream = RecordingStreamBuilder::new("ptolife")
+            .recording_id(recording_id(plan))
+            .enabled(true)
+            .save(path)
+            .map_err(|e| recording_input(path, e))?;
+        stream.set_log_time_enabled(false);
+        stream.set_log_tick_enabled(false);
+        Ok(Self {
+            stream,
+            to_viewer: false,
+            outside: None,
+        })
+    }
+
     fn save(
         builder: RecordingStreamBuilder,
         file: &Path,

@@ -9,7 +9,7 @@ use crate::fatigue::tooth_rainflow::ToothCycles;
 use crate::fatigue::vocabulary::{FailureMode, GearRole};
 
 /// The damage of one gear in one failure mode over one drive mode: its worst tooth's.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GearDamage {
     /// Pinion or wheel.
     pub role: GearRole,

@@ -22,7 +22,7 @@ pub struct FromToCell {
 /// Cycle counts by the class `[i·w, (i+1)·w)` of their start and of their turning point, in the
 /// unit of the values added; with a class limit, values at or above the top fall in the last
 /// class (the peak of a matrix scaled to its peak lies on the top edge).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FromToMatrix {
     width: f64,
     /// Classes from zero, when the matrix is scaled to a peak.
