@@ -477,19 +477,24 @@ fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
 
 #[test]
 fn a_diverging_run_exits_1_naming_the_mode_and_time_and_writes_nothing() {
-    // One RK4 step per sample, 1.7e-4 s: far beyond the stability limit of the supports' decay.
+    // What no estimate at the static state foresees: gear 4 a thousandth of a millimetre wide,
+    // idling in the 540 position. Its pair's stiffness and its inertia are nearly nothing, the
+    // engine's pulses rattle it, and its mesh deflects beyond 1 mm within half a millisecond.
+    // (A step RK4 cannot take is refused before the run: see the test below.)
     let (file, out) = pipeline_file(
         "diverging",
-        &SHORT.replace(
-            "warmup_s: 0.1",
-            "warmup_s: 0.1, steps_per_sample: 1, anti_aliasing: off",
-        ),
+        &SHORT
+            .replace(
+                "driveline: { preset: shao2022 }",
+                "driveline: { preset: shao2022, gears: [{}, {}, {}, {face_width_mm: 0.001}] }",
+            )
+            .replace("only: [pto1000-g06]", "only: [pto540-g06]"),
     );
     let result = ptolife(&["run", file.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert_eq!(result.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("pto1000-g06") && stderr.contains("diverged at t ="),
+        stderr.contains("pto540-g06") && stderr.contains("diverged at t ="),
         "{stderr}"
     );
     assert!(!out.exists());
@@ -662,4 +667,78 @@ fn the_plan_command_lists_the_cases_their_shards_and_the_plans_hash() {
     assert_eq!(per_shard, [1, 2]);
     let bad = ptolife(&["plan", file.to_str().unwrap(), "--shards", "0"]);
     assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn geometry_and_steps_that_cannot_run_exit_2_naming_the_cause_and_a_step_that_works() {
+    let refused = |name: &str, text: &str, expected: &[&str]| {
+        let (file, out) = pipeline_file(name, text);
+        let result = ptolife(&["run", file.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&result.stderr).into_owned();
+        assert_eq!(result.status.code(), Some(2), "{name}: {stderr}");
+        for text in expected {
+            assert!(
+                stderr.contains(text),
+                "{name}: expected {text:?} in {stderr}"
+            );
+        }
+        assert!(!out.exists(), "{name}");
+        stderr
+    };
+    let with_gears = |gears: &str| {
+        format!(
+            "name: g\noutput: OUT\ndriveline:\n  preset: shao2022\n  gears: {gears}\n\
+             drive_modes: {{ preset: table5, only: [pto1000-g06] }}\n\
+             simulation: {{ duration_s: 0.2, warmup_s: 0.1 }}\nrerun: off\n"
+        )
+    };
+    // The issue's gear 1 of 1000 teeth, which diverged 33 µs in.
+    refused(
+        "gear-1000-teeth",
+        &with_gears("[{teeth: 1000}]"),
+        &[
+            "driveline.gears",
+            "centre distances must agree",
+            "2398.500 mm",
+        ],
+    );
+    // The issue's face width of 0.001 mm: pair 2-4 would deflect 0.22 m before it moved.
+    refused(
+        "face-width",
+        &with_gears("[{}, {face_width_mm: 0.001}]"),
+        &["pair 2-4 deflects 2.187e-1 m", "face widths"],
+    );
+    // Five steps per 6000 Hz sample: 33 µs against the 24 µs the supports' damping allows.
+    let coarse = "name: coarse\noutput: OUT\ndrive_modes: { preset: table5, only: [pto540-g06] }\n\
+                  simulation: { duration_s: 0.2, warmup_s: 0.1, steps_per_sample: 5 }\nrerun: off\n";
+    let stderr = refused(
+        "coarse-step",
+        coarse,
+        &[
+            "simulation.steps_per_sample: a step of 33.333 µs",
+            "needs a step below 24.2",
+            "gear5 vertical",
+        ],
+    );
+    // The step it names runs.
+    let needed = stderr
+        .split("`steps_per_sample: ")
+        .nth(1)
+        .and_then(|rest| rest.split('`').next())
+        .expect("a step that works");
+    assert_eq!(needed, "10");
+    let (file, out) = pipeline_file(
+        "coarse-step-fixed",
+        &coarse.replace(
+            "steps_per_sample: 5",
+            &format!("steps_per_sample: {needed}"),
+        ),
+    );
+    let result = ptolife(&["run", file.to_str().unwrap()]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    assert!(out.join("summary.csv").exists());
 }

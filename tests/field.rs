@@ -340,6 +340,36 @@ fn bad_records_and_runs_too_long_to_keep_exit_2_naming_what_is_wrong() {
             "N·m",
             "at least two samples",
         ),
+        // The absurd sample: refused at its row with its value, not a singular matrix.
+        (
+            "absurd.csv",
+            "0,1000,540\n0.001,1e300,540\n0.002,1000,540\n",
+            "torque",
+            "N·m",
+            "column `torque`, row 2: expected a torque within ±1e5 N·m",
+        ),
+        // In the file's unit: 150 kN·m is beyond the bound, and is named as the file has it.
+        (
+            "kilo.csv",
+            "0,1,540\n0.001,150,540\n0.002,1,540\n",
+            "torque",
+            "kN·m",
+            "got 150000 N·m (the file's 150 kN·m)",
+        ),
+        (
+            "fast.csv",
+            "0,1000,540\n0.001,1000,54000\n0.002,1000,540\n",
+            "torque",
+            "N·m",
+            "column `speed`, row 2: expected a speed from 0",
+        ),
+        (
+            "time.csv",
+            "0,1000,540\n0.001,1000,540\n1e300,1000,540\n",
+            "torque",
+            "N·m",
+            "column `t`, row 3: expected a time within",
+        ),
     ];
     for (name, rows, torque, unit, expected) in cases {
         let file = record(&dir, name, rows);

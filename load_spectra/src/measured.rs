@@ -27,8 +27,31 @@ pub struct RecordError {
     pub message: String,
 }
 
-/// A checked record in SI units: at least two samples, strictly increasing finite times, finite
-/// torques, finite speeds of zero or more.
+/// The largest torque magnitude a PTO record may hold \[N·m\]: ten times the 8.8 kN·m a 500 kW
+/// tractor delivers at 540 r/min, so that only a unit mistake or a logger's fault exceeds it.
+pub const MAX_TORQUE_NM: f64 = 1.0e5;
+
+/// The largest PTO speed a record may hold \[rad/s\]: 10 000 r/min, ten times the 1000 r/min
+/// PTO standard and three times a tractor engine's highest speed.
+pub const MAX_SPEED_RAD_PER_S: f64 = 10_000.0 * std::f64::consts::PI / 30.0;
+
+/// The largest time magnitude a record may hold \[s\]: 10¹⁰ s, so that a logger's Unix
+/// timestamps (1.8·10⁹ s in 2026) are read and a corrupted exponent is not.
+pub const MAX_TIME_S: f64 = 1.0e10;
+
+/// `x` as a person reads it: in full between 10⁻³ and 10⁶, else with an exponent (1e300, not
+/// three hundred digits).
+pub fn shown(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A checked record in SI units: at least two samples, strictly increasing times within
+/// ±[`MAX_TIME_S`], torques within ±[`MAX_TORQUE_NM`], speeds from zero to
+/// [`MAX_SPEED_RAD_PER_S`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredRecord {
     time_s: Vec<f64>,
@@ -58,15 +81,21 @@ impl MeasuredRecord {
                 ),
             ));
         }
+        if let Some(row) = time_s
+            .iter()
+            .position(|t| !(t.is_finite() && t.abs() <= MAX_TIME_S))
+        {
+            return Err(error(
+                RecordColumn::Time,
+                row,
+                format!(
+                    "expected a time within ±{MAX_TIME_S:e} s (a logger's Unix time included), got {} s",
+                    shown(time_s[row])
+                ),
+            ));
+        }
         for (row, pair) in time_s.windows(2).enumerate() {
-            if !pair[0].is_finite() {
-                return Err(error(
-                    RecordColumn::Time,
-                    row,
-                    format!("not a finite number: {}", pair[0]),
-                ));
-            }
-            if pair[1].is_nan() || pair[1] <= pair[0] {
+            if pair[1] <= pair[0] {
                 return Err(error(
                     RecordColumn::Time,
                     row + 1,
@@ -77,28 +106,33 @@ impl MeasuredRecord {
                 ));
             }
         }
-        if let Some(last) = time_s.last().filter(|t| !t.is_finite()) {
-            return Err(error(
-                RecordColumn::Time,
-                time_s.len() - 1,
-                format!("not a finite number: {last}"),
-            ));
-        }
-        if let Some(row) = torque_nm.iter().position(|x| !x.is_finite()) {
+        if let Some(row) = torque_nm
+            .iter()
+            .position(|x| !(x.is_finite() && x.abs() <= MAX_TORQUE_NM))
+        {
             return Err(error(
                 RecordColumn::Torque,
                 row,
-                format!("not a finite number: {}", torque_nm[row]),
+                format!(
+                    "expected a torque within ±{MAX_TORQUE_NM:e} N·m (ten times a 500 kW \
+                     tractor's PTO torque at 540 r/min), got {} N·m",
+                    shown(torque_nm[row])
+                ),
             ));
         }
         if let Some(speed) = &speed_rad_per_s {
-            if let Some(row) = speed.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
+            if let Some(row) = speed
+                .iter()
+                .position(|x| !(x.is_finite() && (0.0..=MAX_SPEED_RAD_PER_S).contains(x)))
+            {
                 return Err(error(
                     RecordColumn::Speed,
                     row,
                     format!(
-                        "expected a finite speed of zero or more (the PTO does not run backwards), got {}",
-                        speed[row]
+                        "expected a speed from 0 (the PTO does not run backwards) to {:.0} rad/s \
+                         (10 000 r/min), got {} rad/s",
+                        MAX_SPEED_RAD_PER_S,
+                        shown(speed[row])
                     ),
                 ));
             }
@@ -288,5 +322,32 @@ mod tests {
             MeasuredRecord::new(vec![0.0, 1.0], vec![1.0; 2], Some(vec![1.0, -2.0])).unwrap_err();
         assert_eq!((e.column, e.row), (RecordColumn::Speed, 1));
         assert!(e.message.contains("-2"), "{e}");
+    }
+
+    #[test]
+    fn values_outside_what_a_pto_record_can_hold_are_refused_at_their_row() {
+        let times = || vec![0.0, 0.1, 0.2, 0.3];
+        // One absurd torque sample in a normal record, the issue's 1e300 N·m.
+        let e = MeasuredRecord::new(times(), vec![900.0, 1e300, 900.0, 900.0], None).unwrap_err();
+        assert_eq!((e.column, e.row), (RecordColumn::Torque, 1));
+        assert!(e.message.contains("1e300"), "{e}");
+        // The bound itself is accepted, either sign; just beyond it is not.
+        let edge = vec![MAX_TORQUE_NM, -MAX_TORQUE_NM, 0.0, 1.0];
+        assert!(MeasuredRecord::new(times(), edge, None).is_ok());
+        let beyond = vec![0.0, 0.0, -MAX_TORQUE_NM * 1.000001, 0.0];
+        let e = MeasuredRecord::new(times(), beyond, None).unwrap_err();
+        assert_eq!(e.row, 2);
+        // 10 000 r/min is the fastest PTO speed read.
+        let speeds = vec![0.0, 56.5, MAX_SPEED_RAD_PER_S * 1.01, 56.5];
+        let e = MeasuredRecord::new(times(), vec![900.0; 4], Some(speeds)).unwrap_err();
+        assert_eq!((e.column, e.row), (RecordColumn::Speed, 2));
+        // A logger's Unix time is a time; 1e300 s is not, nor is infinity.
+        let unix: Vec<f64> = (0..4).map(|i| 1.8e9 + 0.001 * i as f64).collect();
+        assert!(MeasuredRecord::new(unix, vec![900.0; 4], None).is_ok());
+        for bad in [1e300, f64::INFINITY] {
+            let e =
+                MeasuredRecord::new(vec![0.0, 0.1, 0.2, bad], vec![900.0; 4], None).unwrap_err();
+            assert_eq!((e.column, e.row), (RecordColumn::Time, 3), "{bad}");
+        }
     }
 }

@@ -64,7 +64,9 @@ pub struct PipelineFile {
     /// Output folder, relative to the working directory (`--out` overrides).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub output: Option<String>,
-    /// The driveline: `{preset: shao2022}`, a preset with overrides, or every field.
+    /// The driveline: `{preset: shao2022}` (the default), a preset with overrides, or every
+    /// field.
+    #[serde(default = "DrivelineSpec::paper")]
     pub driveline: DrivelineSpec,
     /// The drive modes: `{preset: table5}` (optionally `only: [ids]`) or a list of modes.
     pub drive_modes: DriveModesSpec,
@@ -81,7 +83,8 @@ pub struct PipelineFile {
     #[serde(default)]
     pub outputs: OutputsSpec,
     /// The stages to run, a prefix of `simulate, mesh_force, tooth_stress, rainflow, damage,
-    /// report`.
+    /// report` (default: all of them).
+    #[serde(default = "every_stage")]
     pub stages: Vec<String>,
     /// The Rerun recording: `{save: recording.rrd}` (default, relative to the output folder),
     /// `{spawn: true}`, `{connect: URL}` or `off`.
@@ -108,6 +111,11 @@ pub struct PipelineFile {
     /// The unknowns `ptolife calibrate` fits to a bench's statistics.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<CalibrationSpec>,
+}
+
+/// Every stage of the chain, the default `stages`.
+fn every_stage() -> Vec<String> {
+    crate::plan::STAGE_CHAIN.map(String::from).to_vec()
 }
 
 /// The `calibration` section.

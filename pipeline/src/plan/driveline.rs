@@ -14,15 +14,31 @@ use ptolife_stages::dynamics::gear::GearGeometry;
 use ptolife_stages::dynamics::gear::GearMaterial;
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife_stages::dynamics::model::DrivelineModel;
-use ptolife_stages::dynamics::model::OperatingPoint;
+use ptolife_stages::dynamics::model::{Inputs, OperatingPoint};
 use ptolife_stages::dynamics::shao2022::GearParameters;
 use ptolife_stages::dynamics::shao2022::Network;
 use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::simulate::SimulationSettings;
+use ptolife_stages::dynamics::stability::{step_limit, DIVERGED_DEFLECTION_M};
 use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::tooth_stress::RimThickness;
 use std::collections::BTreeMap;
 use std::sync::Arc;
+
+/// A time of `seconds` in µs to three decimals, or with an exponent below a nanosecond.
+fn micro(seconds: f64) -> String {
+    let us = seconds * 1e6;
+    if us >= 1e-3 {
+        format!("{us:.3}")
+    } else {
+        format!("{us:.3e}")
+    }
+}
+
+/// How far the standard centre distances of pairs 1/3 and 2/4 may differ without a stated
+/// `centre_distance_mm` \[mm\]: below a centre distance's manufacturing tolerance (ISO 286 js7
+/// is ±23 µm at 189 mm), so that only rounding passes.
+pub(super) const CENTRE_DISTANCE_TOLERANCE_MM: f64 = 0.01;
 
 impl Resolver<'_> {
     /// The preset (if any) with the file's fields laid over it.
@@ -116,13 +132,16 @@ impl Resolver<'_> {
             })
         };
         let s = d.support.as_ref().ok_or_else(|| need("support"))?;
+        let gears = [gear(0)?, gear(1)?, gear(2)?, gear(3)?, gear(4)?];
+        self.check_centre_distances(&gears, d.centre_distance_mm.map(|a| a.0))?;
+        let [gear1, gear2, gear3, gear4, gear5] = gears;
         Ok(Shao2022Parameters {
             material,
-            gear1: gear(0)?,
-            gear2: gear(1)?,
-            gear3: gear(2)?,
-            gear4: gear(3)?,
-            gear5: gear(4)?,
+            gear1,
+            gear2,
+            gear3,
+            gear4,
+            gear5,
             support: Support {
                 lateral_stiffness_n_per_m: get!(s, "support.", lateral_stiffness_n_per_m),
                 vertical_stiffness_n_per_m: get!(s, "support.", vertical_stiffness_n_per_m),
@@ -154,6 +173,152 @@ impl Resolver<'_> {
             },
             engine_rated_speed_rpm: get!(d, "", engine_rated_speed_rpm),
         })
+    }
+
+    /// Gears 1/3 and 2/4 sit on the same two shafts: their standard centre distances must agree
+    /// (within [`CENTRE_DISTANCE_TOLERANCE_MM`]), or, with the shafts' distance `stated`, each
+    /// differ from it by no more than profile shift can absorb (one module).
+    fn check_centre_distances(
+        &self,
+        gears: &[GearParameters; 5],
+        stated: Option<f64>,
+    ) -> Result<(), PlanError> {
+        let pair = |p: usize, w: usize| {
+            let (a, b) = (&gears[p].geometry, &gears[w].geometry);
+            // In µm, so that 4.500000000000001 mm reads as the 4.5 mm of the file.
+            let module_mm = (a.module_m * 1e9).round() / 1e6;
+            let standard_mm = 1e3 * (a.pitch_radius_m() + b.pitch_radius_m());
+            let text = format!(
+                "pair {}/{} ({} + {} teeth of module {} mm: {:.3} mm)",
+                p + 1,
+                w + 1,
+                a.teeth,
+                b.teeth,
+                module_mm,
+                standard_mm
+            );
+            (standard_mm, module_mm, text)
+        };
+        let (pairs, a540, a1000) = ([(0, 2), (1, 3)], pair(0, 2), pair(1, 3));
+        match stated {
+            None => {
+                if (a540.0 - a1000.0).abs() > CENTRE_DISTANCE_TOLERANCE_MM {
+                    return Err(self.error(
+                        "driveline.gears",
+                        format!(
+                            "gears 1/3 and 2/4 sit on the same two shafts, so their centre \
+                             distances must agree: {} and {} differ by {:.3} mm; give \
+                             `driveline.centre_distance_mm` if the pairs are profile-shifted",
+                            a540.2,
+                            a1000.2,
+                            (a540.0 - a1000.0).abs()
+                        ),
+                    ));
+                }
+            }
+            Some(shafts_mm) => {
+                for ((standard_mm, module_mm, text), (p, w)) in [a540, a1000].into_iter().zip(pairs)
+                {
+                    if (standard_mm - shafts_mm).abs() > module_mm {
+                        return Err(self.error(
+                            "driveline.centre_distance_mm",
+                            format!(
+                                "{text} is {:.3} mm from the shafts' {shafts_mm} mm: more than \
+                                 the one module ({module_mm} mm) profile shift can absorb; \
+                                 change the teeth or module of gears {} and {}",
+                                (standard_mm - shafts_mm).abs(),
+                                p + 1,
+                                w + 1
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuse an integration step outside RK4's stability region for the network linearised at
+    /// `mode`'s operating point, naming the coordinate that makes it that stiff and the
+    /// `steps_per_sample` that would do (with a tenth to spare: the linearisation is at one
+    /// mesh phase; a multiple of `oversampling`). A static mesh deflection beyond what the
+    /// simulation takes for divergence is refused first: no step integrates that.
+    fn check_step(
+        &self,
+        model: &DrivelineModel,
+        mode: &DriveMode,
+        engine_speed_rad_per_s: f64,
+        settings: &SimulationSettings,
+        oversampling: u32,
+    ) -> Result<(), PlanError> {
+        let ratio = model.driveline().transmission_ratio().expect("validated");
+        let inputs = Inputs {
+            engine_torque_nm: mode.engine_torque_nm(ratio),
+            load_torque_nm: mode.pto_torque_nm,
+            mesh_lead_s: 0.0,
+        };
+        let limit = step_limit(model, engine_speed_rad_per_s, inputs)
+            .map_err(|e| self.error("driveline", format!("{}: {}", e.parameter, e.reason)))?;
+        for (mesh, deflection) in model
+            .driveline()
+            .meshes
+            .iter()
+            .zip(&limit.static_mesh_deflection_m)
+        {
+            if deflection.abs() > DIVERGED_DEFLECTION_M {
+                return Err(self.error(
+                    "driveline",
+                    format!(
+                        "in mode {}, pair {} deflects {:.3e} m under the mode's static torque, \
+                         beyond the {DIVERGED_DEFLECTION_M} m at which a simulation is taken to \
+                         have diverged (the paper's pairs deflect about 3e-5 m): its mesh \
+                         stiffness is far too low; check the face widths and module of its gears",
+                        mode.id,
+                        mesh.name,
+                        deflection.abs()
+                    ),
+                ));
+            }
+        }
+        let step_s = settings.step_s();
+        if step_s <= limit.largest_stable_step_s {
+            return Ok(());
+        }
+        // A multiple of the stress grid's oversampling, which must divide it.
+        let oversampling = f64::from(oversampling.max(1));
+        let needed =
+            (1.0 / (settings.sample_rate_hz * 0.9 * limit.largest_stable_step_s) / oversampling)
+                .ceil()
+                * oversampling;
+        let s = &limit.stiffest;
+        let (mass, stiffness, damping) = if s.name.ends_with("rotation") {
+            ("kg·m²", "N·m/rad", "N·m·s/rad")
+        } else {
+            ("kg", "N/m", "N·s/m")
+        };
+        let l = limit.limiting_eigenvalue;
+        Err(self.error(
+            "simulation.steps_per_sample",
+            format!(
+                "a step of {} µs ({} Hz × {}) is outside RK4's stability region in mode {}: \
+                 the network's fastest eigenvalue, {:.3e} {:+.3e}i 1/s, needs a step below \
+                 {} µs. It comes from {}: {:.3e} {mass} against a stiffness of {:.3e} \
+                 {stiffness} and a damping of {:.3e} {damping}. `steps_per_sample: {needed}` \
+                 would work, or a heavier or less stiffly held {}",
+                micro(step_s),
+                settings.sample_rate_hz,
+                settings.steps_per_sample,
+                mode.id,
+                l.re,
+                l.im.abs(),
+                micro(limit.largest_stable_step_s),
+                s.name,
+                s.mass,
+                s.stiffness,
+                s.damping,
+                s.name.split(' ').next().unwrap_or("body"),
+            ),
+        ))
     }
 
     /// The drive modes of the complete file, their ids checked.
@@ -263,6 +428,7 @@ impl Resolver<'_> {
                         ));
                     }
                 }
+                self.check_step(&model, &mode, engine_speed, settings, fatigue.oversampling)?;
                 let driveline = model.driveline();
                 let engaged_mesh = driveline.engaged_mesh;
                 let pinion = driveline.meshes[engaged_mesh].pinion;

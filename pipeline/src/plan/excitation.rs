@@ -118,22 +118,27 @@ impl Resolver<'_> {
             speed_scale.map(|s| scaled(2, s)),
         )
         .map_err(|e| {
-            let name = match e.column {
-                RecordColumn::Time => &time.column,
-                RecordColumn::Torque => &torque.column,
+            let (i, column) = match e.column {
+                RecordColumn::Time => (0, time),
+                RecordColumn::Torque => (1, torque),
                 RecordColumn::Speed => {
-                    &spec
-                        .speed
-                        .as_ref()
-                        .expect("a speed error needs a speed")
-                        .column
+                    (2, spec.speed.as_ref().expect("a speed error needs a speed"))
                 }
             };
+            // The value as the file has it, in its unit, beside the check's SI reading.
+            let read = columns[i].get(e.row).map_or(String::new(), |x| {
+                format!(
+                    " (the file's {} {})",
+                    ptolife_load_spectra::measured::shown(*x),
+                    column.unit
+                )
+            });
             self.error(
                 format!("{field}.file"),
                 format!(
-                    "{}: column `{name}`, row {}: {}",
+                    "{}: column `{}`, row {}: {}{read}",
                     path.display(),
+                    column.column,
                     e.row + 1,
                     e.message
                 ),

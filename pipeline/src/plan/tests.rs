@@ -343,3 +343,70 @@ fn the_cost_of_a_plan_is_its_cases_and_their_integration_steps() {
     let per_second = cost.cpu_s / cost.simulated_s / CPU_S_PER_STEP;
     assert!((60_000.0..70_000.0).contains(&per_second), "{per_second}");
 }
+
+#[test]
+fn a_file_without_driveline_or_stages_gets_the_paper_driveline_and_every_stage() {
+    let bare = plan("name: t\ndrive_modes: {preset: table5, only: [pto1000-g06]}\n").unwrap();
+    let explicit = plan(
+        "name: t\ndriveline: {preset: shao2022}\ndrive_modes: {preset: table5, only: [pto1000-g06]}\n\
+         stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\n",
+    )
+    .unwrap();
+    assert_eq!(bare.resolved_yaml(), explicit.resolved_yaml());
+    assert!(bare.stages.report && bare.stages.damage);
+    // The schema says so, for an editor's completion.
+    let schema = serde_json::to_value(schemars::schema_for!(crate::spec::PipelineFile)).unwrap();
+    let required: Vec<&str> = schema["required"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(required, ["name", "drive_modes"]);
+    assert_eq!(
+        schema["properties"]["driveline"]["default"]["preset"],
+        "shao2022"
+    );
+    assert_eq!(schema["properties"]["stages"]["default"][5], "report");
+}
+
+#[test]
+fn gears_that_cannot_share_the_two_shafts_or_cannot_mesh_are_refused() {
+    let with = |driveline: &str| {
+        plan(&format!(
+            "name: t\ndriveline:\n  preset: shao2022\n{driveline}\
+             drive_modes: {{preset: table5, only: [pto1000-g06]}}\nstages: [simulate]\n"
+        ))
+    };
+    // The issue's gear 1 of 1000 teeth: 2398.5 mm against the 1000 pair's 189 mm.
+    let e = with("  gears: [{teeth: 1000}]\n").err().expect("refused");
+    assert_eq!(e.path, "driveline.gears");
+    assert!(
+        e.message.contains("2398.500 mm") && e.message.contains("189.000 mm"),
+        "{e}"
+    );
+    assert_eq!(e.location.map(|l| l.line), Some(4));
+    // One tooth more on gear 3 is 2.25 mm: refused unless the shafts' distance is stated, and
+    // then within one module of each pair's (two more teeth, 193.5 mm, are within 4.5 mm of
+    // 196; the 1000 pair's 189 mm is not within 6).
+    let e = with("  gears: [{}, {}, {teeth: 67}]\n")
+        .err()
+        .expect("refused");
+    assert!(e.message.contains("differ by 2.250 mm"), "{e}");
+    assert!(with("  gears: [{}, {}, {teeth: 67}]\n  centre_distance_mm: 190\n").is_ok());
+    let e = with("  gears: [{}, {}, {teeth: 68}]\n  centre_distance_mm: 196\n")
+        .err()
+        .expect("refused");
+    assert_eq!(e.path, "driveline.centre_distance_mm");
+    assert!(
+        e.message.contains("pair 2/4") && e.message.contains("one module (6 mm)"),
+        "{e}"
+    );
+    // A pinion of 10 teeth against a wheel of 38 (module 6, the same 144 mm on both pairs):
+    // the wheel's tip digs into the pinion's root.
+    let e = with(
+        "  gears: [{teeth: 14, module_mm: 4, bore_mm: 20}, {teeth: 10, module_mm: 6, bore_mm: 20}, {teeth: 58, module_mm: 4}, {teeth: 38, module_mm: 6}]\n",
+    )
+    .err().expect("refused");
+    assert!(e.message.contains("involute interference"), "{e}");
+}

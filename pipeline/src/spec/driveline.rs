@@ -93,6 +93,23 @@ pub struct DrivelineSpec {
     /// The engine's rated speed \[r/min\]; modes above it are flagged.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub engine_rated_speed_rpm: Option<Positive>,
+    /// The distance between the two shafts that carry gears 1 and 2 and gears 3 and 4 \[mm\],
+    /// for profile-shifted pairs: each pair's standard centre distance m·(z₁ + z₂)/2 may then
+    /// differ from it by up to one module (a sum of profile shift coefficients of ±1). Without
+    /// it, the two pairs' standard centre distances must agree within 0.01 mm. The stiffness and
+    /// stresses are computed for the standard (unshifted) teeth either way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre_distance_mm: Option<Positive>,
+}
+
+impl DrivelineSpec {
+    /// The paper's driveline, `{preset: shao2022}`: the default of a file that names none.
+    pub fn paper() -> Self {
+        Self {
+            preset: Some("shao2022".into()),
+            ..Self::default()
+        }
+    }
 }
 
 /// Gear material.

@@ -355,6 +355,29 @@ impl Driveline {
                     "must equal the pinion's module",
                 ));
             }
+            // Contact must stay on both involutes: a tip that cuts the line of action beyond the
+            // mate's base-circle tangency point digs into the mate's root (involute
+            // interference), and the mesh cannot turn as modelled.
+            let (start, end) = (pair.contact_start_m(), pair.contact_end_m());
+            let length = pair.line_of_action_length_m();
+            if !(start >= 0.0 && end <= length) {
+                let (tip, mate) = if start < 0.0 {
+                    ("wheel", "pinion")
+                } else {
+                    ("pinion", "wheel")
+                };
+                return Err(ParameterError::new(
+                    format!("{at}.{tip}.teeth"),
+                    format!(
+                        "the {tip}'s tip cuts into the {mate}'s root (involute interference: \
+                         contact from {:.2} to {:.2} mm along a {:.2} mm line of action); the \
+                         {mate} needs more teeth, or the {tip} fewer",
+                        start * 1e3,
+                        end * 1e3,
+                        length * 1e3
+                    ),
+                ));
+            }
             let eps = pair.contact_ratio();
             if !(eps.is_finite() && eps >= 1.0) {
                 return Err(ParameterError::new(

@@ -1,6 +1,6 @@
 //! The dynamics half: the involute gear geometry, the time-varying mesh stiffness, the
 //! lumped-parameter driveline network and its equations of motion, the integrator, the streaming
-//! `simulate` stage and its output sampling, and the `mesh_force` stage that summarises what the
+//! `simulate` stage and its output sampling, the step RK4 can take on the network (`stability`), and the `mesh_force` stage that summarises what the
 //! simulation gives.
 
 pub mod driveline;
@@ -14,4 +14,5 @@ pub mod shao2022;
 pub mod signal;
 pub mod simulate;
 pub mod speed;
+pub mod stability;
 pub mod vocabulary;

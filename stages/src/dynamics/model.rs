@@ -246,6 +246,11 @@ impl DrivelineModel {
         self.inverse_mass.len()
     }
 
+    /// The mass \[kg\] or inertia \[kg·m²\] of coordinate `dof`.
+    pub fn mass(&self, dof: usize) -> f64 {
+        1.0 / self.inverse_mass[dof]
+    }
+
     /// Index of body `id`'s rotation in the coordinate vector.
     pub fn angle_dof(&self, id: usize) -> usize {
         self.body_dofs[id]

@@ -238,7 +238,7 @@ const JUMP_MARGIN: f64 = 1e-3;
 
 /// A mesh deflection beyond this means the model has left any physical state: the static
 /// deflection at full torque is about 3e-5 m.
-const DIVERGED_DEFLECTION_M: f64 = 1e-3;
+pub const DIVERGED_DEFLECTION_M: f64 = 1e-3;
 
 /// The `simulate` stage. Create it with [`Simulator::new`] (which validates everything), then pull
 /// blocks with [`Simulator::next_block`] until it returns `None`. The blocks do not depend on how
