@@ -379,7 +379,9 @@ fn gears_that_cannot_share_the_two_shafts_or_cannot_mesh_are_refused() {
         ))
     };
     // The gear 1 of 1000 teeth: 2398.5 mm against the 1000 pair's 189 mm.
-    let e = with("  gears: [{teeth: 1000}]\n").err().expect("refused");
+    let e = with("  gears: [{teeth: 1000}]\n")
+        .map(|_| ())
+        .expect_err("refused");
     assert_eq!(e.path, "driveline.gears");
     assert!(
         e.message.contains("2398.500 mm") && e.message.contains("189.000 mm"),
@@ -390,13 +392,13 @@ fn gears_that_cannot_share_the_two_shafts_or_cannot_mesh_are_refused() {
     // then within one module of each pair's (two more teeth, 193.5 mm, are within 4.5 mm of
     // 196; the 1000 pair's 189 mm is not within 6).
     let e = with("  gears: [{}, {}, {teeth: 67}]\n")
-        .err()
-        .expect("refused");
+        .map(|_| ())
+        .expect_err("refused");
     assert!(e.message.contains("differ by 2.250 mm"), "{e}");
     assert!(with("  gears: [{}, {}, {teeth: 67}]\n  centre_distance_mm: 190\n").is_ok());
     let e = with("  gears: [{}, {}, {teeth: 68}]\n  centre_distance_mm: 196\n")
-        .err()
-        .expect("refused");
+        .map(|_| ())
+        .expect_err("refused");
     assert_eq!(e.path, "driveline.centre_distance_mm");
     assert!(
         e.message.contains("pair 2/4") && e.message.contains("one module (6 mm)"),
@@ -407,6 +409,6 @@ fn gears_that_cannot_share_the_two_shafts_or_cannot_mesh_are_refused() {
     let e = with(
         "  gears: [{teeth: 14, module_mm: 4, bore_mm: 20}, {teeth: 10, module_mm: 6, bore_mm: 20}, {teeth: 58, module_mm: 4}, {teeth: 38, module_mm: 6}]\n",
     )
-    .err().expect("refused");
+    .map(|_| ()).expect_err("refused");
     assert!(e.message.contains("involute interference"), "{e}");
 }
