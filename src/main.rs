@@ -3,7 +3,9 @@
 
 use clap::{Parser, Subcommand};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
-use ptolife_pipeline::{calibrate, run, run_study, shard, Pipeline, RunError, RunOptions};
+use ptolife_pipeline::{
+    calibrate, run, run_study, shard, Pipeline, RunError, RunOptions, StagingPolicy,
+};
 use ptolife_reports::{duty_cycle_text, summary_text, variant_verdicts, VariantsReport};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
@@ -41,6 +43,8 @@ enum Command {
         /// With a shard: keep the cases the shard folder's manifest already vouches for.
         #[arg(long)]
         resume: bool,
+        #[command(flatten)]
+        staging: StagingFlags,
     },
     /// Merge the shard folders of one plan into what a single run writes: the tables, the
     /// report and the recording. Refused (exit 2, nothing written) unless they cover the plan
@@ -52,6 +56,8 @@ enum Command {
         /// Output folder, instead of the plan's `output`.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        staging: StagingFlags,
     },
     /// Fit the pipeline's `calibration.unknowns` to a bench's statistics; writes the calibrated
     /// pipeline (`calibrated.yaml`) and every target before and after (`calibration.csv`).
@@ -114,6 +120,26 @@ enum Command {
     },
 }
 
+/// What a run does about other runs of its output folder.
+#[derive(clap::Args, Clone, Copy)]
+struct StagingFlags {
+    /// Remove what runs that were killed left beside the output folder (otherwise it is named).
+    #[arg(long)]
+    clean: bool,
+    /// Wait for another run writing the same output folder (otherwise refuse, naming its pid).
+    #[arg(long)]
+    wait: bool,
+}
+
+impl From<StagingFlags> for StagingPolicy {
+    fn from(flags: StagingFlags) -> Self {
+        StagingPolicy {
+            clean_stale: flags.clean,
+            wait_for_lock: flags.wait,
+        }
+    }
+}
+
 /// A parser of one of a vocabulary's `names`, which `--help` lists.
 fn vocabulary<T>(names: &'static [&'static str]) -> impl clap::builder::TypedValueParser<Value = T>
 where
@@ -140,6 +166,8 @@ enum Failure {
     Input(String),
     /// The run failed (1).
     Run(String),
+    /// SIGINT (130) or SIGTERM (143) stopped it.
+    Interrupted(u8, String),
 }
 
 fn load(pipeline: Option<&PathBuf>) -> Result<Pipeline, Failure> {
@@ -166,6 +194,7 @@ fn run_shard(
     out: Option<PathBuf>,
     threads: Option<usize>,
     resume: bool,
+    staging: StagingPolicy,
 ) -> Result<(), Failure> {
     let output = match pipeline {
         Pipeline::Plan(plan) => &plan.output,
@@ -181,6 +210,7 @@ fn run_shard(
         threads,
         progress: true,
         resume,
+        staging,
     };
     let report = shard::run_shard(pipeline, index, &options).map_err(failure)?;
     let cases = &report.manifest.cases;
@@ -263,6 +293,9 @@ fn print_study(report: &ptolife_pipeline::StudyReport) {
 
 /// A run's error as the exit status says it: bad input (2) or a failed run (1).
 fn failure(e: RunError) -> Failure {
+    if let RunError::Interrupted(signal) = &e {
+        return Failure::Interrupted(signal.exit_status(), e.to_string());
+    }
     if e.is_input() {
         Failure::Input(e.to_string())
     } else {
@@ -279,6 +312,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             shard,
             shard_from_env,
             resume,
+            staging,
         } => {
             if threads == Some(0) {
                 return Err(Failure::Input("--threads: expected at least 1".into()));
@@ -298,12 +332,13 @@ fn execute(command: Command) -> Result<(), Failure> {
             }
             let loaded = load(pipeline.as_ref())?;
             if let Some(index) = shard {
-                return run_shard(&loaded, index, out, threads, resume);
+                return run_shard(&loaded, index, out, threads, resume, staging.into());
             }
             let options = RunOptions {
                 output: out,
                 threads,
                 progress: true,
+                staging: staging.into(),
             };
             match loaded {
                 Pipeline::Plan(plan) => {
@@ -323,11 +358,16 @@ fn execute(command: Command) -> Result<(), Failure> {
             }
             Ok(())
         }
-        Command::Merge { shards, out } => {
+        Command::Merge {
+            shards,
+            out,
+            staging,
+        } => {
             let options = RunOptions {
                 output: out,
                 threads: None,
                 progress: false,
+                staging: staging.into(),
             };
             match shard::merge(&shards, &options).map_err(failure)? {
                 shard::Merged::Plan(report) => print_run(&report),
@@ -366,6 +406,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             let _ = std::fs::remove_dir_all(&work);
             let report = result.map_err(|e| match e {
                 calibrate::CalibrationError::Input(e) => Failure::Input(e.to_string()),
+                calibrate::CalibrationError::Run(e) => failure(e),
                 other => Failure::Run(other.to_string()),
             })?;
             std::fs::create_dir_all(&out)
@@ -536,6 +577,9 @@ fn execute(command: Command) -> Result<(), Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = ptolife_pipeline::interrupt::install() {
+        eprintln!("warning: Ctrl-C and SIGTERM are not handled ({e}): a stopped run may leave its staging folder");
+    }
     match execute(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(message)) => {
@@ -545,6 +589,10 @@ fn main() -> ExitCode {
         Err(Failure::Run(message)) => {
             eprintln!("error: {message}");
             ExitCode::from(1)
+        }
+        Err(Failure::Interrupted(status, message)) => {
+            eprintln!("{message}");
+            ExitCode::from(status)
         }
     }
 }

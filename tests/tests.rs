@@ -9,4 +9,5 @@ mod field;
 mod paper_validation;
 mod recording;
 mod report;
+mod robustness;
 mod variants;

@@ -240,9 +240,11 @@ impl Fit<'_> {
         let report = run(
             &plan,
             &RunOptions {
-                output: Some(self.work.clone()),
+                // Inside the work folder, so that its lock file goes with it.
+                output: Some(self.work.join("run")),
                 threads: self.threads,
                 progress: false,
+                staging: Default::default(),
             },
         )?;
         let wanted: Vec<(&str, &str)> = self

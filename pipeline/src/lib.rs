@@ -11,6 +11,7 @@
 //! [`RunReport`], [`StudyReport`], and for one mode of a plan [`run::ModeChain`].
 
 pub mod calibrate;
+pub mod interrupt;
 pub mod locate;
 pub mod plan;
 pub mod presets;
@@ -22,5 +23,5 @@ pub mod study;
 mod units;
 
 pub use plan::{Plan, PlanCost, PlanError};
-pub use run::{run, RunError, RunOptions, RunReport};
+pub use run::{run, RunError, RunOptions, RunReport, StagingPolicy};
 pub use study::{run_study, Pipeline, Study, StudyReport};

@@ -354,6 +354,26 @@ impl Plan {
                 message,
             }
         })?;
+        // A key given twice is ambiguous, and the typed reading above keeps the last silently.
+        if let Err(e) = serde_yaml::from_str::<serde_yaml::Value>(text) {
+            let message = e.to_string();
+            let message = message
+                .rfind(" at line ")
+                .map_or(message.as_str(), |i| &message[..i]);
+            let (path, message) = match message.split_once(": ") {
+                Some((path, rest)) if !path.contains(' ') => (path.to_string(), rest.to_string()),
+                _ => (String::new(), message.to_string()),
+            };
+            return Err(PlanError {
+                file: file.into(),
+                path,
+                location: e.location().map(|l| Location {
+                    line: l.line(),
+                    column: l.column(),
+                }),
+                message,
+            });
+        }
         let locations = FieldLocations::of(text);
         let base = Path::new(file)
             .parent()
@@ -543,11 +563,14 @@ impl Resolver<'_> {
                 ));
             };
             if position != i {
+                let expected = STAGE_CHAIN.get(i).map_or_else(
+                    || "nothing after `report`".to_string(),
+                    |s| format!("`{s}` here"),
+                );
                 return Err(self.error(
                     path,
                     format!(
-                        "expected `{}` here: the stages are a prefix of the chain {}",
-                        STAGE_CHAIN[i],
+                        "expected {expected}: the stages are a prefix of the chain {}",
                         STAGE_CHAIN.join(", ")
                     ),
                 ));

@@ -16,6 +16,7 @@ mod staging;
 
 pub(crate) use report::utc_date;
 pub(crate) use staging::Staging;
+pub use staging::StagingPolicy;
 
 pub use chain::{ModeChain, ModeOutcome, ModeOutput, SignalCollector, StageTimer, Timed};
 
@@ -53,6 +54,8 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Draw the progress bar (only when stderr is a terminal).
     pub progress: bool,
+    /// What to do about other runs of the same output folder.
+    pub staging: StagingPolicy,
 }
 
 /// Why a run failed.
@@ -83,10 +86,21 @@ pub enum RunError {
         /// What happened.
         source: std::io::Error,
     },
+    /// Another run holds the output folder's lock.
+    #[error("{output} is being written by another ptolife run (pid {holder}); wait for it, or give --wait")]
+    Busy {
+        /// The output folder.
+        output: String,
+        /// The pid the lock file names.
+        holder: String,
+    },
     /// A shard cannot be run or merged as asked: bad input (a folder of another plan, a missing
     /// or corrupt shard), found before anything is written.
     #[error("{0}")]
     ShardInput(String),
+    /// SIGINT or SIGTERM came: the run stopped and wrote nothing.
+    #[error("interrupted by {}: stopped, the staged outputs removed, the output folder as it was", .0.name())]
+    Interrupted(crate::interrupt::Interruption),
     /// The thread pool could not be built.
     #[error("--threads: {0}")]
     Threads(String),
@@ -228,7 +242,7 @@ pub(crate) fn run_all_from(
     let started = Instant::now();
     let mut prepared = Vec::new();
     for (plan, output) in plans {
-        let staging = Staging::new(output)?;
+        let staging = Staging::new(output, options.staging)?;
         let recording = RecordingSession::open(plan, output, staging.path())?;
         let stiffness = write_prologue(plan, staging.path())?;
         prepared.push((staging, recording, stiffness));
@@ -700,6 +714,7 @@ impl RunError {
                 | RunError::Threads(_)
                 | RunError::RecordingInput { .. }
                 | RunError::ShardInput(_)
+                | RunError::Busy { .. }
         )
     }
 }

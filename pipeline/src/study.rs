@@ -58,20 +58,37 @@ impl Pipeline {
     /// Parse and resolve the pipeline `text` read from `file`, every variant with it.
     pub fn from_yaml(file: &str, text: &str) -> Result<Self, PlanError> {
         let plan = Plan::from_yaml(file, text)?;
-        let document: Value = serde_yaml::from_str(text).expect("parsed as a pipeline above");
+        // The sections read again as values: the typed reading above passed, so what fails
+        // here is a corner where the two readings differ (a null where text is expected).
+        let section_error = |section: &str, e: serde_yaml::Error| PlanError {
+            file: file.into(),
+            path: section.into(),
+            location: e.location().map(|l| crate::locate::Location {
+                line: l.line(),
+                column: l.column(),
+            }),
+            message: e.to_string(),
+        };
+        let document: Value = serde_yaml::from_str(text).map_err(|e| section_error("", e))?;
         let variants = match document.get("variants") {
             Some(Value::Mapping(m)) => Some(m.clone()),
             _ => None,
         };
-        let sensitivity = document.get("sensitivity").map(|s| {
-            serde_yaml::from_value::<Option<SensitivitySpec>>(s.clone())
-                .expect("parsed as a pipeline above")
-                .unwrap_or_default()
-        });
-        let uncertainty = document.get("uncertainty").map(|s| {
-            serde_yaml::from_value::<UncertaintySpec>(s.clone())
-                .expect("parsed as a pipeline above")
-        });
+        let sensitivity = document
+            .get("sensitivity")
+            .map(|s| {
+                serde_yaml::from_value::<Option<SensitivitySpec>>(s.clone())
+                    .map(Option::unwrap_or_default)
+                    .map_err(|e| section_error("sensitivity", e))
+            })
+            .transpose()?;
+        let uncertainty = document
+            .get("uncertainty")
+            .map(|s| {
+                serde_yaml::from_value::<UncertaintySpec>(s.clone())
+                    .map_err(|e| section_error("uncertainty", e))
+            })
+            .transpose()?;
         if variants.is_none() && sensitivity.is_none() && uncertainty.is_none() {
             return Ok(Pipeline::Plan(plan));
         }
@@ -502,7 +519,7 @@ pub(crate) fn run_study_from(
         .output
         .clone()
         .unwrap_or_else(|| study.output.clone());
-    let staging = Staging::new(&output)?;
+    let staging = Staging::new(&output, options.staging)?;
     let dir = staging.path();
     // Every plan of the study, its cases on one pool.
     let plans: Vec<(&Plan, PathBuf)> = study

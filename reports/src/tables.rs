@@ -612,6 +612,42 @@ pub fn read_column(path: &Path, column: &str) -> Result<Vec<f64>, ColumnError> {
     Ok(read_columns(path, &[column])?.remove(0))
 }
 
+/// A Parquet file as a frame. A file that does not end in a Parquet footer (a truncated one) is
+/// refused before the reader sees it; a damaged interior can make polars' reader panic, which is
+/// caught and refused the same way.
+fn parquet_frame(mut file: File, name: &str) -> Result<DataFrame, ColumnError> {
+    use std::io::{Read, Seek, SeekFrom};
+    let unreadable = |message: String| ColumnError::Unreadable {
+        path: name.to_string(),
+        message,
+    };
+    let length = file
+        .metadata()
+        .map_err(|e| unreadable(e.to_string()))?
+        .len();
+    // A Parquet file is `PAR1`, the data, the footer, its 4-byte length and `PAR1` again.
+    let mut tail = [0u8; 8];
+    let footer_ok = length >= 12
+        && file.seek(SeekFrom::End(-8)).is_ok()
+        && file.read_exact(&mut tail).is_ok()
+        && &tail[4..] == b"PAR1"
+        && u64::from(u32::from_le_bytes(tail[..4].try_into().expect("4 bytes"))) + 12 <= length;
+    if !footer_ok {
+        return Err(unreadable(format!(
+            "not a complete Parquet file ({length} bytes, no footer at its end): truncated or not Parquet"
+        )));
+    }
+    file.rewind().map_err(|e| unreadable(e.to_string()))?;
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        ParquetReader::new(file).finish()
+    })) {
+        Ok(read) => read.map_err(|e| unreadable(e.to_string())),
+        Err(_) => Err(unreadable(
+            "the Parquet reader failed on the file's content: it is damaged".into(),
+        )),
+    }
+}
+
 /// The numbers of each of `columns` of a CSV or Parquet file (by extension), read once. A CSV
 /// has a header line; lines starting with `#` before or among the rows are comments (a record's
 /// provenance). Rows are counted from 1, the first data row.
@@ -629,7 +665,7 @@ pub fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, Colu
             path: name.clone(),
             message: e.to_string(),
         })?;
-        ParquetReader::new(file).finish().map_err(unreadable)?
+        parquet_frame(file, &name)?
     } else {
         CsvReadOptions::default()
             .with_has_header(true)

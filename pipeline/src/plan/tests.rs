@@ -146,6 +146,14 @@ fn stages_out_of_order_or_unknown_are_refused() {
     assert!(e.message.contains("expected `simulate`"), "{e}");
     let e = plan(&MINIMAL.replace("mesh_force]", "mesh_farce]")).unwrap_err();
     assert!(e.message.contains("unknown stage"), "{e}");
+    // Found by the parser's fuzz test: a stage after the last one (it indexed past the chain).
+    let e = plan(&MINIMAL.replace(
+        "mesh_force]",
+        "mesh_force, tooth_stress, rainflow, damage, report, report]",
+    ))
+    .unwrap_err();
+    assert_eq!(e.path, "stages[6]");
+    assert!(e.message.contains("nothing after `report`"), "{e}");
 }
 
 #[test]
@@ -411,4 +419,18 @@ fn gears_that_cannot_share_the_two_shafts_or_cannot_mesh_are_refused() {
     )
     .map(|_| ()).expect_err("refused");
     assert!(e.message.contains("involute interference"), "{e}");
+}
+
+#[test]
+fn a_key_given_twice_is_refused_at_its_second_line() {
+    let e = plan(&format!("{MINIMAL}name: again\n")).unwrap_err();
+    assert!(e.message.contains("duplicate field `name`"), "{e}");
+    let nested = MINIMAL.replace(
+        "stages: [simulate, mesh_force]\n",
+        "fatigue:\n  duty_cycle:\n    hours: {pto1000-g06: 10, pto1000-g06: 20}\nstages: [simulate, mesh_force]\n",
+    );
+    let e = plan(&nested).unwrap_err();
+    assert!(e.message.contains("duplicate entry"), "{e}");
+    assert_eq!(e.path, "fatigue.duty_cycle.hours");
+    assert_eq!(e.location.map(|l| l.line), Some(6), "{e}");
 }

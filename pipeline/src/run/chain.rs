@@ -389,6 +389,7 @@ impl Downstream<'_> {
         outputs: &mut [&mut dyn ModeOutput],
         simulated: &mut dyn FnMut(f64),
     ) -> Result<(), RunError> {
+        crate::interrupt::check()?;
         let (start, end) = self.window_s;
         let analysed = fine.range_within(start, end);
         let analysed_s = analysed.len() as f64 / self.fine_rate_hz;
@@ -602,9 +603,15 @@ mod tests {
             chain().with_simulation_beside().collect_signals().unwrap(),
             chain().collect_signals().unwrap()
         );
-        // One step per 30 kHz sample, 3.3e-5 s: outside RK4's stability region for the
-        // supports (see `Rk4`), so the integration diverges within the first blocks.
-        let unstable = group6(", steps_per_sample: 5");
+        // Gear 4 a thousandth of a millimetre wide, idling in the 540 position: the plan's
+        // checks pass, and its mesh rattles beyond 1 mm within half a millisecond.
+        let unstable = Plan::from_yaml(
+            "t.yaml",
+            "name: t\ndriveline: {preset: shao2022, gears: [{}, {}, {}, {face_width_mm: 0.001}]}\n\
+             drive_modes: {preset: table5, only: [pto540-g06]}\n\
+             simulation: {duration_s: 0.05, warmup_s: 0.05}\nstages: [simulate]\nrerun: off\n",
+        )
+        .unwrap();
         for beside in [false, true] {
             let mut chain = ModeChain::new(&unstable, &unstable.modes[0], 0, "g06").unwrap();
             if beside {

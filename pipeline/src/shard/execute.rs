@@ -12,7 +12,7 @@ use super::{assign, cases, plan_hash, ShardIndex};
 use crate::plan::Plan;
 use crate::run::{
     create_mode_folders, io_error, mode_file, simulate_cases, CaseRecording, CaseRef, CaseTarget,
-    ModeResult, RunError, RunOptions, Staging, MODE_FOLDERS, MODE_RECORDINGS,
+    ModeResult, RunError, RunOptions, Staging, StagingPolicy, MODE_FOLDERS, MODE_RECORDINGS,
 };
 use crate::study::Pipeline;
 use std::path::{Path, PathBuf};
@@ -29,6 +29,8 @@ pub struct ShardOptions {
     pub progress: bool,
     /// Keep the cases that the shard folder's manifest already vouches for.
     pub resume: bool,
+    /// What to do about other runs of the same shard folder.
+    pub staging: StagingPolicy,
 }
 
 /// What a finished shard did.
@@ -65,7 +67,7 @@ pub fn run_shard(
     } else {
         None
     };
-    let staging = Staging::new(&options.out)?;
+    let staging = Staging::new(&options.out, options.staging)?;
     let root = staging.path();
     let resolved_path = root.join("resolved.yaml");
     std::fs::write(&resolved_path, &resolved).map_err(io_error(&resolved_path))?;
@@ -108,6 +110,7 @@ pub fn run_shard(
         output: None,
         threads: options.threads,
         progress: options.progress,
+        staging: options.staging,
     };
     let results = simulate_cases(&targets, &refs, &run_options)?;
     let mut entries = kept;
