@@ -237,8 +237,8 @@ fn fuzz_the_examples(cases: u32) {
 
 #[test]
 fn mutated_pipelines_are_resolved_or_refused_never_a_panic() {
-    // 300 cases for each of the six plans, 10 for each study: about 1800 in all.
-    fuzz_the_examples(300);
+    // 500 cases for each of the six plans, 16 for each study: about 3000 in all.
+    fuzz_the_examples(500);
 }
 
 /// The long run, for a change to the parser: `cargo test --release -- --ignored fuzz_long`.
