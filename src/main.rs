@@ -293,7 +293,7 @@ fn print_study(report: &ptolife_pipeline::StudyReport) {
 
 /// A run's error as the exit status says it: bad input (2) or a failed run (1).
 fn failure(e: RunError) -> Failure {
-    if let RunError::Interrupted(signal) = &e {
+    if let Some(signal) = e.interruption() {
         return Failure::Interrupted(signal.exit_status(), e.to_string());
     }
     if e.is_input() {

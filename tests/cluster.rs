@@ -786,3 +786,87 @@ fn a_slurm_array_and_its_dependent_merge_give_the_local_runs_bytes() {
     assert_same_files(&local, &merged);
     assert_same_recording(&local.join("recording.rrd"), &merged.join("recording.rrd"));
 }
+
+#[test]
+fn a_shard_stopped_by_sigterm_keeps_its_finished_cases_for_resume() {
+    // The default sweep as one shard on one thread (about 0.45 s a case), stopped by the
+    // SIGTERM a scheduler sends at a time limit once three cases have written their cycles.
+    let dir = scratch("shard-sigterm");
+    let pipeline =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline/examples/paper-table5.yaml");
+    let shard = dir.join("shard-0");
+    let child = Command::new(env!("CARGO_BIN_EXE_ptolife"))
+        .args([
+            "run",
+            pipeline.to_str().unwrap(),
+            "--shard",
+            "0/1",
+            "--threads",
+            "1",
+        ])
+        .args(["--out", shard.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let cycles = dir
+        .join(format!(".shard-0.partial-{}", child.id()))
+        .join("cycles");
+    let started = Instant::now();
+    while std::fs::read_dir(&cycles).map_or(0, |d| d.count()) < 3 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no cases finished"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success());
+    let stopped = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(143), "{stderr}");
+    let kept = case_files(std::slice::from_ref(&shard));
+    assert!((3..24).contains(&kept.len()), "{}: {stderr}", kept.len());
+    assert!(
+        stderr.contains(&format!(
+            "keeps the {} of its 24 case(s) that finished",
+            kept.len()
+        )),
+        "{stderr}"
+    );
+    // Only the finished cases' files are there: nothing half-written of the stopped one.
+    let written = std::fs::read_dir(shard.join("cycles")).unwrap().count();
+    assert_eq!(written, kept.len());
+    // The resubmitted task runs the others, and the merge is the single run's.
+    let resumed = ok(ptolife(&[
+        "run",
+        pipeline.to_str().unwrap(),
+        "--shard",
+        "0/1",
+        "--out",
+        shard.to_str().unwrap(),
+        "--resume",
+    ]));
+    let stdout = String::from_utf8_lossy(&resumed.stdout);
+    assert!(
+        stdout.contains(&format!(
+            "({} run, {} kept from before)",
+            24 - kept.len(),
+            kept.len()
+        )),
+        "{stdout}"
+    );
+    let merged = dir.join("merged");
+    ok(merge(std::slice::from_ref(&shard), &merged));
+    let single = crate::cli::default_sweep();
+    for table in ["summary.csv", "damage.csv", "duty_cycle.csv", "rating.csv"] {
+        assert!(
+            std::fs::read(merged.join(table)).unwrap()
+                == std::fs::read(single.join(table)).unwrap(),
+            "{table}"
+        );
+    }
+}

@@ -101,6 +101,18 @@ pub enum RunError {
     /// SIGINT or SIGTERM came: the run stopped and wrote nothing.
     #[error("interrupted by {}: stopped, the staged outputs removed, the output folder as it was", .0.name())]
     Interrupted(crate::interrupt::Interruption),
+    /// SIGINT or SIGTERM stopped a shard, which kept the cases that had finished.
+    #[error("interrupted by {}: {folder} keeps the {kept} of its {cases} case(s) that finished; `--resume` runs the others", .signal.name())]
+    ShardStopped {
+        /// The signal.
+        signal: crate::interrupt::Interruption,
+        /// The shard folder.
+        folder: String,
+        /// Cases in its manifest.
+        kept: usize,
+        /// Cases of the shard.
+        cases: usize,
+    },
     /// The thread pool could not be built.
     #[error("--threads: {0}")]
     Threads(String),
@@ -706,6 +718,14 @@ fn record_mode_rainflow(
 }
 
 impl RunError {
+    /// The signal that stopped the run, if one did.
+    pub fn interruption(&self) -> Option<crate::interrupt::Interruption> {
+        match self {
+            RunError::Interrupted(signal) | RunError::ShardStopped { signal, .. } => Some(*signal),
+            _ => None,
+        }
+    }
+
     /// Whether the error is the user's input (exit status 2) rather than a failed run.
     pub fn is_input(&self) -> bool {
         matches!(

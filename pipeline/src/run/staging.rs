@@ -222,8 +222,14 @@ impl Staging {
     }
 
     /// Swap the staging folder in for the output folder, unless a signal has come.
-    pub(crate) fn commit(mut self) -> Result<(), RunError> {
+    pub(crate) fn commit(self) -> Result<(), RunError> {
         crate::interrupt::check()?;
+        self.commit_despite_signal()
+    }
+
+    /// Swap the staging folder in even though a signal has come: for a shard, whose folder
+    /// keeps the cases that finished (its manifest names only them).
+    pub(crate) fn commit_despite_signal(mut self) -> Result<(), RunError> {
         let (parent, stem) = names(&self.output);
         let pid = std::process::id();
         let complete = parent.join(format!("{stem}.complete-{pid}"));

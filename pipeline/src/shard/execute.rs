@@ -114,10 +114,29 @@ pub fn run_shard(
     };
     let results = simulate_cases(&targets, &refs, &run_options)?;
     let mut entries = kept;
+    let mut stopped = None;
     for (&i, result) in to_run.iter().zip(results) {
         let (plan, folder) = &plans[all[i].at.plan];
-        let entry = write_case(root, plan, folder, &all[i].id, all[i].at, &result?)?;
-        entries.push((i, entry));
+        match result {
+            Ok(result) => {
+                let entry = write_case(root, plan, folder, &all[i].id, all[i].at, &result)?;
+                entries.push((i, entry));
+            }
+            // A signal (a scheduler's time limit): the finished cases are kept, so that the
+            // task resubmitted with `--resume` runs only the others; what the stopped case
+            // had begun to write goes.
+            Err(RunError::Interrupted(signal)) => {
+                stopped = Some(signal);
+                let mode_id = &plan.modes[all[i].at.mode].mode.id;
+                for file in case_files(folder, mode_id) {
+                    let path = root.join(file);
+                    if path.exists() {
+                        std::fs::remove_file(&path).map_err(io_error(&path))?;
+                    }
+                }
+            }
+            Err(e) => return Err(e),
+        }
     }
     entries.sort_by_key(|(i, _)| *i);
     let manifest = Manifest {
@@ -131,6 +150,15 @@ pub fn run_shard(
     manifest
         .write(root)
         .map_err(io_error(&root.join(MANIFEST)))?;
+    if let Some(signal) = stopped {
+        staging.commit_despite_signal()?;
+        return Err(RunError::ShardStopped {
+            signal,
+            folder: options.out.display().to_string(),
+            kept: manifest.cases.len(),
+            cases: mine.len(),
+        });
+    }
     staging.commit()?;
     Ok(ShardReport {
         out: options.out.clone(),
@@ -182,11 +210,7 @@ fn write_case(
     std::io::Write::flush(&mut writer).map_err(io_error(&path))?;
     let mut relative = vec![record];
     if at.realization == 0 {
-        let mode_id = &plan.modes[at.mode].mode.id;
-        let mut own: Vec<PathBuf> = MODE_FOLDERS.iter().map(|f| mode_file(f, mode_id)).collect();
-        own.push(Path::new(MODE_RECORDINGS).join(format!("{mode_id}.rrd")));
-        for file in own {
-            let in_plan = folder.join(file);
+        for in_plan in case_files(folder, &plan.modes[at.mode].mode.id) {
             if root.join(&in_plan).exists() {
                 relative.push(in_plan.to_string_lossy().into_owned());
             }
@@ -201,6 +225,17 @@ fn write_case(
         timings: result.timings.clone(),
         files,
     })
+}
+
+/// The files a mode may write in realization 0 into the plan's `folder` of a shard: its
+/// signals, cycles, spectra and recording.
+fn case_files(folder: &Path, mode_id: &str) -> Vec<PathBuf> {
+    MODE_FOLDERS
+        .iter()
+        .map(|f| mode_file(f, mode_id))
+        .chain([Path::new(MODE_RECORDINGS).join(format!("{mode_id}.rrd"))])
+        .map(|file| folder.join(file))
+        .collect()
 }
 
 /// Put `from` at `to`: a hard link where the filesystem allows one (the file is not written
