@@ -1,9 +1,11 @@
-//! Running a plan: one task per drive mode and realization, the costliest first, each a
-//! [`ModeChain`] of the plan's stages over sample blocks ([`chain`]) with the mode's writers
-//! beside it ([`outputs`]); the run's tables once every mode is done ([`results`], [`rating`],
-//! the report's input in [`report`]); a progress bar ([`progress`]); every output written into a
-//! staging folder ([`staging`]) that replaces the output folder only when the whole run has
-//! succeeded, and the recording's stream opened before and closed after ([`session`]).
+//! Running a plan in two halves: the cases' results ([`simulate_cases`]: one task per drive mode
+//! and realization, the costliest first, each a [`ModeChain`] of the plan's stages over sample
+//! blocks ([`chain`]) with the mode's writers beside it ([`outputs`])), then the run's tables once
+//! every case is done ([`results`], [`rating`], the report's input in [`report`]); a shard does
+//! only the first half, a merge only the second ([`CaseSource`]). A progress bar
+//! ([`progress`]); every output written into a staging folder ([`staging`]) that replaces the
+//! output folder only when the whole run has succeeded, under a lock; the recording's stream
+//! opened before and closed after ([`session`]).
 
 pub mod chain;
 mod outputs;
