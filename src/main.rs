@@ -409,15 +409,9 @@ fn execute(command: Command) -> Result<(), Failure> {
                 calibrate::CalibrationError::Run(e) => failure(e),
                 other => Failure::Run(other.to_string()),
             })?;
-            std::fs::create_dir_all(&out)
-                .map_err(|e| Failure::Input(format!("{}: {e}", out.display())))?;
-            for (name, text) in [
-                ("calibrated.yaml", report.calibrated_yaml.clone()),
-                ("calibration.csv", report.targets_csv()),
-            ] {
-                std::fs::write(out.join(name), text)
-                    .map_err(|e| Failure::Run(format!("{}: {e}", out.join(name).display())))?;
-            }
+            report
+                .write(&out, StagingPolicy::default())
+                .map_err(failure)?;
             for u in &report.unknowns {
                 println!(
                     "{} = {} (was {}, bounds {} … {}){}",

@@ -5,7 +5,7 @@
 //! low + (high − low)·(1 + sin u)/2.
 
 use crate::plan::{Plan, PlanError};
-use crate::run::{run, RunError, RunOptions};
+use crate::run::{io_error, run, RunError, RunOptions, Staging, StagingPolicy};
 use crate::spec::{CalibrationSpec, DriveModesSpec};
 use crate::study::{value_at_mut, PlanContext};
 use argmin::core::{CostFunction, Executor, State};
@@ -87,6 +87,20 @@ pub struct CalibrationReport {
 }
 
 impl CalibrationReport {
+    /// Write `calibrated.yaml` and `calibration.csv` into `out`, staged and swapped in whole
+    /// like a run's outputs.
+    pub fn write(&self, out: &Path, policy: StagingPolicy) -> Result<(), RunError> {
+        let staging = Staging::new(out, policy)?;
+        for (name, text) in [
+            ("calibrated.yaml", self.calibrated_yaml.clone()),
+            ("calibration.csv", self.targets_csv()),
+        ] {
+            let path = staging.path().join(name);
+            std::fs::write(&path, text).map_err(io_error(&path))?;
+        }
+        staging.commit()
+    }
+
     /// `calibration.csv`: every target before and after, and whether the fit meets it.
     pub fn targets_csv(&self) -> String {
         let mut out = String::from(
