@@ -60,6 +60,37 @@ impl fmt::Display for PlanError {
 
 impl std::error::Error for PlanError {}
 
+impl PlanError {
+    /// serde_yaml's error `e` reading `file`, at field `path` when it is known. serde_yaml puts
+    /// the location at the end of its message, which the error carries apart, and may start it
+    /// with the field's path: `path` when that is known, else the path is taken from there.
+    pub(crate) fn of_yaml(file: &str, path: Option<String>, e: &serde_yaml::Error) -> Self {
+        let message = e.to_string();
+        let message = message
+            .rfind(" at line ")
+            .map_or(message.as_str(), |i| &message[..i]);
+        let (path, message) = match (path, message.split_once(": ")) {
+            (Some(path), Some((prefix, rest)))
+                if !prefix.contains(' ') && path.starts_with(prefix) =>
+            {
+                (path, rest)
+            }
+            (Some(path), _) => (path, message),
+            (None, Some((prefix, rest))) if !prefix.contains(' ') => (prefix.to_string(), rest),
+            (None, _) => (String::new(), message),
+        };
+        PlanError {
+            file: file.into(),
+            path,
+            location: e.location().map(|l| Location {
+                line: l.line(),
+                column: l.column(),
+            }),
+            message: message.to_string(),
+        }
+    }
+}
+
 /// The stages of the chain, in order (DESIGN.md §2).
 pub const STAGE_CHAIN: [&str; 6] = [
     "simulate",
@@ -330,49 +361,12 @@ impl Plan {
         }
         let deserializer = serde_yaml::Deserializer::from_str(text);
         let spec: PipelineFile = serde_path_to_error::deserialize(deserializer).map_err(|e| {
-            let location = e.inner().location().map(|l| Location {
-                line: l.line(),
-                column: l.column(),
-            });
-            let message = e.inner().to_string();
-            // serde_yaml appends the location, which the error already carries.
-            let mut message = match message.rfind(" at line ") {
-                Some(i) => message[..i].to_string(),
-                None => message,
-            };
             let path = e.path().to_string().trim_start_matches('.').to_string();
-            // It may also start with the path of the enclosing field.
-            if let Some((prefix, rest)) = message.split_once(": ") {
-                if !prefix.contains(' ') && path.starts_with(prefix) {
-                    message = rest.to_string();
-                }
-            }
-            PlanError {
-                file: file.into(),
-                path,
-                location,
-                message,
-            }
+            PlanError::of_yaml(file, Some(path), e.inner())
         })?;
         // A key given twice is ambiguous, and the typed reading above keeps the last silently.
         if let Err(e) = serde_yaml::from_str::<serde_yaml::Value>(text) {
-            let message = e.to_string();
-            let message = message
-                .rfind(" at line ")
-                .map_or(message.as_str(), |i| &message[..i]);
-            let (path, message) = match message.split_once(": ") {
-                Some((path, rest)) if !path.contains(' ') => (path.to_string(), rest.to_string()),
-                _ => (String::new(), message.to_string()),
-            };
-            return Err(PlanError {
-                file: file.into(),
-                path,
-                location: e.location().map(|l| Location {
-                    line: l.line(),
-                    column: l.column(),
-                }),
-                message,
-            });
+            return Err(PlanError::of_yaml(file, None, &e));
         }
         let locations = FieldLocations::of(text);
         let base = Path::new(file)

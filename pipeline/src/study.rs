@@ -60,16 +60,11 @@ impl Pipeline {
         let plan = Plan::from_yaml(file, text)?;
         // The sections read again as values: the typed reading above passed, so what fails
         // here is a corner where the two readings differ (a null where text is expected).
-        let section_error = |section: &str, e: serde_yaml::Error| PlanError {
-            file: file.into(),
-            path: section.into(),
-            location: e.location().map(|l| crate::locate::Location {
-                line: l.line(),
-                column: l.column(),
-            }),
-            message: e.to_string(),
+        let section_error = |section: &str, e: serde_yaml::Error| {
+            PlanError::of_yaml(file, Some(section.into()), &e)
         };
-        let document: Value = serde_yaml::from_str(text).map_err(|e| section_error("", e))?;
+        let document: Value =
+            serde_yaml::from_str(text).map_err(|e| PlanError::of_yaml(file, None, &e))?;
         let variants = match document.get("variants") {
             Some(Value::Mapping(m)) => Some(m.clone()),
             _ => None,

@@ -4,6 +4,7 @@
 //! and damage columns of the summary.
 
 use crate::error::{polars_error, TableError};
+use crate::tables::RowColumns;
 use polars::prelude::*;
 use ptolife_stages::fatigue::damage::GearDutyCycle;
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole, ResiduePolicy};
@@ -104,49 +105,38 @@ pub struct CycleColumns {
 
 /// `damage.*`, rows in the given order.
 pub fn damage_frame(rows: &[DamageRow]) -> Result<DataFrame, TableError> {
-    let text = |name: &str, f: fn(&DamageRow) -> &str| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
-    };
-    let number = |name: &str, f: fn(&DamageRow) -> f64| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
-    };
-    let optional = |name: &str, f: fn(&DamageRow) -> Option<f64>| {
-        Column::new(
-            name.into(),
-            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
-        )
-    };
+    let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
-        text("mode_id", |r| &r.mode_id),
-        text("gear", |r| &r.gear),
-        text("role", |r| r.role.name()),
-        text("failure_mode", |r| r.failure_mode.name()),
+        columns.text("mode_id", |r| &r.mode_id),
+        columns.text("gear", |r| &r.gear),
+        columns.text("role", |r| r.role.name()),
+        columns.text("failure_mode", |r| r.failure_mode.name()),
         Column::new(
             "worst_tooth".into(),
             rows.iter().map(|r| r.worst_tooth).collect::<Vec<u32>>(),
         ),
-        number("cycles", |r| r.cycles),
-        number("max_range_mpa", |r| r.max_range_mpa),
-        number("damage", |r| r.damage),
-        number("damage_per_hour", |r| r.damage_per_hour),
-        number("life_hours", |r| r.life_hours),
-        optional("safety_factor", |r| r.safety_factor),
-        number("required_life_h", |r| r.required_life_h),
-        text("residue_policy", |r| r.residue_policy.name()),
-        number("residue_damage_share", |r| r.residue_damage_share),
-        number("below_knee_damage_share", |r| r.below_knee_damage_share),
+        columns.number("cycles", |r| r.cycles),
+        columns.number("max_range_mpa", |r| r.max_range_mpa),
+        columns.number("damage", |r| r.damage),
+        columns.number("damage_per_hour", |r| r.damage_per_hour),
+        columns.number("life_hours", |r| r.life_hours),
+        columns.optional("safety_factor", |r| r.safety_factor),
+        columns.number("required_life_h", |r| r.required_life_h),
+        columns.text("residue_policy", |r| r.residue_policy.name()),
+        columns.number("residue_damage_share", |r| r.residue_damage_share),
+        columns.number("below_knee_damage_share", |r| r.below_knee_damage_share),
         Column::new(
             "exceeds_static".into(),
             rows.iter().map(|r| r.exceeds_static).collect::<Vec<bool>>(),
         ),
-        optional("failure_probability", |r| r.failure_probability),
+        columns.optional("failure_probability", |r| r.failure_probability),
         Column::new(
             "realizations".into(),
             rows.iter().map(|r| r.realizations).collect::<Vec<u32>>(),
         ),
-        number("damage_per_hour_mean", |r| r.damage_per_hour_mean),
-        number("damage_per_hour_p05", |r| r.damage_per_hour_p05),
-        number("damage_per_hour_p95", |r| r.damage_per_hour_p95),
+        columns.number("damage_per_hour_mean", |r| r.damage_per_hour_mean),
+        columns.number("damage_per_hour_p05", |r| r.damage_per_hour_p05),
+        columns.number("damage_per_hour_p95", |r| r.damage_per_hour_p95),
     ])
     .map_err(polars_error("damage"))
 }
@@ -176,52 +166,33 @@ pub struct RatingRow {
 
 /// `rating.*`, rows in the given order.
 pub fn rating_frame(rows: &[RatingRow]) -> Result<DataFrame, TableError> {
-    let text = |name: &str, f: fn(&RatingRow) -> &str| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
-    };
+    let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
-        text("mode_id", |r| &r.mode_id),
-        text("gear", |r| &r.gear),
-        text("role", |r| r.role.name()),
-        text("failure_mode", |r| r.failure_mode.name()),
-        text("symbol", |r| r.symbol),
-        Column::new(
-            "value".into(),
-            rows.iter().map(|r| r.value).collect::<Vec<f64>>(),
-        ),
-        text("unit", |r| r.unit),
-        text("meaning", |r| r.meaning),
+        columns.text("mode_id", |r| &r.mode_id),
+        columns.text("gear", |r| &r.gear),
+        columns.text("role", |r| r.role.name()),
+        columns.text("failure_mode", |r| r.failure_mode.name()),
+        columns.text("symbol", |r| r.symbol),
+        columns.number("value", |r| r.value),
+        columns.text("unit", |r| r.unit),
+        columns.text("meaning", |r| r.meaning),
     ])
     .map_err(polars_error("rating"))
 }
 
 /// `duty_cycle.*`.
 pub fn duty_cycle_frame(rows: &[GearDutyCycle]) -> Result<DataFrame, TableError> {
-    let number = |name: &str, f: fn(&GearDutyCycle) -> f64| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
-    };
-    let optional = |name: &str, f: fn(&GearDutyCycle) -> Option<f64>| {
-        Column::new(
-            name.into(),
-            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
-        )
-    };
+    let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
-        Column::new(
-            "gear".into(),
-            rows.iter().map(|r| r.gear.as_str()).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "failure_mode".into(),
-            rows.iter().map(|r| r.failure.name()).collect::<Vec<_>>(),
-        ),
-        number("loaded_hours", |r| r.damage.hours),
-        number("duty_cycle_hours", |r| r.damage.duty_cycle_hours),
-        number("damage", |r| r.damage.damage),
-        number("damage_per_hour", |r| r.damage.damage_per_hour),
-        number("life_hours", |r| r.damage.life_hours),
-        optional("safety_factor", |r| r.damage.safety_factor),
-        optional("failure_probability", |r| r.damage.failure_probability),
+        columns.text("gear", |r| &r.gear),
+        columns.text("failure_mode", |r| r.failure.name()),
+        columns.number("loaded_hours", |r| r.damage.hours),
+        columns.number("duty_cycle_hours", |r| r.damage.duty_cycle_hours),
+        columns.number("damage", |r| r.damage.damage),
+        columns.number("damage_per_hour", |r| r.damage.damage_per_hour),
+        columns.number("life_hours", |r| r.damage.life_hours),
+        columns.optional("safety_factor", |r| r.damage.safety_factor),
+        columns.optional("failure_probability", |r| r.damage.failure_probability),
     ])
     .map_err(polars_error("duty_cycle"))
 }

@@ -11,6 +11,29 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
+/// The columns of a table whose rows are `R`s, each taken from one field of every row.
+pub(crate) struct RowColumns<'a, R>(pub(crate) &'a [R]);
+
+impl<R> RowColumns<'_, R> {
+    /// A column of text.
+    pub(crate) fn text(&self, name: &str, field: impl Fn(&R) -> &str) -> Column {
+        Column::new(name.into(), self.0.iter().map(field).collect::<Vec<_>>())
+    }
+
+    /// A column of numbers.
+    pub(crate) fn number(&self, name: &str, field: impl Fn(&R) -> f64) -> Column {
+        Column::new(name.into(), self.0.iter().map(field).collect::<Vec<f64>>())
+    }
+
+    /// A column of numbers that may be null.
+    pub(crate) fn optional(&self, name: &str, field: impl Fn(&R) -> Option<f64>) -> Column {
+        Column::new(
+            name.into(),
+            self.0.iter().map(field).collect::<Vec<Option<f64>>>(),
+        )
+    }
+}
+
 /// Acceleration statistics of one gear in one direction \[g\].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VibrationColumns {

@@ -3,6 +3,7 @@
 
 use crate::error::{polars_error, TableError};
 use crate::report::{escape, fixed, write_file, ReportError, Table};
+use crate::tables::RowColumns;
 use polars::prelude::*;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::vocabulary::FailureMode;
@@ -93,39 +94,28 @@ pub fn variant_rows(variants: &[VariantOutcome], required_life_h: f64) -> Vec<Va
 
 /// `comparison.*`: one row per variant × gear × failure mode.
 pub fn variants_frame(rows: &[VariantRow]) -> Result<DataFrame, TableError> {
-    let text = |name: &str, f: fn(&VariantRow) -> &str| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
-    };
-    let number = |name: &str, f: fn(&VariantRow) -> f64| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
-    };
-    let optional = |name: &str, f: fn(&VariantRow) -> Option<f64>| {
-        Column::new(
-            name.into(),
-            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
-        )
-    };
+    let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
-        text("variant", |r| &r.variant),
-        text("gear", |r| &r.gear),
-        text("failure_mode", |r| r.failure_mode.name()),
-        number("life_hours", |r| r.life_hours),
-        optional("safety_factor", |r| r.safety_factor),
+        columns.text("variant", |r| &r.variant),
+        columns.text("gear", |r| &r.gear),
+        columns.text("failure_mode", |r| r.failure_mode.name()),
+        columns.number("life_hours", |r| r.life_hours),
+        columns.optional("safety_factor", |r| r.safety_factor),
         Column::new(
             "limiting_mode".into(),
             rows.iter()
                 .map(|r| r.limiting_mode.as_deref())
                 .collect::<Vec<Option<&str>>>(),
         ),
-        number("required_life_h", |r| r.required_life_h),
+        columns.number("required_life_h", |r| r.required_life_h),
         Column::new(
             "meets_required_life".into(),
             rows.iter()
                 .map(VariantRow::meets_required_life)
                 .collect::<Vec<bool>>(),
         ),
-        number("life_ratio", |r| r.life_ratio),
-        optional("safety_factor_change", |r| r.safety_factor_change),
+        columns.number("life_ratio", |r| r.life_ratio),
+        columns.optional("safety_factor_change", |r| r.safety_factor_change),
     ])
     .map_err(polars_error("comparison"))
 }
@@ -194,35 +184,24 @@ impl SensitivityRow {
 
 /// `sensitivity.*`: one row per parameter.
 pub fn sensitivity_frame(rows: &[SensitivityRow]) -> Result<DataFrame, TableError> {
-    let text = |name: &str, f: fn(&SensitivityRow) -> &str| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
-    };
-    let number = |name: &str, f: &dyn Fn(&SensitivityRow) -> f64| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<f64>>())
-    };
-    let optional = |name: &str, f: &dyn Fn(&SensitivityRow) -> Option<f64>| {
-        Column::new(
-            name.into(),
-            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
-        )
-    };
+    let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
-        text("parameter", |r| &r.parameter),
-        number("value", &|r| r.value),
-        number("low", &|r| r.low),
-        number("high", &|r| r.high),
-        text("gear", |r| &r.gear),
-        text("failure_mode", |r| r.failure_mode.name()),
-        number("life_hours", &|r| r.life_hours[0]),
-        number("life_hours_low", &|r| r.life_hours[1]),
-        number("life_hours_high", &|r| r.life_hours[2]),
-        optional("safety_factor", &|r| r.safety_factor[0]),
-        optional("safety_factor_low", &|r| r.safety_factor[1]),
-        optional("safety_factor_high", &|r| r.safety_factor[2]),
-        optional("life_elasticity", &SensitivityRow::life_elasticity),
-        optional(
+        columns.text("parameter", |r| &r.parameter),
+        columns.number("value", |r| r.value),
+        columns.number("low", |r| r.low),
+        columns.number("high", |r| r.high),
+        columns.text("gear", |r| &r.gear),
+        columns.text("failure_mode", |r| r.failure_mode.name()),
+        columns.number("life_hours", |r| r.life_hours[0]),
+        columns.number("life_hours_low", |r| r.life_hours[1]),
+        columns.number("life_hours_high", |r| r.life_hours[2]),
+        columns.optional("safety_factor", |r| r.safety_factor[0]),
+        columns.optional("safety_factor_low", |r| r.safety_factor[1]),
+        columns.optional("safety_factor_high", |r| r.safety_factor[2]),
+        columns.optional("life_elasticity", SensitivityRow::life_elasticity),
+        columns.optional(
             "safety_factor_elasticity",
-            &SensitivityRow::safety_factor_elasticity,
+            SensitivityRow::safety_factor_elasticity,
         ),
         Column::new(
             "flips_verdict".into(),
@@ -230,7 +209,7 @@ pub fn sensitivity_frame(rows: &[SensitivityRow]) -> Result<DataFrame, TableErro
                 .map(SensitivityRow::flips_verdict)
                 .collect::<Vec<bool>>(),
         ),
-        text("reason", |r| &r.reason),
+        columns.text("reason", |r| &r.reason),
     ])
     .map_err(polars_error("sensitivity"))
 }
@@ -335,36 +314,21 @@ impl UncertaintyRow {
 pub fn uncertainty_frame(rows: &[UncertaintyRow]) -> Result<DataFrame, TableError> {
     let n = |r: &UncertaintyRow| r.lives_h.len();
     let half = |r: &UncertaintyRow| r.lives_h.len() / 2;
-    let column = |name: &str, f: &dyn Fn(&UncertaintyRow) -> Option<f64>| {
-        Column::new(
-            name.into(),
-            rows.iter().map(f).collect::<Vec<Option<f64>>>(),
-        )
-    };
+    let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
-        Column::new(
-            "gear".into(),
-            rows.iter().map(|r| r.gear.as_str()).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "failure_mode".into(),
-            rows.iter()
-                .map(|r| r.failure_mode.name())
-                .collect::<Vec<_>>(),
-        ),
+        columns.text("gear", |r| &r.gear),
+        columns.text("failure_mode", |r| r.failure_mode.name()),
         Column::new(
             "samples".into(),
             rows.iter().map(|r| n(r) as u32).collect::<Vec<u32>>(),
         ),
-        column("life_hours_p10", &|r| r.life_percentile(0.1, n(r))),
-        column("life_hours_p50", &|r| r.life_percentile(0.5, n(r))),
-        column("life_hours_p90", &|r| r.life_percentile(0.9, n(r))),
-        column("required_life_h", &|r| Some(r.required_life_h)),
-        column("failure_probability", &|r| {
-            Some(r.failure_probability(n(r)))
-        }),
-        column("life_hours_p50_half", &|r| r.life_percentile(0.5, half(r))),
-        column("failure_probability_half", &|r| {
+        columns.optional("life_hours_p10", |r| r.life_percentile(0.1, n(r))),
+        columns.optional("life_hours_p50", |r| r.life_percentile(0.5, n(r))),
+        columns.optional("life_hours_p90", |r| r.life_percentile(0.9, n(r))),
+        columns.optional("required_life_h", |r| Some(r.required_life_h)),
+        columns.optional("failure_probability", |r| Some(r.failure_probability(n(r)))),
+        columns.optional("life_hours_p50_half", |r| r.life_percentile(0.5, half(r))),
+        columns.optional("failure_probability_half", |r| {
             Some(r.failure_probability(half(r)))
         }),
         Column::new(

@@ -239,25 +239,24 @@ impl Resolver<'_> {
     }
 
     /// Refuse an integration step outside RK4's stability region for the network linearised at
-    /// `mode`'s operating point, naming the coordinate that makes it that stiff and the
+    /// mode `mode_id`'s operating `point`, naming the coordinate that makes it that stiff and the
     /// `steps_per_sample` that would do (with a tenth to spare: the linearisation is at one
     /// mesh phase; a multiple of `oversampling`). A static mesh deflection beyond what the
     /// simulation takes for divergence is refused first: no step integrates that.
     fn check_step(
         &self,
         model: &DrivelineModel,
-        mode: &DriveMode,
-        engine_speed_rad_per_s: f64,
+        mode_id: &str,
+        point: &OperatingPoint,
         settings: &SimulationSettings,
         oversampling: u32,
     ) -> Result<(), PlanError> {
-        let ratio = model.driveline().transmission_ratio().expect("validated");
         let inputs = Inputs {
-            engine_torque_nm: mode.engine_torque_nm(ratio),
-            load_torque_nm: mode.pto_torque_nm,
+            engine_torque_nm: point.engine_torque_nm,
+            load_torque_nm: point.load_torque_nm,
             mesh_lead_s: 0.0,
         };
-        let limit = step_limit(model, engine_speed_rad_per_s, inputs)
+        let limit = step_limit(model, point.engine_speed_rad_per_s, inputs)
             .map_err(|e| self.error("driveline", format!("{}: {}", e.parameter, e.reason)))?;
         for (mesh, deflection) in model
             .driveline()
@@ -273,7 +272,7 @@ impl Resolver<'_> {
                          beyond the {DIVERGED_DEFLECTION_M} m at which a simulation is taken to \
                          have diverged (the paper's pairs deflect about 3e-5 m): its mesh \
                          stiffness is far too low; check the face widths and module of its gears",
-                        mode.id,
+                        mode_id,
                         mesh.name,
                         deflection.abs()
                     ),
@@ -308,7 +307,7 @@ impl Resolver<'_> {
                 micro(step_s),
                 settings.sample_rate_hz,
                 settings.steps_per_sample,
-                mode.id,
+                mode_id,
                 l.re,
                 l.im.abs(),
                 micro(limit.largest_stable_step_s),
@@ -402,13 +401,14 @@ impl Resolver<'_> {
                     pto_torque_nm: spec.pto_torque_nm.0,
                 };
                 let engine_speed = mode.engine_speed_rad_per_s(ratio);
+                let point = OperatingPoint {
+                    engine_speed_rad_per_s: engine_speed,
+                    engine_torque_nm: mode.engine_torque_nm(ratio),
+                    load_torque_nm: mode.pto_torque_nm,
+                };
                 let model = Arc::new(
                     model
-                        .at_operating_point(&OperatingPoint {
-                            engine_speed_rad_per_s: engine_speed,
-                            engine_torque_nm: mode.engine_torque_nm(ratio),
-                            load_torque_nm: mode.pto_torque_nm,
-                        })
+                        .at_operating_point(&point)
                         .map_err(|e| {
                             self.error(
                                 format!("drive_modes[{i}]"),
@@ -428,7 +428,7 @@ impl Resolver<'_> {
                         ));
                     }
                 }
-                self.check_step(&model, &mode, engine_speed, settings, fatigue.oversampling)?;
+                self.check_step(&model, &mode.id, &point, settings, fatigue.oversampling)?;
                 let driveline = model.driveline();
                 let engaged_mesh = driveline.engaged_mesh;
                 let pinion = driveline.meshes[engaged_mesh].pinion;
@@ -441,7 +441,7 @@ impl Resolver<'_> {
                     .for_pair(&pair, pinion_speed)
                     .map_err(|e| self.error("fatigue.material", e.to_string()))?;
                 Ok(PlannedMode {
-                    engine_torque_nm: mode.engine_torque_nm(ratio),
+                    engine_torque_nm: point.engine_torque_nm,
                     engaged_mesh,
                     engine_speed_rad_per_s: engine_speed,
                     rating,

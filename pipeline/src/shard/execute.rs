@@ -171,7 +171,7 @@ pub fn run_shard(
 /// The manifest of the shard folder being resumed, which must be of the same plan and shard.
 fn previous_manifest(out: &Path, hash: &str, shard: ShardIndex) -> Result<Manifest, RunError> {
     let refuse = |why: String| RunError::ShardInput(format!("--resume: {why}"));
-    let manifest = Manifest::read(out).map_err(refuse)?;
+    let manifest = Manifest::read(out).map_err(|e| refuse(e.to_string()))?;
     if manifest.plan_hash != hash {
         return Err(refuse(format!(
             "{} is a shard of another plan (hash {}, this plan's {hash}); give another --out",

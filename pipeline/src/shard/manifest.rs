@@ -14,6 +14,59 @@ pub const MANIFEST: &str = "manifest.json";
 /// What `format` says: a change of the layout changes it.
 pub const FORMAT: &str = "ptolife-shard/1";
 
+/// What is wrong with a shard folder's manifest, or with a file it vouches for.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardFileError {
+    /// A file the manifest names cannot be read.
+    #[error("{path}: cannot be read: {message}")]
+    Unreadable {
+        /// The file, relative to the shard folder.
+        path: String,
+        /// Why.
+        message: String,
+    },
+    /// It has another size than the manifest's.
+    #[error("{path}: {bytes} bytes, the manifest says {expected} (truncated or rewritten)")]
+    Size {
+        /// The file, relative to the shard folder.
+        path: String,
+        /// Its size.
+        bytes: u64,
+        /// The manifest's.
+        expected: u64,
+    },
+    /// Its content is not what the manifest's sha256 says.
+    #[error("{path}: its sha256 is not the manifest's (the file is corrupt)")]
+    Digest {
+        /// The file, relative to the shard folder.
+        path: String,
+    },
+    /// The folder has no readable manifest.
+    #[error("{path}: {message} (not a shard folder, or its task did not finish)")]
+    Missing {
+        /// The manifest's path.
+        path: String,
+        /// Why it cannot be read.
+        message: String,
+    },
+    /// The manifest is not one.
+    #[error("{path}: not a shard manifest: {message}")]
+    Malformed {
+        /// The manifest's path.
+        path: String,
+        /// What the JSON reader said.
+        message: String,
+    },
+    /// A manifest of another layout.
+    #[error("{path}: format {found:?}, this ptolife reads {FORMAT:?}")]
+    Format {
+        /// The manifest's path.
+        path: String,
+        /// Its `format`.
+        found: String,
+    },
+}
+
 /// A shard folder's manifest.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Manifest {
@@ -65,21 +118,22 @@ impl FileEntry {
     }
 
     /// Whether the file in `root` is the one vouched for; if not, what is wrong with it.
-    pub fn check(&self, root: &Path) -> Result<(), String> {
-        let path = root.join(&self.path);
+    pub fn check(&self, root: &Path) -> Result<(), ShardFileError> {
+        let path = self.path.clone();
         let (bytes, sha256) =
-            digest(&path).map_err(|e| format!("{}: cannot be read: {e}", self.path))?;
+            digest(&root.join(&self.path)).map_err(|e| ShardFileError::Unreadable {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
         if bytes != self.bytes {
-            return Err(format!(
-                "{}: {bytes} bytes, the manifest says {} (truncated or rewritten)",
-                self.path, self.bytes
-            ));
+            return Err(ShardFileError::Size {
+                path,
+                bytes,
+                expected: self.bytes,
+            });
         }
         if sha256 != self.sha256 {
-            return Err(format!(
-                "{}: its sha256 is not the manifest's (the file is corrupt)",
-                self.path
-            ));
+            return Err(ShardFileError::Digest { path });
         }
         Ok(())
     }
@@ -109,22 +163,23 @@ fn digest(path: &Path) -> std::io::Result<(u64, String)> {
 
 impl Manifest {
     /// The manifest of the shard folder `dir`; what is wrong with it, if it cannot be read.
-    pub fn read(dir: &Path) -> Result<Self, String> {
-        let path = dir.join(MANIFEST);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            format!(
-                "{}: {e} (not a shard folder, or its task did not finish)",
-                path.display()
-            )
-        })?;
-        let manifest: Manifest = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not a shard manifest: {e}", path.display()))?;
+    pub fn read(dir: &Path) -> Result<Self, ShardFileError> {
+        let path = dir.join(MANIFEST).display().to_string();
+        let text =
+            std::fs::read_to_string(dir.join(MANIFEST)).map_err(|e| ShardFileError::Missing {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+        let manifest: Manifest =
+            serde_json::from_str(&text).map_err(|e| ShardFileError::Malformed {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
         if manifest.format != FORMAT {
-            return Err(format!(
-                "{}: format {:?}, this ptolife reads {FORMAT:?}",
-                path.display(),
-                manifest.format
-            ));
+            return Err(ShardFileError::Format {
+                path,
+                found: manifest.format,
+            });
         }
         Ok(manifest)
     }
@@ -158,11 +213,23 @@ mod tests {
         );
         assert_eq!(entry.check(&dir), Ok(()));
         std::fs::write(dir.join("cycles/a.parquet"), b"ab").unwrap();
-        assert!(entry.check(&dir).unwrap_err().contains("truncated"));
+        assert!(entry
+            .check(&dir)
+            .unwrap_err()
+            .to_string()
+            .contains("truncated"));
         std::fs::write(dir.join("cycles/a.parquet"), b"abd").unwrap();
-        assert!(entry.check(&dir).unwrap_err().contains("corrupt"));
+        assert!(entry
+            .check(&dir)
+            .unwrap_err()
+            .to_string()
+            .contains("corrupt"));
         std::fs::remove_file(dir.join("cycles/a.parquet")).unwrap();
-        assert!(entry.check(&dir).unwrap_err().contains("cannot be read"));
+        assert!(entry
+            .check(&dir)
+            .unwrap_err()
+            .to_string()
+            .contains("cannot be read"));
         let manifest = Manifest {
             format: FORMAT.into(),
             ptolife_version: "0.1.0".into(),
@@ -180,6 +247,7 @@ mod tests {
         std::fs::write(dir.join(MANIFEST), "{\"format\": 3}").unwrap();
         assert!(Manifest::read(&dir)
             .unwrap_err()
+            .to_string()
             .contains("not a shard manifest"));
         std::fs::remove_dir_all(&dir).unwrap();
     }

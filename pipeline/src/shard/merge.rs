@@ -99,7 +99,7 @@ fn check(shards: &[PathBuf]) -> Result<Checked, RunError> {
     for dir in shards {
         match Manifest::read(dir) {
             Ok(m) => manifests.push(m),
-            Err(e) => unreadable.push(e),
+            Err(e) => unreadable.push(e.to_string()),
         }
     }
     if !unreadable.is_empty() {
