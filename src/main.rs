@@ -74,6 +74,8 @@ enum Command {
         /// Worker threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
+        #[command(flatten)]
+        staging: StagingFlags,
     },
     /// The cases of a pipeline with their ids and estimated cost, the plan's hash, and with
     /// `--shards N` a balanced assignment to N shards (the array size to submit).
@@ -120,7 +122,7 @@ enum Command {
     },
 }
 
-/// What a run does about other runs of its output folder.
+/// What a run does about its output folder and other runs of it.
 #[derive(clap::Args, Clone, Copy)]
 struct StagingFlags {
     /// Remove what runs that were killed left beside the output folder (otherwise it is named).
@@ -129,6 +131,10 @@ struct StagingFlags {
     /// Wait for another run writing the same output folder (otherwise refuse, naming its pid).
     #[arg(long)]
     wait: bool,
+    /// Replace the output folder even if ptolife did not write it (or it holds files ptolife
+    /// did not write), deleting what it holds; otherwise such a folder is refused.
+    #[arg(long)]
+    force: bool,
 }
 
 impl From<StagingFlags> for StagingPolicy {
@@ -136,6 +142,7 @@ impl From<StagingFlags> for StagingPolicy {
         StagingPolicy {
             clean_stale: flags.clean,
             wait_for_lock: flags.wait,
+            force: flags.force,
         }
     }
 }
@@ -380,6 +387,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             targets,
             out,
             threads,
+            staging,
         } => {
             let read = |path: &PathBuf| {
                 std::fs::read_to_string(path)
@@ -396,22 +404,17 @@ fn execute(command: Command) -> Result<(), Failure> {
                 name.push("-calibration");
                 PathBuf::from(name)
             });
-            let work = out.with_file_name(format!(
-                ".{}.runs-{}",
-                out.file_name()
-                    .map_or("calibration".into(), |n| n.to_string_lossy()),
-                std::process::id()
-            ));
-            let result = calibrate::calibrate(&label, &text, &targets, &work, threads);
-            let _ = std::fs::remove_dir_all(&work);
-            let report = result.map_err(|e| match e {
-                calibrate::CalibrationError::Input(e) => Failure::Input(e.to_string()),
-                calibrate::CalibrationError::Run(e) => failure(e),
-                other => Failure::Run(other.to_string()),
-            })?;
-            report
-                .write(&out, StagingPolicy::default())
-                .map_err(failure)?;
+            let options = calibrate::CalibrateOptions {
+                threads,
+                staging: staging.into(),
+            };
+            let report = calibrate::calibrate(&label, &text, &targets, &out, &options).map_err(
+                |e| match e {
+                    calibrate::CalibrationError::Input(e) => Failure::Input(e.to_string()),
+                    calibrate::CalibrationError::Run(e) => failure(e),
+                    other => Failure::Run(other.to_string()),
+                },
+            )?;
             for u in &report.unknowns {
                 println!(
                     "{} = {} (was {}, bounds {} … {}){}",
@@ -466,10 +469,12 @@ fn execute(command: Command) -> Result<(), Failure> {
                 .iter()
                 .map(|m| m.iter().map(|&i| cases[i].cost_s).sum())
                 .collect();
+            let cost = loaded.cost();
             if json {
                 let value = serde_json::json!({
                     "version": env!("CARGO_PKG_VERSION"),
                     "hash": hash,
+                    "written_bytes": cost.written_bytes,
                     "shards": shards,
                     "shard_cost_s": load,
                     "cases": cases.iter().zip(&shard_of).map(|(c, k)| serde_json::json!({
@@ -486,9 +491,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                     println!("{:<60} {:>9.1} s  shard {k}", c.id, c.cost_s);
                 }
                 println!(
-                    "{} cases, about {:.0} s of CPU; {shards} shard(s) (an array of {shards}, indices 0–{}), the largest about {:.0} s",
-                    cases.len(),
-                    cases.iter().map(|c| c.cost_s).sum::<f64>(),
+                    "{cost}; {shards} shard(s) (an array of {shards}, indices 0–{}), the largest about {:.0} s",
                     shards - 1,
                     load.iter().copied().fold(0.0, f64::max)
                 );

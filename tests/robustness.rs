@@ -543,8 +543,16 @@ fn wait_for_staging(child: &Child, out: &Path) -> PathBuf {
 fn sigint_and_sigterm_stop_a_sweep_leaving_the_output_as_it_was_and_no_staging_folder() {
     let dir = scratch("interrupted");
     let out = dir.join("out");
-    std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("before.txt"), "the previous output").unwrap();
+    // The previous output: a short run's.
+    let (file, _) = pipeline_file("interrupted-previous", crate::cli::SHORT);
+    let previous = ptolife(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(previous.status.success());
+    let before = crate::outputs::folder_contents(&out);
     for (signal, status) in [("-INT", 130), ("-TERM", 143)] {
         let child = sweep(&out);
         let staging = wait_for_staging(&child, &out);
@@ -569,12 +577,11 @@ fn sigint_and_sigterm_stop_a_sweep_leaving_the_output_as_it_was_and_no_staging_f
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
-        assert_eq!(left.len(), 2, "{left:?}"); // `out` and its lock file
-        let kept: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
-        assert_eq!(kept.len(), 1);
-        assert_eq!(
-            std::fs::read_to_string(out.join("before.txt")).unwrap(),
-            "the previous output"
+        // `out` alone: the lock file goes with the run.
+        assert_eq!(left, ["out"]);
+        assert!(
+            crate::outputs::folder_contents(&out) == before,
+            "the previous output changed"
         );
     }
 }

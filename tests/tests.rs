@@ -6,6 +6,7 @@ mod cli;
 mod cluster;
 mod fatigue;
 mod field;
+mod outputs;
 mod paper_validation;
 mod recording;
 mod report;

@@ -396,14 +396,20 @@ fn calibration_finds_the_values_a_synthetic_bench_was_simulated_with() {
     assert!(f64s(&table, "error_after").iter().all(|e| e.abs() < 1e-3));
     // The calibrated pipeline resolves as it is.
     crate::field::run_ok(&["validate", out.join("calibrated.yaml").to_str().unwrap()]);
-    // Its runs' work folder, and their lock file, are gone: the pipeline file, the output
-    // (staged like a run's) and its lock file are left.
+    // Its runs (staged inside its own staging folder) and the lock file are gone: the pipeline
+    // file and the output, marked as a calibration's, are left.
     let mut left: Vec<String> = std::fs::read_dir(out.parent().unwrap())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     left.sort();
-    assert_eq!(left, [".out.lock", "calibration-fit.yaml", "out"]);
+    assert_eq!(left, ["calibration-fit.yaml", "out"]);
+    let marker = crate::outputs::marker(&out);
+    assert_eq!(marker["kind"], "calibration");
+    assert_eq!(
+        marker["entries"],
+        serde_json::json!(["calibrated.yaml", "calibration.csv"])
+    );
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! low + (high − low)·(1 + sin u)/2.
 
 use crate::plan::{Plan, PlanError};
-use crate::run::{io_error, run, RunError, RunOptions, Staging, StagingPolicy};
+use crate::run::{io_error, run, OutputKind, RunError, RunOptions, Staging, StagingPolicy};
 use crate::spec::{CalibrationSpec, DriveModesSpec};
 use crate::study::{value_at_mut, PlanContext};
 use argmin::core::{CostFunction, Executor, State};
@@ -87,20 +87,6 @@ pub struct CalibrationReport {
 }
 
 impl CalibrationReport {
-    /// Write `calibrated.yaml` and `calibration.csv` into `out`, staged and swapped in whole
-    /// like a run's outputs.
-    pub fn write(&self, out: &Path, policy: StagingPolicy) -> Result<(), RunError> {
-        let staging = Staging::new(out, policy)?;
-        for (name, text) in [
-            ("calibrated.yaml", self.calibrated_yaml.clone()),
-            ("calibration.csv", self.targets_csv()),
-        ] {
-            let path = staging.path().join(name);
-            std::fs::write(&path, text).map_err(io_error(&path))?;
-        }
-        staging.commit()
-    }
-
     /// `calibration.csv`: every target before and after, and whether the fit meets it.
     pub fn targets_csv(&self) -> String {
         let mut out = String::from(
@@ -242,19 +228,24 @@ impl Fit<'_> {
         s.asin()
     }
 
-    /// The simulated statistics of the targets with the unknowns at `x`.
-    fn simulate(&self, x: &[f64]) -> Result<Vec<f64>, CalibrationError> {
-        *self.evaluations.borrow_mut() += 1;
+    /// The plan of the targets' runs with the unknowns at `x`.
+    fn plan(&self, x: &[f64]) -> Result<Plan, PlanError> {
         let mut doc = self.doc.clone();
         for ((path, _), &v) in self.unknowns.iter().zip(x) {
             *value_at_mut(&mut doc, path).expect("checked") = Value::from(v);
         }
         let text = serde_yaml::to_string(&doc).expect("a YAML value serialises");
-        let plan = Plan::from_yaml(self.file, &text)?;
+        Plan::from_yaml(self.file, &text)
+    }
+
+    /// The simulated statistics of the targets with the unknowns at `x`.
+    fn simulate(&self, x: &[f64]) -> Result<Vec<f64>, CalibrationError> {
+        *self.evaluations.borrow_mut() += 1;
+        let plan = self.plan(x)?;
         let report = run(
             &plan,
             &RunOptions {
-                // Inside the work folder, so that its lock file goes with it.
+                // Inside the calibration's staging folder, which the outer lock covers.
                 output: Some(self.work.join("run")),
                 threads: self.threads,
                 progress: false,
@@ -310,14 +301,30 @@ impl CostFunction for Objective<'_, '_> {
     }
 }
 
-/// Fit the unknowns of the pipeline `text` (read from `file`) to `targets`, running the targets'
-/// drive modes in `work` (replaced at every evaluation).
+/// How to calibrate.
+#[derive(Debug, Clone, Default)]
+pub struct CalibrateOptions {
+    /// Worker threads (default: one per core).
+    pub threads: Option<usize>,
+    /// What to do about the output folder and other runs of it.
+    pub staging: StagingPolicy,
+}
+
+/// Where the target's runs go in the calibration's staging folder (removed before it is
+/// committed).
+const RUNS: &str = ".runs";
+
+/// Fit the unknowns of the pipeline `text` (read from `file`) to `targets` and write
+/// `calibrated.yaml` and `calibration.csv` into `out`, staged and swapped in whole like a run's
+/// outputs. The output folder is checked (ptolife's to replace, room for the runs) before the
+/// first run; the targets' drive modes run inside its staging folder, replaced at every
+/// evaluation.
 pub fn calibrate(
     file: &str,
     text: &str,
     targets: &[Target],
-    work: &Path,
-    threads: Option<usize>,
+    out: &Path,
+    options: &CalibrateOptions,
 ) -> Result<CalibrationReport, CalibrationError> {
     let base = Plan::from_yaml(file, text)?;
     let context = PlanContext::new(file, text, &base);
@@ -396,15 +403,20 @@ pub fn calibrate(
         })
         .expect("serialises");
     }
-    let fit = Fit {
+    let mut fit = Fit {
         file,
         doc,
         unknowns,
         targets,
-        work: work.to_path_buf(),
-        threads,
+        work: PathBuf::new(),
+        threads: options.threads,
         evaluations: RefCell::new(0),
     };
+    // Each evaluation's run replaces the last, both on disk during the swap; the calibrated
+    // file is no larger than a run's resolved.yaml, which a run's estimate holds.
+    let bytes = 2 * fit.plan(&start)?.estimated_bytes();
+    let staging = Staging::new(out, OutputKind::Calibration, bytes, options.staging)?;
+    fit.work = staging.path().join(RUNS);
     let before = fit.simulate(&start)?;
     let u0: Vec<f64> = start
         .iter()
@@ -472,7 +484,7 @@ pub fn calibrate(
     }))
     .collect();
     let calibrated_yaml = header + &serde_yaml::to_string(&calibrated).expect("serialises");
-    Ok(CalibrationReport {
+    let report = CalibrationReport {
         unknowns,
         targets: targets
             .iter()
@@ -486,5 +498,15 @@ pub fn calibrate(
         evaluations,
         tolerance: spec.tolerance.0,
         calibrated_yaml,
-    })
+    };
+    std::fs::remove_dir_all(&fit.work).map_err(io_error(&fit.work))?;
+    for (name, text) in [
+        ("calibrated.yaml", report.calibrated_yaml.clone()),
+        ("calibration.csv", report.targets_csv()),
+    ] {
+        let path = staging.path().join(name);
+        std::fs::write(&path, text).map_err(io_error(&path))?;
+    }
+    staging.commit()?;
+    Ok(report)
 }

@@ -26,10 +26,12 @@ mod complete;
 mod driveline;
 mod excitation;
 mod fatigue;
+mod footprint;
 mod outputs;
 mod sampling;
 
 pub(crate) use complete::{lay_over, Lists};
+pub(crate) use footprint::{CASE_RECORD_BYTES, RUN_BYTES};
 
 /// A pipeline that cannot be run as written: which file, which field, where, and what was
 /// expected.
@@ -270,6 +272,8 @@ pub struct PlanCost {
     pub simulated_s: f64,
     /// Estimated CPU time \[s\].
     pub cpu_s: f64,
+    /// Estimated bytes written ([`Plan::estimated_bytes`]).
+    pub written_bytes: u64,
 }
 
 impl std::ops::Add for PlanCost {
@@ -279,6 +283,7 @@ impl std::ops::Add for PlanCost {
             cases: self.cases + other.cases,
             simulated_s: self.simulated_s + other.simulated_s,
             cpu_s: self.cpu_s + other.cpu_s,
+            written_bytes: self.written_bytes + other.written_bytes,
         }
     }
 }
@@ -294,11 +299,12 @@ impl fmt::Display for PlanCost {
         };
         write!(
             f,
-            "{} case{} ({} s of driveline time), about {} s of CPU",
+            "{} case{} ({} s of driveline time), about {} s of CPU, writing about {}",
             self.cases,
             if self.cases == 1 { "" } else { "s" },
             seconds(self.simulated_s),
-            seconds(self.cpu_s)
+            seconds(self.cpu_s),
+            crate::run::free_space::shown(self.written_bytes)
         )
     }
 }
@@ -340,6 +346,10 @@ pub struct Plan {
     pub signals: SignalsPlan,
     /// What the rainflow stage keeps of the tooth stress cycles.
     pub cycles: CycleRecording,
+    /// Whether `cycles/<mode_id>.parquet` is written (with `rainflow`): always from a file; not
+    /// for a study's sensitivity points and uncertainty samples, whose tables are all the study
+    /// reads of them.
+    pub cycles_file: bool,
     /// The Rerun recording, unless `rerun: off`.
     pub recording: Option<RecordingPlan>,
     /// The pipeline file with every parameter written out.
@@ -382,7 +392,8 @@ impl Plan {
     }
 
     /// What the plan will cost: its cases (modes × realizations), the driveline seconds they
-    /// simulate (warm-up included) and the CPU time that takes at [`CPU_S_PER_STEP`].
+    /// simulate (warm-up included), the CPU time that takes at [`CPU_S_PER_STEP`] and the bytes
+    /// it writes.
     pub fn cost(&self) -> PlanCost {
         let cases = self.modes.len() * self.realizations as usize;
         let steps: f64 = self
@@ -395,6 +406,7 @@ impl Plan {
             cases,
             simulated_s: cases as f64 * (self.settings.warmup_s + self.settings.duration_s),
             cpu_s: steps * CPU_S_PER_STEP,
+            written_bytes: self.estimated_bytes(),
         }
     }
 
@@ -539,6 +551,7 @@ impl Resolver<'_> {
                     width_pa: CYCLE_BIN_WIDTH_PA,
                 },
             },
+            cycles_file: true,
             recording,
             resolved,
         })

@@ -4,11 +4,14 @@
 //! every case is done ([`results`], [`rating`], the report's input in [`report`]); a shard does
 //! only the first half, a merge only the second ([`CaseSource`]). A progress bar
 //! ([`progress`]); every output written into a staging folder ([`staging`]) that replaces the
-//! output folder only when the whole run has succeeded, under a lock; the recording's stream
-//! opened before and closed after ([`session`]).
+//! output folder only when the whole run has succeeded, under a lock, and only when the folder
+//! is ptolife's to replace ([`ownership`]) and its file system has room ([`free_space`]); the
+//! recording's stream opened before and closed after ([`session`]).
 
 pub mod chain;
+pub mod free_space;
 mod outputs;
+pub mod ownership;
 mod progress;
 mod rating;
 mod report;
@@ -25,6 +28,7 @@ pub use chain::{ModeChain, ModeOutcome, ModeOutput, SignalCollector, StageTimer,
 use crate::plan::{Plan, PlannedMode, SignalsPlan};
 use crate::recording::{record_rainflow, ModeRecorder, RecordedRainflow, RecordingError};
 use outputs::{write_cycles, write_spectra, SignalsOutput};
+pub use ownership::OutputKind;
 use progress::Progress;
 use ptolife_reports::{
     rating_frame, summary_frame, timings_frame, write_csv, write_parquet, DamageRow, ModeTraces,
@@ -87,6 +91,28 @@ pub enum RunError {
         path: String,
         /// What happened.
         source: std::io::Error,
+    },
+    /// The output folder (or the recording's file) is not ptolife's to replace: bad input,
+    /// found before anything is written.
+    #[error("{0}")]
+    Foreign(ownership::Foreign),
+    /// The output's file system has too little room for what the run will write: bad input,
+    /// found before anything is written.
+    #[error(
+        "{output}: the run will write about {}, but its file system ({file_system}) has {} \
+         free; free some space or give another --out (nothing was written)",
+        free_space::shown(*.needed_bytes),
+        free_space::shown(*.free_bytes)
+    )]
+    NoSpace {
+        /// The output folder.
+        output: String,
+        /// The existing folder whose file system was asked.
+        file_system: String,
+        /// The plan's estimate of what it writes.
+        needed_bytes: u64,
+        /// What the file system has free.
+        free_bytes: u64,
     },
     /// Another run holds the output folder's lock.
     #[error("{output} is being written by another ptolife run (pid {holder}); wait for it, or give --wait")]
@@ -256,8 +282,14 @@ pub(crate) fn run_all_from(
     let started = Instant::now();
     let mut prepared = Vec::new();
     for (plan, output) in plans {
-        let staging = Staging::new(output, options.staging)?;
-        let recording = RecordingSession::open(plan, output, staging.path())?;
+        let staging = Staging::new(
+            output,
+            OutputKind::Run,
+            plan.estimated_bytes(),
+            options.staging,
+        )?;
+        let recording =
+            RecordingSession::open(plan, output, staging.path(), options.staging.force)?;
         let stiffness = write_prologue(plan, staging.path())?;
         prepared.push((staging, recording, stiffness));
     }
@@ -423,7 +455,7 @@ fn write_prologue(plan: &Plan, dir: &Path) -> Result<MeshStiffnessTables, RunErr
 pub(crate) fn create_mode_folders(plan: &Plan, dir: &Path) -> Result<(), RunError> {
     let wanted = [
         plan.signals != SignalsPlan::Off,
-        plan.stages.rainflow,
+        plan.stages.rainflow && plan.cycles_file,
         plan.stages.mesh_force,
     ];
     for (wanted, folder) in wanted.into_iter().zip(MODE_FOLDERS) {
@@ -632,7 +664,7 @@ fn run_mode(
     }
     progress.mode_done(&key);
     let mut timer = std::mem::take(&mut outcome.timer);
-    if let (Some(cycles), true) = (&outcome.cycles, writes) {
+    if let (Some(cycles), true) = (&outcome.cycles, writes && plan.cycles_file) {
         let path = dir.join(mode_file("cycles", &mode.id));
         timer.time(Timed::CyclesWrite, || {
             write_cycles(cycles, &gears, factor, &path)
@@ -737,6 +769,8 @@ impl RunError {
                 | RunError::RecordingInput { .. }
                 | RunError::ShardInput(_)
                 | RunError::Busy { .. }
+                | RunError::Foreign(_)
+                | RunError::NoSpace { .. }
         )
     }
 }

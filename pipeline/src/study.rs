@@ -11,7 +11,9 @@ pub mod uncertainty;
 
 use crate::locate::FieldLocations;
 use crate::plan::{lay_over, Lists, Plan, PlanCost, PlanError};
-use crate::run::{io_error, run_all_from, CaseSource, RunError, RunOptions, RunReport, Staging};
+use crate::run::{
+    io_error, run_all_from, CaseSource, OutputKind, RunError, RunOptions, RunReport, Staging,
+};
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
     sensitivity_frame, uncertainty_frame, variant_rows, variants_frame, write_csv, write_parquet,
@@ -43,6 +45,14 @@ impl Pipeline {
         match self {
             Pipeline::Plan(plan) => vec![(plan, PathBuf::new())],
             Pipeline::Study(study) => study.plans(),
+        }
+    }
+
+    /// What the pipeline will cost: its cases, their CPU time and the bytes it writes.
+    pub fn cost(&self) -> PlanCost {
+        match self {
+            Pipeline::Plan(plan) => plan.cost(),
+            Pipeline::Study(study) => study.cost(),
         }
     }
 
@@ -310,7 +320,8 @@ impl Study {
         })
     }
 
-    /// What the whole study will cost: every variant, sensitivity point and uncertainty sample.
+    /// What the whole study will cost: every variant, sensitivity point and uncertainty sample,
+    /// and the study's own files.
     pub fn cost(&self) -> PlanCost {
         let variants = self.variants.iter().map(|v| v.plan.cost());
         let points = self
@@ -321,10 +332,22 @@ impl Study {
             .uncertainty
             .iter()
             .flat_map(|u| u.samples.iter().map(|s| s.plan.cost()));
-        variants
+        let plans = variants
             .chain(points)
             .chain(samples)
-            .fold(PlanCost::default(), |a, b| a + b)
+            .fold(PlanCost::default(), |a, b| a + b);
+        PlanCost {
+            written_bytes: plans.written_bytes
+                + crate::plan::RUN_BYTES as u64
+                + self.resolved_yaml().len() as u64,
+            ..plans
+        }
+    }
+
+    /// The bytes the study writes: every plan's, and its own tables, report and
+    /// `resolved.yaml`.
+    pub fn estimated_bytes(&self) -> u64 {
+        self.cost().written_bytes
     }
 
     /// The study as a pipeline file: the complete file and its `variants` (each variant's own
@@ -383,7 +406,11 @@ impl<'a> PlanContext<'a> {
         doc["stages"] = serde_yaml::to_value(&crate::plan::STAGE_CHAIN[..5]).expect("names");
         doc["rerun"] = Value::from("off");
         doc["outputs"]["signals"] = Value::from("off");
-        self.resolve(doc, folder)
+        let mut plan = self.resolve(doc, folder)?;
+        // Nor its cycles, which the study does not read: a design review's 36 points would
+        // write 0.9 GB of them.
+        plan.cycles_file = false;
+        Ok(plan)
     }
 }
 
@@ -514,7 +541,12 @@ pub(crate) fn run_study_from(
         .output
         .clone()
         .unwrap_or_else(|| study.output.clone());
-    let staging = Staging::new(&output, options.staging)?;
+    let staging = Staging::new(
+        &output,
+        OutputKind::Study,
+        study.estimated_bytes(),
+        options.staging,
+    )?;
     let dir = staging.path();
     // Every plan of the study, its cases on one pool.
     let plans: Vec<(&Plan, PathBuf)> = study
@@ -523,13 +555,6 @@ pub(crate) fn run_study_from(
         .map(|(plan, folder)| (plan, dir.join(folder)))
         .collect();
     let mut reports = run_all_from(&plans, options, source)?.into_iter();
-    // The points' and samples' cycles, which the study does not read, are not kept.
-    for (_, folder) in &plans[study.variants.len()..] {
-        let cycles = folder.join("cycles");
-        if cycles.exists() {
-            std::fs::remove_dir_all(&cycles).map_err(io_error(&cycles))?;
-        }
-    }
     let variants: Vec<(String, RunReport)> = study
         .variants
         .iter()

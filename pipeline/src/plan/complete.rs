@@ -18,6 +18,25 @@ use ptolife_load_spectra::{Playback, RotaryTiller};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use serde_yaml::Value;
+use std::path::{Component, Path};
+
+/// How many folders below the working folder a relative `path` ends, its `..` taken as they
+/// come; `None` when it climbs above it on the way. An absolute path is taken to be as far below
+/// as it names (it is the user's plain choice).
+fn depth_below(path: &Path) -> Option<usize> {
+    if path.is_absolute() {
+        return Some(path.components().count());
+    }
+    let mut depth = 0usize;
+    for component in path.components() {
+        match component {
+            Component::ParentDir => depth = depth.checked_sub(1)?,
+            Component::Normal(_) => depth += 1,
+            _ => {}
+        }
+    }
+    Some(depth)
+}
 
 /// How a list of the file meets the preset's list of the same field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,8 +53,11 @@ const GEARS: usize = 5;
 impl Resolver<'_> {
     /// `spec` with every preset expanded.
     pub(super) fn complete(&self, mut spec: PipelineFile) -> Result<PipelineFile, PlanError> {
-        spec.output
-            .get_or_insert_with(|| format!("out/{}", spec.name));
+        self.check_name(&spec.name)?;
+        match &spec.output {
+            Some(output) => self.check_output(output)?,
+            None => spec.output = Some(format!("out/{}", spec.name)),
+        }
         spec.driveline = self.complete_driveline(spec.driveline)?;
         spec.drive_modes = self.complete_drive_modes(spec.drive_modes)?;
         spec.excitation.engine = self.complete_engine(spec.excitation.engine)?;
@@ -70,8 +92,81 @@ impl Resolver<'_> {
             {
                 recording.save = Some(DEFAULT_RECORDING_FILE.to_string());
             }
+            if let (Some(file), Some(output)) = (&recording.save, &spec.output) {
+                self.check_recording_file(output, file)?;
+            }
         }
         Ok(spec)
+    }
+
+    /// `name` names the default output folder `out/<name>` and the recording: letters, digits,
+    /// `-` and `_`, as a drive mode's id. A study names its variants' plans `<name>/<variant>`
+    /// (each part a folder's name), so that their `resolved.yaml` runs again alone.
+    fn check_name(&self, name: &str) -> Result<(), PlanError> {
+        let id = |s: &str| {
+            !s.is_empty()
+                && s.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        };
+        let folder = |s: &str| {
+            !s.is_empty()
+                && !s.starts_with('.')
+                && s.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        };
+        let mut parts = name.split('/');
+        let valid = parts.next().is_some_and(id) && parts.all(folder);
+        if valid {
+            Ok(())
+        } else {
+            Err(self.error(
+                "name",
+                format!(
+                    "expected letters, digits, `-` and `_` (it names the output folder \
+                     out/<name>), got `{name}`"
+                ),
+            ))
+        }
+    }
+
+    /// `output` may be any folder, but a relative one that climbs out of the working folder
+    /// with `..` is refused: a pipeline file from someone else must not write (and replace)
+    /// a folder elsewhere unseen. An absolute path, or `--out`, says so plainly.
+    fn check_output(&self, output: &str) -> Result<(), PlanError> {
+        if output.trim().is_empty() {
+            return Err(self.error("output", "expected a folder, got an empty path"));
+        }
+        match depth_below(Path::new(output)) {
+            Some(0) => Err(self.error(
+                "output",
+                format!("`{output}` is the working folder itself; expected a folder inside it"),
+            )),
+            None => Err(self.error(
+                "output",
+                format!(
+                    "`{output}` climbs out of the working folder with `..`; expected a folder \
+                     inside it, or write the absolute path (or give --out) if you mean to \
+                     write there"
+                ),
+            )),
+            Some(_) => Ok(()),
+        }
+    }
+
+    /// A recording saved by a relative path from a relative output folder stays in the working
+    /// folder, as the output does.
+    fn check_recording_file(&self, output: &str, file: &str) -> Result<(), PlanError> {
+        if depth_below(&Path::new(output).join(file)).is_none() {
+            return Err(self.error(
+                "rerun.save",
+                format!(
+                    "`{file}` from the output folder `{output}` climbs out of the working folder \
+                     with `..`; expected a file inside it, or write the absolute path if you \
+                     mean to write there"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// A rotary tiller's parameters left out take the library's defaults; a record's path becomes

@@ -3,6 +3,7 @@
 use super::*;
 use ptolife_load_spectra::{EngineTorque, TillerField};
 use ptolife_stages::dynamics::shao2022::GearParameters;
+use ptolife_stages::dynamics::signal::SignalLayout;
 use ptolife_stages::fatigue::sn_curve::SnCurve;
 use ptolife_stages::fatigue::vocabulary::MinerRule;
 
@@ -135,6 +136,62 @@ fn errors_name_the_field_the_line_and_what_was_expected() {
     let e = plan(&MINIMAL.replace("name: t", "name: t\nnmae: u")).unwrap_err();
     assert_eq!(e.location.map(|l| l.line), Some(2));
     assert!(e.message.contains("unknown field `nmae`"), "{e}");
+}
+
+#[test]
+fn a_name_or_output_that_climbs_out_of_the_working_folder_is_refused_at_its_line() {
+    let at_name = |name: &str| {
+        let e = plan(&format!(
+            "stages: [simulate]\nname: {name}\ndrive_modes: {{preset: table5}}\n"
+        ))
+        .unwrap_err();
+        assert_eq!(e.path, "name", "{e}");
+        assert_eq!(e.location.map(|l| (l.line, l.column)), Some((2, 1)), "{e}");
+        assert!(e.message.contains("letters, digits"), "{e}");
+    };
+    for name in [
+        "../../victim",
+        "\"a b\"",
+        "/etc",
+        "\"\"",
+        "x/..",
+        "x/.hidden",
+        "\"a\\\\b\"",
+    ] {
+        at_name(name);
+    }
+    // A study's variant plan, `<name>/<variant>`, resolves alone from its resolved.yaml.
+    let variant = plan(&MINIMAL.replace("name: t", "name: t/wider-540.v2")).unwrap();
+    assert_eq!(
+        variant.output,
+        std::path::PathBuf::from("out/t/wider-540.v2")
+    );
+    for (output, refused) in [
+        ("../victim", true),
+        ("out/../../victim", true),
+        (".", true),
+        ("out/..", true),
+        ("out/../results", false),
+        ("/tmp/ptolife-anywhere", false),
+        ("results/run1", false),
+    ] {
+        let text = MINIMAL.replace("name: t\n", &format!("name: t\noutput: {output}\n"));
+        match plan(&text) {
+            Err(e) => {
+                assert!(refused, "{output}: {e}");
+                assert_eq!(e.path, "output", "{e}");
+                assert_eq!(e.location.map(|l| l.line), Some(2), "{e}");
+            }
+            Ok(p) => {
+                assert!(!refused, "{output}");
+                assert_eq!(p.output, std::path::PathBuf::from(output));
+            }
+        }
+    }
+    // The recording, relative to the output folder, may not climb out either.
+    let e = plan(&format!("{MINIMAL}rerun: {{save: ../../../x.rrd}}\n")).unwrap_err();
+    assert_eq!(e.path, "rerun.save", "{e}");
+    assert!(plan(&format!("{MINIMAL}rerun: {{save: ../x.rrd}}\n")).is_ok());
 }
 
 #[test]
@@ -350,6 +407,44 @@ fn the_cost_of_a_plan_is_its_cases_and_their_integration_steps() {
     // 60 000 and 70 000 steps per second at 0.57 µs.
     let per_second = cost.cpu_s / cost.simulated_s / CPU_S_PER_STEP;
     assert!((60_000.0..70_000.0).contains(&per_second), "{per_second}");
+    assert_eq!(cost.written_bytes, plan.estimated_bytes());
+}
+
+#[test]
+fn the_bytes_a_plan_writes_are_counted_from_what_it_asks_for() {
+    let base = "name: t\ndrive_modes: {preset: table5, only: [pto1000-g06]}\nsimulation: {duration_s: 1, warmup_s: 0.1}\n";
+    let with = |extra: &str| plan(&format!("{base}{extra}")).unwrap();
+    let off = with("rerun: off\nstages: [simulate]\n");
+    let mode = |p: &Plan| p.estimated_mode_bytes(0);
+    // Nothing asked for but the tables: no bytes of the mode's own.
+    assert_eq!(mode(&off), 0.0);
+    // The signals: every column and `time_s`, 6000 samples of 8 bytes.
+    let signals = with("rerun: off\nstages: [simulate]\noutputs: {signals: full}\n");
+    let columns = SignalLayout::of(&signals.modes[0].model).len() + 1;
+    assert_eq!(mode(&signals), (columns * 6000 * 8) as f64);
+    let tenth =
+        with("rerun: off\nstages: [simulate]\noutputs: {signals: decimated, decimation: 10}\n");
+    assert_eq!(mode(&tenth), (columns * 600 * 8) as f64);
+    // Every cycle: 683.3 engagements a second for each gear of the engaged pair, in bending and
+    // contact, at 135 bytes each; binned, at most 1000 bins of each of the 22 + 41 teeth.
+    let all = with("rerun: off\nstages: [simulate, mesh_force, tooth_stress, rainflow]\n");
+    let fm = all.modes[0].mesh_frequency_hz();
+    assert!((fm - 683.33).abs() < 0.01);
+    assert!((mode(&all) - (4.0 * fm * 135.0 + 16e3)).abs() < 1e-6);
+    let binned = with("rerun: off\nstages: [simulate, mesh_force, tooth_stress, rainflow]\noutputs: {cycles: binned}\n");
+    assert!((mode(&binned) - (4.0 * fm * 135.0).min(2.0 * 63.0 * 4000.0) - 16e3).abs() < 1e-6);
+    // The recording: its series at its decimation, 22.5 bytes a point.
+    let recorded = with("stages: [simulate]\n");
+    let decimation = recorded.recording.as_ref().unwrap().decimation;
+    let layout = SignalLayout::of(&recorded.modes[0].model);
+    let points = crate::recording::recorded_points(6000, decimation);
+    let series = crate::recording::recorded_series(&layout, false);
+    assert!((mode(&recorded) - (series * points) as f64 * 22.5).abs() < 1e-6);
+    // The whole run: its modes, the report and tables, and resolved.yaml.
+    assert_eq!(
+        off.estimated_bytes(),
+        (512e3 + 48e3) as u64 + off.resolved_yaml().len() as u64
+    );
 }
 
 #[test]

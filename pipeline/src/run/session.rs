@@ -2,6 +2,7 @@
 //! written or a viewer that is not there stops the run as bad input, and closed after the last
 //! mode, so that the file is complete before it is put in place.
 
+use super::ownership::check_recording_file;
 use super::RunError;
 use crate::plan::{Plan, RecordingSink, DEFAULT_RECORDING_FILE};
 use crate::recording::{blueprint, signal_series, RecordedMode, RecordingError};
@@ -49,6 +50,7 @@ impl RecordingSession {
         plan: &Plan,
         output: &Path,
         staging: &Path,
+        force: bool,
     ) -> Result<Option<Self>, RunError> {
         let Some(recording) = &plan.recording else {
             return Ok(None);
@@ -64,7 +66,7 @@ impl RecordingSession {
                 .enabled(true)
         };
         let session = match &recording.sink {
-            RecordingSink::Save(file) => Self::save(builder(), file, output, staging)?,
+            RecordingSink::Save(file) => Self::save(builder(), file, output, staging, force)?,
             RecordingSink::Spawn => match builder().spawn() {
                 Ok(stream) => Self {
                     stream,
@@ -89,6 +91,7 @@ impl RecordingSession {
                         Path::new(DEFAULT_RECORDING_FILE),
                         output,
                         staging,
+                        force,
                     )?
                 }
             },
@@ -129,11 +132,14 @@ impl RecordingSession {
         })
     }
 
+    /// Save to `file`: in the staging folder when it is inside the output folder, else under a
+    /// temporary name beside its place, which must be free or hold a recording (or `force`).
     fn save(
         builder: RecordingStreamBuilder,
         file: &Path,
         output: &Path,
         staging: &Path,
+        force: bool,
     ) -> Result<Self, RunError> {
         let inside = file.is_relative() && file.components().all(|c| c != Component::ParentDir);
         if inside {
@@ -156,6 +162,7 @@ impl RecordingSession {
         } else {
             file.to_path_buf()
         };
+        check_recording_file(&target, force)?;
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())

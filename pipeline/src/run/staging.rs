@@ -1,14 +1,18 @@
 //! The staging folder: every output is written beside the output folder and replaces it whole
 //! when the run has succeeded, under an advisory lock on the output folder's name; what an
 //! earlier run left when it was killed is named (and with `clean` removed), and a swap it left
-//! half done is finished or undone.
+//! half done is finished or undone. Before anything is made, the output folder is checked to
+//! be ptolife's to replace ([`super::ownership`]) and its file system to have room for what the
+//! run will write ([`super::free_space`]).
 //!
-//! Beside `out/`, a run uses `.out.lock` (held while it runs, holding its pid),
-//! `.out.partial-<pid>` (being written), `.out.complete-<pid>` (written, about to be swapped in)
-//! and `.out.replaced-<pid>` (the previous output, during the swap). The swap is
+//! Beside `out/`, a run uses `.out.lock` (held while it runs, holding its pid, removed when the
+//! run ends), `.out.partial-<pid>` (being written), `.out.complete-<pid>` (written, about to be
+//! swapped in) and `.out.replaced-<pid>` (the previous output, during the swap). The swap is
 //! `partial → complete`, `out → replaced`, `complete → out`, then `replaced` is removed; a run
 //! killed between any two of these leaves names from which the next run knows what to do.
 
+use super::free_space::check_free_space;
+use super::ownership::{check_folder, OutputKind, OutputMarker};
 use super::{io_error, RunError};
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -21,6 +25,10 @@ pub struct StagingPolicy {
     pub clean_stale: bool,
     /// Wait for another run that holds the output folder's lock (otherwise refuse, naming it).
     pub wait_for_lock: bool,
+    /// Replace an output folder that ptolife did not write, or that holds entries it did not
+    /// write, and a file that is not a recording where the recording is saved (otherwise
+    /// refuse, naming it).
+    pub force: bool,
 }
 
 /// A folder beside the output folder that receives every file of the run; [`Staging::commit`]
@@ -29,10 +37,52 @@ pub struct StagingPolicy {
 pub(crate) struct Staging {
     path: PathBuf,
     output: PathBuf,
+    /// What the folder is marked as when committed.
+    kind: OutputKind,
+    /// Replace the output folder even if it is not ptolife's.
+    force: bool,
     committed: bool,
     /// Held until the staging folder is committed or removed; none for a folder staged inside
     /// this run's own staging folder (a study's variant), which the outer lock covers.
-    _lock: Option<File>,
+    lock: Option<OutputLock>,
+}
+
+/// The advisory lock of an output folder: `.<name>.lock` beside it, locked and holding this
+/// process's pid; removed (while still locked) when dropped, so that a run leaves nothing
+/// beside its output.
+struct OutputLock {
+    /// Open (and so locked) until the lock is dropped.
+    _file: File,
+    path: PathBuf,
+}
+
+impl Drop for OutputLock {
+    fn drop(&mut self) {
+        // Removed before the file closes and the lock goes: a run waiting on this file finds
+        // it gone once it has the lock and takes a new one ([`Staging::lock`]). Best effort: a
+        // lock file left is only a name.
+        if cfg!(unix) {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
+/// Whether `path` still names the open `file` (on Unix, by device and inode; elsewhere lock
+/// files are never removed, so it always does).
+fn same_file(file: &File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), std::fs::metadata(path)) {
+            (Ok(open), Ok(named)) => open.dev() == named.dev() && open.ino() == named.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
+    }
 }
 
 /// The staging names of `output`: `(folder, ".<name>")`.
@@ -68,24 +118,36 @@ enum Leftover {
 }
 
 impl Staging {
-    /// Take the output folder's lock, deal with what earlier runs left, and make the staging
-    /// folder beside `output`; a folder that cannot be made or written is an
-    /// [`RunError::Output`], a lock held by another run [`RunError::Busy`] (unless the policy
-    /// waits).
-    pub(crate) fn new(output: &Path, policy: StagingPolicy) -> Result<Self, RunError> {
+    /// Check that `output` is ptolife's to replace and that its file system has room for the
+    /// `bytes` the run will write, then take the output folder's lock, deal with what earlier
+    /// runs left, and make the staging folder beside `output`, to be marked as `kind` when
+    /// committed. A folder that is not ptolife's is [`RunError::Foreign`] (unless the policy
+    /// forces), too little room [`RunError::NoSpace`], both found before anything is made; a
+    /// folder that cannot be made or written is an [`RunError::Output`], a lock held by another
+    /// run [`RunError::Busy`] (unless the policy waits).
+    pub(crate) fn new(
+        output: &Path,
+        kind: OutputKind,
+        bytes: u64,
+        policy: StagingPolicy,
+    ) -> Result<Self, RunError> {
         let as_output = |e: RunError| match e {
             RunError::Io { path, source } => RunError::Output { path, source },
             other => other,
         };
         let (parent, stem) = names(output);
-        std::fs::create_dir_all(&parent)
-            .map_err(io_error(&parent))
-            .map_err(as_output)?;
         let own = format!(".partial-{}", std::process::id());
         let nested = parent.ancestors().any(|a| {
             a.file_name()
                 .is_some_and(|n| n.to_string_lossy().ends_with(&own))
         });
+        if !nested {
+            check_folder(output, policy.force)?;
+            check_free_space(output, bytes)?;
+        }
+        std::fs::create_dir_all(&parent)
+            .map_err(io_error(&parent))
+            .map_err(as_output)?;
         let lock = if nested {
             None
         } else {
@@ -104,44 +166,60 @@ impl Staging {
         Ok(Self {
             path,
             output: output.to_path_buf(),
+            kind,
+            force: policy.force,
             committed: false,
-            _lock: lock,
+            lock,
         })
     }
 
     /// The advisory lock of `output` (`.<name>.lock`), with this process's pid written in it.
-    fn lock(path: &Path, output: &Path, policy: StagingPolicy) -> Result<File, RunError> {
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(path)
-            .map_err(io_error(path))?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                let mut holder = String::new();
-                let _ = file.read_to_string(&mut holder);
-                let holder = holder.trim().to_string();
-                if !policy.wait_for_lock {
-                    return Err(RunError::Busy {
-                        output: output.display().to_string(),
-                        holder,
-                    });
+    fn lock(path: &Path, output: &Path, policy: StagingPolicy) -> Result<OutputLock, RunError> {
+        let mut noted = false;
+        loop {
+            let mut file = OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(path)
+                .map_err(io_error(path))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(TryLockError::WouldBlock) => {
+                    let mut holder = String::new();
+                    let _ = file.read_to_string(&mut holder);
+                    let holder = holder.trim().to_string();
+                    if !policy.wait_for_lock {
+                        return Err(RunError::Busy {
+                            output: output.display().to_string(),
+                            holder,
+                        });
+                    }
+                    if !noted {
+                        eprintln!(
+                            "note: {} is being written by ptolife pid {holder}; waiting for it",
+                            output.display()
+                        );
+                        noted = true;
+                    }
+                    file.lock().map_err(io_error(path))?;
                 }
-                eprintln!(
-                    "note: {} is being written by ptolife pid {holder}; waiting for it",
-                    output.display()
-                );
-                file.lock().map_err(io_error(path))?;
+                Err(TryLockError::Error(e)) => return Err(io_error(path)(e)),
             }
-            Err(TryLockError::Error(e)) => return Err(io_error(path)(e)),
+            // The run that held the lock removes its file before it lets go: a lock on a file
+            // that is no longer the one named `path` locks nothing, so take the new one.
+            if !same_file(&file, path) {
+                continue;
+            }
+            file.set_len(0).map_err(io_error(path))?;
+            file.rewind().map_err(io_error(path))?;
+            writeln!(file, "{}", std::process::id()).map_err(io_error(path))?;
+            return Ok(OutputLock {
+                _file: file,
+                path: path.to_path_buf(),
+            });
         }
-        file.set_len(0).map_err(io_error(path))?;
-        file.rewind().map_err(io_error(path))?;
-        writeln!(file, "{}", std::process::id()).map_err(io_error(path))?;
-        Ok(file)
     }
 
     /// Finish or undo a swap an earlier run left half done, and name (or remove) the staging
@@ -230,6 +308,11 @@ impl Staging {
     /// Swap the staging folder in even though a signal has come: for a shard, whose folder
     /// keeps the cases that finished (its manifest names only them).
     pub(crate) fn commit_despite_signal(mut self) -> Result<(), RunError> {
+        OutputMarker::write(&self.path, self.kind)?;
+        // Checked again: a file the user put into the old output while the run went is theirs.
+        if self.lock.is_some() {
+            check_folder(&self.output, self.force)?;
+        }
         let (parent, stem) = names(&self.output);
         let pid = std::process::id();
         let complete = parent.join(format!("{stem}.complete-{pid}"));
@@ -274,16 +357,37 @@ impl Drop for Staging {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::ownership::{Foreign, MARKER};
 
-    /// A fresh folder with `out/` holding `old.txt`.
+    /// A fresh folder with `out/`, a ptolife output, holding `old.txt`.
     fn scene(name: &str) -> (PathBuf, PathBuf) {
         let dir =
             std::env::temp_dir().join(format!("ptolife-staging-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let out = dir.join("out");
         std::fs::create_dir_all(&out).unwrap();
-        std::fs::write(out.join("old.txt"), "old").unwrap();
+        fill(&out, "old");
+        OutputMarker::write(&out, OutputKind::Run).unwrap();
         (dir, out)
+    }
+
+    /// `resolved.yaml` and `<name>.txt` in `dir`, as a run's files.
+    fn fill(dir: &Path, name: &str) {
+        std::fs::write(dir.join("resolved.yaml"), format!("name: {name}\n")).unwrap();
+        std::fs::write(dir.join(format!("{name}.txt")), name).unwrap();
+    }
+
+    fn stage(out: &Path, policy: StagingPolicy) -> Result<Staging, RunError> {
+        Staging::new(out, OutputKind::Run, 0, policy)
+    }
+
+    fn names_in(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
     }
 
     /// A pid no process has: above Linux's default pid_max of 4 194 304.
@@ -292,43 +396,107 @@ mod tests {
     #[test]
     fn a_commit_replaces_the_output_and_a_drop_leaves_it() {
         let (dir, out) = scene("commit");
-        let staging = Staging::new(&out, StagingPolicy::default()).unwrap();
-        std::fs::write(staging.path().join("new.txt"), "new").unwrap();
+        let staging = stage(&out, StagingPolicy::default()).unwrap();
+        fill(staging.path(), "new");
         // A plan staged inside it (a study's variant) leaves no lock file in the output.
-        let inner =
-            Staging::new(&staging.path().join("variant"), StagingPolicy::default()).unwrap();
+        let inner = stage(&staging.path().join("variant"), StagingPolicy::default()).unwrap();
+        fill(inner.path(), "variant");
         inner.commit().unwrap();
-        let inside: Vec<_> = std::fs::read_dir(staging.path()).unwrap().collect();
-        assert_eq!(inside.len(), 2, "new.txt and variant/");
+        assert_eq!(
+            names_in(staging.path()),
+            ["new.txt", "resolved.yaml", "variant"]
+        );
+        assert_eq!(
+            names_in(&staging.path().join("variant")),
+            [MARKER, "resolved.yaml", "variant.txt"]
+        );
         drop(staging);
         assert!(out.join("old.txt").exists());
-        let staging = Staging::new(&out, StagingPolicy::default()).unwrap();
-        std::fs::write(staging.path().join("new.txt"), "new").unwrap();
+        let staging = stage(&out, StagingPolicy::default()).unwrap();
+        fill(staging.path(), "new");
         staging.commit().unwrap();
-        assert!(out.join("new.txt").exists() && !out.join("old.txt").exists());
-        // Only the lock file is left beside it.
-        let left: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(left.len(), 2, "{left:?}");
-        assert!(left.contains(&".out.lock".to_string()));
+        assert_eq!(names_in(&out), [MARKER, "new.txt", "resolved.yaml"]);
+        let marker = OutputMarker::read(&out).unwrap();
+        assert_eq!(marker.entries, ["new.txt", "resolved.yaml"]);
+        // Nothing is left beside it: the lock file went with the run.
+        assert_eq!(names_in(&dir), ["out"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_folder_that_is_not_ptolifes_is_refused_before_anything_is_made() {
+        let dir = std::env::temp_dir().join(format!("ptolife-staging-mine-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mine = dir.join("mine");
+        std::fs::create_dir_all(&mine).unwrap();
+        std::fs::write(mine.join("thesis.tex"), "mine").unwrap();
+        match stage(&mine, StagingPolicy::default()) {
+            Err(RunError::Foreign(Foreign::Unmarked { entries: 1, .. })) => {}
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+        assert_eq!(names_in(&dir), ["mine"], "no lock, no staging folder");
+        // With force it is replaced.
+        let force = StagingPolicy {
+            force: true,
+            ..StagingPolicy::default()
+        };
+        let staging = stage(&mine, force).unwrap();
+        fill(staging.path(), "new");
+        staging.commit().unwrap();
+        assert_eq!(names_in(&mine), [MARKER, "new.txt", "resolved.yaml"]);
+        // A file put into the output while a run goes is the user's: the commit refuses.
+        let staging = stage(&mine, StagingPolicy::default()).unwrap();
+        fill(staging.path(), "newer");
+        std::fs::write(mine.join("notes.txt"), "mine").unwrap();
+        assert!(matches!(
+            staging.commit(),
+            Err(RunError::Foreign(Foreign::Added { .. }))
+        ));
+        assert!(mine.join("notes.txt").exists() && mine.join("new.txt").exists());
+        assert_eq!(names_in(&dir), ["mine"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn a_second_run_is_refused_with_the_holders_pid() {
         let (dir, out) = scene("busy");
-        let first = Staging::new(&out, StagingPolicy::default()).unwrap();
-        let second = Staging::new(&out, StagingPolicy::default()).map(|_| ());
+        let first = stage(&out, StagingPolicy::default()).unwrap();
+        let second = stage(&out, StagingPolicy::default()).map(|_| ());
         match second {
             Err(RunError::Busy { holder, .. }) => {
                 assert_eq!(holder, std::process::id().to_string())
             }
             other => panic!("{other:?}"),
         }
+        // A run that waits gets the lock when the first is done, whichever comes first.
+        let waiting = std::thread::spawn({
+            let out = out.clone();
+            move || {
+                let wait = StagingPolicy {
+                    wait_for_lock: true,
+                    ..StagingPolicy::default()
+                };
+                drop(stage(&out, wait).unwrap());
+            }
+        });
         drop(first);
-        assert!(Staging::new(&out, StagingPolicy::default()).is_ok());
+        waiting.join().unwrap();
+        assert!(stage(&out, StagingPolicy::default()).is_ok());
+        assert_eq!(names_in(&dir), ["out"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_lock_on_a_file_since_removed_is_known_as_such() {
+        let (dir, _) = scene("stale-lock");
+        let path = dir.join(".out.lock");
+        std::fs::write(&path, "1").unwrap();
+        let file = File::open(&path).unwrap();
+        assert!(same_file(&file, &path));
+        std::fs::remove_file(&path).unwrap();
+        assert!(!same_file(&file, &path));
+        std::fs::write(&path, "2").unwrap();
+        assert_eq!(same_file(&file, &path), cfg!(not(unix)));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -340,24 +508,24 @@ mod tests {
         std::fs::create_dir_all(&complete).unwrap();
         std::fs::write(complete.join("new.txt"), "new").unwrap();
         std::fs::rename(&out, dir.join(format!(".out.replaced-{GONE}"))).unwrap();
-        drop(Staging::new(&out, StagingPolicy::default()).unwrap());
+        drop(stage(&out, StagingPolicy::default()).unwrap());
         assert!(out.join("new.txt").exists());
         assert!(!dir.join(format!(".out.replaced-{GONE}")).exists());
         // Killed after `out → replaced` of a run that never completed: the old output is back.
         let (dir, out) = scene("undo");
         std::fs::rename(&out, dir.join(format!(".out.replaced-{GONE}"))).unwrap();
-        drop(Staging::new(&out, StagingPolicy::default()).unwrap());
+        drop(stage(&out, StagingPolicy::default()).unwrap());
         assert!(out.join("old.txt").exists());
         // A stale staging folder is named, and removed with `clean_stale`.
         let stale = dir.join(format!(".out.partial-{GONE}"));
         std::fs::create_dir_all(&stale).unwrap();
-        drop(Staging::new(&out, StagingPolicy::default()).unwrap());
+        drop(stage(&out, StagingPolicy::default()).unwrap());
         assert!(stale.exists());
         let clean = StagingPolicy {
             clean_stale: true,
             ..StagingPolicy::default()
         };
-        drop(Staging::new(&out, clean).unwrap());
+        drop(stage(&out, clean).unwrap());
         assert!(!stale.exists());
         assert!(out.join("old.txt").exists());
         std::fs::remove_dir_all(&dir).unwrap();

@@ -8,11 +8,12 @@
 //! `spectra/…`, `signals/…`, and with a recording `recording/<mode>.rrd`).
 
 use super::manifest::{CaseEntry, FileEntry, Manifest, FORMAT, MANIFEST};
-use super::{assign, cases, plan_hash, ShardIndex};
-use crate::plan::Plan;
+use super::{assign, cases, plan_hash, Case, ShardIndex};
+use crate::plan::{Plan, CASE_RECORD_BYTES};
 use crate::run::{
     create_mode_folders, io_error, mode_file, simulate_cases, CaseRecording, CaseRef, CaseTarget,
-    ModeResult, RunError, RunOptions, Staging, StagingPolicy, MODE_FOLDERS, MODE_RECORDINGS,
+    ModeResult, OutputKind, RunError, RunOptions, Staging, StagingPolicy, MODE_FOLDERS,
+    MODE_RECORDINGS,
 };
 use crate::study::Pipeline;
 use std::path::{Path, PathBuf};
@@ -46,6 +47,26 @@ pub struct ShardReport {
     pub elapsed: Duration,
 }
 
+/// The bytes a shard writes for the cases `mine` of `all`: each case's record and, in
+/// realization 0, its mode's files and recording; and its plans' `resolved.yaml`. A resumed
+/// shard links the cases it keeps, so this is at most what it needs.
+fn estimated_bytes(plans: &[(&Plan, PathBuf)], all: &[Case], mine: &[usize]) -> u64 {
+    let cases: f64 = mine
+        .iter()
+        .map(|&i| {
+            let at = all[i].at;
+            let plan = plans[at.plan].0;
+            let files = if at.realization == 0 {
+                plan.estimated_mode_bytes(at.mode)
+            } else {
+                0.0
+            };
+            CASE_RECORD_BYTES + files
+        })
+        .sum();
+    cases.ceil() as u64
+}
+
 /// The name of a case's record in a shard folder.
 pub(crate) fn record_path(case_id: &str) -> String {
     format!("cases/{case_id}.cbor")
@@ -67,7 +88,9 @@ pub fn run_shard(
     } else {
         None
     };
-    let staging = Staging::new(&options.out, options.staging)?;
+    let plans = pipeline.plans();
+    let bytes = estimated_bytes(&plans, &all, &mine) + resolved.len() as u64;
+    let staging = Staging::new(&options.out, OutputKind::Shard, bytes, options.staging)?;
     let root = staging.path();
     let resolved_path = root.join("resolved.yaml");
     std::fs::write(&resolved_path, &resolved).map_err(io_error(&resolved_path))?;
@@ -89,7 +112,6 @@ pub fn run_shard(
             None => to_run.push(i),
         }
     }
-    let plans = pipeline.plans();
     let dirs: Vec<PathBuf> = plans.iter().map(|(_, folder)| root.join(folder)).collect();
     for (p, ((plan, _), dir)) in plans.iter().zip(&dirs).enumerate() {
         if to_run.iter().any(|&i| all[i].at.plan == p) {
