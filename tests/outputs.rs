@@ -315,8 +315,10 @@ fn the_estimate_holds_what_the_default_sweep_writes_and_errs_high_by_at_most_a_f
         .map(|b| b.len() as u64)
         .sum();
     let estimate = default_sweep_estimate();
-    // The estimate takes each rate at the top of what was measured, so it must not fall short;
-    // its cycles, the part that depends on the dynamics, are about a third high here.
+    // The estimate takes each rate at the top of what was measured, so it must not fall short.
+    // Its cycles, the part that depends on the dynamics, are 30 % high here and most of the
+    // rest is counted exactly, so the whole is about 9 % high: a fifth leaves room for a change
+    // of the dynamics, and a larger error means the rates need measuring again.
     assert!(
         (1.0..=1.2).contains(&(estimate as f64 / written as f64)),
         "estimated {estimate} bytes, written {written}"
@@ -378,6 +380,15 @@ fn a_study_a_shard_a_merge_and_a_calibration_are_marked_and_refuse_a_users_folde
     ]);
     let shard_args: Vec<&str> = shards.iter().map(|s| s.to_str().unwrap()).collect();
     refuses(&[&["merge"], &shard_args[..], &["--out", mine_arg]].concat());
+    // A shard folder is a ptolife output, but not a merge's to replace.
+    let onto_shard = ptolife(&[&["merge"], &shard_args[..], &["--out", shard_args[0]]].concat());
+    assert_eq!(exit(&onto_shard), Some(2), "{}", stderr(&onto_shard));
+    assert!(
+        stderr(&onto_shard).contains("is a ptolife shard folder; this writes a study folder"),
+        "{}",
+        stderr(&onto_shard)
+    );
+    assert_marked(&shards[0], "shard");
     let merged = dir.join("merged");
     let ran = ptolife(
         &[

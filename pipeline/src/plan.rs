@@ -26,12 +26,14 @@ mod complete;
 mod driveline;
 mod excitation;
 mod fatigue;
+mod file_names;
 mod footprint;
 mod outputs;
 mod sampling;
 
 pub(crate) use complete::{lay_over, Lists};
-pub(crate) use footprint::{CASE_RECORD_BYTES, RUN_BYTES};
+pub(crate) use file_names::is_folder_name;
+pub(crate) use footprint::{CASE_RECORD_BYTES, REPORT_BYTES};
 
 /// A pipeline that cannot be run as written: which file, which field, where, and what was
 /// expected.

@@ -20,6 +20,7 @@ mod session;
 mod staging;
 
 pub(crate) use report::utc_date;
+pub(crate) use session::check_recording_target;
 pub(crate) use staging::Staging;
 pub use staging::StagingPolicy;
 
@@ -96,6 +97,15 @@ pub enum RunError {
     /// found before anything is written.
     #[error("{0}")]
     Foreign(ownership::Foreign),
+    /// The run is complete, but the old output had come to hold what ptolife did not write:
+    /// the old output stays, the new one is kept beside it.
+    #[error("{reason}; the run's complete output is kept beside it in {kept}")]
+    Unplaced {
+        /// Why the old output could not be replaced.
+        reason: Box<RunError>,
+        /// Where the new output is.
+        kept: String,
+    },
     /// The output's file system has too little room for what the run will write: bad input,
     /// found before anything is written.
     #[error(
@@ -280,6 +290,11 @@ pub(crate) fn run_all_from(
     source: &CaseSource,
 ) -> Result<Vec<RunReport>, RunError> {
     let started = Instant::now();
+    // Every plan's recording outside its folder first, as the folders are checked first in
+    // `Staging::new`: a refusal finds nothing made.
+    for (plan, output) in plans {
+        check_recording_target(plan, output, options.staging.force)?;
+    }
     let mut prepared = Vec::new();
     for (plan, output) in plans {
         let staging = Staging::new(

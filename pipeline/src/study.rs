@@ -10,9 +10,10 @@ pub mod sensitivity;
 pub mod uncertainty;
 
 use crate::locate::FieldLocations;
-use crate::plan::{lay_over, Lists, Plan, PlanCost, PlanError};
+use crate::plan::{is_folder_name, lay_over, Lists, Plan, PlanCost, PlanError};
 use crate::run::{
-    io_error, run_all_from, CaseSource, OutputKind, RunError, RunOptions, RunReport, Staging,
+    check_recording_target, io_error, run_all_from, CaseSource, OutputKind, RunError, RunOptions,
+    RunReport, Staging,
 };
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
@@ -338,14 +339,14 @@ impl Study {
             .fold(PlanCost::default(), |a, b| a + b);
         PlanCost {
             written_bytes: plans.written_bytes
-                + crate::plan::RUN_BYTES as u64
+                + crate::plan::REPORT_BYTES as u64
                 + self.resolved_yaml().len() as u64,
             ..plans
         }
     }
 
-    /// The bytes the study writes: every plan's, and its own tables, report and
-    /// `resolved.yaml`.
+    /// The bytes the study writes: every plan's, and its own tables and report (a report's
+    /// worth: they are a few rows) and `resolved.yaml`.
     pub fn estimated_bytes(&self) -> u64 {
         self.cost().written_bytes
     }
@@ -471,14 +472,6 @@ fn path_steps(path: &str) -> impl Iterator<Item = Step<'_>> {
     })
 }
 
-/// A name that is one folder, on any system.
-fn is_folder_name(s: &str) -> bool {
-    !s.is_empty()
-        && !s.starts_with('.')
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-}
-
 /// `over` laid over the complete file `base` as phase 1 lays a file over its presets: mappings
 /// field by field, the driveline's lists (its gears, numbered by position) item by item, every
 /// other list whole (an S-N curve, the firing harmonics).
@@ -541,6 +534,9 @@ pub(crate) fn run_study_from(
         .output
         .clone()
         .unwrap_or_else(|| study.output.clone());
+    for (plan, folder) in study.plans() {
+        check_recording_target(plan, &output.join(folder), options.staging.force)?;
+    }
     let staging = Staging::new(
         &output,
         OutputKind::Study,

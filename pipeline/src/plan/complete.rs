@@ -8,6 +8,7 @@
 //!
 //! [`Plan`]: super::Plan
 
+use super::file_names::{is_folder_name, is_id};
 use super::{PlanError, Resolver, ALL_CYCLES_DEFAULT_MAX_S, DEFAULT_RECORDING_FILE};
 use crate::presets::{self, PresetKind};
 use crate::spec::{
@@ -103,19 +104,8 @@ impl Resolver<'_> {
     /// `-` and `_`, as a drive mode's id. A study names its variants' plans `<name>/<variant>`
     /// (each part a folder's name), so that their `resolved.yaml` runs again alone.
     fn check_name(&self, name: &str) -> Result<(), PlanError> {
-        let id = |s: &str| {
-            !s.is_empty()
-                && s.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-        };
-        let folder = |s: &str| {
-            !s.is_empty()
-                && !s.starts_with('.')
-                && s.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-        };
         let mut parts = name.split('/');
-        let valid = parts.next().is_some_and(id) && parts.all(folder);
+        let valid = parts.next().is_some_and(is_id) && parts.all(is_folder_name);
         if valid {
             Ok(())
         } else {

@@ -1,6 +1,7 @@
 //! The driveline: the file's values in SI as the model's parameters, the drive modes, and one
 //! assembled model per network and gear position.
 
+use super::file_names::is_id;
 use super::FatiguePlan;
 use super::PlanError;
 use super::PlannedMode;
@@ -334,11 +335,7 @@ impl Resolver<'_> {
         }
         let mut seen = BTreeMap::new();
         for (i, m) in modes.iter().enumerate() {
-            let valid = !m.id.is_empty()
-                && m.id
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-            if !valid {
+            if !is_id(&m.id) {
                 return Err(self.error(
                     format!("drive_modes[{i}].id"),
                     format!(

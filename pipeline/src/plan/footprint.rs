@@ -5,7 +5,8 @@
 //! The signals and the recording are counted (values × their size on disk); the cycles depend on
 //! the dynamics (how many small cycles ride on each tooth's engagement), so they are counted per
 //! engagement at a rate measured on the paper's sweep and its rotary-tiller record, taken at the
-//! top of what was measured: the estimate errs high, by about a tenth on the default sweep.
+//! top of what was measured: the estimate errs high, by about a tenth on the default sweep and
+//! by about half on the 540 position alone, whose engagements carry fewer small cycles.
 
 use super::{CycleRecording, Plan, RecordingSink};
 use crate::recording::{recorded_points, recorded_series, BYTES_PER_POINT};
@@ -28,31 +29,50 @@ const BINNED_BYTES_PER_ROW: f64 = 4.0;
 const SPECTRA_BYTES: f64 = 16e3;
 
 /// The tables' rows of one mode (summary, damage, rating, mesh stiffness, timings, CSV and
-/// Parquet): 39 kB a mode on the paper's sweep.
+/// Parquet): 39–42 kB a mode on the paper's sweep.
 const TABLE_BYTES_PER_MODE: f64 = 48e3;
 
-/// What a run writes once: the report with its figures and the tables' fixed part: 0.35 MB for
-/// one mode, 0.50 MB for the paper's 24.
-pub(crate) const RUN_BYTES: f64 = 512e3;
+/// The tables' fixed part (headers, Parquet footers): a sensitivity point's tables of 12 modes
+/// are 0.50 MB.
+const TABLE_BYTES: f64 = 64e3;
+
+/// The report with its figures: 0.35 MB for one mode, 0.49 MB for the paper's 24.
+pub(crate) const REPORT_BYTES: f64 = 512e3;
 
 /// A shard's record of one case (`cases/<id>.cbor`), the report's traces most of it: 145–167 kB
 /// on the paper's modes.
 pub(crate) const CASE_RECORD_BYTES: f64 = 256e3;
 
 impl Plan {
-    /// The bytes the whole run writes: every case's files, the tables, the report and
-    /// `resolved.yaml`.
+    /// The bytes the whole run writes: every mode's files and its part of the recording (unless
+    /// streamed to a viewer; a spawned one may fall back to the file), the tables, the report
+    /// and `resolved.yaml`.
     pub fn estimated_bytes(&self) -> u64 {
-        let modes = self.modes.len() as f64;
-        let cases: f64 = (0..self.modes.len())
-            .map(|m| self.estimated_mode_bytes(m))
+        let to_file = self
+            .recording
+            .as_ref()
+            .is_some_and(|r| !matches!(r.sink, RecordingSink::Connect(_)));
+        let modes: f64 = (0..self.modes.len())
+            .map(|m| {
+                let recording = if to_file {
+                    self.estimated_recording_bytes(m)
+                } else {
+                    0.0
+                };
+                TABLE_BYTES_PER_MODE + self.estimated_mode_bytes(m) + recording
+            })
             .sum();
+        let report = if self.stages.report {
+            REPORT_BYTES
+        } else {
+            0.0
+        };
         let resolved = self.resolved_yaml().len() as f64;
-        (RUN_BYTES + TABLE_BYTES_PER_MODE * modes + resolved + cases).ceil() as u64
+        (TABLE_BYTES + report + resolved + modes).ceil() as u64
     }
 
-    /// The bytes mode `mode` writes in realization 0 (the other realizations write none of
-    /// their own): its signals, cycles, spectra and part of the recording.
+    /// The bytes of the files mode `mode` writes in realization 0 (the other realizations write
+    /// none of their own): its signals, cycles and spectra.
     pub fn estimated_mode_bytes(&self, mode: usize) -> f64 {
         let planned = &self.modes[mode];
         let layout = SignalLayout::of(&planned.model);
@@ -92,14 +112,17 @@ impl Plan {
         } else {
             0.0
         };
-        let recording = match &self.recording {
-            Some(plan) if !matches!(plan.sink, RecordingSink::Connect(_)) => {
-                let series = recorded_series(&layout, self.stages.tooth_stress);
-                let points = recorded_points(self.settings.sample_count(), plan.decimation) as f64;
-                series as f64 * points * BYTES_PER_POINT
-            }
-            _ => 0.0,
-        };
-        signals + cycles + spectra + recording
+        signals + cycles + spectra
+    }
+
+    /// The bytes of mode `mode`'s series in the recording, when there is one: in the run's file,
+    /// or in the mode's own for a shard.
+    pub fn estimated_recording_bytes(&self, mode: usize) -> f64 {
+        self.recording.as_ref().map_or(0.0, |plan| {
+            let layout = SignalLayout::of(&self.modes[mode].model);
+            let series = recorded_series(&layout, self.stages.tooth_stress);
+            let points = recorded_points(self.settings.sample_count(), plan.decimation) as f64;
+            series as f64 * points * BYTES_PER_POINT
+        })
     }
 }

@@ -412,12 +412,15 @@ fn the_cost_of_a_plan_is_its_cases_and_their_integration_steps() {
 
 #[test]
 fn the_bytes_a_plan_writes_are_counted_from_what_it_asks_for() {
-    let base = "name: t\ndrive_modes: {preset: table5, only: [pto1000-g06]}\nsimulation: {duration_s: 1, warmup_s: 0.1}\n";
-    let with = |extra: &str| plan(&format!("{base}{extra}")).unwrap();
+    let base = |duration_s: f64| {
+        format!("name: t\ndrive_modes: {{preset: table5, only: [pto1000-g06]}}\nsimulation: {{duration_s: {duration_s}, warmup_s: 0.1}}\n")
+    };
+    let with = |extra: &str| plan(&format!("{}{extra}", base(1.0))).unwrap();
     let off = with("rerun: off\nstages: [simulate]\n");
     let mode = |p: &Plan| p.estimated_mode_bytes(0);
-    // Nothing asked for but the tables: no bytes of the mode's own.
+    // Nothing asked for but the tables: no bytes of the mode's own, no recording.
     assert_eq!(mode(&off), 0.0);
+    assert_eq!(off.estimated_recording_bytes(0), 0.0);
     // The signals: every column and `time_s`, 6000 samples of 8 bytes.
     let signals = with("rerun: off\nstages: [simulate]\noutputs: {signals: full}\n");
     let columns = SignalLayout::of(&signals.modes[0].model).len() + 1;
@@ -426,24 +429,41 @@ fn the_bytes_a_plan_writes_are_counted_from_what_it_asks_for() {
         with("rerun: off\nstages: [simulate]\noutputs: {signals: decimated, decimation: 10}\n");
     assert_eq!(mode(&tenth), (columns * 600 * 8) as f64);
     // Every cycle: 683.3 engagements a second for each gear of the engaged pair, in bending and
-    // contact, at 135 bytes each; binned, at most 1000 bins of each of the 22 + 41 teeth.
+    // contact, at 135 bytes each, and the spectra's 16 kB.
     let all = with("rerun: off\nstages: [simulate, mesh_force, tooth_stress, rainflow]\n");
     let fm = all.modes[0].mesh_frequency_hz();
     assert!((fm - 683.33).abs() < 0.01);
     assert!((mode(&all) - (4.0 * fm * 135.0 + 16e3)).abs() < 1e-6);
-    let binned = with("rerun: off\nstages: [simulate, mesh_force, tooth_stress, rainflow]\noutputs: {cycles: binned}\n");
-    assert!((mode(&binned) - (4.0 * fm * 135.0).min(2.0 * 63.0 * 4000.0) - 16e3).abs() < 1e-6);
-    // The recording: its series at its decimation, 22.5 bytes a point.
+    // Binned, 10 s: at most 1000 bins of 4 bytes for each of the 22 + 41 teeth in bending and
+    // contact, below the 3.7 MB of every cycle.
+    let binned = plan(&format!(
+        "{}rerun: off\nstages: [simulate, mesh_force, tooth_stress, rainflow]\noutputs: {{cycles: binned}}\n",
+        base(10.0)
+    ))
+    .unwrap();
+    assert!((mode(&binned) - (2.0 * 63.0 * 1000.0 * 4.0 + 16e3)).abs() < 1e-6);
+    // The recording: its series at its decimation, 22.5 bytes a point, counted unless it goes
+    // to a viewer.
     let recorded = with("stages: [simulate]\n");
     let decimation = recorded.recording.as_ref().unwrap().decimation;
     let layout = SignalLayout::of(&recorded.modes[0].model);
     let points = crate::recording::recorded_points(6000, decimation);
     let series = crate::recording::recorded_series(&layout, false);
-    assert!((mode(&recorded) - (series * points) as f64 * 22.5).abs() < 1e-6);
-    // The whole run: its modes, the report and tables, and resolved.yaml.
+    let recording = (series * points) as f64 * 22.5;
+    assert!((recorded.estimated_recording_bytes(0) - recording).abs() < 1e-6);
+    let tables = |p: &Plan| (64e3 + 48e3) as u64 + p.resolved_yaml().len() as u64;
     assert_eq!(
-        off.estimated_bytes(),
-        (512e3 + 48e3) as u64 + off.resolved_yaml().len() as u64
+        recorded.estimated_bytes(),
+        tables(&recorded) + recording.ceil() as u64
+    );
+    let viewer = with("stages: [simulate]\nrerun: {connect: rerun+http://127.0.0.1:9876/proxy}\n");
+    assert_eq!(viewer.estimated_bytes(), tables(&viewer));
+    // The whole run: its modes, the tables, the report when there is one, and resolved.yaml.
+    assert_eq!(off.estimated_bytes(), tables(&off));
+    let reported = with("rerun: off\n");
+    assert_eq!(
+        reported.estimated_bytes(),
+        tables(&reported) + 512_000 + mode(&reported).ceil() as u64
     );
 }
 

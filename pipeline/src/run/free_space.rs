@@ -29,26 +29,31 @@ pub(crate) fn check_free_space(output: &Path, bytes: u64) -> Result<(), RunError
     })
 }
 
-/// The bytes an unprivileged writer may still put on the file system that holds `path`, and
-/// the existing folder (`path` or its nearest ancestor) it was asked of.
-pub fn free_bytes(path: &Path) -> Option<(PathBuf, u64)> {
-    let at = existing_ancestor(path)?;
+/// The bytes an unprivileged writer may still put on the file system that the output folder
+/// `output` is staged on (its parent's, where the staging folder goes beside it, even if `output`
+/// is a mount point or a link), and the existing folder it was asked of.
+pub fn free_bytes(output: &Path) -> Option<(PathBuf, u64)> {
+    let at = existing_parent(output)?;
     if let Ok(text) = std::env::var(FREE_BYTES_VARIABLE) {
-        return text.trim().parse().ok().map(|free| (at, free));
+        let free = text.trim().parse().ok()?;
+        eprintln!("note: {FREE_BYTES_VARIABLE} says {} are free", shown(free));
+        return Some((at, free));
     }
     statvfs_free(&at).map(|free| (at, free))
 }
 
-/// `path` itself or its nearest ancestor that exists (a relative path's last is `.`).
-fn existing_ancestor(path: &Path) -> Option<PathBuf> {
-    let absolute = if path.is_absolute() {
-        path.to_path_buf()
+/// The nearest ancestor of `output` that exists (for a relative path, the working folder at
+/// the last).
+fn existing_parent(output: &Path) -> Option<PathBuf> {
+    let absolute = if output.is_absolute() {
+        output.to_path_buf()
     } else {
-        std::env::current_dir().ok()?.join(path)
+        std::env::current_dir().ok()?.join(output)
     };
     absolute
         .ancestors()
-        .find(|a| a.exists())
+        .skip(1)
+        .find(|a| a.is_dir())
         .map(Path::to_path_buf)
 }
 
@@ -94,6 +99,8 @@ mod tests {
         let dir = std::env::temp_dir();
         let (at, free) = free_bytes(&dir.join("not/yet/made")).unwrap();
         assert_eq!(at, dir);
+        // An output that exists is asked of by its parent, where its staging folder goes.
+        assert_eq!(free_bytes(&dir).unwrap().0, dir.parent().unwrap());
         let name = std::ffi::CString::new(dir.to_str().unwrap()).unwrap();
         let mut stat: libc::statvfs = unsafe { std::mem::zeroed() };
         assert_eq!(unsafe { libc::statvfs(name.as_ptr(), &mut stat) }, 0);

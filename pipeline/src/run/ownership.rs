@@ -34,6 +34,16 @@ pub enum OutputKind {
 }
 
 impl OutputKind {
+    /// The kind as the marker writes it.
+    fn name(self) -> &'static str {
+        match self {
+            OutputKind::Run => "run",
+            OutputKind::Study => "study",
+            OutputKind::Shard => "shard",
+            OutputKind::Calibration => "calibration",
+        }
+    }
+
     /// The file in the folder that holds the plan it ran, whose sha256 the marker states.
     fn plan_file(self) -> &'static str {
         match self {
@@ -137,6 +147,21 @@ pub enum Foreign {
         /// The entries its marker does not list (the topmost of each added tree).
         added: Vec<String>,
     },
+    /// A ptolife output of another kind (a shard folder where a run's output would go).
+    OtherKind {
+        /// The folder.
+        folder: String,
+        /// What it is.
+        theirs: OutputKind,
+        /// What the run writes.
+        ours: OutputKind,
+    },
+    /// A symbolic link where the output folder should be: the run would replace the link, not
+    /// write where it points.
+    Link {
+        /// The path.
+        path: String,
+    },
     /// A file where the output folder should be.
     NotAFolder {
         /// The path.
@@ -194,6 +219,22 @@ impl std::fmt::Display for Foreign {
                     named.join(", ")
                 )
             }
+            Foreign::OtherKind {
+                folder,
+                theirs,
+                ours,
+            } => write!(
+                f,
+                "{folder} is a ptolife {} folder; this writes a {} folder: give another --out, \
+                 or --force to replace it anyway",
+                theirs.name(),
+                ours.name()
+            ),
+            Foreign::Link { path } => write!(
+                f,
+                "{path} is a symbolic link: give the folder it points to as --out, or --force to \
+                 replace the link (not what it points to) by the output"
+            ),
             Foreign::NotAFolder { path } => write!(
                 f,
                 "{path} is a file, not a folder: the output folder cannot take its place; give \
@@ -208,9 +249,10 @@ impl std::fmt::Display for Foreign {
     }
 }
 
-/// Whether `folder` may be replaced by a run's output: it is missing, empty or a ptolife
-/// output holding nothing its marker does not list; with `force`, any folder.
-pub(crate) fn check_folder(folder: &Path, force: bool) -> Result<(), RunError> {
+/// Whether `folder` may be replaced by an output of `kind`: it is missing, empty or a ptolife
+/// output of the same kind holding nothing its marker does not list; with `force`, any folder
+/// (or a symbolic link, which is replaced, not followed). A file never.
+pub(crate) fn check_folder(folder: &Path, kind: OutputKind, force: bool) -> Result<(), RunError> {
     let shown = || folder.display().to_string();
     if folder.file_name().is_none() {
         // `.`, `..` or `/`: a folder that cannot be renamed away to put the output in its place.
@@ -219,7 +261,7 @@ pub(crate) fn check_folder(folder: &Path, force: bool) -> Result<(), RunError> {
             source: std::io::Error::other("expected a folder of its own, such as out/run1"),
         });
     }
-    let metadata = match std::fs::metadata(folder) {
+    let metadata = match std::fs::symlink_metadata(folder) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
         Err(e) => {
@@ -229,20 +271,44 @@ pub(crate) fn check_folder(folder: &Path, force: bool) -> Result<(), RunError> {
             })
         }
     };
+    if metadata.is_symlink() {
+        return if force {
+            Ok(())
+        } else {
+            Err(RunError::Foreign(Foreign::Link { path: shown() }))
+        };
+    }
     if !metadata.is_dir() {
         return Err(RunError::Foreign(Foreign::NotAFolder { path: shown() }));
     }
+    check_contents(folder, folder, kind, force)
+}
+
+/// [`check_folder`] of what the folder `held` holds, reported as `folder`: the commit renames
+/// the output away before it looks, so that nothing can be put into it unseen.
+pub(crate) fn check_contents(
+    held: &Path,
+    folder: &Path,
+    kind: OutputKind,
+    force: bool,
+) -> Result<(), RunError> {
     if force {
         return Ok(());
     }
+    let shown = || folder.display().to_string();
     let as_output = |source| RunError::Output {
         path: shown(),
         source,
     };
-    let foreign = match OutputMarker::read(folder) {
+    let foreign = match OutputMarker::read(held) {
+        Some(marker) if marker.kind != kind => Some(Foreign::OtherKind {
+            folder: shown(),
+            theirs: marker.kind,
+            ours: kind,
+        }),
         Some(marker) => {
             let listed: BTreeSet<&str> = marker.entries.iter().map(String::as_str).collect();
-            let found = entries(folder).map_err(as_output)?;
+            let found = entries(held).map_err(as_output)?;
             let count = found.len();
             // An added folder is named once, not with everything in it: sorted, a folder
             // comes before what it holds.
@@ -264,8 +330,8 @@ pub(crate) fn check_folder(folder: &Path, force: bool) -> Result<(), RunError> {
             })
         }
         None => {
-            let count = std::fs::read_dir(folder).map_err(as_output)?.count();
-            let earlier_ptolife = std::fs::read_to_string(folder.join("resolved.yaml"))
+            let count = std::fs::read_dir(held).map_err(as_output)?.count();
+            let earlier_ptolife = std::fs::read_to_string(held.join("resolved.yaml"))
                 .is_ok_and(|text| text.starts_with("# Resolved by ptolife"));
             (count > 0).then(|| Foreign::Unmarked {
                 folder: shown(),
@@ -311,7 +377,7 @@ mod tests {
     }
 
     fn refusal(folder: &Path, force: bool) -> Option<Foreign> {
-        match check_folder(folder, force) {
+        match check_folder(folder, OutputKind::Run, force) {
             Ok(()) => None,
             Err(RunError::Foreign(f)) => Some(f),
             Err(other) => panic!("{other}"),
@@ -351,18 +417,32 @@ mod tests {
             ["cycles", "cycles/a.parquet", "resolved.yaml"]
         );
         assert_eq!(marker.version, env!("CARGO_PKG_VERSION"));
-        // sha256 of "name: x\n", as `sha256sum` gives it.
-        assert_eq!(marker.plan_sha256, crate::shard::sha256_hex(b"name: x\n"));
+        // `printf 'name: x\n' | sha256sum`.
+        assert_eq!(
+            marker.plan_sha256,
+            "a2a79ea37edb1963efaae29281523ab441a8a99df048d204f22f3f413e325afc"
+        );
         assert_eq!(refusal(&out, false), None);
+        // An output of another kind is not replaced by this one.
+        assert!(matches!(
+            check_folder(&out, OutputKind::Shard, false),
+            Err(RunError::Foreign(Foreign::OtherKind {
+                theirs: OutputKind::Run,
+                ours: OutputKind::Shard,
+                ..
+            }))
+        ));
         // A file of the user's anywhere in it makes it foreign again; a folder of them is named
         // once.
         std::fs::create_dir_all(out.join("cycles/mine/deeper")).unwrap();
         std::fs::write(out.join("cycles/mine/deeper/n.txt"), "mine").unwrap();
         std::fs::write(out.join("notes.txt"), "mine").unwrap();
+        // A folder that sorts between a listed folder and what it holds is named apart.
+        std::fs::create_dir_all(out.join("cycles-x")).unwrap();
         match refusal(&out, false) {
             Some(Foreign::Added { entries, added, .. }) => {
-                assert_eq!(entries, 7);
-                assert_eq!(added, ["cycles/mine", "notes.txt"]);
+                assert_eq!(entries, 8);
+                assert_eq!(added, ["cycles-x", "cycles/mine", "notes.txt"]);
             }
             other => panic!("{other:?}"),
         }
@@ -383,9 +463,19 @@ mod tests {
         ));
         for unnamed in [".", "..", "/", "out/.."] {
             assert!(matches!(
-                check_folder(Path::new(unnamed), true),
+                check_folder(Path::new(unnamed), OutputKind::Run, true),
                 Err(RunError::Output { .. })
             ));
+        }
+        // A link is refused, not followed; with force the link (not its folder) is replaced.
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(dir.join("empty"), dir.join("link")).unwrap();
+            assert!(matches!(
+                refusal(&dir.join("link"), false),
+                Some(Foreign::Link { .. })
+            ));
+            assert_eq!(refusal(&dir.join("link"), true), None);
         }
         std::fs::remove_dir_all(&dir).unwrap();
     }

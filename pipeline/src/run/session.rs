@@ -4,7 +4,7 @@
 
 use super::ownership::check_recording_file;
 use super::RunError;
-use crate::plan::{Plan, RecordingSink, DEFAULT_RECORDING_FILE};
+use crate::plan::{Plan, RecordingPlan, RecordingSink, DEFAULT_RECORDING_FILE};
 use crate::recording::{blueprint, signal_series, RecordedMode, RecordingError};
 use ptolife_stages::dynamics::signal::SignalLayout;
 use rerun::{RecordingStream, RecordingStreamBuilder, RecordingStreamError};
@@ -32,6 +32,8 @@ pub(super) struct RecordingSession {
 struct OutsideFile {
     partial: PathBuf,
     target: PathBuf,
+    /// Replace the target even if it is not a recording.
+    force: bool,
 }
 
 impl Drop for OutsideFile {
@@ -133,7 +135,8 @@ impl RecordingSession {
     }
 
     /// Save to `file`: in the staging folder when it is inside the output folder, else under a
-    /// temporary name beside its place, which must be free or hold a recording (or `force`).
+    /// temporary name beside its place, which [`check_recording_target`] found free or holding a
+    /// recording (or `force`), and which is checked again before the file takes its name.
     fn save(
         builder: RecordingStreamBuilder,
         file: &Path,
@@ -141,8 +144,7 @@ impl RecordingSession {
         staging: &Path,
         force: bool,
     ) -> Result<Self, RunError> {
-        let inside = file.is_relative() && file.components().all(|c| c != Component::ParentDir);
-        if inside {
+        let Some(target) = outside_target(file, output) else {
             let path = staging.join(file);
             if let Some(parent) = path.parent() {
                 std::fs::create_dir_all(parent)
@@ -156,13 +158,7 @@ impl RecordingSession {
                 to_viewer: false,
                 outside: None,
             });
-        }
-        let target = if file.is_relative() {
-            output.join(file)
-        } else {
-            file.to_path_buf()
         };
-        check_recording_file(&target, force)?;
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -174,7 +170,11 @@ impl RecordingSession {
         Ok(Self {
             stream,
             to_viewer: false,
-            outside: Some(OutsideFile { partial, target }),
+            outside: Some(OutsideFile {
+                partial,
+                target,
+                force,
+            }),
         })
     }
 
@@ -209,12 +209,42 @@ impl ClosedRecording {
     /// Give a file outside the output folder its name.
     pub(super) fn commit(self) -> Result<(), RunError> {
         if let Some(file) = &self.outside {
+            check_recording_file(&file.target, file.force)?;
             std::fs::rename(&file.partial, &file.target).map_err(|source| RunError::Io {
                 path: file.target.display().to_string(),
                 source,
             })?;
         }
         Ok(())
+    }
+}
+
+/// Where the recording's `file` goes when it is outside the output folder `output`: an absolute
+/// path, or a relative one that leaves the folder with `..`.
+fn outside_target(file: &Path, output: &Path) -> Option<PathBuf> {
+    let inside = file.is_relative() && file.components().all(|c| c != Component::ParentDir);
+    (!inside).then(|| {
+        if file.is_relative() {
+            output.join(file)
+        } else {
+            file.to_path_buf()
+        }
+    })
+}
+
+/// Whether `plan`'s recording, saved outside the output folder `output`, may replace what is at
+/// its place: checked before anything of the run is made.
+pub(crate) fn check_recording_target(
+    plan: &Plan,
+    output: &Path,
+    force: bool,
+) -> Result<(), RunError> {
+    match &plan.recording {
+        Some(RecordingPlan {
+            sink: RecordingSink::Save(file),
+            ..
+        }) => outside_target(file, output).map_or(Ok(()), |t| check_recording_file(&t, force)),
+        _ => Ok(()),
     }
 }
 

@@ -12,7 +12,7 @@
 //! killed between any two of these leaves names from which the next run knows what to do.
 
 use super::free_space::check_free_space;
-use super::ownership::{check_folder, OutputKind, OutputMarker};
+use super::ownership::{check_contents, check_folder, OutputKind, OutputMarker};
 use super::{io_error, RunError};
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -41,7 +41,8 @@ pub(crate) struct Staging {
     kind: OutputKind,
     /// Replace the output folder even if it is not ptolife's.
     force: bool,
-    committed: bool,
+    /// The folder is in the output's place, or kept beside it: not removed when dropped.
+    settled: bool,
     /// Held until the staging folder is committed or removed; none for a folder staged inside
     /// this run's own staging folder (a study's variant), which the outer lock covers.
     lock: Option<OutputLock>,
@@ -52,7 +53,7 @@ pub(crate) struct Staging {
 /// beside its output.
 struct OutputLock {
     /// Open (and so locked) until the lock is dropped.
-    _file: File,
+    file: File,
     path: PathBuf,
 }
 
@@ -61,7 +62,7 @@ impl Drop for OutputLock {
         // Removed before the file closes and the lock goes: a run waiting on this file finds
         // it gone once it has the lock and takes a new one ([`Staging::lock`]). Best effort: a
         // lock file left is only a name.
-        if cfg!(unix) {
+        if cfg!(unix) && same_file(&self.file, &self.path) {
             let _ = std::fs::remove_file(&self.path);
         }
     }
@@ -90,7 +91,7 @@ fn names(output: &Path) -> (PathBuf, String) {
     let name = output
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
+        .expect("an output folder has a name of its own (checked by `check_folder`)");
     let parent = output
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -135,16 +136,16 @@ impl Staging {
             RunError::Io { path, source } => RunError::Output { path, source },
             other => other,
         };
-        let (parent, stem) = names(output);
         let own = format!(".partial-{}", std::process::id());
-        let nested = parent.ancestors().any(|a| {
+        let nested = output.ancestors().skip(1).any(|a| {
             a.file_name()
                 .is_some_and(|n| n.to_string_lossy().ends_with(&own))
         });
         if !nested {
-            check_folder(output, policy.force)?;
+            check_folder(output, kind, policy.force)?;
             check_free_space(output, bytes)?;
         }
+        let (parent, stem) = names(output);
         std::fs::create_dir_all(&parent)
             .map_err(io_error(&parent))
             .map_err(as_output)?;
@@ -153,7 +154,9 @@ impl Staging {
         } else {
             let lock = Self::lock(&parent.join(format!("{stem}.lock")), output, policy)
                 .map_err(as_output)?;
-            Self::recover(&parent, &stem, output, policy)?;
+            // Again with the lock held: while this run waited for it, a file may have come.
+            check_folder(output, kind, policy.force)?;
+            Self::recover(&parent, &stem, output, kind, policy)?;
             Some(lock)
         };
         let path = parent.join(format!("{stem}.partial-{}", std::process::id()));
@@ -168,7 +171,7 @@ impl Staging {
             output: output.to_path_buf(),
             kind,
             force: policy.force,
-            committed: false,
+            settled: false,
             lock,
         })
     }
@@ -216,7 +219,7 @@ impl Staging {
             file.rewind().map_err(io_error(path))?;
             writeln!(file, "{}", std::process::id()).map_err(io_error(path))?;
             return Ok(OutputLock {
-                _file: file,
+                file,
                 path: path.to_path_buf(),
             });
         }
@@ -229,6 +232,7 @@ impl Staging {
         parent: &Path,
         stem: &str,
         output: &Path,
+        kind: OutputKind,
         policy: StagingPolicy,
     ) -> Result<(), RunError> {
         let mut leftovers = Vec::new();
@@ -257,11 +261,16 @@ impl Staging {
         for (leftover, path) in leftovers {
             match leftover {
                 Leftover::Complete(pid) => {
+                    // The output, checked to be ptolife's before this was called, goes.
                     let replaced = parent.join(format!("{stem}.replaced-{pid}"));
-                    if output.exists() && !replaced.exists() {
+                    let moved = output.exists() && !replaced.exists();
+                    if moved {
                         std::fs::rename(output, &replaced).map_err(io_error(output))?;
                     }
                     std::fs::rename(&path, output).map_err(io_error(output))?;
+                    if moved {
+                        std::fs::remove_dir_all(&replaced).map_err(io_error(&replaced))?;
+                    }
                     eprintln!(
                         "note: finished the swap of the run (pid {pid}) that stopped between its \
                          renames: {} is its complete output",
@@ -274,6 +283,25 @@ impl Staging {
                         "note: restored {} from {} (a run, pid {pid}, stopped in its swap)",
                         output.display(),
                         path.display()
+                    );
+                }
+                // An old output that a swap had moved away, which a user's file may have
+                // reached before it was (a run stopped between its rename and its check): it
+                // goes only when it holds nothing but ptolife's.
+                Leftover::Replaced(_)
+                    if check_contents(
+                        &path,
+                        &path,
+                        OutputMarker::read(&path).map_or(kind, |m| m.kind),
+                        policy.force,
+                    )
+                    .is_err() =>
+                {
+                    eprintln!(
+                        "note: {} is an earlier output of {} that holds what ptolife did not \
+                         write: left as it is",
+                        path.display(),
+                        output.display()
                     );
                 }
                 Leftover::Replaced(_) | Leftover::Partial(_) => {
@@ -309,10 +337,6 @@ impl Staging {
     /// keeps the cases that finished (its manifest names only them).
     pub(crate) fn commit_despite_signal(mut self) -> Result<(), RunError> {
         OutputMarker::write(&self.path, self.kind)?;
-        // Checked again: a file the user put into the old output while the run went is theirs.
-        if self.lock.is_some() {
-            check_folder(&self.output, self.force)?;
-        }
         let (parent, stem) = names(&self.output);
         let pid = std::process::id();
         let complete = parent.join(format!("{stem}.complete-{pid}"));
@@ -321,9 +345,22 @@ impl Staging {
         let replaced = parent.join(format!("{stem}.replaced-{pid}"));
         if self.output.exists() {
             std::fs::rename(&self.output, &replaced).map_err(io_error(&self.output))?;
+            // Checked again once no path leads into it: what the user put into the old output
+            // while the run went is theirs. The old output goes back, the new one stays beside
+            // it, and the next run puts it in place once the user's files are moved out.
+            if self.lock.is_some() {
+                if let Err(e) = check_contents(&replaced, &self.output, self.kind, self.force) {
+                    std::fs::rename(&replaced, &self.output).map_err(io_error(&self.output))?;
+                    self.settled = true;
+                    return Err(RunError::Unplaced {
+                        reason: Box::new(e),
+                        kept: self.path.display().to_string(),
+                    });
+                }
+            }
         }
         std::fs::rename(&self.path, &self.output).map_err(io_error(&self.output))?;
-        self.committed = true;
+        self.settled = true;
         if replaced.exists() {
             std::fs::remove_dir_all(&replaced).map_err(io_error(&replaced))?;
         }
@@ -347,7 +384,7 @@ fn folder_bytes(dir: &Path) -> u64 {
 
 impl Drop for Staging {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.settled {
             // Best effort: the run has already failed, and its error is what the user needs.
             let _ = std::fs::remove_dir_all(&self.path);
         }
@@ -444,16 +481,22 @@ mod tests {
         fill(staging.path(), "new");
         staging.commit().unwrap();
         assert_eq!(names_in(&mine), [MARKER, "new.txt", "resolved.yaml"]);
-        // A file put into the output while a run goes is the user's: the commit refuses.
+        // A file put into the output while a run goes is the user's: the commit leaves the old
+        // output as it is, and keeps the new one beside it.
         let staging = stage(&mine, StagingPolicy::default()).unwrap();
         fill(staging.path(), "newer");
         std::fs::write(mine.join("notes.txt"), "mine").unwrap();
-        assert!(matches!(
-            staging.commit(),
-            Err(RunError::Foreign(Foreign::Added { .. }))
-        ));
+        let kept = format!(".mine.complete-{}", std::process::id());
+        match staging.commit() {
+            Err(RunError::Unplaced { reason, kept: at }) => {
+                assert!(matches!(*reason, RunError::Foreign(Foreign::Added { .. })));
+                assert_eq!(at, dir.join(&kept).display().to_string());
+            }
+            other => panic!("{other:?}"),
+        }
         assert!(mine.join("notes.txt").exists() && mine.join("new.txt").exists());
-        assert_eq!(names_in(&dir), ["mine"]);
+        assert_eq!(names_in(&dir), [kept.as_str(), "mine"]);
+        assert!(dir.join(&kept).join("newer.txt").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -511,6 +554,24 @@ mod tests {
         drop(stage(&out, StagingPolicy::default()).unwrap());
         assert!(out.join("new.txt").exists());
         assert!(!dir.join(format!(".out.replaced-{GONE}")).exists());
+        // Killed after `partial → complete`, before `out → replaced`: the same, and the old
+        // output goes.
+        let (dir, out) = scene("finish-early");
+        let complete = dir.join(format!(".out.complete-{GONE}"));
+        std::fs::create_dir_all(&complete).unwrap();
+        std::fs::write(complete.join("new.txt"), "new").unwrap();
+        drop(stage(&out, StagingPolicy::default()).unwrap());
+        assert!(out.join("new.txt").exists() && !out.join("old.txt").exists());
+        assert_eq!(names_in(&dir), ["out"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+        // An old output moved away that holds a file of the user's stays.
+        let (dir, out) = scene("replaced-foreign");
+        let replaced = dir.join(format!(".out.replaced-{GONE}"));
+        std::fs::create_dir_all(&replaced).unwrap();
+        std::fs::write(replaced.join("notes.txt"), "mine").unwrap();
+        drop(stage(&out, StagingPolicy::default()).unwrap());
+        assert!(replaced.join("notes.txt").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
         // Killed after `out → replaced` of a run that never completed: the old output is back.
         let (dir, out) = scene("undo");
         std::fs::rename(&out, dir.join(format!(".out.replaced-{GONE}"))).unwrap();

@@ -48,7 +48,7 @@ pub struct ShardReport {
 }
 
 /// The bytes a shard writes for the cases `mine` of `all`: each case's record and, in
-/// realization 0, its mode's files and recording; and its plans' `resolved.yaml`. A resumed
+/// realization 0, its mode's files and its own recording (whatever the plan's sink). A resumed
 /// shard links the cases it keeps, so this is at most what it needs.
 fn estimated_bytes(plans: &[(&Plan, PathBuf)], all: &[Case], mine: &[usize]) -> u64 {
     let cases: f64 = mine
@@ -57,7 +57,7 @@ fn estimated_bytes(plans: &[(&Plan, PathBuf)], all: &[Case], mine: &[usize]) -> 
             let at = all[i].at;
             let plan = plans[at.plan].0;
             let files = if at.realization == 0 {
-                plan.estimated_mode_bytes(at.mode)
+                plan.estimated_mode_bytes(at.mode) + plan.estimated_recording_bytes(at.mode)
             } else {
                 0.0
             };
