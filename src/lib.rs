@@ -3,6 +3,8 @@
 //! entry point: [`stages`] (the computations), [`load_spectra`] (drive modes and excitation),
 //! [`pipeline`] (running drive modes) and [`reports`] (tables for people).
 
+#![warn(missing_docs)]
+
 pub use ptolife_load_spectra as load_spectra;
 pub use ptolife_pipeline as pipeline;
 pub use ptolife_reports as reports;

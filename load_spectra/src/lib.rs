@@ -10,6 +10,8 @@
 //! [`MeasuredLoad`]), and [`DriveExcitation`], which implements the model's
 //! [`ptolife_stages::dynamics::simulate::Excitation`].
 
+#![warn(missing_docs)]
+
 pub mod drive_mode;
 pub mod excitation;
 pub mod load_spectrum;

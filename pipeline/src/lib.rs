@@ -10,6 +10,8 @@
 //! Main types: [`Pipeline`] (a [`Plan`] or a [`Study`]), [`PlanError`], [`RunOptions`],
 //! [`RunReport`], [`StudyReport`], and for one mode of a plan [`run::ModeChain`].
 
+#![warn(missing_docs)]
+
 pub mod calibrate;
 pub mod interrupt;
 pub mod locate;

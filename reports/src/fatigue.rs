@@ -224,13 +224,21 @@ pub fn cycles_frame(c: CycleColumns) -> Result<DataFrame, TableError> {
 ///   that range.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SpectraColumns {
+    /// `time_at_level`, `rainflow_from_to` or `cumulative_stress`.
     pub spectrum: Vec<&'static str>,
+    /// The signal the spectrum is of.
     pub signal: Vec<String>,
+    /// The worst tooth, for `cumulative_stress`.
     pub tooth: Vec<Option<u32>>,
+    /// The bin's lower edge (the level, for `cumulative_stress`), in the signal's unit.
     pub lower: Vec<f64>,
+    /// The bin's upper edge (the next level).
     pub upper: Vec<f64>,
+    /// For `rainflow_from_to`, the to-bin's lower edge.
     pub to_lower: Vec<Option<f64>>,
+    /// For `rainflow_from_to`, the to-bin's upper edge.
     pub to_upper: Vec<Option<f64>>,
+    /// Time \[s\] or cycles.
     pub value: Vec<f64>,
 }
 

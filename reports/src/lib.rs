@@ -16,6 +16,8 @@
 //! [`figures`]), [`VariantRow`] with [`variants_frame`] and [`write_variants_report`] (designs
 //! side by side).
 
+#![warn(missing_docs)]
+
 mod comparison;
 mod error;
 mod fatigue;

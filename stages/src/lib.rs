@@ -29,6 +29,8 @@
 //! factor) and [`fatigue::damage::rate_duty_cycle`] (the duty cycle and its limiting row), and
 //! the names of [`fatigue::vocabulary`].
 
+#![warn(missing_docs)]
+
 pub mod dynamics;
 pub mod fatigue;
 pub mod parameter;
