@@ -1,4 +1,4 @@
-//! The `ptolife` command line: a thin layer over `ptolife-pipeline` (DESIGN.md §6). Exit status 0
+//! The `ptolife` command line: a thin layer over `ptolife-pipeline` (docs/command-line.md). Exit status 0
 //! on success, 1 when a run fails, 2 for bad input.
 
 use clap::{Parser, Subcommand};
@@ -88,6 +88,16 @@ enum Command {
         /// Assign the cases to this many shards.
         #[arg(long, default_value_t = 1)]
         shards: usize,
+    },
+    /// Write a commented starter pipeline (the sections a user is likely to change, with their
+    /// units and a preset's values); never over an existing file.
+    Init {
+        /// The file to write; its name (before `.yaml`) names the run.
+        #[arg(default_value = "pipeline.yaml")]
+        file: PathBuf,
+        /// The pipeline preset to start from.
+        #[arg(long, default_value = "paper-table5")]
+        from: String,
     },
     /// Resolve and check a pipeline without running it; print the resolved plan.
     Validate {
@@ -496,6 +506,15 @@ fn execute(command: Command) -> Result<(), Failure> {
                     load.iter().copied().fold(0.0, f64::max)
                 );
             }
+            Ok(())
+        }
+        Command::Init { file, from } => {
+            ptolife_pipeline::starter::write_starter(&file, &from)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            println!(
+                "wrote {}: `ptolife validate {0}` checks it, `ptolife run {0}` runs it",
+                file.display()
+            );
             Ok(())
         }
         Command::Validate { pipeline } => {

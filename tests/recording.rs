@@ -1,5 +1,5 @@
 //! End-to-end tests of the Rerun recording (issue 6): read back with the `rerun` crate's own
-//! decoder, every entity path of DESIGN.md §8 with the number of points its decimation gives,
+//! decoder, every entity path of docs/recording.md with the number of points its decimation gives,
 //! the peaks kept, the default run's size, and the sinks and their errors.
 
 use crate::cli::{default_sweep, f64s, pipeline_file, ptolife, read_csv, scratch, strings};

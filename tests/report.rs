@@ -1,6 +1,6 @@
-//! End-to-end tests of the design-review report (issue 6): the Markdown tables against
+//! End-to-end tests of the design-review report: the verdict first, the Markdown tables against
 //! `summary.csv`, the HTML damage table against `damage.csv`, and the page rendered in headless
-//! Chromium.
+//! Chromium, its first screen the verdict and no table wider than the page.
 
 use crate::cli::{default_sweep, f64s, read_csv, scratch, strings};
 use std::path::Path;
@@ -51,13 +51,25 @@ fn close(a: f64, b: f64, relative: f64) -> bool {
 fn the_markdown_tables_parse_and_hold_the_summary() {
     let out = default_sweep();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    let table = markdown_table(&md, "Per-mode summary");
-    let header = &table[0];
-    assert_eq!(header[0], "mode_id");
-    assert!(table[1].iter().all(|c| c.starts_with("---")));
+    // The summary in two tables, each narrow enough for the page, rows by mode in both.
+    let tables = [
+        markdown_table(&md, "Per-mode summary: operating point"),
+        markdown_table(&md, "Per-mode summary: mesh force, vibration and life"),
+    ];
     let summary = read_csv(&out.join("summary.csv"));
     let ids = strings(&summary, "mode_id");
-    assert_eq!(table.len() - 2, ids.len());
+    for table in &tables {
+        assert_eq!(table[0][0], "mode_id");
+        assert!(table[1].iter().all(|c| c.starts_with("---")));
+        assert_eq!(table.len() - 2, ids.len());
+    }
+    // Each column's table and place in it.
+    let at = |column: &str| {
+        tables
+            .iter()
+            .find_map(|t| t[0].iter().position(|h| h == column).map(|j| (t, j)))
+            .unwrap_or_else(|| panic!("no column {column}"))
+    };
     for (column, decimals) in [
         ("pto_speed_rpm", 2),
         ("pto_torque_nm", 2),
@@ -67,7 +79,7 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
         ("mesh_force_p95_n", 1),
         ("accel_lateral_rms_g_pinion", 4),
     ] {
-        let j = header.iter().position(|h| h == column).unwrap();
+        let (table, j) = at(column);
         let expected = f64s(&summary, column);
         for (i, row) in table[2..].iter().enumerate() {
             assert_eq!(row[0], ids[i]);
@@ -83,7 +95,7 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
     }
     // Table 5's 1000 position runs the engine above its rated 2200 r/min from group 8 (2236 r/min)
     // to group 12 (2982 r/min): the summary flags those five modes, and the report marks them.
-    let engine = header.iter().position(|h| h == "engine_speed_rpm").unwrap();
+    let (table, engine) = at("engine_speed_rpm");
     let above = summary
         .column("engine_above_rated_speed")
         .unwrap()
@@ -113,7 +125,7 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
             ids[i]
         );
     }
-    let life = header.iter().position(|h| h == "life_hours").unwrap();
+    let (table, life) = at("life_hours");
     for (i, l) in f64s(&summary, "life_hours").iter().enumerate() {
         let value: f64 = table[2 + i][life].parse().unwrap();
         // Five significant figures: within 5e-5 relative.
@@ -125,6 +137,108 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
         assert!(out.join(file).is_file(), "{file}");
     }
     assert!(md.matches("![").count() >= 8, "{md}");
+}
+
+#[test]
+fn the_report_opens_with_the_verdict_and_says_what_limits_each_failing_row() {
+    let out = default_sweep();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    // The first section is the verdict.
+    let first_h2 = html.find("<h2>").unwrap();
+    assert!(html[first_h2..].starts_with("<h2>Verdict</h2>"));
+    let rows = html_table(&html, "verdict-table");
+    let duty = read_csv(&out.join("duty_cycle.csv"));
+    let (gears, failures, safety) = (
+        strings(&duty, "gear"),
+        strings(&duty, "failure_mode"),
+        f64s(&duty, "safety_factor"),
+    );
+    assert_eq!(rows.len(), gears.len());
+    // The limiting row first: the smallest safety factor here (the shortest life).
+    let smallest = (0..safety.len())
+        .min_by(|&a, &b| safety[a].total_cmp(&safety[b]))
+        .unwrap();
+    assert_eq!(rows[0][0], gears[smallest]);
+    assert!(rows[0][1].starts_with(&failures[smallest]), "{:?}", rows[0]);
+    let mut failing = 0;
+    for row in &rows {
+        let k = (0..gears.len())
+            .find(|&k| gears[k] == row[0] && row[1].starts_with(&failures[k]))
+            .unwrap();
+        let s: f64 = row[4].parse().unwrap();
+        // Printed to three decimals.
+        assert!(
+            (s - safety[k]).abs() <= 5e-4,
+            "{row:?} against {}",
+            safety[k]
+        );
+        assert_eq!(
+            row[5],
+            if safety[k] < 1.0 { "FAIL" } else { "pass" },
+            "{row:?}"
+        );
+        failing += usize::from(safety[k] < 1.0);
+    }
+    // One sentence per failing row, naming the mode that damages it most, the tooth and the
+    // stress against the permissible one, as damage.csv and rating.csv give them.
+    let reasons: Vec<&str> = html
+        .split("<li>")
+        .skip(1)
+        .map(|li| &li[..li.find("</li>").unwrap()])
+        .collect();
+    assert_eq!(reasons.len(), failing);
+    let damage = read_csv(&out.join("damage.csv"));
+    let rating = read_csv(&out.join("rating.csv"));
+    let (d_modes, d_gears, d_failures, per_hour, teeth) = (
+        strings(&damage, "mode_id"),
+        strings(&damage, "gear"),
+        strings(&damage, "failure_mode"),
+        f64s(&damage, "damage_per_hour"),
+        damage
+            .column("worst_tooth")
+            .unwrap()
+            .cast(&polars::prelude::DataType::Float64)
+            .unwrap(),
+    );
+    let teeth: Vec<f64> = teeth.f64().unwrap().into_no_null_iter().collect();
+    let (r_modes, r_gears, r_symbols, r_values) = (
+        strings(&rating, "mode_id"),
+        strings(&rating, "gear"),
+        strings(&rating, "symbol"),
+        f64s(&rating, "value"),
+    );
+    for (reason, row) in reasons.iter().zip(rows.iter().filter(|r| r[5] == "FAIL")) {
+        // The uniform duty cycle gives every mode the same hours: the worst mode has the largest
+        // damage per hour.
+        let worst = (0..d_modes.len())
+            .filter(|&k| d_gears[k] == row[0] && row[1].starts_with(&d_failures[k]))
+            .max_by(|&a, &b| per_hour[a].total_cmp(&per_hour[b]))
+            .unwrap();
+        let value = |symbol: &str| {
+            (0..r_modes.len())
+                .find(|&k| {
+                    r_modes[k] == d_modes[worst] && r_gears[k] == row[0] && r_symbols[k] == symbol
+                })
+                .map(|k| r_values[k])
+                .unwrap()
+        };
+        let (peak, permissible) = if row[1].starts_with("contact") {
+            (value("sigma_H_max"), value("sigma_HG_reference"))
+        } else {
+            (value("sigma_F_max"), value("sigma_FG_reference"))
+        };
+        for part in [
+            format!("comes from {}, on tooth {}", d_modes[worst], teeth[worst]),
+            format!("of {:.0} MPa", peak),
+            format!("the {:.0} MPa permissible at the knee", permissible),
+        ] {
+            assert!(reason.contains(&part), "{part} not in: {reason}");
+        }
+    }
+    // The chart of where the limiting row's damage comes from, beside the verdict.
+    let verdict = &html[first_h2..html[first_h2..].find("</section>").unwrap() + first_h2];
+    assert!(verdict.contains("id=\"verdict-damage-share\""));
+    assert!(out.join("figures/verdict-damage-share.svg").is_file());
 }
 
 #[test]
@@ -161,8 +275,8 @@ fn the_html_damage_table_holds_the_numbers_of_damage_csv() {
     // The shares of the limiting damage add up to 100 %, and the largest is highlighted.
     let shares: Vec<f64> = rows.iter().map(|r| r[9].parse().unwrap()).collect();
     assert!((shares.iter().sum::<f64>() - 100.0).abs() < 0.1 * shares.len() as f64);
-    // The limiting gear is marked in the damage, duty-cycle and rating tables.
-    assert_eq!(html.matches("<tr class=\"limiting\">").count(), 3);
+    // The limiting gear is marked in the verdict, damage, duty-cycle and rating tables.
+    assert_eq!(html.matches("<tr class=\"limiting\">").count(), 4);
     // One self-contained file: no script, nothing fetched (the SVG namespace URIs are names).
     assert!(!html.contains("<script"));
     for fetch in ["src=\"http", "href=\"http", "url(http", "@import"] {
@@ -230,6 +344,7 @@ fn the_html_report_renders_in_headless_chromium_without_console_errors() {
     let dom = run(&["--dump-dom".into()]);
     let dom = String::from_utf8_lossy(&dom.stdout);
     for id in [
+        "verdict-damage-share",
         "fig10-mesh-force",
         "fig11-rms-acceleration",
         "fig9-mesh-force-history",
@@ -241,6 +356,58 @@ fn the_html_report_renders_in_headless_chromium_without_console_errors() {
     ] {
         assert!(dom.contains(&format!("id=\"{id}\"")), "{id} not rendered");
     }
+    // The first screen, 1280 × 800: the verdict's table and its reasons are on it, and no table
+    // is wider than the page. A copy of the report with a script that measures the laid-out
+    // page and writes what it found into it, for --dump-dom to print (the report itself has no
+    // script).
+    let probe = dir.join("probe.html");
+    let measure = "<script>window.onload=function(){var r=[];\
+        var bottom=function(id){return Math.round(document.getElementById(id).getBoundingClientRect().bottom)};\
+        r.push('verdict-table '+bottom('verdict-table'));r.push('verdict-reasons '+bottom('verdict-reasons'));\
+        document.querySelectorAll('table').forEach(function(t){if(t.scrollWidth>t.clientWidth+1||t.getBoundingClientRect().right>window.innerWidth)r.push('wide '+t.id)});\
+        if(document.documentElement.scrollWidth>window.innerWidth)r.push('page scrolls sideways');\
+        var p=document.createElement('pre');p.id='layout';p.textContent=r.join('\\n');document.body.appendChild(p);}</script>";
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    std::fs::write(
+        &probe,
+        html.replace("</body>", &format!("{measure}</body>")),
+    )
+    .unwrap();
+    let laid_out = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--window-size=1280,800",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", dir.join("profile").display()))
+        .arg(format!("file://{}", probe.display()))
+        .output()
+        .expect("chromium starts");
+    let dom = String::from_utf8_lossy(&laid_out.stdout);
+    let layout = &dom[dom.find("<pre id=\"layout\">").expect("the probe ran") + 17..];
+    let layout = &layout[..layout.find("</pre>").unwrap()];
+    let mut lines = layout.lines();
+    for id in ["verdict-table", "verdict-reasons"] {
+        let line = lines.next().unwrap();
+        let bottom: f64 = line
+            .strip_prefix(&format!("{id} "))
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            bottom <= 800.0,
+            "{id} ends at {bottom} px, below the first screen"
+        );
+    }
+    let rest: Vec<&str> = lines.collect();
+    assert!(rest.is_empty(), "{rest:?}");
 }
 
 #[test]

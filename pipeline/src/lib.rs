@@ -21,6 +21,7 @@ pub mod recording;
 pub mod run;
 pub mod shard;
 pub mod spec;
+pub mod starter;
 pub mod study;
 mod units;
 

@@ -32,7 +32,7 @@ mod outputs;
 mod sampling;
 
 pub(crate) use complete::{lay_over, Lists};
-pub(crate) use file_names::is_folder_name;
+pub(crate) use file_names::{is_folder_name, is_id};
 pub(crate) use footprint::{CASE_RECORD_BYTES, REPORT_BYTES};
 
 /// A pipeline that cannot be run as written: which file, which field, where, and what was
@@ -95,7 +95,7 @@ impl PlanError {
     }
 }
 
-/// The stages of the chain, in order (DESIGN.md §2).
+/// The stages of the chain, in order (docs/architecture.md).
 pub const STAGE_CHAIN: [&str; 6] = [
     "simulate",
     "mesh_force",

@@ -1,4 +1,4 @@
-//! The Rerun recording (DESIGN.md §8): which signal goes to which entity path in which unit, the
+//! The Rerun recording (docs/recording.md): which signal goes to which entity path in which unit, the
 //! min/max decimation of every series, its size, and the per-mode recorder that sends the series
 //! as columns. Opening and closing the stream is the run's.
 

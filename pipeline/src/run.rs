@@ -192,7 +192,7 @@ pub(crate) fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError +
     }
 }
 
-/// Run `plan`, writing its outputs (DESIGN.md §7) into the output folder.
+/// Run `plan`, writing its outputs (docs/results.md) into the output folder.
 pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
     let output = options
         .output

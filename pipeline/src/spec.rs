@@ -1,4 +1,4 @@
-//! The pipeline file (DESIGN.md §5) as serde types: what a user writes, with every section that a
+//! The pipeline file (docs/pipeline.md) as serde types: what a user writes, with every section that a
 //! preset can fill given as optional fields. Numbers are checked as they are read, so a bad value
 //! is reported with the line and column of the value itself. One file per section
 //! (`driveline`, `excitation`, `simulation`, `fatigue`, `outputs`); here the whole file and the

@@ -470,44 +470,54 @@ pub fn rainflow_matrix(
     )
 }
 
-/// Damage per hour per drive mode as bars (log scale), one bar per failure mode: the larger of
-/// pinion and wheel.
+/// Rows of a chart with one row per drive mode: its height \[px\] for `n` modes.
+fn per_mode_height(n: usize) -> u32 {
+    70 + 16 * n.max(1) as u32
+}
+
+/// The y-axis labels of a chart of `names` from the top: the name at a row's centre, none
+/// between rows.
+fn row_label(names: &[String], y: f64) -> String {
+    let from_top = names.len() as f64 - 1.0 - y;
+    names
+        .get(from_top.round().max(0.0) as usize)
+        .filter(|_| (y - y.round()).abs() < 1e-6)
+        .cloned()
+        .unwrap_or_default()
+}
+
+/// Damage per hour per drive mode as horizontal bars (log scale), the modes from the top in the
+/// plan's order, one bar per failure mode: the larger of pinion and wheel.
 pub fn damage_bars(modes: &[(String, [f64; 2])]) -> Result<Figure, FigureError> {
+    let names: Vec<String> = modes.iter().map(|m| m.0.clone()).collect();
+    let n = modes.len().max(1);
     draw(
         "fatigue-damage-per-mode",
         "Damage per hour of each drive mode (the more damaged gear of the pair)".into(),
-        HEIGHT + 40,
+        per_mode_height(n),
         |root| {
-            let (y0, y1) = log_span(modes.iter().flat_map(|m| m.1));
-            let n = modes.len().max(1);
+            let (x0, x1) = log_span(modes.iter().flat_map(|m| m.1));
             let mut chart = ChartBuilder::on(root)
                 .margin(8)
-                .x_label_area_size(80)
-                .y_label_area_size(62)
-                .build_cartesian_2d(-0.5f64..n as f64 - 0.5, (y0..y1).log_scale())?;
+                .x_label_area_size(40)
+                .y_label_area_size(110)
+                .build_cartesian_2d((x0..x1).log_scale(), -0.5f64..n as f64 - 0.5)?;
             chart
                 .configure_mesh()
-                .y_desc("damage per hour [1/h]")
-                .x_desc("drive mode")
-                .x_labels(n)
-                .x_label_formatter(&|x| {
-                    modes
-                        .get(x.round().max(0.0) as usize)
-                        .filter(|_| (x - x.round()).abs() < 1e-6)
-                        .map(|m| m.0.replace("pto", "").replace("-g", "/"))
-                        .unwrap_or_default()
-                })
-                .x_label_style((FONT, 10))
-                .y_label_formatter(&|y| format!("{y:.0e}"))
-                .disable_x_mesh()
+                .x_desc("damage per hour [1/h]")
+                .x_label_formatter(&|x| format!("{x:.0e}"))
+                .y_labels(n)
+                .y_label_formatter(&|y| row_label(&names, *y))
+                .y_label_style((FONT, 11))
+                .disable_y_mesh()
                 .draw()?;
             for (k, name) in ["bending", "contact"].iter().enumerate() {
                 let colour = COLOURS[k];
                 chart
                     .draw_series(modes.iter().enumerate().filter(|(_, m)| m.1[k] > 0.0).map(
                         |(i, m)| {
-                            let x = i as f64 - 0.4 + 0.4 * k as f64;
-                            Rectangle::new([(x, y0), (x + 0.38, m.1[k])], colour.filled())
+                            let y = (n - 1 - i) as f64 + 0.4 - 0.4 * k as f64;
+                            Rectangle::new([(x0, y - 0.38), (m.1[k], y)], colour.filled())
                         },
                     ))?
                     .label(*name)
@@ -515,7 +525,43 @@ pub fn damage_bars(modes: &[(String, [f64; 2])]) -> Result<Figure, FigureError> 
                         Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
                     });
             }
-            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+            legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+            Ok(())
+        },
+    )
+}
+
+/// The file stem and HTML id of [`damage_shares`].
+pub const DAMAGE_SHARES_ID: &str = "verdict-damage-share";
+
+/// Each drive mode's share of the limiting row's (`row`, such as `gear1 contact`) damage over
+/// the duty cycle \[%\], as horizontal bars, the modes from the top in the plan's order.
+pub fn damage_shares(row: &str, shares: &[(String, f64)]) -> Result<Figure, FigureError> {
+    let names: Vec<String> = shares.iter().map(|s| s.0.clone()).collect();
+    let n = shares.len().max(1);
+    let top = shares.iter().map(|s| s.1).fold(0.0, f64::max).max(1.0) * 1.1;
+    draw(
+        DAMAGE_SHARES_ID,
+        format!("Where {row}'s damage over the duty cycle comes from: each drive mode's share"),
+        per_mode_height(n),
+        |root| {
+            let mut chart = ChartBuilder::on(root)
+                .margin(8)
+                .x_label_area_size(40)
+                .y_label_area_size(110)
+                .build_cartesian_2d(0.0..top, -0.5f64..n as f64 - 0.5)?;
+            chart
+                .configure_mesh()
+                .x_desc(format!("share of {row}'s damage [%]"))
+                .y_labels(n)
+                .y_label_formatter(&|y| row_label(&names, *y))
+                .y_label_style((FONT, 11))
+                .disable_y_mesh()
+                .draw()?;
+            chart.draw_series(shares.iter().enumerate().map(|(i, s)| {
+                let y = (n - 1 - i) as f64;
+                Rectangle::new([(0.0, y - 0.38), (s.1, y + 0.38)], COLOURS[1].filled())
+            }))?;
             Ok(())
         },
     )

@@ -12,12 +12,13 @@
 //! [`ParquetStream`] (any table written frame by frame),
 //! [`mesh_stiffness_frame`], [`StageTimings`] with [`timings_frame`], [`write_parquet`],
 //! [`write_csv`], [`read_columns`] (columns of a CSV or Parquet file), [`ComparisonTable`],
-//! [`ReportInput`] with [`write_report`] (`report.html` and `report.md`, figures from
+//! [`columns`] (the reference of every table's columns), [`ReportInput`] with [`write_report`] (`report.html` and `report.md`, figures from
 //! [`figures`]), [`VariantRow`] with [`variants_frame`] and [`write_variants_report`] (designs
 //! side by side).
 
 #![warn(missing_docs)]
 
+pub mod columns;
 mod comparison;
 mod error;
 mod fatigue;
@@ -26,6 +27,7 @@ pub mod paper;
 mod report;
 mod tables;
 mod variants;
+mod verdict;
 
 pub use comparison::ComparisonTable;
 pub use error::TableError;

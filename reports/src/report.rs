@@ -7,6 +7,7 @@ use crate::error::TableError;
 use crate::fatigue::{DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
 use crate::tables::{MeshStiffnessCurve, SummaryRow};
+use crate::verdict;
 use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
@@ -184,24 +185,12 @@ fn parameters_table(input: &ReportInput) -> Table {
     }
 }
 
-/// The per-mode summary: the operating point, mesh force and RMS acceleration, and the life.
-fn summary_table(summary: &[SummaryRow]) -> Table {
-    let header = [
-        "mode_id",
-        "pto_speed_rpm",
-        "pto_torque_nm",
-        "engine_speed_rpm",
-        "mesh_frequency_hz",
-        "mesh_force_mean_n",
-        "mesh_force_p05_n",
-        "mesh_force_p95_n",
-        "accel_lateral_rms_g_pinion",
-        "life_hours",
-    ];
-    let rows = summary
+/// The per-mode summary in two tables narrow enough for the page, each column named as in
+/// `summary.csv`: the operating point, then the mesh force, the RMS acceleration and the life.
+fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
+    let operating = summary
         .iter()
         .map(|r| {
-            let mesh = r.mesh.as_ref();
             vec![
                 r.mode_id.clone(),
                 fixed(r.pto_speed_rpm, 2),
@@ -212,6 +201,15 @@ fn summary_table(summary: &[SummaryRow]) -> Table {
                     fixed(r.engine_speed_rpm, 0)
                 },
                 fixed(r.mesh_frequency_hz, 2),
+            ]
+        })
+        .collect();
+    let response = summary
+        .iter()
+        .map(|r| {
+            let mesh = r.mesh.as_ref();
+            vec![
+                r.mode_id.clone(),
                 mesh.map_or("—".into(), |m| fixed(m.force_n.mean, 1)),
                 mesh.map_or("—".into(), |m| fixed(m.force_n.p05, 1)),
                 mesh.map_or("—".into(), |m| fixed(m.force_n.p95, 1)),
@@ -222,11 +220,32 @@ fn summary_table(summary: &[SummaryRow]) -> Table {
             ]
         })
         .collect();
-    Table {
-        header: header.iter().map(|h| h.to_string()).collect(),
-        rows,
-        marked: Vec::new(),
-    }
+    let header = |names: &[&str]| names.iter().map(|h| h.to_string()).collect();
+    [
+        Table {
+            header: header(&[
+                "mode_id",
+                "pto_speed_rpm",
+                "pto_torque_nm",
+                "engine_speed_rpm",
+                "mesh_frequency_hz",
+            ]),
+            rows: operating,
+            marked: Vec::new(),
+        },
+        Table {
+            header: header(&[
+                "mode_id",
+                "mesh_force_mean_n",
+                "mesh_force_p05_n",
+                "mesh_force_p95_n",
+                "accel_lateral_rms_g_pinion",
+                "life_hours",
+            ]),
+            rows: response,
+            marked: Vec::new(),
+        },
+    ]
 }
 
 /// The per-mode damage table with the limiting gear's duty-cycle share.
@@ -249,24 +268,7 @@ fn damage_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
             .iter()
             .find(|d| d.mode_id == mode && d.role == role && d.failure_mode == failure)
     };
-    let contribution = |i: usize, mode: &str| -> f64 {
-        let Some(limit) = limiting else { return 0.0 };
-        input
-            .damage
-            .iter()
-            .filter(|d| {
-                d.mode_id == mode && d.gear == limit.gear && d.failure_mode == limit.failure
-            })
-            .map(|d| input.duty_hours.get(i).copied().unwrap_or(0.0) * d.damage_per_hour)
-            // Folds from +0: an empty float sum is −0, printed "-0.0".
-            .fold(0.0, |a, b| a + b)
-    };
-    let total: f64 = input
-        .summary
-        .iter()
-        .enumerate()
-        .map(|(i, r)| contribution(i, &r.mode_id))
-        .fold(0.0, |a, b| a + b);
+    let shares = limiting.map(|l| crate::verdict::damage_shares(input, l));
     let mut rows = Vec::new();
     let mut largest = (0.0, None);
     for (i, r) in input.summary.iter().enumerate() {
@@ -286,11 +288,7 @@ fn damage_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
             .filter(|d| d.mode_id == r.mode_id)
             .map(|d| d.life_hours)
             .fold(f64::INFINITY, f64::min);
-        let share = if total > 0.0 {
-            100.0 * contribution(i, &r.mode_id) / total
-        } else {
-            0.0
-        };
+        let share = shares.as_ref().map_or(0.0, |s| s[i].1);
         if share > largest.0 {
             largest = (share, Some(i));
         }
@@ -559,14 +557,16 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
 }
 
 pub(crate) const CSS: &str = "body{font-family:sans-serif;max-width:800px;margin:2em auto;color:#222;line-height:1.4}\
-table{border-collapse:collapse;margin:1em 0;font-size:11px;display:block;overflow-x:auto;max-width:100%}th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}\
-th{background:#eee}td:first-child,th:first-child{text-align:left;white-space:nowrap}tr.limiting td{background:#fde0c5;font-weight:bold}\
-figure{margin:1.5em 0}figcaption{font-size:13px;color:#444}svg{max-width:100%;height:auto}h1{font-size:24px}h2{font-size:19px;margin-top:1.6em}";
+table{border-collapse:collapse;margin:1em 0;font-size:11px}th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}\
+th{background:#eee;overflow-wrap:anywhere}td:first-child,th:first-child{text-align:left;white-space:nowrap}tr.limiting td{background:#fde0c5;font-weight:bold}\
+figure{margin:1.5em 0}figcaption{font-size:13px;color:#444}svg{max-width:100%;height:auto}h1{font-size:24px}h2{font-size:19px;margin-top:1.6em}\
+p.verdict{font-size:17px}p.verdict.fail{color:#b00020}p.verdict.pass{color:#1b5e20}#verdict table{font-size:13px}";
 
 /// Write `report.html`, `report.md` and `figures/*.svg` into `dir`; returns the Markdown.
 pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportError> {
     let limiting_duty = limiting_duty_cycle(input.duty_cycle);
-    let figures = figures_of(input)?;
+    let mut figures = figures_of(input)?;
+    let [operating, response] = summary_tables(input.summary);
     let sections: Vec<(String, Table, &str)> = {
         let mut s = vec![
             (
@@ -575,9 +575,14 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
                 "parameters",
             ),
             (
-                "Per-mode summary".to_string(),
-                summary_table(input.summary),
+                "Per-mode summary: operating point".to_string(),
+                operating,
                 "summary",
+            ),
+            (
+                "Per-mode summary: mesh force, vibration and life".to_string(),
+                response,
+                "summary-response",
             ),
         ];
         if !input.damage.is_empty() {
@@ -610,15 +615,6 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
         notes.extend(below_knee_note(input));
         notes
     };
-    let verdict = limiting_duty.map(|d| {
-        format!(
-            "Limiting: {} in {}, life {} h over the duty cycle, safety factor {}.",
-            d.gear,
-            d.failure,
-            fixed(d.damage.life_hours, 0),
-            d.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
-        )
-    });
     let title = format!("ptolife report: {}", input.name);
     let byline = format!(
         "ptolife {}, run on {}. Every parameter: <a href=\"resolved.yaml\">resolved.yaml</a>.",
@@ -634,9 +630,77 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
         "# {title}\n\nptolife {}, run on {}. Every parameter: [resolved.yaml](resolved.yaml).\n\n",
         input.version, input.date
     );
-    if let Some(v) = &verdict {
-        let _ = writeln!(html, "<p><strong>{}</strong></p>", escape(v));
-        let _ = writeln!(md, "**{v}**\n");
+    let required_life_h = input.damage.first().map(|d| d.required_life_h);
+    if let (Some(required), false) = (required_life_h, input.duty_cycle.is_empty()) {
+        let rows = verdict::ordered(input.duty_cycle, limiting_duty);
+        let failing: Vec<&&GearDutyCycle> = rows.iter().filter(|r| !verdict::holds(r)).collect();
+        let limiting_words = limiting_duty.map_or(String::new(), |l| {
+            format!(
+                "{} in {} lasts {} h (S = {})",
+                l.gear,
+                l.failure,
+                fixed(l.damage.life_hours, 0),
+                l.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
+            )
+        });
+        let headline = if failing.is_empty() {
+            format!(
+                "PASS: every gear reaches the required {} h in both failure modes; the limiting, \
+                 {limiting_words}.",
+                fixed(required, 0)
+            )
+        } else {
+            format!(
+                "FAIL: {limiting_words} of the required {} h; {} of the {} rows {} short.",
+                fixed(required, 0),
+                failing.len(),
+                rows.len(),
+                if failing.len() == 1 { "falls" } else { "fall" }
+            )
+        };
+        let class = if failing.is_empty() { "pass" } else { "fail" };
+        let table = verdict::verdict_table(&rows, required, limiting_duty.is_some());
+        let _ = write!(
+            html,
+            "<section id=\"verdict\">\n<h2>Verdict</h2>\n<p class=\"verdict {class}\"><strong>{}</strong></p>\n{}",
+            escape(&headline),
+            table.html("verdict-table")
+        );
+        let _ = write!(md, "## Verdict\n\n**{headline}**\n\n{}\n", table.markdown());
+        if !failing.is_empty() {
+            html.push_str("<ul id=\"verdict-reasons\">\n");
+            for row in &failing {
+                let reason = verdict::failing_reason(input, row, required);
+                let _ = writeln!(html, "<li>{}</li>", escape(&reason));
+                let _ = writeln!(md, "- {reason}");
+            }
+            html.push_str("</ul>\n");
+            md.push('\n');
+        }
+        if let Some(l) = limiting_duty {
+            // The modes that damage it: a gear idles in the other position.
+            let shares: Vec<(String, f64)> = verdict::damage_shares(input, l)
+                .into_iter()
+                .filter(|s| s.1 > 0.0)
+                .collect();
+            if !shares.is_empty() {
+                let f = figures::damage_shares(&format!("{} {}", l.gear, l.failure), &shares)?;
+                let _ = writeln!(
+                    html,
+                    "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",
+                    f.id,
+                    f.svg,
+                    escape(&f.caption)
+                );
+                let _ = writeln!(
+                    md,
+                    "![{}](figures/{}.svg)\n\n*{}*\n",
+                    f.caption, f.id, f.caption
+                );
+                figures.insert(0, f);
+            }
+        }
+        html.push_str("</section>\n");
     }
     for (heading, table, id) in &sections {
         let _ = write!(html, "<h2>{}</h2>\n{}", escape(heading), table.html(id));
@@ -656,6 +720,11 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
         source,
     })?;
     for f in &figures {
+        write_file(&figures_dir.join(format!("{}.svg", f.id)), &f.svg)?;
+        if f.id == figures::DAMAGE_SHARES_ID {
+            // Shown with the verdict.
+            continue;
+        }
         let _ = writeln!(
             html,
             "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",
@@ -668,7 +737,6 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
             "![{}](figures/{}.svg)\n\n*{}*\n",
             f.caption, f.id, f.caption
         );
-        write_file(&figures_dir.join(format!("{}.svg", f.id)), &f.svg)?;
     }
     if !input.validation.is_empty() {
         let _ = writeln!(html, "<h2>Validation against Shao et al. (2022)</h2>");
@@ -691,7 +759,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
 }
 
 /// Hours of the duty cycle in mode `mode_id`.
-fn duty_hours(input: &ReportInput, mode_id: &str) -> f64 {
+pub(crate) fn duty_hours(input: &ReportInput, mode_id: &str) -> f64 {
     input
         .summary
         .iter()

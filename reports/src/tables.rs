@@ -1,5 +1,5 @@
 //! Tables as polars DataFrames and their Parquet and CSV files. Column names carry their units
-//! (DESIGN.md §7); the README explains each.
+//! (the reference of every column in docs/results.md is generated from [`crate::columns`]).
 
 use crate::error::{polars_error, TableError};
 use crate::fatigue::{DamageColumns, StressColumns};

@@ -1,4 +1,4 @@
-//! One drive mode's chain of named stages over sample blocks, as DESIGN.md §2 draws it:
+//! One drive mode's chain of named stages over sample blocks, as docs/architecture.md draws it:
 //! `simulate` (with the output sampling), `mesh_force`, `tooth_stress`, `rainflow` and `damage`,
 //! each a method over a block, behind one [`StageTimer`] that fills `timings.csv`. What else
 //! reads the blocks — the signal files, the recording, the report's traces, a test's collector —

@@ -21,7 +21,8 @@ use std::path::Path;
 
 use super::chain::ModeOutcome;
 
-/// Points per mesh period in `mesh_stiffness.csv` (DESIGN.md §7 asks for at least 200).
+/// Points per mesh period in `mesh_stiffness.csv`: at least 200, so that the contact changes
+/// of a period are resolved.
 const MESH_STIFFNESS_POINTS: usize = 256;
 
 /// `mesh_stiffness.csv`: every pair's unloaded k(φ), and the engaged pair's loaded k(φ) of every

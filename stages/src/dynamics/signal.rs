@@ -125,7 +125,7 @@ impl Signal {
         }
     }
 
-    /// The Rerun entity path below a mode (DESIGN.md §8): `excitation/engine_torque`,
+    /// The Rerun entity path below a mode (docs/recording.md): `excitation/engine_torque`,
     /// `speed/gear2`, `displacement/gear2/lateral`, `accel/gear2/vertical`, `mesh/2-4/force`.
     /// `None` for the angles, which grow without bound and are recorded as their speeds.
     pub fn entity_path(&self) -> Option<String> {
