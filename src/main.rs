@@ -6,7 +6,9 @@ use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
 use ptolife_pipeline::{
     calibrate, run, run_study, shard, Pipeline, RunError, RunOptions, StagingPolicy,
 };
-use ptolife_reports::{duty_cycle_text, summary_text, variant_verdicts, VariantsReport};
+use ptolife_reports::{
+    duty_cycle_text, summary_text, variant_verdicts, verdict_headline, VariantsReport,
+};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 use std::path::PathBuf;
@@ -263,6 +265,13 @@ fn print_run(report: &ptolife_pipeline::RunReport) {
         total(|t| t.recording_s),
         report.output.display()
     );
+    if let Some(required) = report.damage.first().map(|d| d.required_life_h) {
+        println!("{}", verdict_headline(&report.duty_cycle, required));
+        let page = report.output.join("report.html");
+        if page.is_file() {
+            println!("report: {}", page.display());
+        }
+    }
 }
 
 /// What `run` prints of a study: each variant's verdict, the uncertainty and the flipping

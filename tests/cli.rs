@@ -98,6 +98,17 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 
+    // It ends with the verdict and where the report is.
+    let stdout = std::fs::read_to_string(out.with_file_name("stdout.txt")).unwrap();
+    let tail: Vec<&str> = stdout.lines().rev().take(2).collect();
+    assert!(
+        tail[1].starts_with("FAIL: gear1 in contact lasts 449 h (S = 0.875)"),
+        "{stdout}"
+    );
+    assert_eq!(
+        tail[0],
+        format!("report: {}", out.join("report.html").display())
+    );
     let summary = read_csv(&out.join("summary.csv"));
     assert_eq!(summary.height(), 24);
     let ids = strings(&summary, "mode_id");

@@ -4,6 +4,7 @@
 mod build;
 mod cli;
 mod cluster;
+mod docs;
 mod fatigue;
 mod field;
 mod outputs;

@@ -40,6 +40,7 @@ fn a_variant_equal_to_the_first_gives_the_same_outputs_and_no_change() {
         assert!(a == b, "{table} differs between the variants");
     }
     let comparison = read_csv(&out.join("comparison.csv"));
+    crate::docs::assert_documented(&out.join("comparison.csv"), "comparison.csv");
     assert_eq!(
         strings(&comparison, "variant"),
         ["a", "a", "a", "a", "b", "b", "b", "b"]
@@ -164,6 +165,7 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
     );
     run_ok(&file);
     let table = read_csv(&out.join("sensitivity.csv"));
+    crate::docs::assert_documented(&out.join("sensitivity.csv"), "sensitivity.csv");
     assert_eq!(
         strings(&table, "parameter"),
         [
@@ -271,6 +273,7 @@ fn with_no_spread_every_sample_is_the_baseline_and_the_percentiles_are_ordered()
     run_ok(&file);
     let baseline = read_csv(&out.join("baseline/duty_cycle.csv"));
     let table = read_csv(&out.join("uncertainty.csv"));
+    crate::docs::assert_documented(&out.join("uncertainty.csv"), "uncertainty.csv");
     let life = f64s(&baseline, "life_hours");
     for (column, estimate) in [
         "life_hours_p10",
@@ -393,6 +396,7 @@ fn calibration_finds_the_values_a_synthetic_bench_was_simulated_with() {
     assert!((fitted("driveline.mesh_damping_ratio") / 0.10 - 1.0).abs() < 5e-3);
     assert!((fitted("driveline.gears[1].lumped_mass_kg") / 5.0 - 1.0).abs() < 5e-3);
     let table = read_csv(&out.join("calibration.csv"));
+    crate::docs::assert_documented(&out.join("calibration.csv"), "calibration.csv");
     assert!(f64s(&table, "error_after").iter().all(|e| e.abs() < 1e-3));
     // The calibrated pipeline resolves as it is.
     crate::field::run_ok(&["validate", out.join("calibrated.yaml").to_str().unwrap()]);

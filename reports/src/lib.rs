@@ -49,3 +49,4 @@ pub use variants::{
     write_variants_report, SensitivityRow, UncertaintyRow, VariantOutcome, VariantRow,
     VariantsReport,
 };
+pub use verdict::headline as verdict_headline;

@@ -634,30 +634,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
     if let (Some(required), false) = (required_life_h, input.duty_cycle.is_empty()) {
         let rows = verdict::ordered(input.duty_cycle, limiting_duty);
         let failing: Vec<&&GearDutyCycle> = rows.iter().filter(|r| !verdict::holds(r)).collect();
-        let limiting_words = limiting_duty.map_or(String::new(), |l| {
-            format!(
-                "{} in {} lasts {} h (S = {})",
-                l.gear,
-                l.failure,
-                fixed(l.damage.life_hours, 0),
-                l.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
-            )
-        });
-        let headline = if failing.is_empty() {
-            format!(
-                "PASS: every gear reaches the required {} h in both failure modes; the limiting, \
-                 {limiting_words}.",
-                fixed(required, 0)
-            )
-        } else {
-            format!(
-                "FAIL: {limiting_words} of the required {} h; {} of the {} rows {} short.",
-                fixed(required, 0),
-                failing.len(),
-                rows.len(),
-                if failing.len() == 1 { "falls" } else { "fall" }
-            )
-        };
+        let headline = verdict::headline(input.duty_cycle, required);
         let class = if failing.is_empty() { "pass" } else { "fail" };
         let table = verdict::verdict_table(&rows, required, limiting_duty.is_some());
         let _ = write!(

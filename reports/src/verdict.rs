@@ -5,7 +5,7 @@
 
 use crate::fatigue::DamageRow;
 use crate::report::{duty_hours, fixed, ReportInput, Table};
-use ptolife_stages::fatigue::damage::GearDutyCycle;
+use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::vocabulary::FailureMode;
 
 /// The verdict of one row: it holds when the safety factor is at least 1 (no damaging stress
@@ -30,6 +30,34 @@ pub(crate) fn ordered<'a>(
             .then(a.damage.life_hours.total_cmp(&b.damage.life_hours))
     });
     ordered
+}
+
+/// The verdict in one sentence: `FAIL: gear1 in contact lasts 449 h (S = 0.875) of the required
+/// 2000 h; 1 of the 8 rows falls short.`, or `PASS: …` naming the limiting row.
+pub fn headline(rows: &[GearDutyCycle], required_life_h: f64) -> String {
+    let failing = rows.iter().filter(|r| !holds(r)).count();
+    let limiting = limiting_duty_cycle(rows).map_or(String::new(), |l| {
+        format!(
+            "{} in {} lasts {} h (S = {})",
+            l.gear,
+            l.failure,
+            fixed(l.damage.life_hours, 0),
+            l.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
+        )
+    });
+    let required = fixed(required_life_h, 0);
+    if failing == 0 {
+        format!(
+            "PASS: every gear reaches the required {required} h in both failure modes; the \
+             limiting, {limiting}."
+        )
+    } else {
+        format!(
+            "FAIL: {limiting} of the required {required} h; {failing} of the {} rows {} short.",
+            rows.len(),
+            if failing == 1 { "falls" } else { "fall" }
+        )
+    }
 }
 
 /// What a failure mode is called in the verdict.
