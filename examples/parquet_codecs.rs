@@ -1,4 +1,4 @@
-//! Which Parquet codec and row-group size to write the signals and cycles with (issue 15): each
+//! Which Parquet codec and row-group size to write the signals and cycles with (docs/performance.md): each
 //! given file is read once, then written `N` times (default 5) with each codec and row-group
 //! size on one thread, as the pipeline writes it; prints the median write time, the size, and the
 //! time to read it back.

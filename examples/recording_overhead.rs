@@ -1,4 +1,4 @@
-//! What the Rerun recording adds to the default run (issue 6 asks for at most 20 %): the embedded
+//! What the Rerun recording adds to the default run (docs/performance.md): the embedded
 //! `paper-table5` pipeline run alternately without (`rerun: off`) and with its recording, `N`
 //! times each (default 3), all cores; prints each run's wall time, the medians, their ratio and
 //! the recording's size.

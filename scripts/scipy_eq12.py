@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The paper's Eq. (12) model (`shao2022-reduced`, 8 DOF) as a user would script it with SciPy:
 a NumPy right-hand side and `solve_ivp` RK45 bounded by ptolife's step (1/60 000 s). Prints the
-wall time per simulated second, for the README's comparison with ptolife (issue 15).
+wall time per simulated second, for the comparison with ptolife in docs/performance.md.
 
     python3 scripts/scipy_eq12.py MESH_STIFFNESS_CSV [SIMULATED_S]
 

@@ -245,7 +245,8 @@ fn run_shard(
     Ok(())
 }
 
-/// What `run` prints of a plan's run: the summary, the duty cycle, the times.
+/// What `run` prints of a plan's run: the summary, the duty cycle, the times, then the verdict in
+/// one line and the report's path.
 fn print_run(report: &ptolife_pipeline::RunReport) {
     print!("{}", summary_text(&report.rows));
     print!("{}", duty_cycle_text(&report.duty_cycle));

@@ -84,7 +84,7 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
         assert!(out.join(file).is_file(), "{file}");
     }
     // The signal files are an option (`outputs.signals`); what a design review needs stays
-    // within issue 15's budget of 250 MB.
+    // within a budget of 250 MB.
     assert!(!out.join("signals").exists());
     let written = folder_bytes(out);
     assert!(

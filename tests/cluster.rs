@@ -1,4 +1,4 @@
-//! End-to-end tests of a plan run as shards and merged (issue 17): the merge of 1 and of 3 shards
+//! End-to-end tests of a plan run as shards and merged: the merge of 1 and of 3 shards
 //! gives a single run's bytes, what a merge refuses, a resumed shard, the schedulers' variables,
 //! the Kubernetes manifests, and the shipped Slurm scripts on a real single-node Slurm.
 

@@ -184,21 +184,28 @@ fn the_readme_is_a_landing_page_and_the_guide_is_whole() {
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "md"))
         .collect();
-    for page in pages.iter().chain([&root().join("README.md")]) {
+    for page in pages
+        .iter()
+        .chain([&root().join("README.md"), &root().join("CHANGELOG.md")])
+    {
         let text = std::fs::read_to_string(page).unwrap();
         // Users do not know the project's issue numbers, nor the folders beside the project.
         for (i, line) in text.lines().enumerate() {
             let lower = line.to_lowercase();
-            let numbered = lower
-                .match_indices("issue ")
-                .any(|(k, _)| lower[k + 6..].starts_with(|c: char| c.is_ascii_digit()));
+            let numbered = ["issue ", "issues ", "#"].iter().any(|word| {
+                lower
+                    .match_indices(word)
+                    .any(|(k, _)| lower[k + word.len()..].starts_with(|c: char| c.is_ascii_digit()))
+            });
             assert!(!numbered, "{}:{}: {line}", page.display(), i + 1);
-            assert!(
-                !line.contains("../shared"),
-                "{}:{}: {line}",
-                page.display(),
-                i + 1
-            );
+            for outside in ["../shared", "DESIGN.md", "DEPENDENCIES.md"] {
+                assert!(
+                    !line.contains(outside),
+                    "{}:{}: {line}",
+                    page.display(),
+                    i + 1
+                );
+            }
             // Every relative link leads to a file.
             for link in line.split("](").skip(1) {
                 let target = link.split([')', '#']).next().unwrap();

@@ -151,7 +151,7 @@ fn the_default_sweep_rates_both_gears_of_every_mode_and_the_duty_cycle() {
 
 #[test]
 fn the_default_verdict_is_pinned() {
-    // The default run's verdict (README, "Reading the result"): over the uniform duty cycle of
+    // The default run's verdict (docs/getting-started.md, "Reading the verdict"): over the uniform duty cycle of
     // 2000 h, gear 1 (the assumed 540 pinion) fails in pitting, life 449 h, S = 0.875; its
     // bending holds (S = 1.134, 6703 h), and so does every other gear in both failure modes.
     // Tolerances: 2e-4 relative on S and 0.3 % on the life (k ≈ 13 turns 2e-4 of stress into

@@ -1,4 +1,4 @@
-//! End-to-end tests of field loads (issue 5): the rotary tiller's blade passing and soil
+//! End-to-end tests of field loads: the rotary tiller's blade passing and soil
 //! component, the governor under every load kind, a measured record played back with its load
 //! spectra, streaming invariance of a minute-long run, Monte Carlo realizations, and bad records.
 

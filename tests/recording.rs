@@ -1,4 +1,4 @@
-//! End-to-end tests of the Rerun recording (issue 6): read back with the `rerun` crate's own
+//! End-to-end tests of the Rerun recording: read back with the `rerun` crate's own
 //! decoder, every entity path of docs/recording.md with the number of points its decimation gives,
 //! the peaks kept, the default run's size, and the sinks and their errors.
 

@@ -228,8 +228,11 @@ fn the_report_opens_with_the_verdict_and_says_what_limits_each_failing_row() {
             (value("sigma_F_max"), value("sigma_FG_reference"))
         };
         for part in [
-            format!("comes from {}, on tooth {}", d_modes[worst], teeth[worst]),
-            format!("of {:.0} MPa", peak),
+            format!(
+                "comes from {}, its worst tooth {}",
+                d_modes[worst], teeth[worst]
+            ),
+            format!("stress, {:.0} MPa,", peak),
             format!("the {:.0} MPa permissible at the knee", permissible),
         ] {
             assert!(reason.contains(&part), "{part} not in: {reason}");
@@ -356,15 +359,16 @@ fn the_html_report_renders_in_headless_chromium_without_console_errors() {
     ] {
         assert!(dom.contains(&format!("id=\"{id}\"")), "{id} not rendered");
     }
-    // The first screen, 1280 × 800: the verdict's table and its reasons are on it, and no table
-    // is wider than the page. A copy of the report with a script that measures the laid-out
+    // The first screen, 1280 × 800: the verdict's table and its reasons are on it (the default
+    // run fails in one row), and no table reaches past the page's 800 px column. A copy of the report with a script that measures the laid-out
     // page and writes what it found into it, for --dump-dom to print (the report itself has no
     // script).
     let probe = dir.join("probe.html");
     let measure = "<script>window.onload=function(){var r=[];\
         var bottom=function(id){return Math.round(document.getElementById(id).getBoundingClientRect().bottom)};\
         r.push('verdict-table '+bottom('verdict-table'));r.push('verdict-reasons '+bottom('verdict-reasons'));\
-        document.querySelectorAll('table').forEach(function(t){if(t.scrollWidth>t.clientWidth+1||t.getBoundingClientRect().right>window.innerWidth)r.push('wide '+t.id)});\
+        var column=document.body.getBoundingClientRect().right;\
+        document.querySelectorAll('table').forEach(function(t){if(t.getBoundingClientRect().right>column+1)r.push('wide '+t.id)});\
         if(document.documentElement.scrollWidth>window.innerWidth)r.push('page scrolls sideways');\
         var p=document.createElement('pre');p.id='layout';p.textContent=r.join('\\n');document.body.appendChild(p);}</script>";
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();

@@ -1,4 +1,4 @@
-//! Robustness (issue 18): the pipeline parser and the record readers under random mutations
+//! Robustness: the pipeline parser and the record readers under random mutations
 //! (refused or read, never a panic), the rainflow counter's invariants on random signals, and a
 //! run stopped by SIGINT or SIGTERM or raced by a second run into the same folder.
 

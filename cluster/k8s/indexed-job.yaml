@@ -34,7 +34,7 @@ spec:
       restartPolicy: Never
       containers:
         - name: shard
-          image: registry.example.com/ptolife:0.1.0
+          image: registry.example.com/ptolife:0.2.0
           command: ["/bin/sh", "-c"]
           args:
             - >-

@@ -21,7 +21,7 @@ spec:
       restartPolicy: Never
       containers:
         - name: merge
-          image: registry.example.com/ptolife:0.1.0
+          image: registry.example.com/ptolife:0.2.0
           command: ["/bin/sh", "-c"]
           args:
             - exec ptolife merge /work/shards/shard-* --out /work/merged

@@ -1,6 +1,6 @@
 //! One drive mode of the 17-DOF `shao2022` model (1000 position, group 6, `diesel-6cyl` firing
 //! pulses): 1 s warm-up plus 10 s analysed at 6000 Hz output, 10 RK4 steps per sample, on one
-//! thread. Target of issue 2: ≤ 0.5 s.
+//! thread.
 //!
 //! The mode goes through the plan as a user's `stages: [simulate]` run does: the plan is resolved
 //! once, outside the timing, and each iteration builds the mode's chain and collects its signals.

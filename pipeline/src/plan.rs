@@ -260,7 +260,7 @@ impl PlannedMode {
 }
 
 /// CPU time of the whole chain per integration step \[s\]: the default sweep's 11.4 s of CPU
-/// over its 24 modes' 2.0e7 estimated steps, on the 2-core VM of issue 15's measurements (the
+/// over its 24 modes' 2.0e7 estimated steps, on the 2-core VM of docs/performance.md (2026-12-16; the
 /// single 17-DOF case without the fatigue chain takes 0.42 µs). Another machine differs; the
 /// estimate says what a run will cost relative to another.
 pub const CPU_S_PER_STEP: f64 = 0.57e-6;

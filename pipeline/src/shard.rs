@@ -1,4 +1,4 @@
-//! A pipeline's run split over a cluster's job array (issue 17): the cases as a scheduler sees
+//! A pipeline's run split over a cluster's job array (docs/cluster.md): the cases as a scheduler sees
 //! them, each with a stable id (`[<folder>/]<mode>/<realization>`, the folder a study's plan
 //! has in the output: `<variant>`, `sensitivity/<point>`, `uncertainty/<sample>`) and its
 //! estimated cost; the plan's hash (sha256 of its complete `resolved.yaml`); a balanced

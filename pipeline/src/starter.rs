@@ -5,7 +5,9 @@
 
 use crate::plan::{is_id, STAGE_CHAIN};
 use crate::presets::{self, PresetKind};
-use crate::spec::{DriveModesSpec, DrivelineSpec, PipelineFile, RerunSpec};
+use crate::spec::{
+    DriveModesSpec, DrivelineSpec, DutyCycleSpec, EngineSpec, PipelineFile, RerunSpec,
+};
 use std::path::Path;
 
 /// Why no starter could be written.
@@ -73,7 +75,13 @@ pub fn starter_pipeline(preset: &str, name: &str) -> Result<String, StarterError
         known: presets::names(PresetKind::Pipeline),
     })?;
     let spec: PipelineFile = serde_yaml::from_str(text).expect("a preset reads as a pipeline");
-    let driveline_preset = spec.driveline.preset.as_deref().unwrap_or("shao2022");
+    let driveline_preset = spec
+        .driveline
+        .preset
+        .clone()
+        .or(DrivelineSpec::paper().preset)
+        .expect("the paper's driveline is a preset");
+    let driveline_preset = driveline_preset.as_str();
     let driveline: DrivelineSpec = serde_yaml::from_str(
         presets::text(PresetKind::Driveline, driveline_preset).expect("the preset's driveline"),
     )
@@ -151,7 +159,8 @@ pub fn starter_pipeline(preset: &str, name: &str) -> Result<String, StarterError
         .engine
         .preset
         .clone()
-        .unwrap_or_else(|| "diesel-6cyl".into());
+        .or(EngineSpec::default().preset)
+        .expect("the default engine is a preset");
     lines.push("excitation:".into());
     lines.push(commented(
         &format!("  engine: {{ preset: {engine} }}"),
@@ -178,8 +187,15 @@ pub fn starter_pipeline(preset: &str, name: &str) -> Result<String, StarterError
         ),
         "[h], what the safety factors are for",
     ));
+    let duty = spec
+        .fatigue
+        .duty_cycle
+        .preset
+        .clone()
+        .or(DutyCycleSpec::default().preset)
+        .expect("the default duty cycle is a preset");
     lines.push(commented(
-        "  duty_cycle: { preset: uniform }",
+        &format!("  duty_cycle: {{ preset: {duty} }}"),
         "or hours: {<mode id>: h, …}",
     ));
     if spec.stages != STAGE_CHAIN {
@@ -258,11 +274,22 @@ mod tests {
 
     #[test]
     fn the_starter_comments_every_line_it_sets_with_a_unit_or_a_choice() {
-        let text = starter_pipeline("paper-table5", "my-pto").unwrap();
-        for line in text.lines() {
-            let set = line.contains(": ") && !line.trim_start().starts_with('#');
-            assert!(!set || line.contains(" # "), "uncommented: {line}");
+        for preset in presets::names(PresetKind::Pipeline) {
+            let text = starter_pipeline(preset, "my-pto").unwrap();
+            let mut listed = false;
+            for line in text.lines() {
+                // A list of drive modes is commented once, on its key.
+                let item = line.trim_start().starts_with("- {") && !line.contains("teeth");
+                let set = line.contains(": ") && !line.trim_start().starts_with('#');
+                assert!(
+                    !set || item || line.contains(" # "),
+                    "{preset}: uncommented: {line}"
+                );
+                listed |= item;
+            }
+            assert_eq!(listed, preset == "paper-validation", "{preset}");
         }
+        let text = starter_pipeline("paper-table5", "my-pto").unwrap();
         assert!(
             text.contains("teeth: 18, face_width_mm: 28, bore_mm: 50"),
             "{text}"

@@ -291,12 +291,26 @@ pub fn table(file: &str) -> Option<&'static TableDoc> {
     })
 }
 
+/// Every name `pattern` stands for with its `{a,b}` spelled out (a `<x>` stays).
+fn expansions(pattern: &str) -> Vec<String> {
+    let Some(open) = pattern.find('{') else {
+        return vec![pattern.to_string()];
+    };
+    let close = open + pattern[open..].find('}').expect("a closed {…}");
+    let rest = expansions(&pattern[close + 1..]);
+    pattern[open + 1..close]
+        .split(',')
+        .flat_map(|word| {
+            rest.iter()
+                .map(move |r| format!("{}{word}{r}", &pattern[..open]))
+        })
+        .collect()
+}
+
 /// The columns of `names` (a file's header, in order) that `table` does not document, and the
-/// documented ones that match none of `names`.
-pub fn undocumented<'n>(
-    table: &TableDoc,
-    names: &'n [String],
-) -> (Vec<&'n str>, Vec<&'static str>) {
+/// documented ones missing from `names`: every name a `{a,b}` family spells out, and for a
+/// `<x>` one at least one match.
+pub fn undocumented<'n>(table: &TableDoc, names: &'n [String]) -> (Vec<&'n str>, Vec<String>) {
     let extra = names
         .iter()
         .filter(|n| !table.columns.iter().any(|c| matches(c.name, n)))
@@ -305,8 +319,8 @@ pub fn undocumented<'n>(
     let missing = table
         .columns
         .iter()
-        .filter(|c| !names.iter().any(|n| matches(c.name, n)))
-        .map(|c| c.name)
+        .flat_map(|c| expansions(c.name))
+        .filter(|e| !names.iter().any(|n| matches(e, n)))
         .collect();
     (extra, missing)
 }
@@ -391,6 +405,14 @@ mod tests {
         .to_vec();
         let (extra, missing) = undocumented(summary, &header);
         assert_eq!(extra, ["extra"]);
-        assert!(missing.contains(&"pair") && !missing.contains(&"life_hours"));
+        assert!(missing.contains(&"pair".to_string()));
+        assert!(!missing.contains(&"life_hours".to_string()));
+        // A family is whole only with every member.
+        assert!(missing.contains(&"accel_vertical_max_g_pinion".to_string()));
+        assert!(!missing.contains(&"accel_vertical_max_g_wheel".to_string()));
+        assert_eq!(
+            expansions("a_{x,y}_{1,2}"),
+            ["a_x_1", "a_x_2", "a_y_1", "a_y_2"]
+        );
     }
 }

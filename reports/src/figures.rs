@@ -531,9 +531,6 @@ pub fn damage_bars(modes: &[(String, [f64; 2])]) -> Result<Figure, FigureError> 
     )
 }
 
-/// The file stem and HTML id of [`damage_shares`].
-pub const DAMAGE_SHARES_ID: &str = "verdict-damage-share";
-
 /// Each drive mode's share of the limiting row's (`row`, such as `gear1 contact`) damage over
 /// the duty cycle \[%\], as horizontal bars, the modes from the top in the plan's order.
 pub fn damage_shares(row: &str, shares: &[(String, f64)]) -> Result<Figure, FigureError> {
@@ -541,7 +538,7 @@ pub fn damage_shares(row: &str, shares: &[(String, f64)]) -> Result<Figure, Figu
     let n = shares.len().max(1);
     let top = shares.iter().map(|s| s.1).fold(0.0, f64::max).max(1.0) * 1.1;
     draw(
-        DAMAGE_SHARES_ID,
+        "verdict-damage-share",
         format!("Where {row}'s damage over the duty cycle comes from: each drive mode's share"),
         per_mode_height(n),
         |root| {

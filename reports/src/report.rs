@@ -346,6 +346,34 @@ fn duty_table(duty: &[GearDutyCycle], limiting: Option<&GearDutyCycle>) -> Table
     }
 }
 
+/// The damage row of the drive mode that gives `duty`'s gear and failure mode most of its
+/// duty-cycle damage.
+pub(crate) fn most_damaging<'a>(
+    input: &'a ReportInput,
+    duty: &GearDutyCycle,
+) -> Option<&'a DamageRow> {
+    let duty_damage = |d: &DamageRow| duty_hours(input, &d.mode_id) * d.damage_per_hour;
+    input
+        .damage
+        .iter()
+        .filter(|d| d.gear == duty.gear && d.failure_mode == duty.failure)
+        .max_by(|a, b| duty_damage(a).total_cmp(&duty_damage(b)))
+}
+
+/// The rating quantity `symbol` of `d`'s gear, failure mode and drive mode (`rating.csv`).
+pub(crate) fn rating_value(input: &ReportInput, d: &DamageRow, symbol: &str) -> Option<f64> {
+    input
+        .rating
+        .iter()
+        .find(|r| {
+            r.mode_id == d.mode_id
+                && r.gear == d.gear
+                && r.failure_mode == d.failure_mode
+                && r.symbol == symbol
+        })
+        .map(|r| r.value)
+}
+
 /// The ISO 6336 check of each gear and failure mode in the mode that gives it most duty-cycle
 /// damage: the stress at the nominal torque and the largest simulated one against the permissible
 /// stress at the knee and at the required life's cycles.
@@ -353,25 +381,10 @@ fn rating_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
     let mut rows = Vec::new();
     let mut marked = Vec::new();
     for duty in input.duty_cycle {
-        let duty_damage = |d: &DamageRow| duty_hours(input, &d.mode_id) * d.damage_per_hour;
-        let worst = input
-            .damage
-            .iter()
-            .filter(|d| d.gear == duty.gear && d.failure_mode == duty.failure)
-            .max_by(|a, b| duty_damage(a).total_cmp(&duty_damage(b)));
-        let Some(d) = worst else { continue };
-        let value = |symbol: &str| {
-            input
-                .rating
-                .iter()
-                .find(|r| {
-                    r.mode_id == d.mode_id
-                        && r.gear == d.gear
-                        && r.failure_mode == d.failure_mode
-                        && r.symbol == symbol
-                })
-                .map(|r| r.value)
+        let Some(d) = most_damaging(input, duty) else {
+            continue;
         };
+        let value = |symbol: &str| rating_value(input, d, symbol);
         let (nominal, peak, reference) = match d.failure_mode {
             FailureMode::Bending => ("sigma_F", "sigma_F_max", "sigma_FG_reference"),
             FailureMode::Contact => ("sigma_H", "sigma_H_max", "sigma_HG_reference"),
@@ -565,7 +578,8 @@ p.verdict{font-size:17px}p.verdict.fail{color:#b00020}p.verdict.pass{color:#1b5e
 /// Write `report.html`, `report.md` and `figures/*.svg` into `dir`; returns the Markdown.
 pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportError> {
     let limiting_duty = limiting_duty_cycle(input.duty_cycle);
-    let mut figures = figures_of(input)?;
+    let figures = figures_of(input)?;
+    let mut verdict_figure = None;
     let [operating, response] = summary_tables(input.summary);
     let sections: Vec<(String, Table, &str)> = {
         let mut s = vec![
@@ -674,7 +688,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
                     "![{}](figures/{}.svg)\n\n*{}*\n",
                     f.caption, f.id, f.caption
                 );
-                figures.insert(0, f);
+                verdict_figure = Some(f);
             }
         }
         html.push_str("</section>\n");
@@ -696,12 +710,11 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
         path: figures_dir.display().to_string(),
         source,
     })?;
+    if let Some(f) = &verdict_figure {
+        write_file(&figures_dir.join(format!("{}.svg", f.id)), &f.svg)?;
+    }
     for f in &figures {
         write_file(&figures_dir.join(format!("{}.svg", f.id)), &f.svg)?;
-        if f.id == figures::DAMAGE_SHARES_ID {
-            // Shown with the verdict.
-            continue;
-        }
         let _ = writeln!(
             html,
             "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",

@@ -3,8 +3,7 @@
 //! what limits it (the drive mode, the tooth, its stress against the permissible); and each drive
 //! mode's share of the limiting row's damage.
 
-use crate::fatigue::DamageRow;
-use crate::report::{duty_hours, fixed, ReportInput, Table};
+use crate::report::{duty_hours, fixed, most_damaging, rating_value, ReportInput, Table};
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::vocabulary::FailureMode;
 
@@ -36,24 +35,26 @@ pub(crate) fn ordered<'a>(
 /// 2000 h; 1 of the 8 rows falls short.`, or `PASS: …` naming the limiting row.
 pub fn headline(rows: &[GearDutyCycle], required_life_h: f64) -> String {
     let failing = rows.iter().filter(|r| !holds(r)).count();
-    let limiting = limiting_duty_cycle(rows).map_or(String::new(), |l| {
-        format!(
-            "{} in {} lasts {} h (S = {})",
-            l.gear,
-            l.failure,
-            fixed(l.damage.life_hours, 0),
-            l.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
-        )
-    });
     let required = fixed(required_life_h, 0);
+    let Some(l) = limiting_duty_cycle(rows) else {
+        return format!("PASS: nothing damages any gear over the required {required} h.");
+    };
+    let (life, s) = (
+        fixed(l.damage.life_hours, 0),
+        l.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3)),
+    );
     if failing == 0 {
         format!(
             "PASS: every gear reaches the required {required} h in both failure modes; the \
-             limiting, {limiting}."
+             limiting row, {} in {}, lasts {life} h (S = {s}).",
+            l.gear, l.failure
         )
     } else {
         format!(
-            "FAIL: {limiting} of the required {required} h; {failing} of the {} rows {} short.",
+            "FAIL: {} in {} lasts {life} h (S = {s}) of the required {required} h; {failing} of \
+             the {} rows {} short.",
+            l.gear,
+            l.failure,
             rows.len(),
             if failing == 1 { "falls" } else { "fall" }
         )
@@ -109,9 +110,8 @@ pub(crate) fn damage_shares(input: &ReportInput, row: &GearDutyCycle) -> Vec<(St
     let damage: Vec<(String, f64)> = input
         .summary
         .iter()
-        .enumerate()
-        .map(|(i, mode)| {
-            let hours = input.duty_hours.get(i).copied().unwrap_or(0.0);
+        .map(|mode| {
+            let hours = duty_hours(input, &mode.mode_id);
             let d = input
                 .damage
                 .iter()
@@ -138,12 +138,6 @@ pub(crate) fn failing_reason(
     row: &GearDutyCycle,
     required_life_h: f64,
 ) -> String {
-    let duty_damage = |d: &DamageRow| duty_hours(input, &d.mode_id) * d.damage_per_hour;
-    let worst = input
-        .damage
-        .iter()
-        .filter(|d| d.gear == row.gear && d.failure_mode == row.failure)
-        .max_by(|a, b| duty_damage(a).total_cmp(&duty_damage(b)));
     let mut sentence = format!(
         "{} fails in {}: {} h of the required {} h, S = {}.",
         row.gear,
@@ -152,41 +146,30 @@ pub(crate) fn failing_reason(
         fixed(required_life_h, 0),
         row.damage.safety_factor.map_or("—".into(), |s| fixed(s, 3))
     );
-    let Some(d) = worst else { return sentence };
+    let Some(d) = most_damaging(input, row) else {
+        return sentence;
+    };
     let share = damage_shares(input, row)
         .into_iter()
         .find(|(mode, _)| *mode == d.mode_id)
         .map_or(0.0, |s| s.1);
-    let rating = |symbol: &str| {
-        input
-            .rating
-            .iter()
-            .find(|r| {
-                r.mode_id == d.mode_id
-                    && r.gear == d.gear
-                    && r.failure_mode == d.failure_mode
-                    && r.symbol == symbol
-            })
-            .map(|r| r.value)
+    let (stress, peak, permissible, symbol) = match row.failure {
+        FailureMode::Bending => ("root", "sigma_F_max", "sigma_FG_reference", "σFG"),
+        FailureMode::Contact => ("contact", "sigma_H_max", "sigma_HG_reference", "σHG"),
     };
-    let (stress, permissible, symbol) = match row.failure {
-        FailureMode::Bending => ("root", rating("sigma_FG_reference"), "σFG"),
-        FailureMode::Contact => ("contact", rating("sigma_HG_reference"), "σHG"),
-    };
-    let peak = rating(match row.failure {
-        FailureMode::Bending => "sigma_F_max",
-        FailureMode::Contact => "sigma_H_max",
-    });
     sentence.push_str(&format!(
-        " The largest share of its damage, {} %, comes from {}, on tooth {}",
+        " The largest share of its damage, {} %, comes from {}, its worst tooth {}",
         fixed(share, 0),
         d.mode_id,
         d.worst_tooth
     ));
-    match (peak, permissible) {
+    match (
+        rating_value(input, d, peak),
+        rating_value(input, d, permissible),
+    ) {
         (Some(peak), Some(permissible)) => sentence.push_str(&format!(
-            ", whose largest {stress} stress of {} MPa {} the {} MPa permissible at the knee \
-             ({symbol}){}.",
+            "; there the gear's largest {stress} stress, {} MPa, {} the {} MPa permissible at \
+             the knee ({symbol}){}.",
             fixed(peak, 0),
             if peak > permissible {
                 "exceeds"
@@ -197,10 +180,154 @@ pub(crate) fn failing_reason(
             if peak > permissible {
                 ""
             } else {
-                ": the damage is that of its many cycles below it"
+                ": the damage is that of its many cycles below the knee"
             }
         )),
         _ => sentence.push('.'),
     }
     sentence
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fatigue::{DamageRow, RatingRow};
+    use crate::tables::SummaryRow;
+    use ptolife_stages::dynamics::vocabulary::GearPosition;
+    use ptolife_stages::fatigue::damage::DutyCycleDamage;
+    use ptolife_stages::fatigue::vocabulary::{GearRole, ResiduePolicy};
+
+    fn duty(gear: &str, failure: FailureMode, life_hours: f64, s: Option<f64>) -> GearDutyCycle {
+        GearDutyCycle {
+            gear: gear.into(),
+            failure,
+            damage: DutyCycleDamage {
+                hours: 100.0,
+                duty_cycle_hours: 100.0,
+                damage: 100.0 / life_hours,
+                damage_per_hour: 1.0 / life_hours,
+                life_hours,
+                safety_factor: s,
+                failure_probability: None,
+            },
+        }
+    }
+
+    fn mode(id: &str) -> SummaryRow {
+        SummaryRow {
+            mode_id: id.into(),
+            gear_position: GearPosition::Pto540,
+            group: None,
+            pto_speed_rpm: 540.0,
+            pto_torque_nm: 1000.0,
+            engine_speed_rpm: 1980.0,
+            engine_torque_nm: 272.7,
+            engine_above_rated_speed: false,
+            pair: "1-3".into(),
+            mesh_frequency_hz: 594.0,
+            mesh: None,
+            stress: None,
+            damage: None,
+        }
+    }
+
+    fn damage(mode: &str, per_hour: f64, tooth: u32) -> DamageRow {
+        DamageRow {
+            mode_id: mode.into(),
+            gear: "gear1".into(),
+            role: GearRole::Pinion,
+            failure_mode: FailureMode::Contact,
+            worst_tooth: tooth,
+            cycles: 1.0,
+            max_range_mpa: 1.0,
+            damage: per_hour,
+            damage_per_hour: per_hour,
+            life_hours: 1.0 / per_hour,
+            safety_factor: Some(0.9),
+            required_life_h: 2000.0,
+            residue_policy: ResiduePolicy::Half,
+            residue_damage_share: 0.0,
+            below_knee_damage_share: 0.0,
+            exceeds_static: false,
+            failure_probability: None,
+            realizations: 1,
+            damage_per_hour_mean: per_hour,
+            damage_per_hour_p05: per_hour,
+            damage_per_hour_p95: per_hour,
+        }
+    }
+
+    fn rating(mode: &str, symbol: &'static str, value: f64) -> RatingRow {
+        RatingRow {
+            mode_id: mode.into(),
+            gear: "gear1".into(),
+            role: GearRole::Pinion,
+            failure_mode: FailureMode::Contact,
+            symbol,
+            value,
+            unit: "MPa",
+            meaning: "",
+        }
+    }
+
+    #[test]
+    fn the_headline_passes_or_fails_on_the_limiting_row() {
+        let passing = [
+            duty("gear1", FailureMode::Contact, 3000.0, Some(1.05)),
+            duty("gear1", FailureMode::Bending, 9000.0, Some(1.4)),
+        ];
+        assert_eq!(
+            headline(&passing, 2000.0),
+            "PASS: every gear reaches the required 2000 h in both failure modes; the limiting \
+             row, gear1 in contact, lasts 3000 h (S = 1.050)."
+        );
+        let failing = [
+            duty("gear1", FailureMode::Contact, 449.0, Some(0.875)),
+            duty("gear1", FailureMode::Bending, 6703.0, Some(1.134)),
+        ];
+        assert_eq!(
+            headline(&failing, 2000.0),
+            "FAIL: gear1 in contact lasts 449 h (S = 0.875) of the required 2000 h; 1 of the 2 \
+             rows falls short."
+        );
+        // Limiting first, then by rising safety factor; nothing damaging last.
+        let rows = [
+            duty("gear2", FailureMode::Bending, f64::INFINITY, None),
+            failing[1].clone(),
+            failing[0].clone(),
+        ];
+        let ordered = ordered(&rows, limiting_duty_cycle(&rows));
+        let order: Vec<&str> = ordered.iter().map(|r| r.gear.as_str()).collect();
+        assert_eq!(order, ["gear1", "gear1", "gear2"]);
+        assert_eq!(ordered[0].failure, FailureMode::Contact);
+        assert!(holds(&rows[0]) && holds(&rows[1]) && !holds(&rows[2]));
+    }
+
+    #[test]
+    fn a_failing_row_is_explained_by_its_most_damaging_mode_and_its_stress() {
+        let summary = [mode("a"), mode("b")];
+        let damage = [damage("a", 1e-4, 3), damage("b", 3e-4, 7)];
+        let rating = [
+            rating("b", "sigma_H_max", 1300.0),
+            rating("b", "sigma_HG_reference", 1372.0),
+        ];
+        let row = duty("gear1", FailureMode::Contact, 500.0, Some(0.95));
+        let input = ReportInput {
+            summary: &summary,
+            damage: &damage,
+            rating: &rating,
+            duty_hours: &[1000.0, 1000.0],
+            ..ReportInput::default()
+        };
+        let shares = damage_shares(&input, &row);
+        assert_eq!(shares[0].0, "a");
+        assert!((shares[0].1 - 25.0).abs() < 1e-9 && (shares[1].1 - 75.0).abs() < 1e-9);
+        assert_eq!(
+            failing_reason(&input, &row, 2000.0),
+            "gear1 fails in contact (pitting): 500 h of the required 2000 h, S = 0.950. The \
+             largest share of its damage, 75 %, comes from b, its worst tooth 7; there the \
+             gear's largest contact stress, 1300 MPa, stays below the 1372 MPa permissible at \
+             the knee (σHG): the damage is that of its many cycles below the knee."
+        );
+    }
 }

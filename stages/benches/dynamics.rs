@@ -1,8 +1,7 @@
 //! The driveline dynamics alone, on one thread: the `shao2022` 17-DOF network in group 6 of the
 //! 1000 position at its operating point, driven by three firing harmonics against a constant load,
 //! integrated on the pipeline's fine grid (30 kHz, two RK4 steps per sample) for 0.5 s, every
-//! fine sample recorded. Issue 15 asks for a real-time factor of 50 for the whole single-case
-//! process; this is its kernel. Also one evaluation of the accelerations alone.
+//! fine sample recorded: the kernel of a single case's run (docs/performance.md). Also one evaluation of the accelerations alone.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ptolife_stages::dynamics::mesh_stiffness::fractional_part;

@@ -1,6 +1,6 @@
 //! Four-point rainflow counting with cycle indices on a 10-million-sample random walk, streamed in
-//! blocks of 65 536 samples, on one thread, and the turning-point search alone. Targets: issue 4
-//! ≥ 50 million samples per second, issue 15 ≥ 150.
+//! blocks of 65 536 samples, on one thread, and the turning-point search alone (figures in
+//! docs/performance.md).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use ptolife_stages::fatigue::rainflow::{RainflowCounter, TurningPoints};
