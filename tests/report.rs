@@ -311,8 +311,8 @@ fn the_html_report_renders_in_headless_chromium_without_console_errors() {
     let Some(browser) = chromium() else { return };
     let out = default_sweep();
     let dir = scratch("chromium");
-    let page = format!("file://{}", out.join("report.html").display());
-    let run = |extra: &[String]| {
+    let report = format!("file://{}", out.join("report.html").display());
+    let open = |page: &str, extra: &[String]| {
         Command::new(browser)
             .args([
                 "--headless",
@@ -327,10 +327,11 @@ fn the_html_report_renders_in_headless_chromium_without_console_errors() {
             ])
             .arg(format!("--user-data-dir={}", dir.join("profile").display()))
             .args(extra)
-            .arg(&page)
+            .arg(page)
             .output()
             .expect("chromium starts")
     };
+    let run = |extra: &[String]| open(&report, extra);
     let shot = dir.join("report.png");
     let result = run(&[
         format!("--screenshot={}", shot.display()),
@@ -377,23 +378,14 @@ fn the_html_report_renders_in_headless_chromium_without_console_errors() {
         html.replace("</body>", &format!("{measure}</body>")),
     )
     .unwrap();
-    let laid_out = Command::new(browser)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--window-size=1280,800",
-            "--virtual-time-budget=5000",
-            "--dump-dom",
-        ])
-        .arg(format!("--user-data-dir={}", dir.join("profile").display()))
-        .arg(format!("file://{}", probe.display()))
-        .output()
-        .expect("chromium starts");
+    let laid_out = open(
+        &format!("file://{}", probe.display()),
+        &[
+            "--window-size=1280,800".into(),
+            "--virtual-time-budget=5000".into(),
+            "--dump-dom".into(),
+        ],
+    );
     let dom = String::from_utf8_lossy(&laid_out.stdout);
     let layout = &dom[dom.find("<pre id=\"layout\">").expect("the probe ran") + 17..];
     let layout = &layout[..layout.find("</pre>").unwrap()];

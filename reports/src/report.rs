@@ -676,18 +676,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
                 .collect();
             if !shares.is_empty() {
                 let f = figures::damage_shares(&format!("{} {}", l.gear, l.failure), &shares)?;
-                let _ = writeln!(
-                    html,
-                    "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",
-                    f.id,
-                    f.svg,
-                    escape(&f.caption)
-                );
-                let _ = writeln!(
-                    md,
-                    "![{}](figures/{}.svg)\n\n*{}*\n",
-                    f.caption, f.id, f.caption
-                );
+                show_figure(&mut html, &mut md, &f);
                 verdict_figure = Some(f);
             }
         }
@@ -715,18 +704,7 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
     }
     for f in &figures {
         write_file(&figures_dir.join(format!("{}.svg", f.id)), &f.svg)?;
-        let _ = writeln!(
-            html,
-            "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",
-            f.id,
-            f.svg,
-            escape(&f.caption)
-        );
-        let _ = writeln!(
-            md,
-            "![{}](figures/{}.svg)\n\n*{}*\n",
-            f.caption, f.id, f.caption
-        );
+        show_figure(&mut html, &mut md, f);
     }
     if !input.validation.is_empty() {
         let _ = writeln!(html, "<h2>Validation against Shao et al. (2022)</h2>");
@@ -746,6 +724,22 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
     write_file(&dir.join("report.html"), &html)?;
     write_file(&dir.join("report.md"), &md)?;
     Ok(md)
+}
+
+/// `f` in the page (inline SVG) and in the Markdown (a link to `figures/<id>.svg`).
+fn show_figure(html: &mut String, md: &mut String, f: &Figure) {
+    let _ = writeln!(
+        html,
+        "<figure id=\"{}\">{}<figcaption>{}</figcaption></figure>",
+        f.id,
+        f.svg,
+        escape(&f.caption)
+    );
+    let _ = writeln!(
+        md,
+        "![{}](figures/{}.svg)\n\n*{}*\n",
+        f.caption, f.id, f.caption
+    );
 }
 
 /// Hours of the duty cycle in mode `mode_id`.
