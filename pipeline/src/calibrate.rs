@@ -415,7 +415,7 @@ pub fn calibrate(
     // Each evaluation's run replaces the last, both on disk during the swap; the calibrated
     // file is no larger than a run's resolved.yaml, which a run's estimate holds.
     let bytes = 2 * fit.plan(&start)?.estimated_bytes();
-    let staging = Staging::new(out, OutputKind::Calibration, bytes, options.staging)?;
+    let staging = Staging::new(out, OutputKind::Calibration, || bytes, options.staging)?;
     fit.work = staging.path().join(RUNS);
     let before = fit.simulate(&start)?;
     let u0: Vec<f64> = start

@@ -300,7 +300,7 @@ pub(crate) fn run_all_from(
         let staging = Staging::new(
             output,
             OutputKind::Run,
-            plan.estimated_bytes(),
+            || plan.estimated_bytes(),
             options.staging,
         )?;
         let recording =

@@ -540,7 +540,7 @@ pub(crate) fn run_study_from(
     let staging = Staging::new(
         &output,
         OutputKind::Study,
-        study.estimated_bytes(),
+        || study.estimated_bytes(),
         options.staging,
     )?;
     let dir = staging.path();

@@ -120,7 +120,8 @@ enum Leftover {
 
 impl Staging {
     /// Check that `output` is ptolife's to replace and that its file system has room for the
-    /// `bytes` the run will write, then take the output folder's lock, deal with what earlier
+    /// `bytes` the run will write (asked only of a folder not staged inside this run's own: a
+    /// study's variants are in the study's estimate), then take the output folder's lock, deal with what earlier
     /// runs left, and make the staging folder beside `output`, to be marked as `kind` when
     /// committed. A folder that is not ptolife's is [`RunError::Foreign`] (unless the policy
     /// forces), too little room [`RunError::NoSpace`], both found before anything is made; a
@@ -129,7 +130,7 @@ impl Staging {
     pub(crate) fn new(
         output: &Path,
         kind: OutputKind,
-        bytes: u64,
+        bytes: impl FnOnce() -> u64,
         policy: StagingPolicy,
     ) -> Result<Self, RunError> {
         let as_output = |e: RunError| match e {
@@ -143,7 +144,7 @@ impl Staging {
         });
         if !nested {
             check_folder(output, kind, policy.force)?;
-            check_free_space(output, bytes)?;
+            check_free_space(output, bytes())?;
         }
         let (parent, stem) = names(output);
         std::fs::create_dir_all(&parent)
@@ -415,7 +416,7 @@ mod tests {
     }
 
     fn stage(out: &Path, policy: StagingPolicy) -> Result<Staging, RunError> {
-        Staging::new(out, OutputKind::Run, 0, policy)
+        Staging::new(out, OutputKind::Run, || 0, policy)
     }
 
     fn names_in(dir: &Path) -> Vec<String> {

@@ -90,7 +90,7 @@ pub fn run_shard(
     };
     let plans = pipeline.plans();
     let bytes = estimated_bytes(&plans, &all, &mine) + resolved.len() as u64;
-    let staging = Staging::new(&options.out, OutputKind::Shard, bytes, options.staging)?;
+    let staging = Staging::new(&options.out, OutputKind::Shard, || bytes, options.staging)?;
     let root = staging.path();
     let resolved_path = root.join("resolved.yaml");
     std::fs::write(&resolved_path, &resolved).map_err(io_error(&resolved_path))?;
