@@ -3,7 +3,7 @@
 
 use crate::paper_validation::{assert_figs9_to_11, TrendRow};
 use polars::prelude::*;
-use ptolife::stages::dynamics::vocabulary::GearPosition;
+use ptolife::stages::dynamics::shao2022::Position;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
@@ -201,9 +201,9 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
             TrendRow {
                 id: ids[i].clone(),
                 position: if ids[i].starts_with("pto540") {
-                    GearPosition::Pto540
+                    Position::Pto540
                 } else {
-                    GearPosition::Pto1000
+                    Position::Pto1000
                 },
                 group: groups[i],
                 mean_n: mean[i],
@@ -433,7 +433,7 @@ fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
             vec![
                 "thin-rim.yaml:5:",
                 "driveline.gears[0].bore_mm",
-                "gear 1: the rim under the root circle is 1.88 mm thick",
+                "gear1: the rim under the root circle is 1.88 mm thick",
                 "sR/ht > 0.5",
             ],
         ),
@@ -518,7 +518,7 @@ fn validate_schema_and_presets_describe_the_pipeline_file() {
     assert!(result.status.success());
     let resolved = String::from_utf8(result.stdout).unwrap();
     assert!(
-        resolved.contains("clutch_stiffness_nm_per_rad: 20000.0"),
+        resolved.contains("stiffness_nm_per_rad: 20000.0"),
         "{resolved}"
     );
 
@@ -703,13 +703,14 @@ fn geometry_and_steps_that_cannot_run_exit_2_naming_the_cause_and_a_step_that_wo
              simulation: {{ duration_s: 0.2, warmup_s: 0.1 }}\nrerun: off\n"
         )
     };
-    // The issue's gear 1 of 1000 teeth, which diverged 33 µs in.
+    // A gear 1 of 1000 teeth, which once diverged 33 µs in: far from the 189 mm its mesh
+    // states.
     refused(
         "gear-1000-teeth",
         &with_gears("[{teeth: 1000}]"),
         &[
-            "driveline.gears",
-            "centre distances must agree",
+            "driveline.meshes[0].centre_distance_mm",
+            "profile shift can absorb",
             "2398.500 mm",
         ],
     );

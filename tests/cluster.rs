@@ -201,9 +201,9 @@ simulation: { duration_s: 1, warmup_s: 0.5 }\n\
 fatigue: { scatter: { life_ratio_n10_n90: 3 } }\n\
 stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\nrerun: off\n\
 variants:\n  baseline: {}\n  wide:\n    driveline:\n      gears:\n        - {}\n        - { face_width_mm: 32 }\n\
-sensitivity:\n  parameters:\n    - { path: driveline.idle_drag_torque_nm, relative: 0.5 }\n\
+sensitivity:\n  parameters:\n    - { path: \"driveline.positions[pto540].drags[0].torque_nm\", relative: 0.5 }\n\
 uncertainty:\n  samples: 3\n  seed: 5\n  parameters:\n\
-\x20   - { path: driveline.shaft_stiffness_nm_per_rad, distribution: log_normal, sigma: 0.2 }\n";
+\x20   - { path: \"driveline.couplings[driving-shaft].stiffness_nm_per_rad\", distribution: log_normal, sigma: 0.2 }\n";
 
 #[test]
 fn a_studys_shards_merge_to_its_single_runs_bytes() {
@@ -212,8 +212,9 @@ fn a_studys_shards_merge_to_its_single_runs_bytes() {
     let dir = file.parent().unwrap();
     let shards = run_shards(&file, &dir.join("shards"), 2);
     assert_eq!(case_files(&shards).len(), 14);
-    assert!(case_files(&shards)
-        .contains_key("sensitivity/driveline-idle_drag_torque_nm-high/pto540-g06/0"));
+    assert!(case_files(&shards).contains_key(
+        "sensitivity/driveline-positions-pto540-drags-0-torque_nm-high/pto540-g06/0"
+    ));
     let merged = dir.join("merged");
     let stdout = String::from_utf8(ok(merge(&shards, &merged)).stdout).unwrap();
     // The verdicts a run prints.

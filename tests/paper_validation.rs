@@ -4,8 +4,8 @@
 use ptolife::pipeline::run::ModeChain;
 use ptolife::pipeline::Plan;
 use ptolife::reports::ComparisonTable;
+use ptolife::stages::dynamics::shao2022::Position;
 use ptolife::stages::dynamics::signal::{Quantity, Signal, SignalBlock};
-use ptolife::stages::dynamics::vocabulary::GearPosition;
 use ptolife::stages::statistics::{welch_psd, SummaryStatistics};
 use std::sync::OnceLock;
 
@@ -250,7 +250,7 @@ pub struct TrendRow {
     /// Mode id.
     pub id: String,
     /// Gear position.
-    pub position: GearPosition,
+    pub position: Position,
     /// Table 5 group.
     pub group: u32,
     /// Mean mesh force of the engaged pair \[N\].
@@ -279,7 +279,7 @@ fn print_sweep(rows: &[&TrendRow]) {
 }
 
 /// The rows of `position`, by group; all twelve groups must be there.
-fn by_group(sweep: &[TrendRow], position: GearPosition) -> Vec<&TrendRow> {
+fn by_group(sweep: &[TrendRow], position: Position) -> Vec<&TrendRow> {
     let mut rows: Vec<&TrendRow> = sweep.iter().filter(|r| r.position == position).collect();
     rows.sort_by_key(|r| r.group);
     assert_eq!(rows.len(), 12, "{position:?}");
@@ -295,7 +295,7 @@ fn by_group(sweep: &[TrendRow], position: GearPosition) -> Vec<&TrendRow> {
 /// shows comes back with its own stiffness and sampling (the test after this one;
 /// docs/validation.md). Fig. 9: at group 6 the 540 pair carries more force than the 1000 pair.
 pub fn assert_figs9_to_11(sweep: &[TrendRow]) {
-    for position in GearPosition::ALL {
+    for position in Position::ALL {
         let rows = by_group(sweep, position);
         println!("{position:?}:");
         print_sweep(&rows);
@@ -337,7 +337,7 @@ fn with_the_papers_stiffness_and_sampling_figs_10_and_11_fall_with_the_group() {
         let force = stats(&run, &force_2_4());
         TrendRow {
             id: id.clone(),
-            position: GearPosition::Pto1000,
+            position: Position::Pto1000,
             group,
             mean_n: force.mean,
             spread_n: force.p95 - force.p05,
@@ -346,7 +346,7 @@ fn with_the_papers_stiffness_and_sampling_figs_10_and_11_fall_with_the_group() {
         }
     })
     .collect();
-    let rows = by_group(&sweep, GearPosition::Pto1000);
+    let rows = by_group(&sweep, Position::Pto1000);
     print_sweep(&rows);
     let groups: Vec<f64> = rows.iter().map(|r| f64::from(r.group)).collect();
     let spread: Vec<f64> = rows.iter().map(|r| r.spread_n).collect();

@@ -5,6 +5,7 @@ mod build;
 mod cli;
 mod cluster;
 mod docs;
+mod driveline;
 mod fatigue;
 mod field;
 mod outputs;

@@ -21,7 +21,7 @@ fn a_variant_equal_to_the_first_gives_the_same_outputs_and_no_change() {
     let (file, out) = pipeline_file(
         "variants-equal",
         &format!(
-            "{TWO_MODES}  a: {{}}\n  b: {{ driveline: {{ clutch_stiffness_nm_per_rad: 2.0e4 }} }}\n"
+            "{TWO_MODES}  a: {{}}\n  b: {{ driveline: {{ couplings: [{{ id: clutch, stiffness_nm_per_rad: 2.0e4 }}] }} }}\n"
         ),
     );
     run_ok(&file);
@@ -77,7 +77,7 @@ fn a_variant_equal_to_the_first_gives_the_same_outputs_and_no_change() {
     }
     // The study's resolved.yaml runs the same study.
     let resolved = std::fs::read_to_string(out.join("resolved.yaml")).unwrap();
-    assert!(resolved.contains("variants:") && resolved.contains("clutch_stiffness_nm_per_rad"));
+    assert!(resolved.contains("variants:") && resolved.contains("id: clutch"));
 }
 
 #[test]
@@ -160,7 +160,7 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
 ) {
     let (file, out) = sensitivity_pipeline(
         "sensitivity",
-        "  parameters:\n    - { path: driveline.idle_drag_torque_nm, low: 1, high: 4 }\n\
+        "  parameters:\n    - { path: \"driveline.positions[pto540].drags[0].torque_nm\", low: 1, high: 4 }\n\
          \x20   - { path: \"driveline.gears[1].face_width_mm\", low: 24, high: 28 }\n",
     );
     run_ok(&file);
@@ -169,7 +169,7 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
     assert_eq!(
         strings(&table, "parameter"),
         [
-            "driveline.idle_drag_torque_nm",
+            "driveline.positions[pto540].drags[0].torque_nm",
             "driveline.gears[1].face_width_mm"
         ]
     );
@@ -194,7 +194,9 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
         "the life rises steeply with the width: {life:?}"
     );
     for end in ["low", "high"] {
-        let point = out.join(format!("sensitivity/driveline-idle_drag_torque_nm-{end}"));
+        let point = out.join(format!(
+            "sensitivity/driveline-positions-pto540-drags-0-torque_nm-{end}"
+        ));
         assert!(point.join("duty_cycle.csv").is_file() && !point.join("cycles").exists());
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -224,8 +226,8 @@ fn a_bad_sensitivity_parameter_exits_2_naming_it() {
             "a finite low below the high",
         ),
         (
-            "{ path: driveline.engine_inertia_kg_m2, low: -1, high: 2 }",
-            "`driveline.engine_inertia_kg_m2` = -1 (low)",
+            "{ path: \"driveline.bodies[engine].inertia_kg_m2\", low: -1, high: 2 }",
+            "`driveline.bodies[engine].inertia_kg_m2` = -1 (low)",
         ),
     ] {
         let (file, out) = sensitivity_pipeline(
@@ -293,7 +295,7 @@ fn with_no_spread_every_sample_is_the_baseline_and_the_percentiles_are_ordered()
 #[test]
 fn uncertain_parameters_spread_the_life_in_order_and_a_seed_repeats_it_bit_for_bit() {
     let parameters = "    - { path: \"driveline.gears[1].face_width_mm\", distribution: normal, std: 1.5, low: 24, high: 32 }\n\
-                      \x20   - { path: driveline.shaft_stiffness_nm_per_rad, distribution: log_normal, sigma: 0.2 }\n";
+                      \x20   - { path: \"driveline.couplings[driving-shaft].stiffness_nm_per_rad\", distribution: log_normal, sigma: 0.2 }\n";
     let (file, out) = uncertainty_pipeline("uncertainty-spread", 8, parameters);
     run_ok(&file);
     let first = std::fs::read(out.join("uncertainty.csv")).unwrap();

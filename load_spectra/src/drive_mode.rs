@@ -2,7 +2,6 @@
 //! paper's Table 5.
 
 use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
-use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::parameter::{positive, InvalidParameter};
 
 ptolife_stages::vocabulary! {
@@ -31,8 +30,8 @@ pub struct DriveModeError {
 pub struct DriveMode {
     /// Identifier, `pto540-g01` … `pto1000-g12` for Table 5.
     pub id: String,
-    /// Gear position.
-    pub gear_position: GearPosition,
+    /// The id of the driveline's gear position it runs in.
+    pub gear_position: String,
     /// Table 5 group number (1–12), if the mode comes from Table 5.
     pub group: Option<u32>,
     /// PTO shaft speed \[r/min\].
@@ -90,21 +89,22 @@ const TABLE5: [(u32, f64, f64, f64, f64); 12] = [
     (12, 600.0, 2433.0, 1600.0, 913.0),
 ];
 
-/// The 24 drive modes of Table 5: the twelve groups of the 540 position, then of the 1000 position.
+/// The 24 drive modes of Table 5: the twelve groups of the 540 position, then of the 1000
+/// position, in the `shao2022` network's positions `pto540` and `pto1000`.
 pub fn table5() -> Vec<DriveMode> {
-    let mode = |position: GearPosition, group: u32, speed, torque| DriveMode {
-        id: format!("pto{}-g{group:02}", position.nominal_pto_speed_rpm()),
-        gear_position: position,
+    let mode = |position: &str, group: u32, speed, torque| DriveMode {
+        id: format!("{position}-g{group:02}"),
+        gear_position: position.to_string(),
         group: Some(group),
         pto_speed_rpm: speed,
         pto_torque_nm: torque,
     };
     let p540 = TABLE5
         .iter()
-        .map(|&(g, s, t, _, _)| mode(GearPosition::Pto540, g, s, t));
+        .map(|&(g, s, t, _, _)| mode("pto540", g, s, t));
     let p1000 = TABLE5
         .iter()
-        .map(|&(g, _, _, s, t)| mode(GearPosition::Pto1000, g, s, t));
+        .map(|&(g, _, _, s, t)| mode("pto1000", g, s, t));
     p540.chain(p1000).collect()
 }
 

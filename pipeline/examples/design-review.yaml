@@ -21,11 +21,10 @@ variants:
   wider-540:
     driveline:
       gears:
-        - { face_width_mm: 36 }   # gear 1
-        - {}                      # gear 2 as in the preset
-        - { face_width_mm: 36 }   # gear 3
+        - { id: gear1, face_width_mm: 36 }
+        - { id: gear3, face_width_mm: 36 }
   stiffer-clutch:
-    driveline: { clutch_stiffness_nm_per_rad: 3.0e4 }
+    driveline: { couplings: [{ id: clutch, stiffness_nm_per_rad: 3.0e4 }] }
 # Every assumed parameter of docs/parameters.md at the ends of its plausible range, one at a time
 # about the baseline (36 more runs of the twelve modes): sensitivity.csv and the tornado chart.
 sensitivity: {}

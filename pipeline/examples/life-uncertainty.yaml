@@ -20,7 +20,7 @@ uncertainty:
   samples: 16
   seed: 1
   parameters:
-    - { path: driveline.shaft_stiffness_nm_per_rad, distribution: log_normal, sigma: 0.2 }
-    - { path: driveline.coupling_stiffness_nm_per_rad, distribution: uniform, low: 2.0e4, high: 3.9e4 }
-    - { path: driveline.engine_inertia_kg_m2, distribution: uniform, low: 2.0, high: 3.0 }
+    - { path: "driveline.couplings[driving-shaft].stiffness_nm_per_rad", distribution: log_normal, sigma: 0.2 }
+    - { path: "driveline.couplings[coupling].stiffness_nm_per_rad", distribution: uniform, low: 2.0e4, high: 3.9e4 }
+    - { path: "driveline.bodies[engine].inertia_kg_m2", distribution: uniform, low: 2.0, high: 3.0 }
     - { path: "excitation.engine.harmonics[0].amplitude_ratio", distribution: normal, std: 0.1, low: 0.6, high: 1.0 }

@@ -5,7 +5,7 @@ output: out/paper-validation
 driveline: { preset: shao2022 }
 drive_modes:
   - { id: pto1000-g06, gear_position: pto1000, group: 6, pto_speed_rpm: 1000, pto_torque_nm: 1460 }
-  - { id: pto1000-g06-reduced, gear_position: pto1000, group: 6, pto_speed_rpm: 1000, pto_torque_nm: 1460, network: shao2022-reduced }
+  - { id: pto1000-g06-reduced, gear_position: pto1000, group: 6, pto_speed_rpm: 1000, pto_torque_nm: 1460, driveline: shao2022-reduced }
 excitation:
   engine: { preset: diesel-6cyl }
 stages: [simulate, mesh_force]

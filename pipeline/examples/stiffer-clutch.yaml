@@ -5,9 +5,9 @@ name: stiffer-clutch
 output: out/stiffer-clutch
 driveline:
   preset: shao2022
-  clutch_stiffness_nm_per_rad: 3.0e4
+  couplings:
+    - { id: clutch, stiffness_nm_per_rad: 3.0e4 }
   gears:
-    - {}                      # gear 1 as in the preset
-    - { face_width_mm: 30 }   # gear 2
+    - { id: gear2, face_width_mm: 30 }
 drive_modes: { preset: table5, only: [pto1000-g01, pto1000-g06, pto1000-g12] }
 stages: [simulate, mesh_force]

@@ -9,9 +9,8 @@ use crate::locate::{FieldLocations, Location};
 use crate::spec::{CyclesOutput, DriveModesSpec, PipelineFile, Positive, RerunSpec};
 use ptolife_load_spectra::{DriveMode, FiringHarmonic, MeasuredRecord, Playback, RotaryTiller};
 use ptolife_stages::dynamics::model::DrivelineModel;
+use ptolife_stages::dynamics::network::DrivelineNetwork;
 use ptolife_stages::dynamics::output_sampler::AntiAliasing;
-use ptolife_stages::dynamics::shao2022::Network;
-use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife_stages::fatigue::rating::{FatigueRating, PairRating};
@@ -318,10 +317,10 @@ pub struct Plan {
     pub name: String,
     /// Output folder.
     pub output: PathBuf,
-    /// The driveline parameters (SI).
-    pub parameters: Shao2022Parameters,
-    /// The network they build.
-    pub network: Network,
+    /// The driveline's network and gear positions (SI).
+    pub network: Arc<DrivelineNetwork>,
+    /// The engine's rated speed \[r/min\]; modes above it are flagged.
+    pub engine_rated_speed_rpm: f64,
     /// The drive modes, in the file's order.
     pub modes: Vec<PlannedMode>,
     /// Firing harmonics of the engine torque (empty: constant).
@@ -371,6 +370,8 @@ impl Plan {
                     .into(),
             });
         }
+        let locations = FieldLocations::of(text);
+        retired_driveline_fields(file, text, &locations)?;
         let deserializer = serde_yaml::Deserializer::from_str(text);
         let spec: PipelineFile = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string().trim_start_matches('.').to_string();
@@ -380,7 +381,6 @@ impl Plan {
         if let Err(e) = serde_yaml::from_str::<serde_yaml::Value>(text) {
             return Err(PlanError::of_yaml(file, None, &e));
         }
-        let locations = FieldLocations::of(text);
         let base = Path::new(file)
             .parent()
             .filter(|p| !p.as_os_str().is_empty() && p.is_dir())
@@ -423,6 +423,37 @@ impl Plan {
     }
 }
 
+/// Refuse a `driveline` section written in the fields it had before it was a network, at the
+/// field's line, saying how to write it now.
+fn retired_driveline_fields(
+    file: &str,
+    text: &str,
+    locations: &FieldLocations,
+) -> Result<(), PlanError> {
+    let Ok(doc) = serde_yaml::from_str::<serde_yaml::Value>(text) else {
+        return Ok(());
+    };
+    let Some(driveline) = doc.get("driveline").and_then(serde_yaml::Value::as_mapping) else {
+        return Ok(());
+    };
+    for (field, now) in crate::spec::RETIRED_DRIVELINE_FIELDS {
+        if driveline.contains_key(field) {
+            let path = format!("driveline.{field}");
+            return Err(PlanError {
+                file: file.into(),
+                location: locations.find(&path),
+                path,
+                message: format!(
+                    "`{field}` is how earlier versions wrote the paper's driveline; the \
+                     driveline is now a network of bodies, gears, meshes, couplings and \
+                     positions: write {now} (`ptolife presets show shao2022` prints the network)"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 struct Resolver<'a> {
     file: &'a str,
     locations: &'a FieldLocations,
@@ -444,8 +475,7 @@ impl Resolver<'_> {
     fn resolve(&self, spec: PipelineFile) -> Result<Plan, PlanError> {
         let spec = self.complete(spec)?;
         let stages = self.stages(&spec.stages)?;
-        let parameters = self.parameters(&spec.driveline)?;
-        let network = spec.driveline.network.expect("checked by `parameters`");
+        let driveline = self.network(&spec.driveline, "driveline")?;
         let mut mode_specs = self.drive_modes(&spec.drive_modes)?;
         let harmonics = self.harmonics(&spec.excitation.engine)?;
         let sim = &spec.simulation;
@@ -514,7 +544,7 @@ impl Resolver<'_> {
         let steps =
             (stages.tooth_stress || anti_aliasing.is_some()).then_some(sim.steps_per_sample);
         let fatigue = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
-        let modes = self.plan_modes(&mode_specs, &parameters, network, &settings, &fatigue)?;
+        let modes = self.plan_modes(&mode_specs, &driveline, &settings, &fatigue)?;
         let signals = self.signals(&spec, &settings, &modes)?;
         let recording = self.recording(&spec.rerun, &settings, &modes, stages)?;
         let output = PathBuf::from(spec.output.clone().expect("phase 1 names the output"));
@@ -533,8 +563,8 @@ impl Resolver<'_> {
         Ok(Plan {
             name: spec.name.clone(),
             output,
-            parameters,
-            network,
+            network: driveline.network,
+            engine_rated_speed_rpm: driveline.engine_rated_speed_rpm,
             modes,
             harmonics,
             load,

@@ -144,12 +144,13 @@ pub fn starter_pipeline(preset: &str, name: &str) -> Result<String, StarterError
                 lines.push(format!(
                     "  - {{ id: {}, gear_position: {}{}, pto_speed_rpm: {}, pto_torque_nm: {}{} }}",
                     m.id,
-                    m.gear_position.name(),
+                    m.gear_position,
                     m.group.map_or(String::new(), |g| format!(", group: {g}")),
                     shown(m.pto_speed_rpm.0),
                     shown(m.pto_torque_nm.0),
-                    m.network
-                        .map_or(String::new(), |n| format!(", network: {}", n.name()))
+                    m.driveline
+                        .as_ref()
+                        .map_or(String::new(), |d| format!(", driveline: {d}"))
                 ));
             }
         }

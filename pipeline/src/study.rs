@@ -442,6 +442,10 @@ pub fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
     path_steps(path).try_fold(doc, |v, step| match step {
         Step::Key(k) => v.get(k),
         Step::Index(i) => v.get(i),
+        Step::Id(id) => v
+            .as_sequence()?
+            .iter()
+            .find(|item| item.get("id").and_then(Value::as_str) == Some(id)),
     })
 }
 
@@ -450,38 +454,43 @@ pub fn value_at_mut<'v>(doc: &'v mut Value, path: &str) -> Option<&'v mut Value>
     path_steps(path).try_fold(doc, |v, step| match step {
         Step::Key(k) => v.get_mut(k),
         Step::Index(i) => v.get_mut(i),
+        Step::Id(id) => v
+            .as_sequence_mut()?
+            .iter_mut()
+            .find(|item| item.get("id").and_then(Value::as_str) == Some(id)),
     })
 }
 
 enum Step<'p> {
     Key(&'p str),
     Index(usize),
+    /// The item of a list whose `id` is this: `couplings[clutch]`.
+    Id(&'p str),
 }
 
-/// `a.b[2].c` as `a`, `b`, 2, `c`; an index that is not a number ends the path at nothing.
+/// `a.b[2].c` as `a`, `b`, 2, `c`; `couplings[clutch]` as `couplings`, the item of id `clutch`.
 fn path_steps(path: &str) -> impl Iterator<Item = Step<'_>> {
     path.split('.').flat_map(|part| {
         let (key, indices) = part.split_once('[').unwrap_or((part, ""));
         std::iter::once(Step::Key(key)).chain(indices.split('[').filter(|s| !s.is_empty()).map(
             |i| {
-                i.trim_end_matches(']')
-                    .parse()
-                    .map_or(Step::Index(usize::MAX), Step::Index)
+                let i = i.trim_end_matches(']');
+                i.parse().map_or(Step::Id(i), Step::Index)
             },
         ))
     })
 }
 
 /// `over` laid over the complete file `base` as phase 1 lays a file over its presets: mappings
-/// field by field, the driveline's lists (its gears, numbered by position) item by item, every
-/// other list whole (an S-N curve, the firing harmonics).
+/// field by field, the driveline's lists item by item (by `id`, else by place), every other list
+/// whole (an S-N curve, the firing harmonics).
 fn lay_over_variant(base: &mut Value, over: Mapping) {
     let Value::Mapping(base) = base else {
         unreachable!("a complete file is a mapping")
     };
     for (key, value) in over {
         let lists = if key.as_str() == Some("driveline") {
-            Lists::ByPosition
+            Lists::ByItem
         } else {
             Lists::Replace
         };
@@ -834,6 +843,22 @@ mod tests {
             .find(|p| p.path == "driveline.friction_coefficient")
             .unwrap();
         assert_eq!((friction.value, friction.values), (0.06, [0.04, 0.08]));
+        // With modes of the 540 position only, the sleeve into gear 4 and the drag of the 1000
+        // position move nothing, and are left out.
+        let only_540 = text.replace("pto540-g01, pto1000-g06", "pto540-g01");
+        let Pipeline::Study(s) = Pipeline::from_yaml("s.yaml", &only_540).unwrap() else {
+            panic!("a file with a sensitivity section is a study")
+        };
+        let paths: Vec<&str> = s.sensitivity.iter().map(|p| p.path.as_str()).collect();
+        assert_eq!(
+            paths.len(),
+            sensitivity::DEFAULT_PARAMETERS.len() - 2,
+            "{paths:?}"
+        );
+        assert!(paths.contains(&"driveline.couplings[sleeve-540].stiffness_nm_per_rad"));
+        assert!(!paths
+            .iter()
+            .any(|p| p.contains("sleeve-1000") || p.contains("pto1000")));
         let mass = &s.sensitivity[0];
         assert_eq!(mass.path, "driveline.gears[0].lumped_mass_kg");
         assert!(
@@ -889,10 +914,12 @@ mod tests {
             .unwrap_err();
         assert_eq!(e.path, "uncertainty.samples", "{e}");
         // A sample outside what the plan accepts names the sample and its values.
-        let e = with("  samples: 4\n  parameters:\n    - { path: driveline.engine_inertia_kg_m2, distribution: uniform, low: -2, high: -1 }\n")
+        let e = with("  samples: 4\n  parameters:\n    - { path: \"driveline.bodies[engine].inertia_kg_m2\", distribution: uniform, low: -2, high: -1 }\n")
             .unwrap_err();
         assert!(
-            e.path == "uncertainty" && e.message.contains("driveline.engine_inertia_kg_m2 = -"),
+            e.path == "uncertainty"
+                && e.message
+                    .contains("driveline.bodies[engine].inertia_kg_m2 = -"),
             "{e}"
         );
     }

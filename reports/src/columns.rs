@@ -52,7 +52,7 @@ pub const TABLES: &[TableDoc] = &[
         row: "one drive mode, in the plan's order (realization 0 of a random load)",
         columns: &[
             column("mode_id", "", "simulate", "`pto540-g01` … `pto1000-g12`, or the pipeline's own ids"),
-            column("gear_position", "", "simulate", "`pto540` (power through pair 1-3) or `pto1000` (pair 2-4)"),
+            column("gear_position", "", "simulate", "the id of the driveline's gear position the mode runs in (`shao2022`: `pto540`, power through pair 1-3, or `pto1000`, pair 2-4)"),
             column("group", "", "simulate", "the paper's Table 5 group; empty for a mode not from Table 5"),
             column("pto_speed_rpm", "r/min", "simulate", "the PTO shaft's speed (a measured load's mean)"),
             column("pto_torque_nm", "N·m", "simulate", "the PTO shaft's torque (a measured load's mean)"),

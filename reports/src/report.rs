@@ -8,7 +8,6 @@ use crate::fatigue::{DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
 use crate::tables::{MeshStiffnessCurve, SummaryRow};
 use crate::verdict;
-use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
@@ -462,22 +461,26 @@ fn comparison_table(t: &ComparisonTable) -> Table {
 fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
     let mut out = Vec::new();
     // By name, so the 1000 position comes first as the paper's Figs. 10 and 11 show it.
-    let positions: Vec<GearPosition> = {
-        let mut p: Vec<GearPosition> = input.summary.iter().map(|r| r.gear_position).collect();
-        p.sort_by_key(|g| g.name());
+    let positions: Vec<&str> = {
+        let mut p: Vec<&str> = input
+            .summary
+            .iter()
+            .map(|r| r.gear_position.as_str())
+            .collect();
+        p.sort();
         p.dedup();
         p
     };
-    fn by_position(
-        summary: &[SummaryRow],
-        position: GearPosition,
-    ) -> impl Iterator<Item = &SummaryRow> + '_ {
+    fn by_position<'s>(
+        summary: &'s [SummaryRow],
+        position: &'s str,
+    ) -> impl Iterator<Item = &'s SummaryRow> + 's {
         summary.iter().filter(move |r| r.gear_position == position)
     }
     let boxes: Vec<(String, Vec<BoxRow>)> = positions
         .iter()
         .map(|p| {
-            let rows = by_position(input.summary, *p)
+            let rows = by_position(input.summary, p)
                 .enumerate()
                 .filter_map(|(i, r)| {
                     r.mesh.as_ref().map(|m| {
@@ -497,7 +500,7 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
         let rms: Vec<Series> = positions
             .iter()
             .map(|p| {
-                let points = by_position(input.summary, *p)
+                let points = by_position(input.summary, p)
                     .enumerate()
                     .filter_map(|(i, r)| {
                         r.mesh

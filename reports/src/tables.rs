@@ -4,7 +4,6 @@
 use crate::error::{polars_error, TableError};
 use crate::fatigue::{DamageColumns, StressColumns};
 use polars::prelude::*;
-use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
@@ -65,7 +64,7 @@ pub struct SummaryRow {
     /// `pto540-g01` … `pto1000-g12`, or a user's id.
     pub mode_id: String,
     /// The gear position.
-    pub gear_position: GearPosition,
+    pub gear_position: String,
     /// Table 5 group, if the mode is from Table 5.
     pub group: Option<u32>,
     /// PTO speed \[r/min\].
@@ -121,7 +120,7 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
         Column::new(
             "gear_position".into(),
             rows.iter()
-                .map(|r| r.gear_position.name())
+                .map(|r| r.gear_position.as_str())
                 .collect::<Vec<_>>(),
         ),
         Column::new(
@@ -744,7 +743,7 @@ mod tests {
         };
         SummaryRow {
             mode_id: id.into(),
-            gear_position: GearPosition::Pto1000,
+            gear_position: "pto1000".into(),
             group: Some(6),
             pto_speed_rpm: 1000.0,
             pto_torque_nm: 1460.0,

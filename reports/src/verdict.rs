@@ -193,7 +193,6 @@ mod tests {
     use super::*;
     use crate::fatigue::{DamageRow, RatingRow};
     use crate::tables::SummaryRow;
-    use ptolife_stages::dynamics::vocabulary::GearPosition;
     use ptolife_stages::fatigue::damage::DutyCycleDamage;
     use ptolife_stages::fatigue::vocabulary::{GearRole, ResiduePolicy};
 
@@ -216,7 +215,7 @@ mod tests {
     fn mode(id: &str) -> SummaryRow {
         SummaryRow {
             mode_id: id.into(),
-            gear_position: GearPosition::Pto540,
+            gear_position: "pto540".into(),
             group: None,
             pto_speed_rpm: 540.0,
             pto_torque_nm: 1000.0,

@@ -6,10 +6,10 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use ptolife_stages::dynamics::mesh_stiffness::fractional_part;
 use ptolife_stages::dynamics::model::{DrivelineModel, Inputs, OperatingPoint};
+use ptolife_stages::dynamics::shao2022::Position;
 use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::simulate::{Excitation, Governor, SimulationSettings, Simulator};
 use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
-use ptolife_stages::dynamics::vocabulary::GearPosition;
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -62,7 +62,7 @@ const RATIO: f64 = 41.0 / 22.0;
 const SIMULATED_S: f64 = 0.5;
 
 fn model() -> Arc<DrivelineModel> {
-    let driveline = Shao2022Parameters::default().full(GearPosition::Pto1000);
+    let driveline = Shao2022Parameters::default().full(Position::Pto1000);
     let point = OperatingPoint {
         engine_speed_rad_per_s: rpm_to_rad_per_s(1000.0 * RATIO),
         engine_torque_nm: 1460.0 / RATIO,

@@ -42,14 +42,14 @@ fn depth_below(path: &Path) -> Option<usize> {
 /// How a list of the file meets the preset's list of the same field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Lists {
-    /// Item by item: the driveline's gears are numbered by their position.
-    ByPosition,
+    /// Item by item, for lists of mappings (the driveline's bodies, gears, meshes, couplings and
+    /// positions): an item with the `id` of a preset's item lays over that item, one with a new
+    /// `id` is added, one without an `id` lays over the item at its place. A list of anything
+    /// else (a mesh's two gears) is replaced whole.
+    ByItem,
     /// Whole: an S-N curve is its points together.
     Replace,
 }
-
-/// The number of gears a driveline has: 1 to 5, by position.
-const GEARS: usize = 5;
 
 impl Resolver<'_> {
     /// `spec` with every preset expanded.
@@ -229,15 +229,10 @@ impl Resolver<'_> {
         })
     }
 
-    fn complete_driveline(&self, spec: DrivelineSpec) -> Result<DrivelineSpec, PlanError> {
-        if let Some(gears) = &spec.gears {
-            if gears.len() > GEARS {
-                return Err(self.error(
-                    "driveline.gears",
-                    format!("expected gears 1 to {GEARS}, got {} gears", gears.len()),
-                ));
-            }
-        }
+    pub(super) fn complete_driveline(
+        &self,
+        spec: DrivelineSpec,
+    ) -> Result<DrivelineSpec, PlanError> {
         let Some(name) = spec.preset.clone() else {
             return Ok(spec);
         };
@@ -250,7 +245,7 @@ impl Resolver<'_> {
         let base = self.complete_driveline(base)?;
         Ok(DrivelineSpec {
             preset: None,
-            ..laid_over(base, &spec, Lists::ByPosition)
+            ..laid_over(base, &spec, Lists::ByItem)
         })
     }
 
@@ -366,10 +361,17 @@ pub(crate) fn lay_over(base: &mut Value, over: Value, lists: Lists) {
                 }
             }
         }
-        (Value::Sequence(base), Value::Sequence(over)) if lists == Lists::ByPosition => {
+        (Value::Sequence(base), Value::Sequence(over))
+            if lists == Lists::ByItem && over.iter().all(Value::is_mapping) =>
+        {
+            let id = |v: &Value| v.get("id").cloned();
             for (i, value) in over.into_iter().enumerate() {
-                match base.get_mut(i) {
-                    Some(slot) => lay_over(slot, value, lists),
+                let slot = match id(&value) {
+                    Some(key) => base.iter().position(|b| id(b).as_ref() == Some(&key)),
+                    None => (i < base.len()).then_some(i),
+                };
+                match slot {
+                    Some(j) => lay_over(&mut base[j], value, lists),
                     None => base.push(value),
                 }
             }
@@ -391,7 +393,7 @@ mod tests {
         let base = || yaml("a: 1\nb: {c: 2, d: 3}\nl: [{x: 1, y: 2}, {x: 3, y: 4}]\n");
         let over = yaml("b: {d: 30}\nl: [{y: 20}]\ne: 5\n");
         let mut by_position = base();
-        lay_over(&mut by_position, over.clone(), Lists::ByPosition);
+        lay_over(&mut by_position, over.clone(), Lists::ByItem);
         assert_eq!(
             by_position,
             yaml("a: 1\nb: {c: 2, d: 30}\nl: [{x: 1, y: 20}, {x: 3, y: 4}]\ne: 5\n")
@@ -407,7 +409,22 @@ mod tests {
     #[test]
     fn a_longer_list_by_position_adds_items() {
         let mut base = yaml("[{x: 1}]");
-        lay_over(&mut base, yaml("[{y: 2}, {x: 3}]"), Lists::ByPosition);
+        lay_over(&mut base, yaml("[{y: 2}, {x: 3}]"), Lists::ByItem);
         assert_eq!(base, yaml("[{x: 1, y: 2}, {x: 3}]"));
+    }
+
+    #[test]
+    fn items_with_an_id_lay_over_the_item_of_that_id_or_are_added() {
+        let mut base = yaml("[{id: a, x: 1}, {id: b, x: 2}]");
+        lay_over(
+            &mut base,
+            yaml("[{id: b, x: 20}, {id: c, x: 3}]"),
+            Lists::ByItem,
+        );
+        assert_eq!(base, yaml("[{id: a, x: 1}, {id: b, x: 20}, {id: c, x: 3}]"));
+        // A list of names is replaced whole, not name by name.
+        let mut mesh = yaml("{gears: [g1, g3]}");
+        lay_over(&mut mesh, yaml("{gears: [g2]}"), Lists::ByItem);
+        assert_eq!(mesh, yaml("{gears: [g2]}"));
     }
 }

@@ -1,27 +1,30 @@
-//! The driveline: the file's values in SI as the model's parameters, the drive modes, and one
-//! assembled model per network and gear position.
+//! The driveline: the file's network in SI with its ids resolved and checked (the error at the
+//! line of the item at fault), the drive modes, and one assembled model per network and gear
+//! position.
 
 use super::file_names::is_id;
 use super::FatiguePlan;
 use super::PlanError;
 use super::PlannedMode;
 use super::Resolver;
-use crate::spec::DriveModeSpec;
-use crate::spec::DriveModesSpec;
-use crate::spec::DrivelineSpec;
+use crate::spec::{
+    DriveModeSpec, DriveModesSpec, DrivelineSpec, GearSpec, NonNegative, SupportSpec,
+};
 use ptolife_load_spectra::DriveMode;
-use ptolife_stages::dynamics::driveline::Support;
+use ptolife_stages::dynamics::driveline::{
+    Body, DragTorque, GearBody, GearMeshDefinition, Support,
+};
 use ptolife_stages::dynamics::gear::GearGeometry;
 use ptolife_stages::dynamics::gear::GearMaterial;
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife_stages::dynamics::model::DrivelineModel;
 use ptolife_stages::dynamics::model::{Inputs, OperatingPoint};
+use ptolife_stages::dynamics::network::{
+    Coupling, DrivelineNetwork, Element, GearPositionDefinition, NetworkPart, RadialStiffness,
+};
 use ptolife_stages::dynamics::shao2022::GearParameters;
-use ptolife_stages::dynamics::shao2022::Network;
-use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::simulate::SimulationSettings;
 use ptolife_stages::dynamics::stability::{step_limit, DIVERGED_DEFLECTION_M};
-use ptolife_stages::dynamics::vocabulary::GearPosition;
 use ptolife_stages::fatigue::tooth_stress::RimThickness;
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -36,205 +39,504 @@ fn micro(seconds: f64) -> String {
     }
 }
 
-/// How far the standard centre distances of pairs 1/3 and 2/4 may differ without a stated
-/// `centre_distance_mm` \[mm\]: below a centre distance's manufacturing tolerance (ISO 286 js7
-/// is ±23 µm at 189 mm), so that only rounding passes.
-pub(super) const CENTRE_DISTANCE_TOLERANCE_MM: f64 = 0.01;
+/// The driveline resolved: the network with its positions, and what else the section states.
+#[derive(Debug, Clone)]
+pub struct ResolvedDriveline {
+    /// The network.
+    pub network: Arc<DrivelineNetwork>,
+    /// The engine's rated speed \[r/min\].
+    pub engine_rated_speed_rpm: f64,
+}
 
 impl Resolver<'_> {
-    /// The preset (if any) with the file's fields laid over it.
-    pub(super) fn parameters(&self, d: &DrivelineSpec) -> Result<Shao2022Parameters, PlanError> {
+    /// The network of the complete `driveline` section `d` (a preset already laid under it),
+    /// every value checked and reported at its path below `at`.
+    pub(super) fn network(
+        &self,
+        d: &DrivelineSpec,
+        at: &str,
+    ) -> Result<ResolvedDriveline, PlanError> {
         let need = |path: &str| {
             self.error(
-                format!("driveline.{path}"),
+                format!("{at}.{path}"),
                 "missing: give it, or a `preset` that does",
             )
         };
-        // The value of `$owner.$field`, a missing one reported at `$prefix` + the field's name.
-        macro_rules! get {
-            ($owner:expr, $prefix:literal, $field:ident) => {
-                $owner
-                    .$field
-                    .ok_or_else(|| need(concat!($prefix, stringify!($field))))?
-                    .0
-            };
-        }
-        if d.network.is_none() {
-            return Err(need("network"));
-        }
         let m = d.material.as_ref().ok_or_else(|| need("material"))?;
+        let number = |v: Option<f64>, path: &str| v.ok_or_else(|| need(path));
         let material = GearMaterial {
-            youngs_modulus_pa: get!(m, "material.", youngs_modulus_gpa) * 1e9,
-            poisson_ratio: get!(m, "material.", poisson_ratio),
-            density_kg_per_m3: get!(m, "material.", density_kg_per_m3),
+            youngs_modulus_pa: number(
+                m.youngs_modulus_gpa.map(|v| v.0),
+                "material.youngs_modulus_gpa",
+            )? * 1e9,
+            poisson_ratio: number(m.poisson_ratio.map(|v| v.0), "material.poisson_ratio")?,
+            density_kg_per_m3: number(
+                m.density_kg_per_m3.map(|v| v.0),
+                "material.density_kg_per_m3",
+            )?,
         };
         if material.poisson_ratio >= 0.5 {
             return Err(self.error(
-                "driveline.material.poisson_ratio",
+                format!("{at}.material.poisson_ratio"),
                 format!("expected less than 0.5, got {}", material.poisson_ratio),
             ));
         }
-        let gears = d.gears.as_ref().ok_or_else(|| need("gears"))?;
-        if gears.len() != 5 {
-            return Err(self.error(
-                "driveline.gears",
-                format!("expected gears 1 to 5, got {} gears", gears.len()),
-            ));
-        }
-        let gear = |i: usize| -> Result<GearParameters, PlanError> {
-            let g = &gears[i];
-            let at = |f: &str| format!("gears[{i}].{f}");
-            let teeth = g.teeth.ok_or_else(|| need(&at("teeth")))?;
-            if teeth < 8 {
-                return Err(self.error(
-                    format!("driveline.{}", at("teeth")),
+        let engine_rated_speed_rpm = number(
+            d.engine_rated_speed_rpm.map(|v| v.0),
+            "engine_rated_speed_rpm",
+        )?;
+        let rotors = d.bodies.as_deref().unwrap_or_default();
+        let gears = d.gears.as_deref().ok_or_else(|| need("gears"))?;
+        let engine = d.engine.as_deref().ok_or_else(|| need("engine"))?;
+        let load = d.load.as_deref().ok_or_else(|| need("load"))?;
+        let id_of = |id: &Option<String>, path: String| self.item_id(id, &path);
+        // Coordinates in the order: the engine, the gears as listed, the other rotors, the load.
+        let rotor_ids = rotors
+            .iter()
+            .enumerate()
+            .map(|(i, b)| id_of(&b.id, format!("{at}.bodies[{i}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let rotor_index = |name: &str, field: &str| {
+            rotor_ids.iter().position(|r| r == name).ok_or_else(|| {
+                self.error(
+                    format!("{at}.{field}"),
                     format!(
-                        "expected at least 8 teeth (a standard rack undercuts below), got {teeth}"
+                        "`{name}` is not one of `bodies` ({}): the {field} acts on a rotor",
+                        rotor_ids.join(", ")
                     ),
-                ));
-            }
-            let module_mm = g.module_mm.ok_or_else(|| need(&at("module_mm")))?.0;
-            let bore_mm = g.bore_mm.ok_or_else(|| need(&at("bore_mm")))?.0;
-            let geometry = GearGeometry::standard(
-                teeth,
-                module_mm * 1e-3,
-                g.face_width_mm.ok_or_else(|| need(&at("face_width_mm")))?.0 * 1e-3,
-                g.pressure_angle_deg
-                    .ok_or_else(|| need(&at("pressure_angle_deg")))?
-                    .0
-                    .to_radians(),
-                bore_mm * 0.5e-3,
-            );
-            if geometry.bore_radius_m >= geometry.root_radius_m() {
-                return Err(self.error(
-                    format!("driveline.{}", at("bore_mm")),
-                    format!(
-                        "expected less than the root diameter {:.1} mm, got {bore_mm}",
-                        2e3 * geometry.root_radius_m()
-                    ),
-                ));
-            }
-            if let Err(rim) = RimThickness::of(&geometry) {
-                return Err(self.error(
-                    format!("driveline.{}", at("bore_mm")),
-                    format!("gear {}: {rim}", i + 1),
-                ));
-            }
-            Ok(GearParameters {
-                geometry,
-                lumped_mass_kg: g
-                    .lumped_mass_kg
-                    .ok_or_else(|| need(&at("lumped_mass_kg")))?
-                    .0,
-                lumped_inertia_kg_m2: g
-                    .lumped_inertia_kg_m2
-                    .ok_or_else(|| need(&at("lumped_inertia_kg_m2")))?
-                    .0,
+                )
             })
         };
-        let s = d.support.as_ref().ok_or_else(|| need("support"))?;
-        let gears = [gear(0)?, gear(1)?, gear(2)?, gear(3)?, gear(4)?];
-        self.check_centre_distances(&gears, d.centre_distance_mm.map(|a| a.0))?;
-        let [gear1, gear2, gear3, gear4, gear5] = gears;
-        Ok(Shao2022Parameters {
+        let (engine_rotor, load_rotor) =
+            (rotor_index(engine, "engine")?, rotor_index(load, "load")?);
+        if engine_rotor == load_rotor {
+            return Err(self.error(
+                format!("{at}.load"),
+                format!("`{load}` is the engine's body too: the load needs a body of its own"),
+            ));
+        }
+        let mut order: Vec<(String, Option<usize>, Option<usize>)> = Vec::new(); // (path, rotor, gear)
+        order.push((
+            format!("{at}.bodies[{engine_rotor}]"),
+            Some(engine_rotor),
+            None,
+        ));
+        for i in 0..gears.len() {
+            order.push((format!("{at}.gears[{i}]"), None, Some(i)));
+        }
+        for i in (0..rotors.len()).filter(|&i| i != engine_rotor && i != load_rotor) {
+            order.push((format!("{at}.bodies[{i}]"), Some(i), None));
+        }
+        order.push((format!("{at}.bodies[{load_rotor}]"), Some(load_rotor), None));
+        let mut bodies = Vec::new();
+        let mut names: BTreeMap<String, usize> = BTreeMap::new();
+        for (path, rotor, gear) in &order {
+            let body = match (rotor, gear) {
+                (Some(r), _) => {
+                    let spec = &rotors[*r];
+                    Body {
+                        name: rotor_ids[*r].clone(),
+                        inertia_kg_m2: spec
+                            .inertia_kg_m2
+                            .ok_or_else(|| {
+                                self.error(
+                                    format!("{path}.inertia_kg_m2"),
+                                    format!(
+                                        "missing: {} is a rotor without teeth and needs an \
+                                         inertia",
+                                        rotor_ids[*r]
+                                    ),
+                                )
+                            })?
+                            .0,
+                        gear: None,
+                    }
+                }
+                (None, Some(g)) => {
+                    self.gear_body(&gears[*g], d.support.as_ref(), path, &material)?
+                }
+                (None, None) => unreachable!("every body is a rotor or a gear"),
+            };
+            if let Some(&first) = names.get(&body.name) {
+                return Err(self.error(
+                    format!("{path}.id"),
+                    format!(
+                        "`{}` is already the id of {}: bodies and gears need ids of their own",
+                        body.name,
+                        order[first].0.trim_start_matches(&format!("{at}."))
+                    ),
+                ));
+            }
+            names.insert(body.name.clone(), bodies.len());
+            bodies.push(body);
+        }
+        // The complete file\'s path of each body, in the network\'s order, for the errors.
+        let body_paths: Vec<String> = order.into_iter().map(|(p, _, _)| p).collect();
+        let body = |name: &str, path: String| -> Result<usize, PlanError> {
+            names.get(name).copied().ok_or_else(|| {
+                self.error(
+                    path,
+                    format!(
+                        "no body or gear `{name}`; there are {}",
+                        bodies
+                            .iter()
+                            .map(|b| b.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )
+            })
+        };
+        let two = |list: &Option<Vec<String>>, path: String, what: &str| match list.as_deref() {
+            Some([a, b]) => Ok((a.clone(), b.clone())),
+            Some(other) => Err(self.error(
+                path,
+                format!("expected the two {what} it joins, got {}", other.len()),
+            )),
+            None => Err(self.error(path, format!("missing: the two {what} it joins"))),
+        };
+        let mut element_ids: BTreeMap<String, Element> = BTreeMap::new();
+        let mut meshes = Vec::new();
+        let mut stated_centre_distances = Vec::new();
+        for (i, spec) in d.meshes.as_deref().unwrap_or_default().iter().enumerate() {
+            let path = format!("{at}.meshes[{i}]");
+            let id = id_of(&spec.id, path.clone())?;
+            let (a, b) = two(&spec.gears, format!("{path}.gears"), "gears")?;
+            let (pinion, wheel) = (
+                body(&a, format!("{path}.gears"))?,
+                body(&b, format!("{path}.gears"))?,
+            );
+            if element_ids.insert(id.clone(), Element::Mesh(i)).is_some() {
+                return Err(self.error(
+                    format!("{path}.id"),
+                    format!("`{id}` is already an id of a mesh or coupling"),
+                ));
+            }
+            let default = |own: Option<NonNegative>, common: Option<NonNegative>, field: &str| {
+                own.or(common).map(|v| v.0).ok_or_else(|| need(field))
+            };
+            let definition = GearMeshDefinition {
+                name: id,
+                pinion,
+                wheel,
+                damping_ratio: default(
+                    spec.damping_ratio,
+                    d.mesh_damping_ratio,
+                    "mesh_damping_ratio",
+                )?,
+                damping_mass: d
+                    .mesh_damping_mass
+                    .ok_or_else(|| need("mesh_damping_mass"))?,
+                friction_coefficient: default(
+                    spec.friction_coefficient,
+                    d.friction_coefficient,
+                    "friction_coefficient",
+                )?,
+                friction_law: match default(
+                    None,
+                    d.friction_regularisation_m_per_s,
+                    "friction_regularisation_m_per_s",
+                )? {
+                    0.0 => FrictionLaw::Switch,
+                    velocity_m_per_s => FrictionLaw::Regularised { velocity_m_per_s },
+                },
+                contact: d.mesh_contact.ok_or_else(|| need("mesh_contact"))?,
+            };
+            stated_centre_distances.push(spec.centre_distance_mm.map(|c| c.0));
+            meshes.push(definition);
+        }
+        let mut couplings = Vec::new();
+        for (i, spec) in d
+            .couplings
+            .as_deref()
+            .unwrap_or_default()
+            .iter()
+            .enumerate()
+        {
+            let path = format!("{at}.couplings[{i}]");
+            let id = id_of(&spec.id, path.clone())?;
+            let (a, b) = two(&spec.bodies, format!("{path}.bodies"), "bodies")?;
+            if element_ids
+                .insert(id.clone(), Element::Coupling(i))
+                .is_some()
+            {
+                return Err(self.error(
+                    format!("{path}.id"),
+                    format!("`{id}` is already an id of a mesh or coupling"),
+                ));
+            }
+            let radial = match (spec.radial_stiffness_n_per_m, spec.radial_damping_n_s_per_m) {
+                (None, None) => None,
+                (Some(k), c) => Some(RadialStiffness {
+                    stiffness_n_per_m: k.0,
+                    damping_n_s_per_m: c.map_or(0.0, |c| c.0),
+                }),
+                (None, Some(_)) => {
+                    return Err(self.error(
+                        format!("{path}.radial_damping_n_s_per_m"),
+                        "a radial damping needs a `radial_stiffness_n_per_m` beside it",
+                    ))
+                }
+            };
+            couplings.push(Coupling {
+                name: id,
+                bodies: (
+                    body(&a, format!("{path}.bodies"))?,
+                    body(&b, format!("{path}.bodies"))?,
+                ),
+                stiffness_nm_per_rad: spec
+                    .stiffness_nm_per_rad
+                    .ok_or_else(|| self.error(format!("{path}.stiffness_nm_per_rad"), "missing"))?
+                    .0,
+                damping_nm_s_per_rad: spec
+                    .damping_nm_s_per_rad
+                    .ok_or_else(|| self.error(format!("{path}.damping_nm_s_per_rad"), "missing"))?
+                    .0,
+                radial,
+            });
+        }
+        let position_specs = d.positions.as_deref().ok_or_else(|| need("positions"))?;
+        if position_specs.is_empty() {
+            return Err(self.error(
+                format!("{at}.positions"),
+                "expected at least one gear position",
+            ));
+        }
+        let mut positions: Vec<GearPositionDefinition> = Vec::new();
+        for (i, spec) in position_specs.iter().enumerate() {
+            let path = format!("{at}.positions[{i}]");
+            let id = id_of(&spec.id, path.clone())?;
+            if positions.iter().any(|p| p.id == id) {
+                return Err(self.error(
+                    format!("{path}.id"),
+                    format!("`{id}` is already the id of a position"),
+                ));
+            }
+            let engaged = spec
+                .engage
+                .as_deref()
+                .unwrap_or_default()
+                .iter()
+                .map(|name| {
+                    element_ids.get(name).copied().ok_or_else(|| {
+                        self.error(
+                            format!("{path}.engage"),
+                            format!(
+                                "no coupling or mesh `{name}`; there are {}",
+                                element_ids.keys().cloned().collect::<Vec<_>>().join(", ")
+                            ),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let drags = spec
+                .drags
+                .as_deref()
+                .unwrap_or_default()
+                .iter()
+                .enumerate()
+                .map(|(j, drag)| {
+                    let dp = format!("{path}.drags[{j}]");
+                    let name = drag
+                        .body
+                        .as_deref()
+                        .ok_or_else(|| self.error(format!("{dp}.body"), "missing"))?;
+                    Ok(DragTorque {
+                        body: body(name, format!("{dp}.body"))?,
+                        torque_nm: drag
+                            .torque_nm
+                            .ok_or_else(|| self.error(format!("{dp}.torque_nm"), "missing"))?
+                            .0,
+                    })
+                })
+                .collect::<Result<Vec<_>, PlanError>>()?;
+            positions.push(GearPositionDefinition { id, engaged, drags });
+        }
+        let network = DrivelineNetwork {
+            name: "driveline".into(),
             material,
-            gear1,
-            gear2,
-            gear3,
-            gear4,
-            gear5,
-            support: Support {
-                lateral_stiffness_n_per_m: get!(s, "support.", lateral_stiffness_n_per_m),
-                vertical_stiffness_n_per_m: get!(s, "support.", vertical_stiffness_n_per_m),
-                lateral_damping_n_s_per_m: get!(s, "support.", lateral_damping_n_s_per_m),
-                vertical_damping_n_s_per_m: get!(s, "support.", vertical_damping_n_s_per_m),
-            },
-            engine_inertia_kg_m2: get!(d, "", engine_inertia_kg_m2),
-            load_inertia_kg_m2: get!(d, "", load_inertia_kg_m2),
-            clutch_stiffness_nm_per_rad: get!(d, "", clutch_stiffness_nm_per_rad),
-            clutch_damping_nm_s_per_rad: get!(d, "", clutch_damping_nm_s_per_rad),
-            coupling_stiffness_nm_per_rad: get!(d, "", coupling_stiffness_nm_per_rad),
-            coupling_damping_nm_s_per_rad: get!(d, "", coupling_damping_nm_s_per_rad),
-            shaft_stiffness_nm_per_rad: get!(d, "", shaft_stiffness_nm_per_rad),
-            shaft_damping_nm_s_per_rad: get!(d, "", shaft_damping_nm_s_per_rad),
-            spline_stiffness_nm_per_rad: get!(d, "", spline_stiffness_nm_per_rad),
-            spline_damping_nm_s_per_rad: get!(d, "", spline_damping_nm_s_per_rad),
-            spline_radial_stiffness_n_per_m: get!(d, "", spline_radial_stiffness_n_per_m),
-            spline_radial_damping_n_s_per_m: get!(d, "", spline_radial_damping_n_s_per_m),
-            mesh_damping_ratio: get!(d, "", mesh_damping_ratio),
-            friction_coefficient: get!(d, "", friction_coefficient),
-            idle_drag_torque_nm: get!(d, "", idle_drag_torque_nm),
-            mesh_damping_mass: d
-                .mesh_damping_mass
-                .ok_or_else(|| need("mesh_damping_mass"))?,
-            mesh_contact: d.mesh_contact.ok_or_else(|| need("mesh_contact"))?,
-            friction_law: match get!(d, "", friction_regularisation_m_per_s) {
-                0.0 => FrictionLaw::Switch,
-                velocity_m_per_s => FrictionLaw::Regularised { velocity_m_per_s },
-            },
-            engine_rated_speed_rpm: get!(d, "", engine_rated_speed_rpm),
+            bodies,
+            couplings,
+            meshes,
+            engine: 0,
+            load: body_paths.len() - 1,
+            positions,
+        };
+        network.check().map_err(|e| {
+            let path = match e.part {
+                NetworkPart::Body(i) => body_paths[i].clone(),
+                NetworkPart::Coupling(i) => format!("{at}.couplings[{i}]"),
+                NetworkPart::Mesh(i) => format!("{at}.meshes[{i}]"),
+                NetworkPart::Position(i) => format!("{at}.positions[{i}]"),
+            };
+            self.error(path, e.message)
+        })?;
+        for (i, (mesh, stated)) in network
+            .meshes
+            .iter()
+            .zip(stated_centre_distances)
+            .enumerate()
+        {
+            let gear = |b: usize| &network.bodies[b].gear.as_ref().expect("checked").geometry;
+            self.check_centre_distance(
+                &mesh.name,
+                gear(mesh.pinion),
+                gear(mesh.wheel),
+                stated,
+                &format!("{at}.meshes[{i}]"),
+            )?;
+        }
+        for i in 0..network.positions.len() {
+            let driveline = network.driveline(i).expect("checked");
+            driveline.validate().map_err(|e| {
+                self.error(
+                    at,
+                    format!(
+                        "in position {}: {}: {}",
+                        network.positions[i].id, e.parameter, e.reason
+                    ),
+                )
+            })?;
+        }
+        Ok(ResolvedDriveline {
+            network: Arc::new(network),
+            engine_rated_speed_rpm,
         })
     }
 
-    /// Gears 1/3 and 2/4 sit on the same two shafts: their standard centre distances must agree
-    /// (within [`CENTRE_DISTANCE_TOLERANCE_MM`]), or, with the shafts' distance `stated`, each
-    /// differ from it by no more than profile shift can absorb (one module).
-    fn check_centre_distances(
+    /// The `id` of the list item at `path`: present, and letters, digits, `-` and `_`.
+    fn item_id(&self, id: &Option<String>, path: &str) -> Result<String, PlanError> {
+        let id = id
+            .as_deref()
+            .ok_or_else(|| self.error(format!("{path}.id"), "missing: every item needs an `id`"))?;
+        if !is_id(id) {
+            return Err(self.error(
+                format!("{path}.id"),
+                format!("expected letters, digits, `-` and `_` (it names signals), got `{id}`"),
+            ));
+        }
+        Ok(id.to_string())
+    }
+
+    /// The gear `g` as a body: its geometry checked, its mass and inertia from the material, its
+    /// support its own or the driveline's `common` one.
+    fn gear_body(
         &self,
-        gears: &[GearParameters; 5],
-        stated: Option<f64>,
-    ) -> Result<(), PlanError> {
-        let pair = |p: usize, w: usize| {
-            let (a, b) = (&gears[p].geometry, &gears[w].geometry);
-            // In µm, so that 4.500000000000001 mm reads as the 4.5 mm of the file.
-            let module_mm = (a.module_m * 1e9).round() / 1e6;
-            let standard_mm = 1e3 * (a.pitch_radius_m() + b.pitch_radius_m());
-            let text = format!(
-                "pair {}/{} ({} + {} teeth of module {} mm: {:.3} mm)",
-                p + 1,
-                w + 1,
-                a.teeth,
-                b.teeth,
-                module_mm,
-                standard_mm
-            );
-            (standard_mm, module_mm, text)
+        g: &GearSpec,
+        common: Option<&SupportSpec>,
+        path: &str,
+        material: &GearMaterial,
+    ) -> Result<Body, PlanError> {
+        let need = |field: &str| {
+            self.error(
+                format!("{path}.{field}"),
+                "missing: give it, or a `preset` that does",
+            )
         };
-        let (pairs, a540, a1000) = ([(0, 2), (1, 3)], pair(0, 2), pair(1, 3));
-        match stated {
-            None => {
-                if (a540.0 - a1000.0).abs() > CENTRE_DISTANCE_TOLERANCE_MM {
-                    return Err(self.error(
-                        "driveline.gears",
-                        format!(
-                            "gears 1/3 and 2/4 sit on the same two shafts, so their centre \
-                             distances must agree: {} and {} differ by {:.3} mm; give \
-                             `driveline.centre_distance_mm` if the pairs are profile-shifted",
-                            a540.2,
-                            a1000.2,
-                            (a540.0 - a1000.0).abs()
-                        ),
-                    ));
-                }
-            }
-            Some(shafts_mm) => {
-                for ((standard_mm, module_mm, text), (p, w)) in [a540, a1000].into_iter().zip(pairs)
-                {
-                    if (standard_mm - shafts_mm).abs() > module_mm {
-                        return Err(self.error(
-                            "driveline.centre_distance_mm",
-                            format!(
-                                "{text} is {:.3} mm from the shafts' {shafts_mm} mm: more than \
-                                 the one module ({module_mm} mm) profile shift can absorb; \
-                                 change the teeth or module of gears {} and {}",
-                                (standard_mm - shafts_mm).abs(),
-                                p + 1,
-                                w + 1
-                            ),
-                        ));
-                    }
-                }
-            }
+        let id = self.item_id(&g.id, path)?;
+        let teeth = g.teeth.ok_or_else(|| need("teeth"))?;
+        if teeth < 8 {
+            return Err(self.error(
+                format!("{path}.teeth"),
+                format!("expected at least 8 teeth (a standard rack undercuts below), got {teeth}"),
+            ));
+        }
+        let module_mm = g.module_mm.ok_or_else(|| need("module_mm"))?.0;
+        let bore_mm = g.bore_mm.ok_or_else(|| need("bore_mm"))?.0;
+        let geometry = GearGeometry::standard(
+            teeth,
+            module_mm * 1e-3,
+            g.face_width_mm.ok_or_else(|| need("face_width_mm"))?.0 * 1e-3,
+            g.pressure_angle_deg
+                .ok_or_else(|| need("pressure_angle_deg"))?
+                .0
+                .to_radians(),
+            bore_mm * 0.5e-3,
+        );
+        if geometry.bore_radius_m >= geometry.root_radius_m() {
+            return Err(self.error(
+                format!("{path}.bore_mm"),
+                format!(
+                    "expected less than the root diameter {:.1} mm, got {bore_mm}",
+                    2e3 * geometry.root_radius_m()
+                ),
+            ));
+        }
+        if let Err(rim) = RimThickness::of(&geometry) {
+            return Err(self.error(format!("{path}.bore_mm"), format!("{id}: {rim}")));
+        }
+        let parameters = GearParameters {
+            geometry,
+            lumped_mass_kg: g.lumped_mass_kg.ok_or_else(|| need("lumped_mass_kg"))?.0,
+            lumped_inertia_kg_m2: g
+                .lumped_inertia_kg_m2
+                .ok_or_else(|| need("lumped_inertia_kg_m2"))?
+                .0,
+        };
+        let (s, support_path) = match (&g.support, common) {
+            (Some(own), _) => (own, format!("{path}.support")),
+            (None, Some(common)) => (common, "driveline.support".to_string()),
+            (None, None) => return Err(need("support")),
+        };
+        let field = |v: Option<f64>, f: &str| {
+            v.ok_or_else(|| self.error(format!("{support_path}.{f}"), "missing"))
+        };
+        Ok(Body {
+            name: id,
+            inertia_kg_m2: parameters.inertia_kg_m2(material),
+            gear: Some(GearBody {
+                mass_kg: parameters.mass_kg(material),
+                geometry: parameters.geometry,
+                support: Support {
+                    lateral_stiffness_n_per_m: field(
+                        s.lateral_stiffness_n_per_m.map(|v| v.0),
+                        "lateral_stiffness_n_per_m",
+                    )?,
+                    vertical_stiffness_n_per_m: field(
+                        s.vertical_stiffness_n_per_m.map(|v| v.0),
+                        "vertical_stiffness_n_per_m",
+                    )?,
+                    lateral_damping_n_s_per_m: field(
+                        s.lateral_damping_n_s_per_m.map(|v| v.0),
+                        "lateral_damping_n_s_per_m",
+                    )?,
+                    vertical_damping_n_s_per_m: field(
+                        s.vertical_damping_n_s_per_m.map(|v| v.0),
+                        "vertical_damping_n_s_per_m",
+                    )?,
+                },
+            }),
+        })
+    }
+
+    /// A stated centre distance must be one the pair can reach by profile shift: within one
+    /// module of its standard centre distance m·(z₁ + z₂)/2.
+    fn check_centre_distance(
+        &self,
+        mesh: &str,
+        a: &GearGeometry,
+        b: &GearGeometry,
+        stated_mm: Option<f64>,
+        path: &str,
+    ) -> Result<(), PlanError> {
+        let Some(stated_mm) = stated_mm else {
+            return Ok(());
+        };
+        // In µm, so that 4.500000000000001 mm reads as the 4.5 mm of the file.
+        let module_mm = (a.module_m * 1e9).round() / 1e6;
+        let standard_mm = 1e3 * (a.pitch_radius_m() + b.pitch_radius_m());
+        if (standard_mm - stated_mm).abs() > module_mm {
+            return Err(self.error(
+                format!("{path}.centre_distance_mm"),
+                format!(
+                    "mesh {mesh} ({} + {} teeth of module {module_mm} mm: {standard_mm:.3} mm) \
+                     is {:.3} mm from the stated {stated_mm} mm: more than the one module \
+                     profile shift can absorb; change the teeth or module of its gears",
+                    a.teeth,
+                    b.teeth,
+                    (standard_mm - stated_mm).abs()
+                ),
+            ));
         }
         Ok(())
     }
@@ -354,45 +656,64 @@ impl Resolver<'_> {
         Ok(modes)
     }
 
-    /// Assemble one model per gear position in use and derive each mode's operating point;
-    /// checks the sample rate against every mode's mesh frequencies.
+    /// Assemble one model per network and gear position in use and derive each mode's operating
+    /// point; checks the sample rate against every mode's mesh frequencies. A mode runs on the
+    /// file's `driveline`, or on the preset its own `driveline` names.
     pub(super) fn plan_modes(
         &self,
         specs: &[DriveModeSpec],
-        parameters: &Shao2022Parameters,
-        network: Network,
+        driveline: &ResolvedDriveline,
         settings: &SimulationSettings,
         fatigue: &FatiguePlan,
     ) -> Result<Vec<PlannedMode>, PlanError> {
-        type ModelKey = (Network, GearPosition);
-        let mut models: BTreeMap<ModelKey, (Arc<DrivelineModel>, f64)> = BTreeMap::new();
+        let mut networks: BTreeMap<String, Arc<DrivelineNetwork>> = BTreeMap::new();
+        let mut models: BTreeMap<(String, usize), (Arc<DrivelineModel>, f64)> = BTreeMap::new();
         specs
             .iter()
             .enumerate()
             .map(|(i, spec)| {
-                let position = spec.gear_position;
-                let network = spec.network.unwrap_or(network);
-                let (model, ratio) = match models.get(&(network, position)) {
+                let (key, network) = match &spec.driveline {
+                    None => (String::new(), driveline.network.clone()),
+                    Some(preset) => match networks.get(preset) {
+                        Some(n) => (preset.clone(), n.clone()),
+                        None => {
+                            let at = format!("drive_modes[{i}].driveline");
+                            let complete = self.complete_driveline(DrivelineSpec {
+                                preset: Some(preset.clone()),
+                                ..DrivelineSpec::default()
+                            }).map_err(|e| self.error(&at, e.message))?;
+                            let n = self.network(&complete, &at)?.network;
+                            networks.insert(preset.clone(), n.clone());
+                            (preset.clone(), n)
+                        }
+                    },
+                };
+                let position = network.position(&spec.gear_position).ok_or_else(|| {
+                    self.error(
+                        format!("drive_modes[{i}].gear_position"),
+                        format!(
+                            "no position `{}` in the driveline; its positions are {}",
+                            spec.gear_position,
+                            network.positions.iter().map(|p| format!("`{}`", p.id)).collect::<Vec<_>>().join(", ")
+                        ),
+                    )
+                })?;
+                let wrap = |e: ptolife_stages::dynamics::driveline::ParameterError| {
+                    self.error("driveline", format!("{}: {}", e.parameter, e.reason))
+                };
+                let (model, ratio) = match models.get(&(key.clone(), position)) {
                     Some(m) => m.clone(),
                     None => {
-                        let driveline = network.driveline(parameters, position).ok_or_else(|| {
-                            self.error(
-                                format!("drive_modes[{i}].gear_position"),
-                                "the shao2022-reduced network models the 1000 position only (paper Eq. 12); use shao2022 for pto540 modes",
-                            )
-                        })?;
-                        let wrap = |e: ptolife_stages::dynamics::driveline::ParameterError| {
-                            self.error("driveline", format!("{}: {}", e.parameter, e.reason))
-                        };
-                        let ratio = driveline.transmission_ratio().map_err(wrap)?;
-                        let model = Arc::new(DrivelineModel::new(driveline).map_err(wrap)?);
-                        models.insert((network, position), (model.clone(), ratio));
+                        let d = network.driveline(position).expect("the plan checked every position");
+                        let ratio = d.transmission_ratio().map_err(wrap)?;
+                        let model = Arc::new(DrivelineModel::new(d).map_err(wrap)?);
+                        models.insert((key, position), (model.clone(), ratio));
                         (model, ratio)
                     }
                 };
                 let mode = DriveMode {
                     id: spec.id.clone(),
-                    gear_position: position,
+                    gear_position: spec.gear_position.clone(),
                     group: spec.group,
                     pto_speed_rpm: spec.pto_speed_rpm.0,
                     pto_torque_nm: spec.pto_torque_nm.0,

@@ -2,7 +2,8 @@
 
 use super::*;
 use ptolife_load_spectra::{EngineTorque, TillerField};
-use ptolife_stages::dynamics::shao2022::GearParameters;
+use ptolife_stages::dynamics::driveline::Body;
+use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::signal::SignalLayout;
 use ptolife_stages::fatigue::sn_curve::SnCurve;
 use ptolife_stages::fatigue::vocabulary::MinerRule;
@@ -11,20 +12,16 @@ fn plan(text: &str) -> Result<Plan, PlanError> {
     Plan::from_yaml("test.yaml", text)
 }
 
-/// The preset is written in mm, GPa and degrees and read back into SI, which can change the
-/// last bit of a value: equal to 1e-14.
-fn assert_gear_close(a: &GearParameters, b: &GearParameters) {
-    let (ga, gb) = (&a.geometry, &b.geometry);
-    assert_eq!(ga.teeth, gb.teeth);
-    for (x, y) in [
-        (ga.module_m, gb.module_m),
-        (ga.face_width_m, gb.face_width_m),
-        (ga.pressure_angle_rad, gb.pressure_angle_rad),
-        (ga.bore_radius_m, gb.bore_radius_m),
-        (a.lumped_mass_kg, b.lumped_mass_kg),
-        (a.lumped_inertia_kg_m2, b.lumped_inertia_kg_m2),
-    ] {
-        assert!((x - y).abs() <= 1e-14 * y.abs(), "{x} vs {y}");
+/// The body named `name` of the plan's network.
+fn body<'p>(plan: &'p Plan, name: &str) -> &'p Body {
+    plan.network.bodies.iter().find(|b| b.name == name).unwrap()
+}
+
+/// The library's `shao2022` network under the name a file's network has.
+fn library_network() -> DrivelineNetwork {
+    DrivelineNetwork {
+        name: "driveline".into(),
+        ..Shao2022Parameters::default().network()
     }
 }
 
@@ -35,16 +32,10 @@ fn a_preset_pipeline_resolves_and_its_resolved_file_resolves_to_the_same_plan() 
     let first = plan(MINIMAL).unwrap();
     assert_eq!(first.modes.len(), 1);
     assert!(first.stages.mesh_force);
-    let preset = Shao2022Parameters::default();
-    assert_gear_close(&first.parameters.gear2, &preset.gear2);
-    assert!((first.parameters.material.youngs_modulus_pa / 206.8e9 - 1.0).abs() < 1e-14);
-    assert_eq!(
-        first.parameters.clutch_stiffness_nm_per_rad,
-        preset.clutch_stiffness_nm_per_rad
-    );
+    assert_same_values(&*first.network, library_network());
     let again = plan(&first.resolved_yaml()).unwrap();
     assert_eq!(again.resolved, first.resolved);
-    assert_eq!(again.parameters, first.parameters);
+    assert_eq!(again.network, first.network);
     assert_eq!(again.harmonics, first.harmonics);
 }
 
@@ -90,7 +81,8 @@ fn assert_same_values(file: impl fmt::Debug, library: impl fmt::Debug) {
 #[test]
 fn the_preset_files_hold_the_libraries_documented_values() {
     let default = plan(crate::presets::pipeline_text("paper-table5").unwrap()).unwrap();
-    assert_same_values(&default.parameters, Shao2022Parameters::default());
+    assert_same_values(&*default.network, library_network());
+    assert_eq!(default.engine_rated_speed_rpm, 2200.0);
     let modes: Vec<_> = default.modes.iter().map(|m| &m.mode).collect();
     assert_same_values(modes, ptolife_load_spectra::table5());
     assert_same_values(&default.harmonics, EngineTorque::diesel_6cyl(1.0).harmonics);
@@ -104,8 +96,15 @@ fn the_preset_files_hold_the_libraries_documented_values() {
         SnCurve::contact_18crnimo7_6().points(),
     );
     let reduced = plan(&MINIMAL.replace("shao2022}", "shao2022-reduced}")).unwrap();
-    assert_eq!(reduced.network, Network::Shao2022Reduced);
-    assert_same_values(&reduced.parameters, Shao2022Parameters::default());
+    // Gear 5's mass and inertia merged onto gear 4 are written out in the file, their sum
+    // rounded once rather than twice: equal to 1e-14.
+    assert_same_values(
+        &*reduced.network,
+        DrivelineNetwork {
+            name: "driveline".into(),
+            ..Shao2022Parameters::default().reduced_network()
+        },
+    );
     let constant = plan(&format!(
         "{MINIMAL}excitation: {{engine: {{preset: constant}}}}\n"
     ))
@@ -120,9 +119,21 @@ fn an_override_changes_one_gear_and_keeps_the_rest() {
         "\n  preset: shao2022\n  gears:\n    - {}\n    - {face_width_mm: 30}\n",
     );
     let p = plan(&text).unwrap();
-    assert!((p.parameters.gear2.geometry.face_width_m - 0.030).abs() < 1e-15);
-    assert_gear_close(&p.parameters.gear1, &Shao2022Parameters::default().gear1);
-    assert_gear_close(&p.parameters.gear4, &Shao2022Parameters::default().gear4);
+    let width = |p: &Plan, gear| body(p, gear).gear.as_ref().unwrap().geometry.face_width_m;
+    assert!((width(&p, "gear2") - 0.030).abs() < 1e-15);
+    let library = library_network();
+    for (i, gear) in [(1, "gear1"), (4, "gear4")] {
+        assert_same_values(body(&p, gear), &library.bodies[i]);
+    }
+    // By id, whatever the item's place.
+    let by_id = plan(&MINIMAL.replace(
+        "{preset: shao2022}",
+        "{preset: shao2022, gears: [{id: gear2, face_width_mm: 30}], couplings: [{id: coupling, stiffness_nm_per_rad: 4.0e4}]}",
+    ))
+    .unwrap();
+    assert_eq!(width(&by_id, "gear2"), width(&p, "gear2"));
+    assert_eq!(by_id.network.couplings[4].stiffness_nm_per_rad, 4.0e4);
+    assert_eq!(by_id.network.couplings[0], library.couplings[0]);
 }
 
 #[test]
@@ -298,7 +309,11 @@ fn cross_field_checks_point_at_the_field() {
         .replace("preset: shao2022}", "preset: shao2022-reduced}")
         .replace("only: [pto1000-g06]", "only: [pto540-g06]");
     let e = plan(&text).unwrap_err();
-    assert!(e.message.contains("1000 position only"), "{e}");
+    assert_eq!(e.path, "drive_modes[0].gear_position");
+    assert!(
+        e.message.contains("no position `pto540`") && e.message.contains("are `pto1000`"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -494,43 +509,43 @@ fn a_file_without_driveline_or_stages_gets_the_paper_driveline_and_every_stage()
 }
 
 #[test]
-fn gears_that_cannot_share_the_two_shafts_or_cannot_mesh_are_refused() {
+fn gears_that_cannot_reach_their_centre_distance_or_cannot_mesh_are_refused() {
     let with = |driveline: &str| {
         plan(&format!(
             "name: t\ndriveline:\n  preset: shao2022\n{driveline}\
              drive_modes: {{preset: table5, only: [pto1000-g06]}}\nstages: [simulate]\n"
         ))
     };
-    // The issue's gear 1 of 1000 teeth: 2398.5 mm against the 1000 pair's 189 mm.
+    // A gear 1 of 1000 teeth: 2398.5 mm against the 189 mm the preset's mesh 1-3 states.
     let e = with("  gears: [{teeth: 1000}]\n")
         .map(|_| ())
         .expect_err("refused");
-    assert_eq!(e.path, "driveline.gears");
+    assert_eq!(e.path, "driveline.meshes[0].centre_distance_mm");
     assert!(
-        e.message.contains("2398.500 mm") && e.message.contains("189.000 mm"),
+        e.message.contains("2398.500 mm") && e.message.contains("189 mm"),
         "{e}"
     );
-    assert_eq!(e.location.map(|l| l.line), Some(4));
-    // One tooth more on gear 3 is 2.25 mm: refused unless the shafts' distance is stated, and
-    // then within one module of each pair's (two more teeth, 193.5 mm, are within 4.5 mm of
-    // 196; the 1000 pair's 189 mm is not within 6).
-    let e = with("  gears: [{}, {}, {teeth: 67}]\n")
-        .map(|_| ())
-        .expect_err("refused");
-    assert!(e.message.contains("differ by 2.250 mm"), "{e}");
-    assert!(with("  gears: [{}, {}, {teeth: 67}]\n  centre_distance_mm: 190\n").is_ok());
-    let e = with("  gears: [{}, {}, {teeth: 68}]\n  centre_distance_mm: 196\n")
-        .map(|_| ())
-        .expect_err("refused");
-    assert_eq!(e.path, "driveline.centre_distance_mm");
-    assert!(
-        e.message.contains("pair 2/4") && e.message.contains("one module (6 mm)"),
-        "{e}"
-    );
+    // One tooth more on gear 3 is 2.25 mm, which profile shift absorbs; four more (9 mm) are
+    // beyond the one module (4.5 mm), refused at the mesh's line.
+    assert!(with("  gears: [{}, {}, {teeth: 67}]\n").is_ok());
+    let e = with(
+        "  gears: [{}, {}, {teeth: 70}]\n  meshes:\n    - {id: 1-3, centre_distance_mm: 189}\n",
+    )
+    .map(|_| ())
+    .expect_err("refused");
+    assert_eq!(e.path, "driveline.meshes[0].centre_distance_mm");
+    assert_eq!(e.location.map(|l| l.line), Some(6));
+    assert!(e.message.contains("one module"), "{e}");
+    // Stated where the shifted gears put their shafts (88 teeth of 4.5 mm: 198 mm), it passes.
+    assert!(with(
+        "  gears: [{}, {}, {teeth: 70}]\n  meshes:\n    - {id: 1-3, centre_distance_mm: 198}\n"
+    )
+    .is_ok());
     // A pinion of 10 teeth against a wheel of 38 (module 6, the same 144 mm on both pairs):
     // the wheel's tip digs into the pinion's root.
     let e = with(
-        "  gears: [{teeth: 14, module_mm: 4, bore_mm: 20}, {teeth: 10, module_mm: 6, bore_mm: 20}, {teeth: 58, module_mm: 4}, {teeth: 38, module_mm: 6}]\n",
+        "  gears: [{teeth: 14, module_mm: 4, bore_mm: 20}, {teeth: 10, module_mm: 6, bore_mm: 20}, {teeth: 58, module_mm: 4}, {teeth: 38, module_mm: 6}]\n  \
+         meshes: [{id: 1-3, centre_distance_mm: 144}, {id: 2-4, centre_distance_mm: 144}]\n",
     )
     .map(|_| ()).expect_err("refused");
     assert!(e.message.contains("involute interference"), "{e}");

@@ -110,12 +110,18 @@ pub(super) fn write_run_report(
     let fatigue = &plan.fatigue;
     let (damage, duty_cycle) = (rating.damage, rating.duty_cycle);
     let rows: Vec<SummaryRow> = results.iter().map(|r| r.row.clone()).collect();
-    // Fig. 9 shows group 6 of each gear position (the paper's), or the first mode of each.
+    // Fig. 9 shows group 6 of each gear position (the paper's), or the first mode of each, the
+    // positions by id as the other figures have them.
+    let mut positions: Vec<&str> = plan
+        .network
+        .positions
+        .iter()
+        .map(|p| p.id.as_str())
+        .collect();
+    positions.sort();
     let mut shown: Vec<&ModeResult> = Vec::new();
-    for position in ["pto1000", "pto540"] {
-        let of_position = results
-            .iter()
-            .filter(|r| r.row.gear_position.name() == position);
+    for position in positions {
+        let of_position = results.iter().filter(|r| r.row.gear_position == position);
         let pick = of_position
             .clone()
             .find(|r| r.row.group == Some(6))
@@ -310,14 +316,14 @@ fn rating_basis(plan: &Plan) -> String {
 fn report_parameters(plan: &Plan) -> Vec<(String, String)> {
     let mut out = Vec::new();
     let f = &plan.fatigue;
-    let p = &plan.parameters;
-    for (i, g) in [&p.gear1, &p.gear2, &p.gear3, &p.gear4, &p.gear5]
+    for (name, g) in plan
+        .network
+        .bodies
         .iter()
-        .map(|g| &g.geometry)
-        .enumerate()
+        .filter_map(|b| b.gear.as_ref().map(|g| (&b.name, &g.geometry)))
     {
         out.push((
-            format!("gear {}", i + 1),
+            name.clone(),
             format!(
                 "z = {}, m = {:.2} mm, b = {:.1} mm",
                 g.teeth,

@@ -250,13 +250,13 @@ pub(super) fn summary_row(plan: &Plan, planned: &PlannedMode, outcome: &ModeOutc
     let engine_speed_rpm = rad_per_s_to_rpm(planned.engine_speed_rad_per_s);
     SummaryRow {
         mode_id: mode.id.clone(),
-        gear_position: mode.gear_position,
+        gear_position: mode.gear_position.clone(),
         group: mode.group,
         pto_speed_rpm: mode.pto_speed_rpm,
         pto_torque_nm: mode.pto_torque_nm,
         engine_speed_rpm,
         engine_torque_nm: planned.engine_torque_nm,
-        engine_above_rated_speed: engine_speed_rpm > plan.parameters.engine_rated_speed_rpm,
+        engine_above_rated_speed: engine_speed_rpm > plan.engine_rated_speed_rpm,
         pair: outcome.pair.mesh.clone(),
         mesh_frequency_hz: planned.mesh_frequency_hz(),
         mesh,

@@ -1,88 +1,67 @@
-//! The `driveline` and `drive_modes` sections: the network, the gears and what is lumped on
-//! them, the couplings, and the operating points.
+//! The `driveline` and `drive_modes` sections: the network (bodies, gears and what is lumped on
+//! them, meshes, couplings, gear positions), and the operating points.
 
 use super::NonNegative;
 use super::Positive;
 use ptolife_stages::dynamics::driveline::ContactModel;
 use ptolife_stages::dynamics::driveline::DampingMass;
-use ptolife_stages::dynamics::shao2022::Network;
-use ptolife_stages::dynamics::vocabulary::GearPosition;
 use schemars::JsonSchema;
 use serde::Deserialize;
 use serde::Deserializer;
 use serde::Serialize;
 
-/// The driveline. With `preset`, every field left out comes from the preset; without, every field
-/// must be given.
+/// The driveline as a network: rotating bodies, the gears (each a body of its own with θ, x and
+/// y), the meshes between gears, the couplings between bodies, and the gear positions. With
+/// `preset`, every field left out comes from the preset, and its lists are laid over item by
+/// item: an item with the `id` of a preset's item changes that item, an item with a new `id` is
+/// added, an item without one changes the preset's item at its place.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DrivelineSpec {
-    /// `shao2022` or `shao2022-reduced`.
+    /// `shao2022` or `shao2022-reduced`, or none to give the whole network.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
-    /// The network the parameters build.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub network: Option<Network>,
     /// Gear material.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<MaterialSpec>,
-    /// Gears 1 to 5, in order: gear 1 and 3 the 540 pair, 2 and 4 the 1000 pair, 5 the sliding
-    /// sleeve. An override list replaces gears by position; fields left out keep their values.
+    /// The engine's rated speed \[r/min\]; modes above it are flagged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_rated_speed_rpm: Option<Positive>,
+    /// The body the engine drives.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
+    /// The body the load brakes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load: Option<String>,
+    /// The rotors without teeth: the engine, the load, a flywheel, a shaft's mass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bodies: Option<Vec<BodySpec>>,
+    /// The gears, each a rotating body of its own with a lateral and a vertical translation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gears: Option<Vec<GearSpec>>,
-    /// Bearing supports of every gear (paper Table 2).
+    /// Bearing supports of every gear that gives none of its own (paper Table 2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub support: Option<SupportSpec>,
-    /// Engine inertia Je \[kg·m²\].
+    /// The meshes between gears.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub engine_inertia_kg_m2: Option<Positive>,
-    /// Load inertia JL \[kg·m²\].
+    pub meshes: Option<Vec<MeshSpec>>,
+    /// The couplings between bodies: clutch, shaft, spline, universal joint.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub load_inertia_kg_m2: Option<Positive>,
-    /// Clutch torsional stiffness \[N·m/rad\].
+    pub couplings: Option<Vec<CouplingSpec>>,
+    /// The gear positions: named power paths, which drive modes name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub clutch_stiffness_nm_per_rad: Option<Positive>,
-    /// Clutch damping \[N·m·s/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub clutch_damping_nm_s_per_rad: Option<NonNegative>,
-    /// Coupling torsional stiffness \[N·m/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub coupling_stiffness_nm_per_rad: Option<Positive>,
-    /// Coupling damping \[N·m·s/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub coupling_damping_nm_s_per_rad: Option<NonNegative>,
-    /// Driving-shaft stiffness between gears 1 and 2 \[N·m/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shaft_stiffness_nm_per_rad: Option<Positive>,
-    /// Its damping \[N·m·s/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shaft_damping_nm_s_per_rad: Option<NonNegative>,
-    /// Spline torsional stiffness of gear 5 in the engaged gear \[N·m/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub spline_stiffness_nm_per_rad: Option<Positive>,
-    /// Its damping \[N·m·s/rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub spline_damping_nm_s_per_rad: Option<NonNegative>,
-    /// Spline radial stiffness \[N/m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub spline_radial_stiffness_n_per_m: Option<Positive>,
-    /// Its damping \[N·s/m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub spline_radial_damping_n_s_per_m: Option<NonNegative>,
-    /// Mesh damping ratio ξ.
+    pub positions: Option<Vec<PositionSpec>>,
+    /// Mesh damping ratio ξ of every mesh that gives none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_damping_ratio: Option<NonNegative>,
-    /// Tooth friction coefficient.
+    /// Tooth friction coefficient of every mesh that gives none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<NonNegative>,
-    /// Drag on the idle driven gear \[N·m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub idle_drag_torque_nm: Option<NonNegative>,
     /// Masses of the mesh damping's equivalent mass: `translational` (the gear masses, as the
     /// paper's formula writes them) or `torsional` (J1·J2/(J1·rb2² + J2·rb1²)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_damping_mass: Option<DampingMass>,
-    /// Stiffness of the pair in power flow: `loaded` (extended tooth contact under the mode's
+    /// Stiffness of a mesh in power flow: `loaded` (extended tooth contact under the mode's
     /// mean mesh force) or `unloaded` (the theoretical involutes, jumps at the contact changes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_contact: Option<ContactModel>,
@@ -90,16 +69,6 @@ pub struct DrivelineSpec {
     /// sliding velocity over it, clamped to ±1; 0 is Coulomb's switch at the pitch point.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_regularisation_m_per_s: Option<NonNegative>,
-    /// The engine's rated speed \[r/min\]; modes above it are flagged.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub engine_rated_speed_rpm: Option<Positive>,
-    /// The distance between the two shafts that carry gears 1 and 2 and gears 3 and 4 \[mm\],
-    /// for profile-shifted pairs: each pair's standard centre distance m·(z₁ + z₂)/2 may then
-    /// differ from it by up to one module (a sum of profile shift coefficients of ±1). Without
-    /// it, the two pairs' standard centre distances must agree within 0.01 mm. The stiffness and
-    /// stresses are computed for the standard (unshifted) teeth either way.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub centre_distance_mm: Option<Positive>,
 }
 
 impl DrivelineSpec {
@@ -112,6 +81,133 @@ impl DrivelineSpec {
     }
 }
 
+/// The fields of the `driveline` section before it was a network, and how to write each now: the
+/// file is refused at the field's line with this advice.
+pub const RETIRED_DRIVELINE_FIELDS: [(&str, &str); 15] = [
+    ("network", "name the network's preset: `preset: shao2022-reduced`"),
+    ("engine_inertia_kg_m2", "`bodies: [{id: engine, inertia_kg_m2: …}]`"),
+    ("load_inertia_kg_m2", "`bodies: [{id: load, inertia_kg_m2: …}]`"),
+    ("clutch_stiffness_nm_per_rad", "`couplings: [{id: clutch, stiffness_nm_per_rad: …}]`"),
+    ("clutch_damping_nm_s_per_rad", "`couplings: [{id: clutch, damping_nm_s_per_rad: …}]`"),
+    ("coupling_stiffness_nm_per_rad", "`couplings: [{id: coupling, stiffness_nm_per_rad: …}]`"),
+    ("coupling_damping_nm_s_per_rad", "`couplings: [{id: coupling, damping_nm_s_per_rad: …}]`"),
+    ("shaft_stiffness_nm_per_rad", "`couplings: [{id: driving-shaft, stiffness_nm_per_rad: …}]`"),
+    ("shaft_damping_nm_s_per_rad", "`couplings: [{id: driving-shaft, damping_nm_s_per_rad: …}]`"),
+    (
+        "spline_stiffness_nm_per_rad",
+        "the stiffness_nm_per_rad of couplings `sleeve-540` and `sleeve-1000`",
+    ),
+    (
+        "spline_damping_nm_s_per_rad",
+        "the damping_nm_s_per_rad of couplings `sleeve-540` and `sleeve-1000`",
+    ),
+    (
+        "spline_radial_stiffness_n_per_m",
+        "the radial_stiffness_n_per_m of couplings `sleeve-540` and `sleeve-1000`",
+    ),
+    (
+        "spline_radial_damping_n_s_per_m",
+        "the radial_damping_n_s_per_m of couplings `sleeve-540` and `sleeve-1000`",
+    ),
+    (
+        "idle_drag_torque_nm",
+        "the `drags` of each position: `positions: [{id: pto540, drags: [{body: gear4, torque_nm: …}]}]`",
+    ),
+    (
+        "centre_distance_mm",
+        "the centre distance of each mesh: `meshes: [{id: 1-3, centre_distance_mm: …}]`",
+    ),
+];
+
+/// A rotor without teeth.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Identifier: letters, digits, `-` and `_`; names the body's signals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// Polar moment of inertia \[kg·m²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_kg_m2: Option<Positive>,
+}
+
+/// A mesh between two gears.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// Identifier; names the mesh's signals (`mesh2-4.force_n`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// The two gears, the driving one first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gears: Option<Vec<String>>,
+    /// The distance between the two gears' shafts \[mm\], checked against the gears: their
+    /// standard centre distance m·(z₁ + z₂)/2 may differ from it by up to one module (a sum of
+    /// profile shift coefficients of ±1). The stiffness and stresses are computed for the
+    /// standard (unshifted) teeth either way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre_distance_mm: Option<Positive>,
+    /// Mesh damping ratio ξ; the driveline's `mesh_damping_ratio` when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<NonNegative>,
+    /// Tooth friction coefficient; the driveline's `friction_coefficient` when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_coefficient: Option<NonNegative>,
+}
+
+/// A torsional coupling between two bodies, with a radial part where it centres one gear in
+/// another (a splined sleeve).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CouplingSpec {
+    /// Identifier, for example `clutch`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// The two bodies or gears it joins.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bodies: Option<Vec<String>>,
+    /// Torsional stiffness \[N·m/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness_nm_per_rad: Option<Positive>,
+    /// Torsional damping \[N·m·s/rad\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_nm_s_per_rad: Option<NonNegative>,
+    /// Radial stiffness between two gears, alike on x and y \[N/m\]; none when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_stiffness_n_per_m: Option<Positive>,
+    /// Radial damping \[N·s/m\], with the radial stiffness.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_damping_n_s_per_m: Option<NonNegative>,
+}
+
+/// A gear position: a named power path.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PositionSpec {
+    /// Identifier, which drive modes name in `gear_position`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// The couplings and meshes this position engages (a sliding sleeve, a dog clutch, a sliding
+    /// gear). A coupling or mesh that some position names is engaged only in the positions that
+    /// name it; one that none names is always engaged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engage: Option<Vec<String>>,
+    /// Drag torques in this position: an idle gear's churning and bearing losses.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drags: Option<Vec<DragSpec>>,
+}
+
+/// A constant torque opposing a body's rotation.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DragSpec {
+    /// The body or gear it acts on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
+    /// Magnitude \[N·m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_nm: Option<NonNegative>,
+}
 /// Gear material.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -127,10 +223,14 @@ pub struct MaterialSpec {
     pub density_kg_per_m3: Option<Positive>,
 }
 
-/// One standard spur gear (full-depth basic rack) and what is lumped onto it.
+/// One standard spur gear (full-depth basic rack), a rotating body of its own, and what is
+/// lumped onto it.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GearSpec {
+    /// Identifier; names the gear's signals and its rows in the rating.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
     /// Number of teeth.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub teeth: Option<u32>,
@@ -152,6 +252,9 @@ pub struct GearSpec {
     /// Shaft inertia turning with the gear \[kg·m²\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lumped_inertia_kg_m2: Option<NonNegative>,
+    /// Its bearing support; the driveline's `support` when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub support: Option<SupportSpec>,
 }
 
 /// Bearing support of a gear, lateral (along the line of action) and vertical.
@@ -228,8 +331,8 @@ impl<'de> Deserialize<'de> for DriveModesSpec {
 pub struct DriveModeSpec {
     /// Identifier, used in file names: letters, digits, `-` and `_`.
     pub id: String,
-    /// Gear position.
-    pub gear_position: GearPosition,
+    /// The id of one of the driveline's positions.
+    pub gear_position: String,
     /// Table 5 group, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub group: Option<u32>,
@@ -237,8 +340,8 @@ pub struct DriveModeSpec {
     pub pto_speed_rpm: Positive,
     /// PTO torque \[N·m\].
     pub pto_torque_nm: Positive,
-    /// The network for this mode, when it differs from the driveline's (to compare the full and
-    /// reduced models at one operating point).
+    /// A driveline preset to run this mode on instead of the file's driveline (to compare the
+    /// full and reduced models at one operating point); its position `gear_position`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub network: Option<Network>,
+    pub driveline: Option<String>,
 }

@@ -18,7 +18,9 @@ pub enum Range {
 
 /// The assumed parameters of the `shao2022` driveline and the `diesel-6cyl` engine
 /// (`docs/parameters.md`, "Assumed"), each with its plausible range and why. A default path the
-/// complete file does not hold (another network) is left out.
+/// complete file does not hold (another network) is left out, and so is one of a gear position
+/// (`couplings[sleeve-1000]`, `positions[pto1000]`) that none of the study's drive modes runs in:
+/// it could not move them.
 pub const DEFAULT_PARAMETERS: &[(&str, Range, &str)] = &[
     (
         "driveline.gears[0].lumped_mass_kg",
@@ -46,44 +48,49 @@ pub const DEFAULT_PARAMETERS: &[(&str, Range, &str)] = &[
         "shaft share lumped on gear 5: ±30 %",
     ),
     (
-        "driveline.engine_inertia_kg_m2",
+        "driveline.bodies[engine].inertia_kg_m2",
         Range::Between(2.0, 3.0),
         "flywheel 1.5–2 plus crank train 0.5–1 kg·m²",
     ),
     (
-        "driveline.load_inertia_kg_m2",
+        "driveline.bodies[load].inertia_kg_m2",
         Range::Relative(0.3),
         "the bench's loading motor and PTO stub: ±30 %",
     ),
     (
-        "driveline.clutch_stiffness_nm_per_rad",
+        "driveline.couplings[clutch].stiffness_nm_per_rad",
         Range::Relative(0.3),
         "shaft 1.7e4 N·m/rad in series with a wet clutch of uncertain stiffness: ±30 %",
     ),
     (
-        "driveline.clutch_damping_nm_s_per_rad",
+        "driveline.couplings[clutch].damping_nm_s_per_rad",
         Range::Relative(0.5),
         "3–9 % of the first mode's critical damping: ±50 %",
     ),
     (
-        "driveline.coupling_stiffness_nm_per_rad",
+        "driveline.couplings[coupling].stiffness_nm_per_rad",
         Range::Between(2.0e4, 3.9e4),
         "the stub shaft alone (3.9e4) down to a compliant universal joint",
     ),
     (
-        "driveline.coupling_damping_nm_s_per_rad",
+        "driveline.couplings[coupling].damping_nm_s_per_rad",
         Range::Relative(0.5),
         "assumed: ±50 %",
     ),
     (
-        "driveline.shaft_stiffness_nm_per_rad",
+        "driveline.couplings[driving-shaft].stiffness_nm_per_rad",
         Range::Relative(0.3),
         "Ø50 × 100 mm, the length between the gears uncertain: ±30 %",
     ),
     (
-        "driveline.spline_stiffness_nm_per_rad",
+        "driveline.couplings[sleeve-540].stiffness_nm_per_rad",
         Range::Relative(0.5),
-        "spline teeth in half contact: ±50 %",
+        "spline teeth of the sleeve in gear 3 in half contact: ±50 %",
+    ),
+    (
+        "driveline.couplings[sleeve-1000].stiffness_nm_per_rad",
+        Range::Relative(0.5),
+        "spline teeth of the sleeve in gear 4 in half contact: ±50 %",
     ),
     (
         "driveline.friction_coefficient",
@@ -91,9 +98,14 @@ pub const DEFAULT_PARAMETERS: &[(&str, Range, &str)] = &[
         "Benedict–Kelley for oil-lubricated case-hardened gears at these loads",
     ),
     (
-        "driveline.idle_drag_torque_nm",
+        "driveline.positions[pto540].drags[0].torque_nm",
         Range::Between(1.0, 4.0),
-        "churning and needle-bearing drag of a free gear",
+        "churning and needle-bearing drag of the free gear 4",
+    ),
+    (
+        "driveline.positions[pto1000].drags[0].torque_nm",
+        Range::Between(1.0, 4.0),
+        "churning and needle-bearing drag of the free gear 3",
     ),
     (
         "excitation.engine.harmonics[0].amplitude_ratio",
@@ -166,6 +178,7 @@ pub(super) fn points(
         None => DEFAULT_PARAMETERS
             .iter()
             .filter(|(path, _, _)| value_at(baseline, path).and_then(Value::as_f64).is_some())
+            .filter(|(path, _, _)| reaches_a_mode(baseline, path))
             .map(|&(path, range, reason)| {
                 let (low, high, relative) = match range {
                     Range::Relative(r) => (None, None, Some(crate::spec::Positive(r))),
@@ -189,6 +202,46 @@ pub(super) fn points(
         .into_iter()
         .map(|(at, p)| point(&at, &p, baseline, context))
         .collect()
+}
+
+/// Whether a default `path` can move one of `baseline`'s drive modes: not when it belongs to a
+/// shiftable coupling or a position that none of them runs in.
+fn reaches_a_mode(baseline: &Value, path: &str) -> bool {
+    let positions: Vec<&str> = baseline
+        .get("drive_modes")
+        .and_then(Value::as_sequence)
+        .into_iter()
+        .flatten()
+        .filter_map(|m| m.get("gear_position").and_then(Value::as_str))
+        .collect();
+    let driveline = baseline.get("driveline");
+    let position_of = |name: &str| {
+        driveline
+            .and_then(|d| d.get("positions"))
+            .and_then(Value::as_sequence)
+            .into_iter()
+            .flatten()
+            .filter(|p| {
+                p.get("engage")
+                    .and_then(Value::as_sequence)
+                    .is_some_and(|e| e.iter().any(|x| x.as_str() == Some(name)))
+            })
+            .filter_map(|p| p.get("id").and_then(Value::as_str))
+            .collect::<Vec<_>>()
+    };
+    let item = |list: &str| {
+        path.strip_prefix(&format!("driveline.{list}["))
+            .and_then(|rest| rest.split_once(']'))
+            .map(|(id, _)| id)
+    };
+    if let Some(position) = item("positions") {
+        return positions.contains(&position);
+    }
+    if let Some(coupling) = item("couplings") {
+        let engaged_in = position_of(coupling);
+        return engaged_in.is_empty() || engaged_in.iter().any(|p| positions.contains(p));
+    }
+    true
 }
 
 fn point(

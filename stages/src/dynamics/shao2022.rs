@@ -3,36 +3,30 @@
 //! documented here and in `docs/parameters.md`.
 
 use crate::dynamics::driveline::{
-    Body, ContactModel, DampingMass, DragTorque, Driveline, GearBody, GearMeshDefinition,
-    RadialCoupling, Support, TorsionalCoupling,
+    Body, ContactModel, DampingMass, DragTorque, Driveline, GearBody, GearMeshDefinition, Support,
 };
 use crate::dynamics::gear::{GearGeometry, GearMaterial};
 use crate::dynamics::mesh_stiffness::FrictionLaw;
-use crate::dynamics::vocabulary::GearPosition;
+use crate::dynamics::network::{
+    Coupling, DrivelineNetwork, Element, GearPositionDefinition, RadialStiffness,
+};
 
 crate::vocabulary! {
-    /// Which lumped-parameter network the driveline parameters build.
-    pub enum Network ("network") {
-        /// 17 DOF, both gear positions, the idle pair against a drag.
-        Shao2022 = "shao2022",
-        /// The paper's Eq. (12): 8 DOF, gears 4 and 5 merged, 1000 position only.
-        Shao2022Reduced = "shao2022-reduced",
+    /// The two gear positions of the paper's gearbox: which driven gear the sliding sleeve
+    /// (gear 5) engages. Only this module's constructors take it; a pipeline's positions are the
+    /// ids of its file.
+    pub enum Position ("shao2022 gear position") {
+        /// Gear 5 engages gear 3: power through the 18/66 pair 1–3 (ratio 3.667).
+        Pto540 = "pto540",
+        /// Gear 5 engages gear 4: power through the 22/41 pair 2–4 (ratio 1.864).
+        Pto1000 = "pto1000",
     }
 }
 
-impl Network {
-    /// The driveline `parameters` build in this network for `position`; `None` for the reduced
-    /// network in the 540 position, which it does not model.
-    pub fn driveline(
-        self,
-        parameters: &Shao2022Parameters,
-        position: GearPosition,
-    ) -> Option<Driveline> {
-        match (self, position) {
-            (Network::Shao2022, p) => Some(parameters.full(p)),
-            (Network::Shao2022Reduced, GearPosition::Pto1000) => Some(parameters.reduced()),
-            (Network::Shao2022Reduced, GearPosition::Pto540) => None,
-        }
+impl Position {
+    /// The position's id in the network.
+    pub fn id(self) -> &'static str {
+        self.name()
     }
 }
 
@@ -217,12 +211,13 @@ impl Shao2022Parameters {
         }
     }
 
-    fn torsion(name: &str, a: usize, b: usize, k: f64, c: f64) -> TorsionalCoupling {
-        TorsionalCoupling {
+    fn coupling(name: &str, a: usize, b: usize, k: f64, c: f64) -> Coupling {
+        Coupling {
             name: name.into(),
             bodies: (a, b),
             stiffness_nm_per_rad: k,
             damping_nm_s_per_rad: c,
+            radial: None,
         }
     }
 
@@ -241,9 +236,9 @@ impl Shao2022Parameters {
 
     /// The `shao2022` preset: 7 bodies, 17 DOF. Engine —clutch— gear 1 —shaft— gear 2 on the
     /// driving shaft; gears 3 and 4 free on the driven shaft, meshing with 1 and 2; gear 5 splined
-    /// (torsionally and radially) to gear 3 or 4 by `position`, and —coupling— load. The pair not
-    /// in use idles against the drag torque.
-    pub fn full(&self, position: GearPosition) -> Driveline {
+    /// (torsionally and radially) to gear 3 in position `pto540`, to gear 4 in `pto1000`, and
+    /// —coupling— load. The pair not in use idles against the drag torque.
+    pub fn network(&self) -> DrivelineNetwork {
         const ENGINE: usize = 0;
         const GEAR1: usize = 1;
         const GEAR2: usize = 2;
@@ -251,12 +246,29 @@ impl Shao2022Parameters {
         const GEAR4: usize = 4;
         const GEAR5: usize = 5;
         const LOAD: usize = 6;
-        let (engaged, idle, engaged_mesh) = match position {
-            GearPosition::Pto540 => (GEAR3, GEAR4, 0),
-            GearPosition::Pto1000 => (GEAR4, GEAR3, 1),
+        let sleeve = |name: &str, engaged| Coupling {
+            radial: Some(RadialStiffness {
+                stiffness_n_per_m: self.spline_radial_stiffness_n_per_m,
+                damping_n_s_per_m: self.spline_radial_damping_n_s_per_m,
+            }),
+            ..Self::coupling(
+                name,
+                engaged,
+                GEAR5,
+                self.spline_stiffness_nm_per_rad,
+                self.spline_damping_nm_s_per_rad,
+            )
         };
-        Driveline {
-            name: format!("shao2022 ({} position)", position.nominal_pto_speed_rpm()),
+        let position = |id: &str, sleeve: usize, idle| GearPositionDefinition {
+            id: id.into(),
+            engaged: vec![Element::Coupling(sleeve)],
+            drags: vec![DragTorque {
+                body: idle,
+                torque_nm: self.idle_drag_torque_nm,
+            }],
+        };
+        DrivelineNetwork {
+            name: "shao2022".into(),
             material: self.material,
             bodies: vec![
                 Self::rotor("engine", self.engine_inertia_kg_m2),
@@ -267,29 +279,24 @@ impl Shao2022Parameters {
                 self.gear_body("gear5", &self.gear5),
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
-            torsional_couplings: vec![
-                Self::torsion(
+            couplings: vec![
+                Self::coupling(
                     "clutch",
                     ENGINE,
                     GEAR1,
                     self.clutch_stiffness_nm_per_rad,
                     self.clutch_damping_nm_s_per_rad,
                 ),
-                Self::torsion(
+                Self::coupling(
                     "driving-shaft",
                     GEAR1,
                     GEAR2,
                     self.shaft_stiffness_nm_per_rad,
                     self.shaft_damping_nm_s_per_rad,
                 ),
-                Self::torsion(
-                    "spline",
-                    engaged,
-                    GEAR5,
-                    self.spline_stiffness_nm_per_rad,
-                    self.spline_damping_nm_s_per_rad,
-                ),
-                Self::torsion(
+                sleeve("sleeve-540", GEAR3),
+                sleeve("sleeve-1000", GEAR4),
+                Self::coupling(
                     "coupling",
                     GEAR5,
                     LOAD,
@@ -297,30 +304,32 @@ impl Shao2022Parameters {
                     self.coupling_damping_nm_s_per_rad,
                 ),
             ],
-            radial_couplings: vec![RadialCoupling {
-                name: "spline-radial".into(),
-                bodies: (engaged, GEAR5),
-                stiffness_n_per_m: self.spline_radial_stiffness_n_per_m,
-                damping_n_s_per_m: self.spline_radial_damping_n_s_per_m,
-            }],
             meshes: vec![
                 self.mesh("1-3", GEAR1, GEAR3),
                 self.mesh("2-4", GEAR2, GEAR4),
             ],
-            drags: vec![DragTorque {
-                body: idle,
-                torque_nm: self.idle_drag_torque_nm,
-            }],
             engine: ENGINE,
             load: LOAD,
-            engaged_mesh,
+            positions: vec![position("pto540", 2, GEAR4), position("pto1000", 3, GEAR3)],
         }
     }
 
+    /// The `shao2022` network in `position`.
+    pub fn full(&self, position: Position) -> Driveline {
+        let network = self.network();
+        let index = network
+            .position(position.id())
+            .expect("the preset's position");
+        network
+            .driveline(index)
+            .expect("the preset is a valid network")
+    }
+
     /// The `shao2022-reduced` preset, the paper's Eq. (12): 8 DOF (θe, θ2, θ4, θL, x2, y2, x4, y4),
-    /// 1000 position only, gears 4 and 5 merged into one body (J45, m4 + m5), no idle pair. The
-    /// clutch and coupling stiffness stand for the whole torsional path between the bodies kept.
-    pub fn reduced(&self) -> Driveline {
+    /// one position (`pto1000`), gears 4 and 5 merged into one body (J45, m4 + m5), no idle pair.
+    /// The clutch and coupling stiffness stand for the whole torsional path between the bodies
+    /// kept.
+    pub fn reduced_network(&self) -> DrivelineNetwork {
         let m = &self.material;
         let (g4, g5) = (&self.gear4, &self.gear5);
         let gear45 = Body {
@@ -332,8 +341,8 @@ impl Shao2022Parameters {
                 support: self.support,
             }),
         };
-        Driveline {
-            name: "shao2022-reduced (1000 position)".into(),
+        DrivelineNetwork {
+            name: "shao2022-reduced".into(),
             material: *m,
             bodies: vec![
                 Self::rotor("engine", self.engine_inertia_kg_m2),
@@ -341,15 +350,15 @@ impl Shao2022Parameters {
                 gear45,
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
-            torsional_couplings: vec![
-                Self::torsion(
+            couplings: vec![
+                Self::coupling(
                     "clutch",
                     0,
                     1,
                     self.clutch_stiffness_nm_per_rad,
                     self.clutch_damping_nm_s_per_rad,
                 ),
-                Self::torsion(
+                Self::coupling(
                     "coupling",
                     2,
                     3,
@@ -357,13 +366,22 @@ impl Shao2022Parameters {
                     self.coupling_damping_nm_s_per_rad,
                 ),
             ],
-            radial_couplings: vec![],
             meshes: vec![self.mesh("2-4", 1, 2)],
-            drags: vec![],
             engine: 0,
             load: 3,
-            engaged_mesh: 0,
+            positions: vec![GearPositionDefinition {
+                id: Position::Pto1000.id().into(),
+                engaged: Vec::new(),
+                drags: Vec::new(),
+            }],
         }
+    }
+
+    /// The `shao2022-reduced` network's one driveline.
+    pub fn reduced(&self) -> Driveline {
+        self.reduced_network()
+            .driveline(0)
+            .expect("the preset is a valid network")
     }
 }
 
@@ -376,7 +394,7 @@ mod tests {
     fn full_model_has_17_dof_and_reduced_8() {
         let p = Shao2022Parameters::default();
         let dof = |d| DrivelineModel::new(d).expect("a valid preset").dof_count();
-        for position in GearPosition::ALL {
+        for position in Position::ALL {
             assert_eq!(dof(p.full(position)), 17);
         }
         assert_eq!(dof(p.reduced()), 8);
@@ -386,8 +404,8 @@ mod tests {
     fn ratios_match_table5_engine_speeds() {
         let p = Shao2022Parameters::default();
         // Paper §2.2.1: PTO 1000 r/min is engine 1864 r/min; group 12 at 600 r/min is the rated 2200.
-        let r1000 = p.full(GearPosition::Pto1000).transmission_ratio().unwrap();
-        let r540 = p.full(GearPosition::Pto540).transmission_ratio().unwrap();
+        let r1000 = p.full(Position::Pto1000).transmission_ratio().unwrap();
+        let r540 = p.full(Position::Pto540).transmission_ratio().unwrap();
         assert!((1000.0 * r1000 - 1863.6).abs() < 0.1);
         assert!((600.0 * r540 - 2200.0).abs() < 1e-9);
     }
@@ -395,7 +413,7 @@ mod tests {
     #[test]
     fn the_540_pair_keeps_the_centre_distance() {
         let p = Shao2022Parameters::default();
-        let d = p.full(GearPosition::Pto540);
+        let d = p.full(Position::Pto540);
         let (a13, a24) = (d.gear_pair(0).unwrap(), d.gear_pair(1).unwrap());
         assert!((a13.centre_distance_m() - a24.centre_distance_m()).abs() < 1e-12);
         assert!(a13.contact_ratio() > 1.6);

@@ -325,8 +325,8 @@ impl SignalBlock {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::shao2022::Position;
     use crate::dynamics::shao2022::Shao2022Parameters;
-    use crate::dynamics::vocabulary::GearPosition;
 
     #[test]
     fn names_and_paths_are_derived_from_owner_and_quantity() {
@@ -365,7 +365,7 @@ mod tests {
     #[test]
     fn the_layout_of_the_17_dof_model_has_its_42_signals_and_finds_each_by_value() {
         let model =
-            DrivelineModel::new(Shao2022Parameters::default().full(GearPosition::Pto1000)).unwrap();
+            DrivelineModel::new(Shao2022Parameters::default().full(Position::Pto1000)).unwrap();
         let layout = SignalLayout::of(&model);
         // 2 torques, 7 bodies × (angle, speed), 5 gears × 4, 2 meshes × 3.
         assert_eq!(layout.len(), 2 + 7 * 2 + 5 * 4 + 2 * 3);

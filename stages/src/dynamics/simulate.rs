@@ -557,10 +557,10 @@ fn driven<'a, E>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::shao2022::Position;
     use crate::dynamics::shao2022::Shao2022Parameters;
     use crate::dynamics::signal::{Quantity, Signal};
     use crate::dynamics::speed::rpm_to_rad_per_s;
-    use crate::dynamics::vocabulary::GearPosition;
 
     struct ConstantTorques {
         engine_nm: f64,
@@ -625,7 +625,7 @@ mod tests {
     fn bad_parameters_are_rejected_by_name_before_integrating() {
         let p = Shao2022Parameters::default();
         let s = SimulationSettings::default();
-        let full = || p.full(GearPosition::Pto1000);
+        let full = || p.full(Position::Pto1000);
 
         let mut d = full();
         d.bodies[2].gear.as_mut().unwrap().mass_kg = 0.0;
@@ -700,7 +700,7 @@ mod tests {
             ..Default::default()
         };
         let mut sim = simulator(
-            Shao2022Parameters::default().full(GearPosition::Pto1000),
+            Shao2022Parameters::default().full(Position::Pto1000),
             settings,
         )
         .unwrap();
@@ -739,7 +739,7 @@ mod tests {
             engine_torque_nm: excitation.engine_nm,
             load_torque_nm: excitation.load_nm,
         };
-        let model = DrivelineModel::new(Shao2022Parameters::default().full(GearPosition::Pto1000))
+        let model = DrivelineModel::new(Shao2022Parameters::default().full(Position::Pto1000))
             .unwrap()
             .at_operating_point(&point)
             .unwrap();
@@ -860,7 +860,7 @@ mod tests {
         let (excitation, speed) = group6();
         // Unloaded contact with the friction switch: both meshes' tables jump.
         let model = Arc::new(
-            DrivelineModel::new(Shao2022Parameters::default().full(GearPosition::Pto1000)).unwrap(),
+            DrivelineModel::new(Shao2022Parameters::default().full(Position::Pto1000)).unwrap(),
         );
         let jumps_per_s = model.mesh_jumps_per_s(speed);
         // Two meshes, each with a stiffness jump at either end of the double contact and the

@@ -171,8 +171,8 @@ fn stiffest_coordinate(model: &DrivelineModel, a: &DMatrix<f64>) -> StiffCoordin
 mod tests {
     use super::*;
     use crate::dynamics::model::OperatingPoint;
+    use crate::dynamics::shao2022::Position;
     use crate::dynamics::shao2022::Shao2022Parameters;
-    use crate::dynamics::vocabulary::GearPosition;
 
     #[test]
     fn the_stable_steps_are_rk4s_on_the_real_and_imaginary_axes() {
@@ -190,9 +190,7 @@ mod tests {
     }
 
     fn paper_model(parameters: &Shao2022Parameters) -> (DrivelineModel, f64, Inputs) {
-        let driveline = crate::dynamics::shao2022::Network::Shao2022
-            .driveline(parameters, GearPosition::Pto1000)
-            .unwrap();
+        let driveline = parameters.full(Position::Pto1000);
         let engine_speed = 2000.0 * std::f64::consts::PI / 30.0;
         let inputs = Inputs {
             engine_torque_nm: 800.0,

@@ -1,0 +1,128 @@
+//! A driveline the user writes as a network: the one-speed example runs and its mesh carries the
+//! static torque; networks that cannot run are refused at their line; the old spelling of the
+//! paper's driveline is refused with the way to write it now.
+
+use crate::cli::{f64s, pipeline_file, ptolife, read_csv, strings};
+use std::path::Path;
+
+const EXAMPLE: &str = include_str!("../pipeline/examples/one-speed-pto.yaml");
+
+/// The example with its output in the test's folder, a short simulation and no recording.
+fn example(
+    name: &str,
+    edit: impl Fn(String) -> String,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let text = EXAMPLE
+        .replace("output: out/one-speed-pto", "output: OUT")
+        .replace(
+            "excitation:",
+            "simulation: { duration_s: 0.3, warmup_s: 0.2 }\nrerun: off\nexcitation:",
+        );
+    pipeline_file(name, &edit(text))
+}
+
+fn stderr_of(file: &Path) -> (Option<i32>, String) {
+    let out = ptolife(&["run", file.to_str().unwrap()]);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_network_written_out_runs_and_its_mesh_carries_the_static_torque() {
+    let (file, out) = example("own-network", |t| t);
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(0), "{stderr}");
+    let summary = read_csv(&out.join("summary.csv"));
+    assert_eq!(strings(&summary, "pair"), ["main", "main"]);
+    // The mean mesh force is the engine torque, T_PTO / (66/17), over the pinion's base radius,
+    // 17 × 4.5 / 2 × cos 20° mm: the mean of the dynamic force differs from the static one by
+    // the drag-free losses only (friction on y), well below 0.5 %.
+    let base_radius_m = 17.0 * 4.5e-3 / 2.0 * 20f64.to_radians().cos();
+    for (mean, torque) in f64s(&summary, "mesh_force_mean_n")
+        .into_iter()
+        .zip([600.0, 1500.0])
+    {
+        let expected = torque / (66.0 / 17.0) / base_radius_m;
+        assert!((mean / expected - 1.0).abs() < 5e-3, "{mean} vs {expected}");
+    }
+    // Both gears are rated under their own ids.
+    let rating = read_csv(&out.join("rating.csv"));
+    let gears = strings(&rating, "gear");
+    assert!(gears.iter().any(|g| g == "pinion") && gears.iter().any(|g| g == "wheel"));
+}
+
+#[test]
+fn networks_that_cannot_run_exit_2_at_the_line_of_the_item_at_fault() {
+    // (what is changed, the line reported, what the message says)
+    let cases: [(&str, &str, u32, &str); 6] = [
+        (
+            "gears: [pinion, wheel], centre_distance_mm: 186.75",
+            "gears: [pinion, pinion], centre_distance_mm: 186.75",
+            27,
+            "meshes pinion with itself",
+        ),
+        (
+            "gears: [pinion, wheel], centre_distance_mm: 186.75",
+            "gears: [pinion, wheel], centre_distance_mm: 200",
+            27,
+            "profile shift can absorb",
+        ),
+        (
+            "bodies: [wheel, stub],",
+            "bodies: [idler, stub],",
+            35,
+            "no body or gear `idler`",
+        ),
+        (
+            "- { id: stub, inertia_kg_m2: 1.5 }",
+            "- { id: stub }",
+            15,
+            "needs an inertia",
+        ),
+        (
+            "- { id: pto540 }",
+            "- { id: pto540, engage: [clutch] }\n    - { id: neutral }",
+            38,
+            "position neutral has no power path",
+        ),
+        (
+            "    - { id: engine, inertia_kg_m2: 1.8 }",
+            "    - { id: engine, inertia_kg_m2: 1.8 }\n    - { id: flywheel, inertia_kg_m2: 0.5 }",
+            15,
+            "flywheel is joined to nothing",
+        ),
+    ];
+    for (i, (from, to, line, says)) in cases.into_iter().enumerate() {
+        let (file, out) = example(&format!("bad-network-{i}"), |t| {
+            assert!(t.contains(from), "{from}");
+            t.replacen(from, to, 1)
+        });
+        let (code, stderr) = stderr_of(&file);
+        assert_eq!(code, Some(2), "{to}: {stderr}");
+        assert!(stderr.contains(says), "{to}: {stderr}");
+        assert!(
+            stderr.contains(&format!(".yaml:{line}:")),
+            "{to}: expected line {line}: {stderr}"
+        );
+        assert!(!out.exists(), "{to}: nothing is written");
+    }
+}
+
+#[test]
+fn the_old_spelling_of_the_papers_driveline_is_refused_with_the_way_to_write_it_now() {
+    let (file, out) = pipeline_file(
+        "old-spelling",
+        "name: old\noutput: OUT\ndriveline:\n  preset: shao2022\n  clutch_stiffness_nm_per_rad: 3.0e4\n\
+         drive_modes: { preset: table5, only: [pto1000-g06] }\nstages: [simulate]\n",
+    );
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains(".yaml:5:3: driveline.clutch_stiffness_nm_per_rad")
+            && stderr.contains("`couplings: [{id: clutch, stiffness_nm_per_rad: …}]`"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}
