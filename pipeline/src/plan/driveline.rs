@@ -56,12 +56,7 @@ impl Resolver<'_> {
         d: &DrivelineSpec,
         at: &str,
     ) -> Result<ResolvedDriveline, PlanError> {
-        let need = |path: &str| {
-            self.error(
-                format!("{at}.{path}"),
-                "missing: give it, or a `preset` that does",
-            )
-        };
+        let need = |path: &str| self.missing(format!("{at}.{path}"));
         let m = d.material.as_ref().ok_or_else(|| need("material"))?;
         let number = |v: Option<f64>, path: &str| v.ok_or_else(|| need(path));
         let material = GearMaterial {
@@ -404,6 +399,11 @@ impl Resolver<'_> {
         })
     }
 
+    /// A field at `path` that neither the file nor its preset gives.
+    fn missing(&self, path: String) -> PlanError {
+        self.error(path, "missing: give it, or a `preset` that does")
+    }
+
     /// The `id` of the list item at `path`: present, and letters, digits, `-` and `_`.
     fn item_id(&self, id: &Option<String>, path: &str) -> Result<String, PlanError> {
         let id = id
@@ -427,12 +427,7 @@ impl Resolver<'_> {
         path: &str,
         material: &GearMaterial,
     ) -> Result<Body, PlanError> {
-        let need = |field: &str| {
-            self.error(
-                format!("{path}.{field}"),
-                "missing: give it, or a `preset` that does",
-            )
-        };
+        let need = |field: &str| self.missing(format!("{path}.{field}"));
         let id = self.item_id(&g.id, path)?;
         let teeth = g.teeth.ok_or_else(|| need("teeth"))?;
         if teeth < 8 {
