@@ -2,6 +2,7 @@
 //! on success, 1 when a run fails, 2 for bad input.
 
 use clap::{Parser, Subcommand};
+use ptolife_pipeline::modes::{modes_text, position_modes};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
 use ptolife_pipeline::{
     calibrate, run, run_study, shard, Pipeline, RunError, RunOptions, StagingPolicy,
@@ -104,6 +105,14 @@ enum Command {
     /// Resolve and check a pipeline without running it; print the resolved plan.
     Validate {
         /// The pipeline file (YAML).
+        pipeline: PathBuf,
+    },
+    /// Print the natural modes of each gear position the pipeline's drive modes run in (the
+    /// network linearised about rest, each mesh at its mean stiffness under the static load), and
+    /// where the firing and mesh orders cross them up to 1.1 times the rated engine speed (or
+    /// just beyond the fastest drive mode).
+    Modes {
+        /// The pipeline file (YAML); each variant of a study in turn.
         pipeline: PathBuf,
     },
     /// Print the JSON Schema of the pipeline file, for editor completion.
@@ -529,6 +538,18 @@ fn execute(command: Command) -> Result<(), Failure> {
         }
         Command::Validate { pipeline } => {
             print!("{}", load(Some(&pipeline))?.resolved_yaml());
+            Ok(())
+        }
+        Command::Modes { pipeline } => {
+            match load(Some(&pipeline))? {
+                Pipeline::Plan(plan) => print!("{}", modes_text(&position_modes(&plan))),
+                Pipeline::Study(study) => {
+                    for v in &study.variants {
+                        println!("variant {}:", v.name);
+                        print!("{}", modes_text(&position_modes(&v.plan)));
+                    }
+                }
+            }
             Ok(())
         }
         Command::Schema => {

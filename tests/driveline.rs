@@ -126,3 +126,39 @@ fn the_old_spelling_of_the_papers_driveline_is_refused_with_the_way_to_write_it_
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn the_modes_command_and_the_run_give_each_positions_natural_modes() {
+    let (file, out) = example("own-network-modes", |t| t);
+    let printed = ptolife(&["modes", file.to_str().unwrap()]);
+    assert!(printed.status.success());
+    let text = String::from_utf8(printed.stdout).unwrap();
+    // Two rotors and two gears: 2 + 2 × 3 coordinates, the rigid-body rotation left out.
+    assert!(
+        text.contains("gear position pto540 (8 coordinates"),
+        "{text}"
+    );
+    let printed_modes: Vec<f64> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("mode "))
+        .map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(printed_modes.len(), 7, "{text}");
+    assert!(text.contains("mesh main = 17.000 per rev"), "{text}");
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(0), "{stderr}");
+    let table = read_csv(&out.join("modes.csv"));
+    crate::docs::assert_documented(&out.join("modes.csv"), "modes.csv");
+    let written = f64s(&table, "frequency_hz");
+    // The command prints to 0.1 Hz what the run writes.
+    for (p, w) in printed_modes.iter().zip(&written) {
+        assert!((p - w).abs() <= 0.05 + 1e-9, "{p} vs {w}");
+    }
+    assert!(
+        written.windows(2).all(|w| w[0] <= w[1]),
+        "lowest first: {written:?}"
+    );
+    assert_eq!(strings(&table, "stiffness_of_mode")[0], "rated");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## Natural modes") && report.contains("Campbell diagram"));
+}

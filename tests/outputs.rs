@@ -155,7 +155,7 @@ fn a_previous_output_is_replaced_but_not_with_a_users_file_added_to_it() {
     assert_eq!(exit(&refused), Some(2), "{}", stderr(&refused));
     let message = stderr(&refused);
     assert!(
-        message.contains("is a ptolife output, but 2 of the 11 entries in it are not ptolife's"),
+        message.contains("is a ptolife output, but 2 of the 12 entries in it are not ptolife's"),
         "{message}"
     );
     assert!(message.contains("(notes.txt, spectra/mine)"), "{message}");

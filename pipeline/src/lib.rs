@@ -15,6 +15,7 @@
 pub mod calibrate;
 pub mod interrupt;
 pub mod locate;
+pub mod modes;
 pub mod plan;
 pub mod presets;
 pub mod recording;

@@ -23,6 +23,7 @@ use std::sync::Arc;
 
 mod complete;
 mod driveline;
+pub use driveline::FILE_NETWORK;
 mod excitation;
 mod fatigue;
 mod file_names;
@@ -230,6 +231,8 @@ pub const ALL_CYCLES_MAX_S: f64 = 600.0;
 pub struct PlannedMode {
     /// The mode.
     pub mode: DriveMode,
+    /// The network it runs on: [`FILE_NETWORK`] or the driveline preset the mode names.
+    pub network: String,
     /// The model of its network and gear position at its operating point: the engaged mesh's
     /// loaded k(φ) and every mesh's friction at this mode's speed.
     pub model: Arc<DrivelineModel>,
@@ -475,7 +478,7 @@ impl Resolver<'_> {
     fn resolve(&self, spec: PipelineFile) -> Result<Plan, PlanError> {
         let spec = self.complete(spec)?;
         let stages = self.stages(&spec.stages)?;
-        let driveline = self.network(&spec.driveline, "driveline")?;
+        let driveline = self.network(driveline::FILE_NETWORK, &spec.driveline, "driveline")?;
         let mut mode_specs = self.drive_modes(&spec.drive_modes)?;
         let harmonics = self.harmonics(&spec.excitation.engine)?;
         let sim = &spec.simulation;

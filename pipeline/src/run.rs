@@ -32,8 +32,8 @@ use outputs::{write_cycles, write_spectra, SignalsOutput};
 pub use ownership::OutputKind;
 use progress::Progress;
 use ptolife_reports::{
-    rating_frame, summary_frame, timings_frame, write_csv, write_parquet, DamageRow, ModeTraces,
-    StageTimings, SummaryRow, TableError,
+    natural_modes_frame, rating_frame, summary_frame, timings_frame, write_csv, write_parquet,
+    DamageRow, ModeTraces, PositionModes, StageTimings, SummaryRow, TableError,
 };
 use ptolife_stages::dynamics::signal::{Quantity, Signal};
 use ptolife_stages::dynamics::simulate::SimulationError;
@@ -305,8 +305,8 @@ pub(crate) fn run_all_from(
         )?;
         let recording =
             RecordingSession::open(plan, output, staging.path(), options.staging.force)?;
-        let stiffness = write_prologue(plan, staging.path())?;
-        prepared.push((staging, recording, stiffness));
+        let prologue = write_prologue(plan, staging.path())?;
+        prepared.push((staging, recording, prologue));
     }
     let results = match source {
         CaseSource::Simulate => {
@@ -335,7 +335,7 @@ pub(crate) fn run_all_from(
     };
     let mut results = results.into_iter();
     let mut reports = Vec::new();
-    for ((plan, output), (staging, recording, stiffness)) in plans.iter().zip(prepared) {
+    for ((plan, output), (staging, recording, prologue)) in plans.iter().zip(prepared) {
         let own = results
             .by_ref()
             .take(plan.modes.len() * plan.realizations as usize)
@@ -343,7 +343,7 @@ pub(crate) fn run_all_from(
         let tables = write_epilogue(
             plan,
             own,
-            &stiffness,
+            &prologue,
             staging.path(),
             recording.as_ref().map(RecordingSession::stream),
         )?;
@@ -456,14 +456,30 @@ struct RunTables {
     damage: Vec<DamageRow>,
 }
 
-/// What a run writes before its first mode: `resolved.yaml`, `mesh_stiffness.csv` and the
-/// folders of the per-mode files.
-fn write_prologue(plan: &Plan, dir: &Path) -> Result<MeshStiffnessTables, RunError> {
+/// What a run computes before its first mode and the report shows at its end.
+struct Prologue {
+    /// The k(φ) curves of Fig. 5.
+    stiffness: MeshStiffnessTables,
+    /// The natural modes of each gear position.
+    natural_modes: Vec<PositionModes>,
+}
+
+/// What a run writes before its first mode: `resolved.yaml`, `mesh_stiffness.csv`, `modes.csv`
+/// and the folders of the per-mode files.
+fn write_prologue(plan: &Plan, dir: &Path) -> Result<Prologue, RunError> {
     let resolved = dir.join("resolved.yaml");
     std::fs::write(&resolved, plan.resolved_yaml()).map_err(io_error(&resolved))?;
     let stiffness = write_mesh_stiffness(plan, &dir.join("mesh_stiffness.csv"))?;
+    let natural_modes = crate::modes::position_modes(plan);
+    write_csv(
+        &mut natural_modes_frame(&natural_modes)?,
+        &dir.join("modes.csv"),
+    )?;
     create_mode_folders(plan, dir)?;
-    Ok(stiffness)
+    Ok(Prologue {
+        stiffness,
+        natural_modes,
+    })
 }
 
 /// The folders in `dir` of the files `plan`'s modes write ([`MODE_FOLDERS`]).
@@ -488,7 +504,7 @@ pub(crate) fn create_mode_folders(plan: &Plan, dir: &Path) -> Result<(), RunErro
 fn write_epilogue(
     plan: &Plan,
     mut results: Vec<ModeResult>,
-    stiffness: &MeshStiffnessTables,
+    prologue: &Prologue,
     dir: &Path,
     recording: Option<&RecordingStream>,
 ) -> Result<RunTables, RunError> {
@@ -522,7 +538,8 @@ fn write_epilogue(
                 damage: &damage,
                 duty_cycle: &duty_cycle,
             },
-            stiffness,
+            &prologue.stiffness,
+            &prologue.natural_modes,
             dir,
         )?)
     } else {

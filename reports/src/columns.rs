@@ -165,6 +165,21 @@ pub const TABLES: &[TableDoc] = &[
         ],
     },
     TableDoc {
+        files: "modes.csv",
+        row: "one natural mode of one gear position the run's drive modes use: the network linearised about rest, undamped, each mesh at the mean of its k(φ) under the static load of the position's heaviest mode; the rigid-body rotation left out; lowest first",
+        columns: &[
+            column("network", "", "simulate", "`file` for the file's driveline, else the preset a drive mode names in its `driveline`"),
+            column("gear_position", "", "simulate", "the gear position's id"),
+            column("stiffness_of_mode", "", "simulate", "the drive mode whose static load sets the loaded mesh's stiffness: the position's mode of the largest PTO torque"),
+            column("mode", "", "simulate", "the mode's number in the position, from 1"),
+            column("frequency_hz", "Hz", "simulate", "its natural frequency"),
+            column("coordinate_1", "", "simulate", "the coordinate holding the largest share of the mode's kinetic energy (`gear2 rotation`, `gear4 lateral`)"),
+            column("energy_share_1", "", "simulate", "that share, m·φ² over the mode's Σ m·φ²"),
+            column("coordinate_2", "", "simulate", "the coordinate with the second largest share"),
+            column("energy_share_2", "", "simulate", "its share"),
+        ],
+    },
+    TableDoc {
         files: "timings.csv",
         row: "one drive mode's wall time per stage (apart from the summary: it changes from run to run)",
         columns: &[

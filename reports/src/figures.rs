@@ -2,6 +2,7 @@
 //! 11 for this run, and the fatigue figures (stress spectrum over the S-N curve, rainflow matrix,
 //! damage per mode). Every figure has axes with units and is sized for A4 width.
 
+use crate::tables::PositionModes;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use ptolife_stages::fatigue::from_to::{FromToCell, FromToMatrix};
@@ -248,6 +249,95 @@ pub fn mesh_force_history(panels: &[Series]) -> Result<Figure, FigureError> {
                     &[(title.clone(), ms)],
                     None,
                 )?;
+            }
+            Ok(())
+        },
+    )
+}
+
+/// The Campbell diagram's order lines: [`COLOURS`] and the rest of the Okabe–Ito palette, for
+/// three firing orders and several meshes.
+const ORDER_COLOURS: [RGBColor; 7] = [
+    COLOURS[0],
+    COLOURS[1],
+    COLOURS[2],
+    COLOURS[3],
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 0, 0),
+];
+
+/// The Campbell diagram, one panel per gear position: its natural frequencies (horizontal, grey)
+/// against the engine speed, the firing and mesh orders as lines from the origin, each crossing
+/// circled, and the drive modes' engine speeds as dotted verticals. The frequency axis ends a
+/// tenth above the highest order at the end of the speed range.
+pub fn campbell(positions: &[&PositionModes]) -> Result<Figure, FigureError> {
+    let height = HEIGHT * positions.len().max(1) as u32;
+    draw(
+        "campbell",
+        "Campbell diagram: natural frequencies of each gear position against the engine speed, \
+         with the firing and mesh orders and the drive modes' speeds"
+            .into(),
+        height,
+        |root| {
+            let areas = root.split_evenly((positions.len().max(1), 1));
+            for (area, p) in areas.iter().zip(positions) {
+                let x1 = p.up_to_rpm;
+                let top_order = p.orders.iter().map(|o| o.order).fold(0.0, f64::max);
+                let y1 = (1.1 * top_order * x1 / 60.0).max(1.0);
+                let title = format!(
+                    "{} (mesh stiffness at {})",
+                    p.gear_position, p.stiffness_of_mode
+                );
+                let mut chart = ChartBuilder::on(area)
+                    .caption(title, (FONT, 15))
+                    .margin(8)
+                    .x_label_area_size(36)
+                    .y_label_area_size(62)
+                    .build_cartesian_2d(0.0..x1, 0.0..y1)?;
+                chart
+                    .configure_mesh()
+                    .x_desc("engine speed [r/min]")
+                    .y_desc("frequency [Hz]")
+                    .draw()?;
+                for mode in p.modes.modes.iter().filter(|m| m.frequency_hz < y1) {
+                    let f = mode.frequency_hz;
+                    chart.draw_series(LineSeries::new(
+                        [(0.0, f), (x1, f)],
+                        RGBColor(90, 90, 90).stroke_width(1),
+                    ))?;
+                }
+                for (i, order) in p.orders.iter().enumerate() {
+                    let colour = ORDER_COLOURS[i % ORDER_COLOURS.len()];
+                    chart
+                        .draw_series(LineSeries::new(
+                            [(0.0, 0.0), (x1, order.order * x1 / 60.0)],
+                            colour.stroke_width(2),
+                        ))?
+                        .label(format!("{} ({:.1} per rev)", order.name, order.order))
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+                        });
+                }
+                for c in &p.crossings {
+                    let f = p.modes.modes[c.mode].frequency_hz;
+                    if f < y1 {
+                        chart.draw_series([Circle::new(
+                            (c.engine_speed_rpm, f),
+                            4,
+                            BLACK.stroke_width(1),
+                        )])?;
+                    }
+                }
+                for (_, rpm) in &p.drive_modes {
+                    chart.draw_series(DashedLineSeries::new(
+                        [(*rpm, 0.0), (*rpm, y1)],
+                        3,
+                        3,
+                        BLACK.mix(0.5).stroke_width(1),
+                    ))?;
+                }
+                legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
             }
             Ok(())
         },

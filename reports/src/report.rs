@@ -6,7 +6,7 @@ use crate::comparison::ComparisonTable;
 use crate::error::TableError;
 use crate::fatigue::{DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
-use crate::tables::{MeshStiffnessCurve, SummaryRow};
+use crate::tables::{MeshStiffnessCurve, PositionModes, SummaryRow};
 use crate::verdict;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
@@ -83,6 +83,8 @@ pub struct ReportInput<'a> {
     pub rainflow_matrix: Option<RainflowFigure>,
     /// Paper against ptolife (Tables 3 and 4), when the run covers the paper's operating point.
     pub validation: Vec<(String, ComparisonTable)>,
+    /// The natural modes of each gear position the run's modes use.
+    pub natural_modes: &'a [PositionModes],
 }
 
 /// Why the report could not be written.
@@ -458,6 +460,68 @@ fn comparison_table(t: &ComparisonTable) -> Table {
 }
 
 /// The figures of the run, in the order the report shows them.
+/// Every position's elastic modes: frequency and the two coordinates holding most of the
+/// mode's energy.
+fn natural_modes_table(positions: &[PositionModes]) -> Table {
+    let mut rows = Vec::new();
+    for p in positions {
+        for (i, mode) in p.modes.modes.iter().enumerate() {
+            rows.push(vec![
+                p.gear_position.clone(),
+                (i + 1).to_string(),
+                fixed(mode.frequency_hz, 1),
+                p.where_it_lives(i),
+            ]);
+        }
+    }
+    Table {
+        header: vec![
+            "gear_position".into(),
+            "mode".into(),
+            "frequency_hz".into(),
+            "where its energy is".into(),
+        ],
+        rows,
+        marked: Vec::new(),
+    }
+}
+
+/// How far from a drive mode's engine speed a crossing is worth a sentence: within 5 %, about
+/// the half-power band of a mode with 2.5 % damping.
+const NEAR_A_DRIVE_MODE: f64 = 0.05;
+
+/// What the table is, and each crossing of an order with a natural frequency within
+/// [`NEAR_A_DRIVE_MODE`] of a drive mode's engine speed.
+fn natural_modes_notes(positions: &[PositionModes]) -> Vec<String> {
+    let mut notes = vec![
+        "The network linearised about rest, undamped, each mesh at the mean of its k(φ) under \
+         the static load of the position's heaviest drive mode; the rigid-body rotation of the \
+         whole train is left out. The Campbell diagram among the figures draws the frequencies \
+         against the engine's speed with the firing and mesh orders; modes.csv lists them all."
+            .to_string(),
+    ];
+    for p in positions {
+        for c in &p.crossings {
+            for (mode, rpm) in &p.drive_modes {
+                if ((c.engine_speed_rpm - rpm) / rpm).abs() <= NEAR_A_DRIVE_MODE {
+                    notes.push(format!(
+                        "{}: {} meets mode {} ({:.0} Hz) at {:.0} r/min, {:+.1} % from drive \
+                         mode {mode}'s {:.0} r/min.",
+                        p.gear_position,
+                        p.orders[c.order].name,
+                        c.mode + 1,
+                        p.modes.modes[c.mode].frequency_hz,
+                        c.engine_speed_rpm,
+                        100.0 * (c.engine_speed_rpm / rpm - 1.0),
+                        rpm
+                    ));
+                }
+            }
+        }
+    }
+    notes
+}
+
 fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
     let mut out = Vec::new();
     // By name, so the 1000 position comes first as the paper's Figs. 10 and 11 show it.
@@ -545,6 +609,10 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
     if !stiffness.is_empty() {
         out.push(figures::mesh_stiffness(&stiffness)?);
     }
+    if !input.natural_modes.is_empty() {
+        let positions: Vec<&PositionModes> = input.natural_modes.iter().collect();
+        out.push(figures::campbell(&positions)?);
+    }
     if let Some(l) = &input.limiting {
         out.push(figures::stress_spectrum(&l.label, &l.cumulative, &l.curve)?);
     }
@@ -623,6 +691,13 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
                 "rating",
             ));
         }
+        if !input.natural_modes.is_empty() {
+            s.push((
+                "Natural modes".into(),
+                natural_modes_table(input.natural_modes),
+                "natural-modes",
+            ));
+        }
         s
     };
     let rating_notes = if input.rating.is_empty() {
@@ -688,11 +763,14 @@ pub fn write_report(input: &ReportInput, dir: &Path) -> Result<String, ReportErr
     for (heading, table, id) in &sections {
         let _ = write!(html, "<h2>{}</h2>\n{}", escape(heading), table.html(id));
         let _ = write!(md, "## {heading}\n\n{}\n", table.markdown());
-        if *id == "rating" {
-            for note in &rating_notes {
-                let _ = writeln!(html, "<p>{}</p>", escape(note));
-                let _ = writeln!(md, "{note}\n");
-            }
+        let notes = match *id {
+            "rating" => rating_notes.clone(),
+            "natural-modes" => natural_modes_notes(input.natural_modes),
+            _ => Vec::new(),
+        };
+        for note in &notes {
+            let _ = writeln!(html, "<p>{}</p>", escape(note));
+            let _ = writeln!(md, "{note}\n");
         }
     }
     let _ = writeln!(html, "<h2>Figures</h2>");

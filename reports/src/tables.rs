@@ -4,6 +4,7 @@
 use crate::error::{polars_error, TableError};
 use crate::fatigue::{DamageColumns, StressColumns};
 use polars::prelude::*;
+use ptolife_stages::dynamics::modes::{Crossing, ExcitationOrder, NaturalMode, NaturalModes};
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
@@ -293,6 +294,91 @@ pub fn mesh_stiffness_frame(curves: &[MeshStiffnessCurve]) -> Result<DataFrame, 
         Column::new("stiffness_n_per_m".into(), stiffness),
     ])
     .map_err(polars_error("mesh_stiffness"))
+}
+
+/// The natural modes of one gear position's network and the excitation orders that cross them:
+/// `modes.csv` and the report's Campbell diagram.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PositionModes {
+    /// `file` for the file's driveline, else the preset a mode names in its `driveline`.
+    pub network: String,
+    /// The gear position.
+    pub gear_position: String,
+    /// The drive mode whose static load sets the loaded mesh's stiffness: the position's mode
+    /// of the largest PTO torque.
+    pub stiffness_of_mode: String,
+    /// The elastic modes.
+    pub modes: NaturalModes,
+    /// The engine's firing orders and each mesh's order.
+    pub orders: Vec<ExcitationOrder>,
+    /// Where the orders cross the natural frequencies, up to `up_to_rpm`.
+    pub crossings: Vec<Crossing>,
+    /// The diagram's speed range: 1.1 times the rated engine speed, or 1.05 times the fastest
+    /// drive mode's \[r/min\].
+    pub up_to_rpm: f64,
+    /// The position's drive modes at their engine speeds: (mode id, r/min).
+    pub drive_modes: Vec<(String, f64)>,
+}
+
+impl PositionModes {
+    /// Where mode `index`'s energy is, in words: `gear4 rotation 52 %, gear3 rotation 27 %`.
+    pub fn where_it_lives(&self, index: usize) -> String {
+        self.modes.modes[index]
+            .dominant(2)
+            .iter()
+            .map(|&(c, share)| format!("{} {:.0} %", self.modes.coordinates[c], 100.0 * share))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// `network,gear_position,stiffness_of_mode,mode,frequency_hz,coordinate_1,energy_share_1,
+/// coordinate_2,energy_share_2`: every elastic mode of every position.
+pub fn natural_modes_frame(positions: &[PositionModes]) -> Result<DataFrame, TableError> {
+    struct Row<'a> {
+        position: &'a PositionModes,
+        number: u32,
+        mode: &'a NaturalMode,
+        dominant: Vec<(usize, f64)>,
+    }
+    let rows: Vec<Row> = positions
+        .iter()
+        .flat_map(|p| {
+            p.modes
+                .modes
+                .iter()
+                .zip(1..)
+                .map(move |(mode, number)| Row {
+                    position: p,
+                    number,
+                    mode,
+                    dominant: mode.dominant(2),
+                })
+        })
+        .collect();
+    let c = RowColumns(&rows);
+    fn coordinate<'a>(r: &Row<'a>, k: usize) -> &'a str {
+        r.dominant
+            .get(k)
+            .map_or("", |&(i, _)| r.position.modes.coordinates[i].as_str())
+    }
+    DataFrame::new_infer_height(vec![
+        c.text("network", |r| &r.position.network),
+        c.text("gear_position", |r| &r.position.gear_position),
+        c.text("stiffness_of_mode", |r| &r.position.stiffness_of_mode),
+        Column::new(
+            "mode".into(),
+            rows.iter().map(|r| r.number).collect::<Vec<u32>>(),
+        ),
+        c.number("frequency_hz", |r| r.mode.frequency_hz),
+        c.text("coordinate_1", |r| coordinate(r, 0)),
+        c.number("energy_share_1", |r| {
+            r.dominant.first().map_or(0.0, |d| d.1)
+        }),
+        c.text("coordinate_2", |r| coordinate(r, 1)),
+        c.number("energy_share_2", |r| r.dominant.get(1).map_or(0.0, |d| d.1)),
+    ])
+    .map_err(polars_error("modes"))
 }
 
 /// Wall time of each stage for one drive mode \[s\]: `timings.csv`, apart from the summary

@@ -39,6 +39,9 @@ fn micro(seconds: f64) -> String {
     }
 }
 
+/// The name of the file's own driveline network, beside the presets a mode may name instead.
+pub const FILE_NETWORK: &str = "file";
+
 /// The driveline resolved: the network with its positions, and what else the section states.
 #[derive(Debug, Clone)]
 pub struct ResolvedDriveline {
@@ -53,6 +56,7 @@ impl Resolver<'_> {
     /// every value checked and reported at its path below `at`.
     pub(super) fn network(
         &self,
+        name: &str,
         d: &DrivelineSpec,
         at: &str,
     ) -> Result<ResolvedDriveline, PlanError> {
@@ -348,7 +352,7 @@ impl Resolver<'_> {
             positions.push(GearPositionDefinition { id, engaged, drags });
         }
         let network = DrivelineNetwork {
-            name: "driveline".into(),
+            name: name.into(),
             material,
             bodies,
             couplings,
@@ -677,7 +681,7 @@ impl Resolver<'_> {
                                 preset: Some(preset.clone()),
                                 ..DrivelineSpec::default()
                             }).map_err(|e| self.error(&at, e.message))?;
-                            let n = self.network(&complete, &at)?.network;
+                            let n = self.network(preset, &complete, &at)?.network;
                             networks.insert(preset.clone(), n.clone());
                             (preset.clone(), n)
                         }
@@ -754,6 +758,7 @@ impl Resolver<'_> {
                     .for_pair(&pair, pinion_speed)
                     .map_err(|e| self.error("fatigue.material", e.to_string()))?;
                 Ok(PlannedMode {
+                    network: network.name.clone(),
                     engine_torque_nm: point.engine_torque_nm,
                     engaged_mesh,
                     engine_speed_rad_per_s: engine_speed,

@@ -20,7 +20,7 @@ fn body<'p>(plan: &'p Plan, name: &str) -> &'p Body {
 /// The library's `shao2022` network under the name a file's network has.
 fn library_network() -> DrivelineNetwork {
     DrivelineNetwork {
-        name: "driveline".into(),
+        name: FILE_NETWORK.into(),
         ..Shao2022Parameters::default().network()
     }
 }
@@ -101,7 +101,7 @@ fn the_preset_files_hold_the_libraries_documented_values() {
     assert_same_values(
         &*reduced.network,
         DrivelineNetwork {
-            name: "driveline".into(),
+            name: FILE_NETWORK.into(),
             ..Shao2022Parameters::default().reduced_network()
         },
     );

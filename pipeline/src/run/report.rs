@@ -6,8 +6,8 @@ use super::{MeshStiffnessTables, ModeResult, RunError, RunRating};
 use crate::plan::{LoadPlan, Plan};
 use ptolife_reports::paper::{PAPER_MODE, TABLE3_SIMULATED, TABLE4_SIMULATED_HZ};
 use ptolife_reports::{
-    write_report, ComparisonTable, LimitingSpectrum, ModeTraces, RainflowFigure, ReportInput,
-    SummaryRow,
+    write_report, ComparisonTable, LimitingSpectrum, ModeTraces, PositionModes, RainflowFigure,
+    ReportInput, SummaryRow,
 };
 use ptolife_stages::dynamics::signal::SignalBlock;
 use ptolife_stages::fatigue::damage::limiting_duty_cycle;
@@ -105,6 +105,7 @@ pub(super) fn write_run_report(
     results: &[ModeResult],
     rating: &RunRating,
     stiffness: &MeshStiffnessTables,
+    natural_modes: &[PositionModes],
     dir: &Path,
 ) -> Result<String, RunError> {
     let fatigue = &plan.fatigue;
@@ -213,6 +214,7 @@ pub(super) fn write_run_report(
         limiting,
         rainflow_matrix: torque_matrix,
         validation,
+        natural_modes,
     };
     Ok(write_report(&input, dir)?)
 }

@@ -9,6 +9,7 @@ pub mod integrator;
 pub mod mesh_force;
 pub mod mesh_stiffness;
 pub mod model;
+pub mod modes;
 pub mod network;
 pub mod output_sampler;
 pub mod shao2022;

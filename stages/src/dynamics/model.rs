@@ -271,6 +271,74 @@ impl DrivelineModel {
         self.meshes[index].conditions
     }
 
+    /// The name of coordinate `dof`: `gear2 rotation`, `gear2 lateral`, `gear2 vertical`.
+    pub fn coordinate_name(&self, dof: usize) -> String {
+        for (id, body) in self.driveline.bodies.iter().enumerate() {
+            if self.angle_dof(id) == dof {
+                return format!("{} rotation", body.name);
+            }
+            if let Some(g) = self.gear_dofs(id) {
+                if g.lateral == dof {
+                    return format!("{} lateral", body.name);
+                }
+                if g.vertical == dof {
+                    return format!("{} vertical", body.name);
+                }
+            }
+        }
+        panic!("no coordinate {dof}; there are {}", self.dof_count())
+    }
+
+    /// Mean of mesh `index`'s k(φ) over one mesh period as its table has it (loaded at the
+    /// operating point's static force where the model is at one) \[N/m\].
+    pub fn mean_mesh_stiffness_n_per_m(&self, index: usize) -> f64 {
+        const PHASES: usize = 3072;
+        let table = &self.meshes[index].table;
+        (0..PHASES)
+            .map(|i| {
+                table
+                    .state_at((i as f64 + 0.5) / PHASES as f64)
+                    .stiffness_n_per_m
+            })
+            .sum::<f64>()
+            / PHASES as f64
+    }
+
+    /// The stiffness matrix of the network linearised about rest: the couplings and supports,
+    /// and each mesh at its mean stiffness along its line of action, k·g·gᵀ with
+    /// g = (rb1 at θ1, −rb2 at θ2, 1 at x1, −1 at x2). Friction, which couples y to the mesh force
+    /// without a potential, and the drags are left out: the matrix is symmetric.
+    pub fn stiffness_matrix(&self) -> DMatrix<f64> {
+        let n = self.dof_count();
+        let mut k = DMatrix::zeros(n, n);
+        let mut spring = |entries: &[(usize, f64)], stiffness: f64| {
+            for &(i, gi) in entries {
+                for &(j, gj) in entries {
+                    k[(i, j)] += stiffness * gi * gj;
+                }
+            }
+        };
+        for c in &self.couplings {
+            spring(&[(c.a, 1.0), (c.b, -1.0)], c.stiffness);
+        }
+        let s = &self.supports;
+        for (i, &stiffness) in s.stiffness.iter().enumerate() {
+            spring(&[(s.first_dof + i, 1.0)], stiffness);
+        }
+        for (index, m) in self.meshes.iter().enumerate() {
+            spring(
+                &[
+                    (m.pinion.angle, m.pinion_base_radius_m),
+                    (m.wheel.angle, -m.wheel_base_radius_m),
+                    (m.pinion.lateral, 1.0),
+                    (m.wheel.lateral, -1.0),
+                ],
+                self.mean_mesh_stiffness_n_per_m(index),
+            );
+        }
+        k
+    }
+
     /// The model to run at `point`: the mesh in power flow loaded by its static mean force when
     /// its definition asks for loaded contact, every mesh's friction law at its pinion's speed.
     /// The static force comes from this model's static deflection under the mean torques.

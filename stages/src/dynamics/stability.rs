@@ -140,14 +140,6 @@ pub fn step_limit(
 /// has the fastest eigenvalue.
 fn stiffest_coordinate(model: &DrivelineModel, a: &DMatrix<f64>) -> StiffCoordinate {
     let n = model.dof_count();
-    let mut names = vec![String::new(); n];
-    for (id, body) in model.driveline().bodies.iter().enumerate() {
-        names[model.angle_dof(id)] = format!("{} rotation", body.name);
-        if let Some(g) = model.gear_dofs(id) {
-            names[g.lateral] = format!("{} lateral", body.name);
-            names[g.vertical] = format!("{} vertical", body.name);
-        }
-    }
     (0..n)
         .map(|i| {
             // Per unit mass: ẍ = −k/m·x − c/m·ẋ.
@@ -156,7 +148,7 @@ fn stiffest_coordinate(model: &DrivelineModel, a: &DMatrix<f64>) -> StiffCoordin
             let eigenvalue = -half - (half * half - Complex::new(k, 0.0)).sqrt();
             let mass = model.mass(i);
             StiffCoordinate {
-                name: std::mem::take(&mut names[i]),
+                name: model.coordinate_name(i),
                 mass,
                 stiffness: k * mass,
                 damping: c * mass,
