@@ -1,24 +1,40 @@
-//! A driveline the user writes as a network: the one-speed example runs and its mesh carries the
-//! static torque; networks that cannot run are refused at their line; the old spelling of the
-//! paper's driveline is refused with the way to write it now.
+//! A driveline the user writes as a network: the one-speed and four-speed examples run and each
+//! loaded mesh carries the static torque; the natural modes are printed and written; networks
+//! that cannot run are refused at their line; the old spelling of the paper's driveline is
+//! refused with the way to write it now.
 
 use crate::cli::{f64s, pipeline_file, ptolife, read_csv, strings};
 use std::path::Path;
 
 const EXAMPLE: &str = include_str!("../pipeline/examples/one-speed-pto.yaml");
+const FOUR_SPEED: &str = include_str!("../pipeline/examples/four-speed-pto.yaml");
 
-/// The example with its output in the test's folder, a short simulation and no recording.
-fn example(
-    name: &str,
-    edit: impl Fn(String) -> String,
-) -> (std::path::PathBuf, std::path::PathBuf) {
-    let text = EXAMPLE
-        .replace("output: out/one-speed-pto", "output: OUT")
+/// Example `text` with its output in the test's folder, a short simulation and no recording.
+fn shortened(name: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let text = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("output: ") {
+                "output: OUT"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
         .replace(
             "excitation:",
             "simulation: { duration_s: 0.3, warmup_s: 0.2 }\nrerun: off\nexcitation:",
         );
-    pipeline_file(name, &edit(text))
+    pipeline_file(name, &text)
+}
+
+/// The one-speed example, shortened, with `edit` applied.
+fn example(
+    name: &str,
+    edit: impl Fn(String) -> String,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    shortened(name, &edit(EXAMPLE.to_string()))
 }
 
 fn stderr_of(file: &Path) -> (Option<i32>, String) {
@@ -161,4 +177,58 @@ fn the_modes_command_and_the_run_give_each_positions_natural_modes() {
     assert_eq!(strings(&table, "stiffness_of_mode")[0], "rated");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## Natural modes") && report.contains("Campbell diagram"));
+}
+
+#[test]
+fn each_position_of_the_four_speed_box_loads_its_own_pair_with_the_static_torque() {
+    let (file, out) = shortened("four-speed", FOUR_SPEED);
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(0), "{stderr}");
+    let summary = read_csv(&out.join("summary.csv"));
+    assert_eq!(
+        strings(&summary, "pair"),
+        ["18-66", "20-64", "29-55", "33-51"]
+    );
+    // (pinion teeth, wheel teeth, PTO torque) of each mode's pair, from the file.
+    let pairs = [
+        (18.0, 66.0, 1000.0),
+        (20.0, 64.0, 700.0),
+        (29.0, 55.0, 1400.0),
+        (33.0, 51.0, 800.0),
+    ];
+    let means = f64s(&summary, "mesh_force_mean_n");
+    for ((z1, z2, torque), mean) in pairs.into_iter().zip(means) {
+        // The engine torque T/(z2/z1) over the pinion's base radius; the three idle pairs'
+        // drags (2 N·m each) and the tooth friction move the mean by less than 0.5 %.
+        let base_radius_m = z1 * 4.5e-3 / 2.0 * 20f64.to_radians().cos();
+        let expected = torque / (z2 / z1) / base_radius_m;
+        assert!(
+            (mean / expected - 1.0).abs() < 5e-3,
+            "{z1}/{z2}: {mean} vs {expected}"
+        );
+    }
+    // All eight gears are rated, each in the position that loads it.
+    let rating = read_csv(&out.join("rating.csv"));
+    let mut gears = strings(&rating, "gear");
+    gears.sort();
+    gears.dedup();
+    assert_eq!(
+        gears,
+        [
+            "in-1000",
+            "in-1000e",
+            "in-540",
+            "in-540e",
+            "out-1000",
+            "out-1000e",
+            "out-540",
+            "out-540e"
+        ]
+    );
+    let modes = read_csv(&out.join("modes.csv"));
+    let mut positions = strings(&modes, "gear_position");
+    positions.dedup();
+    assert_eq!(positions, ["pto540", "pto540e", "pto1000", "pto1000e"]);
+    // Three rotors and eight gears: 27 coordinates, 26 elastic modes in each position.
+    assert_eq!(modes.height(), 4 * 26);
 }

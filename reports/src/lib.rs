@@ -25,6 +25,7 @@ mod fatigue;
 pub mod figures;
 pub mod paper;
 mod report;
+mod schematic;
 mod tables;
 mod variants;
 mod verdict;

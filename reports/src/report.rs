@@ -6,8 +6,10 @@ use crate::comparison::ComparisonTable;
 use crate::error::TableError;
 use crate::fatigue::{DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
+use crate::schematic::schematic;
 use crate::tables::{MeshStiffnessCurve, PositionModes, SummaryRow};
 use crate::verdict;
+use ptolife_stages::dynamics::network::DrivelineNetwork;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
@@ -85,6 +87,8 @@ pub struct ReportInput<'a> {
     pub validation: Vec<(String, ComparisonTable)>,
     /// The natural modes of each gear position the run's modes use.
     pub natural_modes: &'a [PositionModes],
+    /// The file's driveline network, drawn as the schematic.
+    pub network: Option<&'a DrivelineNetwork>,
 }
 
 /// Why the report could not be written.
@@ -523,7 +527,7 @@ fn natural_modes_notes(positions: &[PositionModes]) -> Vec<String> {
 }
 
 fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
-    let mut out = Vec::new();
+    let mut out: Vec<Figure> = input.network.map(schematic).into_iter().collect();
     // By name, so the 1000 position comes first as the paper's Figs. 10 and 11 show it.
     let positions: Vec<&str> = {
         let mut p: Vec<&str> = input

@@ -626,6 +626,70 @@ mod tests {
     }
 
     #[test]
+    fn every_position_of_the_four_speed_box_passes_the_engines_power_to_the_load() {
+        use ptolife_stages::dynamics::signal::{Quantity, Signal};
+        let text = include_str!("../../examples/four-speed-pto.yaml").replace(
+            "excitation:",
+            "simulation: { duration_s: 0.2, warmup_s: 0.2 }\nstages: [simulate]\nrerun: off\nexcitation:",
+        );
+        let plan = Plan::from_yaml("four-speed.yaml", &text).unwrap();
+        for planned in &plan.modes {
+            let signals = ModeChain::new(&plan, planned, 0, &planned.mode.id)
+                .unwrap()
+                .collect_signals()
+                .unwrap();
+            let column = |signal: Signal| signals.column(&signal).unwrap().to_vec();
+            let mean_power = |torque: Vec<f64>, speed: Vec<f64>| {
+                torque.iter().zip(&speed).map(|(t, w)| t * w).sum::<f64>() / torque.len() as f64
+            };
+            let engine = mean_power(
+                column(Signal::excitation(Quantity::EngineTorque)),
+                column(Signal::body("engine", Quantity::Speed)),
+            );
+            let load = mean_power(
+                column(Signal::excitation(Quantity::LoadTorque)),
+                column(Signal::body("stub", Quantity::Speed)),
+            );
+            // The three idle gears' drags, 2 N·m each at their own speeds: about 1 % of the 56 kW
+            // of the 540 position.
+            let driveline = planned.model.driveline();
+            let drags: f64 = driveline
+                .drags
+                .iter()
+                .map(|d| {
+                    let speed = column(Signal::body(
+                        &driveline.bodies[d.body].name,
+                        Quantity::Speed,
+                    ));
+                    d.torque_nm * speed.iter().map(|w| w.abs()).sum::<f64>() / speed.len() as f64
+                })
+                .sum();
+            // The rotation's kinetic energy the window ends with over the one it starts with, per
+            // second: a 0.1 % swing of the stub's speed is some 80 W.
+            let window_s = signals.len() as f64 / plan.settings.sample_rate_hz;
+            let stored: f64 = driveline
+                .bodies
+                .iter()
+                .map(|b| {
+                    let speed = column(Signal::body(&b.name, Quantity::Speed));
+                    let (first, last) = (speed[0], speed[speed.len() - 1]);
+                    0.5 * b.inertia_kg_m2 * (last * last - first * first) / window_s
+                })
+                .sum();
+            // What the engine gives, the load takes, less the drags and the change in kinetic
+            // energy: the rest, what the dampers and the tooth friction dissipate and what the
+            // springs store, is below 0.1 % of the power (the four positions give −0.05 to
+            // +0.02 %); a drag or a mesh force of the wrong sign would be a per cent or more.
+            let lost = (engine - load - drags - stored) / engine;
+            assert!(
+                lost.abs() < 1e-3,
+                "{}: {engine} W in, {load} W out, {drags} W in the drags, {stored} W stored",
+                planned.mode.id
+            );
+        }
+    }
+
+    #[test]
     fn the_timer_adds_each_stages_time_to_its_column() {
         let mut timer = StageTimer::new("m");
         let work = || (0..100_000u64).map(std::hint::black_box).sum::<u64>();

@@ -215,6 +215,7 @@ pub(super) fn write_run_report(
         rainflow_matrix: torque_matrix,
         validation,
         natural_modes,
+        network: Some(&plan.network),
     };
     Ok(write_report(&input, dir)?)
 }
