@@ -459,7 +459,9 @@ impl DrivelineModel {
     }
 
     /// Accelerations `acc` = M⁻¹·f(q, q̇) under `inputs`; when `meshes` is given, the state of
-    /// every mesh is written into it.
+    /// every mesh is written into it. Inlined into the integrator, four times per step, whichever
+    /// codegen unit the two land in.
+    #[inline]
     pub fn accelerations(
         &self,
         q: &[f64],
