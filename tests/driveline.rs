@@ -225,6 +225,16 @@ fn each_position_of_the_four_speed_box_loads_its_own_pair_with_the_static_torque
             "out-540e"
         ]
     );
+    // Each gear's duty cycle counts the hours of the positions that load it: the 540 pairs the
+    // 540 and 540E shares (0.3 of 2000 h each), the 1000 pairs 0.2.
+    let duty = read_csv(&out.join("duty_cycle.csv"));
+    for (gear, hours) in strings(&duty, "gear")
+        .iter()
+        .zip(f64s(&duty, "loaded_hours"))
+    {
+        let expected = if gear.contains("540") { 600.0 } else { 400.0 };
+        assert!((hours - expected).abs() < 1e-9, "{gear}: {hours} h");
+    }
     let modes = read_csv(&out.join("modes.csv"));
     let mut positions = strings(&modes, "gear_position");
     positions.dedup();
