@@ -94,15 +94,10 @@ pub fn position_modes(plan: &Plan) -> Vec<PositionModes> {
 pub fn modes_text(positions: &[PositionModes]) -> String {
     let mut out = String::new();
     for p in positions {
-        let network = if p.network == crate::plan::FILE_NETWORK {
-            String::new()
-        } else {
-            format!(" of {}", p.network)
-        };
         let _ = writeln!(
             out,
-            "gear position {}{network} ({} coordinates; mesh stiffness under the static load of {}):",
-            p.gear_position,
+            "gear position {} ({} coordinates; mesh stiffness under the static load of {}):",
+            p.label(),
             p.modes.coordinates.len(),
             p.stiffness_of_mode
         );

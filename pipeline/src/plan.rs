@@ -436,22 +436,68 @@ fn retired_driveline_fields(
     let Ok(doc) = serde_yaml::from_str::<serde_yaml::Value>(text) else {
         return Ok(());
     };
-    let Some(driveline) = doc.get("driveline").and_then(serde_yaml::Value::as_mapping) else {
-        return Ok(());
+    let error = |path: String, message: String| PlanError {
+        file: file.into(),
+        location: locations.find(&path),
+        path,
+        message,
     };
+    // A drive mode's own network is now a driveline preset.
+    for (i, mode) in doc
+        .get("drive_modes")
+        .and_then(serde_yaml::Value::as_sequence)
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
+        if mode.get("network").is_some() {
+            return Err(error(
+                format!("drive_modes[{i}].network"),
+                "`network` is how earlier versions named a mode's own network; write the \
+                 driveline preset it runs on: `driveline: shao2022-reduced`"
+                    .into(),
+            ));
+        }
+    }
+    // The file's driveline, and each study variant's.
+    let mut sections: Vec<(String, &serde_yaml::Mapping)> = Vec::new();
+    if let Some(d) = doc.get("driveline").and_then(serde_yaml::Value::as_mapping) {
+        sections.push(("driveline".into(), d));
+    }
+    for (name, variant) in doc
+        .get("variants")
+        .and_then(serde_yaml::Value::as_mapping)
+        .into_iter()
+        .flatten()
+    {
+        if let (Some(name), Some(d)) = (
+            name.as_str(),
+            variant
+                .get("driveline")
+                .and_then(serde_yaml::Value::as_mapping),
+        ) {
+            sections.push((format!("variants.{name}.driveline"), d));
+        }
+    }
+    for (at, driveline) in sections {
+        retired_fields_of(&at, driveline).map_err(|(path, message)| error(path, message))?;
+    }
+    Ok(())
+}
+
+/// The first field of the `driveline` section `driveline` at `at` that earlier versions had, as
+/// (path, message saying how to write it now).
+fn retired_fields_of(at: &str, driveline: &serde_yaml::Mapping) -> Result<(), (String, String)> {
     for (field, now) in crate::spec::RETIRED_DRIVELINE_FIELDS {
         if driveline.contains_key(field) {
-            let path = format!("driveline.{field}");
-            return Err(PlanError {
-                file: file.into(),
-                location: locations.find(&path),
-                path,
-                message: format!(
+            return Err((
+                format!("{at}.{field}"),
+                format!(
                     "`{field}` is how earlier versions wrote the paper's driveline; the \
                      driveline is now a network of bodies, gears, meshes, couplings and \
                      positions: write {now} (`ptolife presets show shao2022` prints the network)"
                 ),
-            });
+            ));
         }
     }
     Ok(())
@@ -476,9 +522,15 @@ impl Resolver<'_> {
     }
 
     fn resolve(&self, spec: PipelineFile) -> Result<Plan, PlanError> {
+        let file_driveline = spec.driveline.clone();
         let spec = self.complete(spec)?;
         let stages = self.stages(&spec.stages)?;
-        let driveline = self.network(driveline::FILE_NETWORK, &spec.driveline, "driveline")?;
+        let driveline = self.network(
+            driveline::FILE_NETWORK,
+            &spec.driveline,
+            Some(&file_driveline),
+            "driveline",
+        )?;
         let mut mode_specs = self.drive_modes(&spec.drive_modes)?;
         let harmonics = self.harmonics(&spec.excitation.engine)?;
         let sim = &spec.simulation;

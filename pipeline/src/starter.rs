@@ -98,10 +98,7 @@ pub fn starter_pipeline(preset: &str, name: &str) -> Result<String, StarterError
             &format!("  preset: {driveline_preset}"),
             &format!("`ptolife presets show {driveline_preset}` lists every parameter"),
         ),
-        commented(
-            "  gears:",
-            "by position, in mm; a field left out keeps its value",
-        ),
+        commented("  gears:", "by id, in mm; a field left out keeps its value"),
     ];
     for (i, gear) in driveline.gears.iter().flatten().enumerate() {
         let (teeth, face, bore) = (
@@ -112,13 +109,13 @@ pub fn starter_pipeline(preset: &str, name: &str) -> Result<String, StarterError
         let module = gear.module_mm.expect("a preset gear's module").0;
         lines.push(commented(
             &format!(
-                "    - {{ teeth: {teeth}, face_width_mm: {}, bore_mm: {} }}",
+                "    - {{ id: {}, teeth: {teeth}, face_width_mm: {}, bore_mm: {} }}",
+                gear.id.as_deref().expect("a preset gear's id"),
                 shown(face),
                 shown(bore)
             ),
             &format!(
-                "gear {}, {}; module_mm: {}",
-                i + 1,
+                "{}; module_mm: {}",
                 GEAR_ROLES.get(i).copied().unwrap_or("a gear"),
                 shown(module)
             ),

@@ -285,10 +285,7 @@ pub fn campbell(positions: &[&PositionModes]) -> Result<Figure, FigureError> {
                 let x1 = p.up_to_rpm;
                 let top_order = p.orders.iter().map(|o| o.order).fold(0.0, f64::max);
                 let y1 = (1.1 * top_order * x1 / 60.0).max(1.0);
-                let title = format!(
-                    "{} (mesh stiffness at {})",
-                    p.gear_position, p.stiffness_of_mode
-                );
+                let title = format!("{} (mesh stiffness at {})", p.label(), p.stiffness_of_mode);
                 let mut chart = ChartBuilder::on(area)
                     .caption(title, (FONT, 15))
                     .margin(8)

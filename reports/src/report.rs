@@ -463,7 +463,6 @@ fn comparison_table(t: &ComparisonTable) -> Table {
     }
 }
 
-/// The figures of the run, in the order the report shows them.
 /// Every position's elastic modes: frequency and the two coordinates holding most of the
 /// mode's energy.
 fn natural_modes_table(positions: &[PositionModes]) -> Table {
@@ -471,7 +470,7 @@ fn natural_modes_table(positions: &[PositionModes]) -> Table {
     for p in positions {
         for (i, mode) in p.modes.modes.iter().enumerate() {
             rows.push(vec![
-                p.gear_position.clone(),
+                p.label(),
                 (i + 1).to_string(),
                 fixed(mode.frequency_hz, 1),
                 p.where_it_lives(i),
@@ -511,7 +510,7 @@ fn natural_modes_notes(positions: &[PositionModes]) -> Vec<String> {
                     notes.push(format!(
                         "{}: {} meets mode {} ({:.0} Hz) at {:.0} r/min, {:+.1} % from drive \
                          mode {mode}'s {:.0} r/min.",
-                        p.gear_position,
+                        p.label(),
                         p.orders[c.order].name,
                         c.mode + 1,
                         p.modes.modes[c.mode].frequency_hz,
@@ -526,6 +525,7 @@ fn natural_modes_notes(positions: &[PositionModes]) -> Vec<String> {
     notes
 }
 
+/// The figures of the run, in the order the report shows them.
 fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
     let mut out: Vec<Figure> = input.network.map(schematic).into_iter().collect();
     // By name, so the 1000 position comes first as the paper's Figs. 10 and 11 show it.

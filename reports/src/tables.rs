@@ -296,6 +296,10 @@ pub fn mesh_stiffness_frame(curves: &[MeshStiffnessCurve]) -> Result<DataFrame, 
     .map_err(polars_error("mesh_stiffness"))
 }
 
+/// [`PositionModes::network`] of the file's own driveline, beside the presets a drive mode may
+/// name instead.
+pub const FILE_NETWORK: &str = "file";
+
 /// The natural modes of one gear position's network and the excitation orders that cross them:
 /// `modes.csv` and the report's Campbell diagram.
 #[derive(Debug, Clone, PartialEq)]
@@ -321,6 +325,16 @@ pub struct PositionModes {
 }
 
 impl PositionModes {
+    /// The position's id, with the network's name when it is not the file's:
+    /// `pto1000 (shao2022-reduced)`.
+    pub fn label(&self) -> String {
+        if self.network == FILE_NETWORK {
+            self.gear_position.clone()
+        } else {
+            format!("{} ({})", self.gear_position, self.network)
+        }
+    }
+
     /// Where mode `index`'s energy is, in words: `gear4 rotation 52 %, gear3 rotation 27 %`.
     pub fn where_it_lives(&self, index: usize) -> String {
         self.modes.modes[index]

@@ -14,6 +14,7 @@ use crate::presets::{self, PresetKind};
 use crate::spec::{
     CyclesOutput, DriveModesSpec, DrivelineSpec, DutyCycleSpec, EngineSpec, FatigueMaterialSpec,
     LoadKind, LoadSpec, LubricantSpec, NonNegative, PipelineFile, Positive, RerunSpec, SoilSpec,
+    DRIVELINE_LISTS,
 };
 use ptolife_load_spectra::{Playback, RotaryTiller};
 use serde::de::DeserializeOwned;
@@ -45,7 +46,7 @@ pub(crate) enum Lists {
     /// Item by item, for lists of mappings (the driveline's bodies, gears, meshes, couplings and
     /// positions): an item with the `id` of a preset's item lays over that item, one with a new
     /// `id` is added, one without an `id` lays over the item at its place. A list of anything
-    /// else (a mesh's two gears) is replaced whole.
+    /// else (a mesh's two gears), or an empty one (no drags), is replaced whole.
     ByItem,
     /// Whole: an S-N curve is its points together.
     Replace,
@@ -233,6 +234,7 @@ impl Resolver<'_> {
         &self,
         spec: DrivelineSpec,
     ) -> Result<DrivelineSpec, PlanError> {
+        self.check_unique_ids(&spec)?;
         let Some(name) = spec.preset.clone() else {
             return Ok(spec);
         };
@@ -335,6 +337,26 @@ impl Resolver<'_> {
     }
 }
 
+impl Resolver<'_> {
+    /// Each list of the file's `driveline` names an id once: laid over a preset, a second item of
+    /// one id would merge into the first unseen.
+    fn check_unique_ids(&self, spec: &DrivelineSpec) -> Result<(), PlanError> {
+        for list in DRIVELINE_LISTS {
+            let ids = spec.item_ids(list);
+            for (i, id) in ids.iter().enumerate() {
+                let Some(id) = id else { continue };
+                if let Some(first) = ids[..i].iter().position(|other| other == &Some(*id)) {
+                    return Err(self.error(
+                        format!("driveline.{list}[{i}].id"),
+                        format!("`{id}` is already the id of {list}[{first}]"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The fields `over` gives laid over `base`: mappings field by field, lists as `lists` says,
 /// every other value replaced.
 fn laid_over<T: Serialize + DeserializeOwned>(base: T, over: &T, lists: Lists) -> T {
@@ -362,7 +384,7 @@ pub(crate) fn lay_over(base: &mut Value, over: Value, lists: Lists) {
             }
         }
         (Value::Sequence(base), Value::Sequence(over))
-            if lists == Lists::ByItem && over.iter().all(Value::is_mapping) =>
+            if lists == Lists::ByItem && !over.is_empty() && over.iter().all(Value::is_mapping) =>
         {
             let id = |v: &Value| v.get("id").cloned();
             for (i, value) in over.into_iter().enumerate() {
@@ -422,9 +444,12 @@ mod tests {
             Lists::ByItem,
         );
         assert_eq!(base, yaml("[{id: a, x: 1}, {id: b, x: 20}, {id: c, x: 3}]"));
-        // A list of names is replaced whole, not name by name.
+        // A list of names is replaced whole, not name by name, and an empty list empties.
         let mut mesh = yaml("{gears: [g1, g3]}");
         lay_over(&mut mesh, yaml("{gears: [g2]}"), Lists::ByItem);
         assert_eq!(mesh, yaml("{gears: [g2]}"));
+        let mut position = yaml("{drags: [{body: g4, torque_nm: 2}]}");
+        lay_over(&mut position, yaml("{drags: []}"), Lists::ByItem);
+        assert_eq!(position, yaml("{drags: []}"));
     }
 }

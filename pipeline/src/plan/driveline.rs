@@ -39,8 +39,7 @@ fn micro(seconds: f64) -> String {
     }
 }
 
-/// The name of the file's own driveline network, beside the presets a mode may name instead.
-pub const FILE_NETWORK: &str = "file";
+pub use ptolife_reports::FILE_NETWORK;
 
 /// The driveline resolved: the network with its positions, and what else the section states.
 #[derive(Debug, Clone)]
@@ -58,8 +57,24 @@ impl Resolver<'_> {
         &self,
         name: &str,
         d: &DrivelineSpec,
+        file: Option<&DrivelineSpec>,
         at: &str,
     ) -> Result<ResolvedDriveline, PlanError> {
+        // The path of item `i` of the complete section's `list` as the file (`file`, before its
+        // preset was laid under it) writes it, for the line of an error: the file's item of that
+        // id, or at that place when it has none; a preset's item the file left alone keeps its
+        // place in the complete file (`ptolife validate` prints it).
+        let place = |list: &str, i: usize| -> String {
+            let Some(file) = file else {
+                return format!("{at}.{list}[{i}]");
+            };
+            let own = file.item_ids(list);
+            let j = match d.item_ids(list).get(i).copied().flatten() {
+                Some(id) => own.iter().position(|o| *o == Some(id)),
+                None => own.get(i).is_some_and(Option::is_none).then_some(i),
+            };
+            format!("{at}.{list}[{}]", j.unwrap_or(i))
+        };
         let need = |path: &str| self.missing(format!("{at}.{path}"));
         let m = d.material.as_ref().ok_or_else(|| need("material"))?;
         let number = |v: Option<f64>, path: &str| v.ok_or_else(|| need(path));
@@ -93,7 +108,7 @@ impl Resolver<'_> {
         let rotor_ids = rotors
             .iter()
             .enumerate()
-            .map(|(i, b)| id_of(&b.id, format!("{at}.bodies[{i}]")))
+            .map(|(i, b)| id_of(&b.id, place("bodies", i)))
             .collect::<Result<Vec<_>, _>>()?;
         let rotor_index = |name: &str, field: &str| {
             rotor_ids.iter().position(|r| r == name).ok_or_else(|| {
@@ -115,18 +130,14 @@ impl Resolver<'_> {
             ));
         }
         let mut order: Vec<(String, Option<usize>, Option<usize>)> = Vec::new(); // (path, rotor, gear)
-        order.push((
-            format!("{at}.bodies[{engine_rotor}]"),
-            Some(engine_rotor),
-            None,
-        ));
+        order.push((place("bodies", engine_rotor), Some(engine_rotor), None));
         for i in 0..gears.len() {
-            order.push((format!("{at}.gears[{i}]"), None, Some(i)));
+            order.push((place("gears", i), None, Some(i)));
         }
         for i in (0..rotors.len()).filter(|&i| i != engine_rotor && i != load_rotor) {
-            order.push((format!("{at}.bodies[{i}]"), Some(i), None));
+            order.push((place("bodies", i), Some(i), None));
         }
-        order.push((format!("{at}.bodies[{load_rotor}]"), Some(load_rotor), None));
+        order.push((place("bodies", load_rotor), Some(load_rotor), None));
         let mut bodies = Vec::new();
         let mut names: BTreeMap<String, usize> = BTreeMap::new();
         for (path, rotor, gear) in &order {
@@ -198,7 +209,7 @@ impl Resolver<'_> {
         let mut meshes = Vec::new();
         let mut stated_centre_distances = Vec::new();
         for (i, spec) in d.meshes.as_deref().unwrap_or_default().iter().enumerate() {
-            let path = format!("{at}.meshes[{i}]");
+            let path = place("meshes", i);
             let id = id_of(&spec.id, path.clone())?;
             let (a, b) = two(&spec.gears, format!("{path}.gears"), "gears")?;
             let (pinion, wheel) = (
@@ -252,7 +263,7 @@ impl Resolver<'_> {
             .iter()
             .enumerate()
         {
-            let path = format!("{at}.couplings[{i}]");
+            let path = place("couplings", i);
             let id = id_of(&spec.id, path.clone())?;
             let (a, b) = two(&spec.bodies, format!("{path}.bodies"), "bodies")?;
             if element_ids
@@ -303,7 +314,7 @@ impl Resolver<'_> {
         }
         let mut positions: Vec<GearPositionDefinition> = Vec::new();
         for (i, spec) in position_specs.iter().enumerate() {
-            let path = format!("{at}.positions[{i}]");
+            let path = place("positions", i);
             let id = id_of(&spec.id, path.clone())?;
             if positions.iter().any(|p| p.id == id) {
                 return Err(self.error(
@@ -364,9 +375,9 @@ impl Resolver<'_> {
         network.check().map_err(|e| {
             let path = match e.part {
                 NetworkPart::Body(i) => body_paths[i].clone(),
-                NetworkPart::Coupling(i) => format!("{at}.couplings[{i}]"),
-                NetworkPart::Mesh(i) => format!("{at}.meshes[{i}]"),
-                NetworkPart::Position(i) => format!("{at}.positions[{i}]"),
+                NetworkPart::Coupling(i) => place("couplings", i),
+                NetworkPart::Mesh(i) => place("meshes", i),
+                NetworkPart::Position(i) => place("positions", i),
             };
             self.error(path, e.message)
         })?;
@@ -382,7 +393,7 @@ impl Resolver<'_> {
                 gear(mesh.pinion),
                 gear(mesh.wheel),
                 stated,
-                &format!("{at}.meshes[{i}]"),
+                &place("meshes", i),
             )?;
         }
         for i in 0..network.positions.len() {
@@ -413,10 +424,13 @@ impl Resolver<'_> {
         let id = id
             .as_deref()
             .ok_or_else(|| self.error(format!("{path}.id"), "missing: every item needs an `id`"))?;
-        if !is_id(id) {
+        if !is_id(id) || id.bytes().all(|b| b.is_ascii_digit()) {
             return Err(self.error(
                 format!("{path}.id"),
-                format!("expected letters, digits, `-` and `_` (it names signals), got `{id}`"),
+                format!(
+                    "expected letters, digits, `-` and `_`, not digits alone (it names signals, \
+                     and a study path `[{id}]` would read as the item's place), got `{id}`"
+                ),
             ));
         }
         Ok(id.to_string())
@@ -681,7 +695,7 @@ impl Resolver<'_> {
                                 preset: Some(preset.clone()),
                                 ..DrivelineSpec::default()
                             }).map_err(|e| self.error(&at, e.message))?;
-                            let n = self.network(preset, &complete, &at)?.network;
+                            let n = self.network(preset, &complete, None, &at)?.network;
                             networks.insert(preset.clone(), n.clone());
                             (preset.clone(), n)
                         }

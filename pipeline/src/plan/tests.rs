@@ -564,3 +564,55 @@ fn a_key_given_twice_is_refused_at_its_second_line() {
     assert_eq!(e.path, "fatigue.duty_cycle.hours");
     assert_eq!(e.location.map(|l| l.line), Some(6), "{e}");
 }
+
+#[test]
+fn over_a_preset_an_empty_list_empties_and_an_item_is_reported_at_its_own_line() {
+    let with = |driveline: &str| {
+        plan(&format!(
+            "name: t\ndriveline:\n  preset: shao2022\n{driveline}\
+             drive_modes: {{preset: table5, only: [pto540-g06]}}\nstages: [simulate]\n"
+        ))
+    };
+    let p = with("  positions: [{id: pto540, drags: []}]\n").unwrap();
+    assert!(p.network.positions[0].drags.is_empty());
+    assert_eq!(p.network.positions[1].drags.len(), 1);
+    // The second item of the file, whatever its place in the complete file (gear 1 is first).
+    let e =
+        with("  gears:\n    - {id: gear4, face_width_mm: 30}\n    - {id: gear1, bore_mm: 200}\n")
+            .map(|_| ())
+            .expect_err("a bore beyond the root");
+    assert_eq!(e.path, "driveline.gears[1].bore_mm", "{e}");
+    assert_eq!(e.location.map(|l| l.line), Some(6), "{e}");
+    // One id twice would merge into one item: refused.
+    let e = with("  couplings:\n    - {id: dog, bodies: [gear1, gear3], stiffness_nm_per_rad: 1e6, damping_nm_s_per_rad: 1}\n    - {id: dog, bodies: [gear2, gear4], stiffness_nm_per_rad: 1e6, damping_nm_s_per_rad: 1}\n")
+        .map(|_| ())
+        .expect_err("a duplicate id");
+    assert_eq!(e.path, "driveline.couplings[1].id", "{e}");
+    assert!(e.message.contains("already the id of couplings[0]"), "{e}");
+    // Digits alone would read as a place in a study path.
+    let e = with("  meshes: [{id: \"540\", gears: [gear1, gear3]}]\n")
+        .map(|_| ())
+        .expect_err("an id of digits alone");
+    assert!(e.message.contains("not digits alone"), "{e}");
+}
+
+#[test]
+fn the_old_spelling_is_refused_in_a_variant_and_in_a_drive_mode_too() {
+    let e = plan(
+        "name: t\ndriveline: {preset: shao2022}\ndrive_modes: {preset: table5, only: [pto540-g06]}\n\
+         stages: [simulate]\nvariants:\n  stiff:\n    driveline: {clutch_stiffness_nm_per_rad: 3e4}\n",
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.path,
+        "variants.stiff.driveline.clutch_stiffness_nm_per_rad"
+    );
+    assert!(e.message.contains("couplings: [{id: clutch"), "{e}");
+    let e = plan(
+        "name: t\ndrive_modes:\n  - {id: m, gear_position: pto1000, pto_speed_rpm: 1000, pto_torque_nm: 1460, network: shao2022-reduced}\n\
+         stages: [simulate]\n",
+    )
+    .unwrap_err();
+    assert_eq!(e.path, "drive_modes[0].network");
+    assert!(e.message.contains("`driveline: shao2022-reduced`"), "{e}");
+}

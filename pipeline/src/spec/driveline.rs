@@ -79,7 +79,26 @@ impl DrivelineSpec {
             ..Self::default()
         }
     }
+
+    /// The ids of the items of list `list` (`bodies`, `gears`, `meshes`, `couplings`,
+    /// `positions`), `None` for an item without one; empty for a list not given.
+    pub fn item_ids(&self, list: &str) -> Vec<Option<&str>> {
+        fn ids<T>(items: &Option<Vec<T>>, id: impl Fn(&T) -> Option<&str>) -> Vec<Option<&str>> {
+            items.iter().flatten().map(id).collect()
+        }
+        match list {
+            "bodies" => ids(&self.bodies, |b| b.id.as_deref()),
+            "gears" => ids(&self.gears, |g| g.id.as_deref()),
+            "meshes" => ids(&self.meshes, |m| m.id.as_deref()),
+            "couplings" => ids(&self.couplings, |c| c.id.as_deref()),
+            "positions" => ids(&self.positions, |p| p.id.as_deref()),
+            _ => Vec::new(),
+        }
+    }
 }
+
+/// The lists of `driveline` whose items have ids.
+pub const DRIVELINE_LISTS: [&str; 5] = ["bodies", "gears", "meshes", "couplings", "positions"];
 
 /// The fields of the `driveline` section before it was a network, and how to write each now: the
 /// file is refused at the field's line with this advice.

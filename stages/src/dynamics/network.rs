@@ -236,6 +236,13 @@ impl DrivelineNetwork {
         let speeds = self.kinematics(position, &couplings, &meshes)?;
         let loaded = self.power_path_meshes(&couplings, &meshes);
         let engaged_mesh = match loaded.as_slice() {
+            [] if self.reachable(&couplings, &meshes, self.engine, None)[self.load] => {
+                return Err(error(format!(
+                    "position {} drives {} (the load) from {} (the engine) through couplings \
+                     alone: no mesh carries its power, so there is no gear to rate",
+                    p.id, self.bodies[self.load].name, self.bodies[self.engine].name
+                )))
+            }
             [] => {
                 return Err(error(format!(
                     "position {} has no power path: no chain of engaged couplings and meshes \
@@ -246,9 +253,9 @@ impl DrivelineNetwork {
             [one] => *one,
             several => {
                 return Err(error(format!(
-                    "position {} carries the power through meshes {} in series (an idler or a \
-                     two-stage train); the tooth stress and rating take one loaded mesh per \
-                     position, so this layout cannot be rated yet",
+                    "position {} carries the power through meshes {} (in series, an idler or a \
+                     two-stage train, or side by side); the tooth stress and rating take one \
+                     loaded mesh per position, so this layout cannot be rated yet",
                     p.id,
                     several
                         .iter()
@@ -387,9 +394,6 @@ impl DrivelineNetwork {
     /// removal the power cannot go around. A mesh on a branch that ends in an idle gear is not
     /// among them.
     fn power_path_meshes(&self, couplings: &[&Coupling], meshes: &[usize]) -> Vec<usize> {
-        if !self.reachable(couplings, meshes, self.engine, None)[self.load] {
-            return Vec::new();
-        }
         // With the mesh's own edge left out, one of its gears reaches the engine without passing
         // the other, and the other reaches the load without passing the first.
         meshes
@@ -523,6 +527,23 @@ mod tests {
         let e = refused(&network);
         assert_eq!(e.part, NetworkPart::Position(1));
         assert!(e.message.contains("locks the train"), "{e}");
+        // A direct drive, gear 1 coupled straight to the load: no mesh to rate.
+        let mut network = paper();
+        network.couplings.push(Coupling {
+            name: "direct".into(),
+            bodies: (1, 6),
+            stiffness_nm_per_rad: 1e5,
+            damping_nm_s_per_rad: 1.0,
+            radial: None,
+        });
+        network.positions.push(GearPositionDefinition {
+            id: "direct".into(),
+            engaged: vec![Element::Coupling(5)],
+            drags: Vec::new(),
+        });
+        let e = refused(&network);
+        assert_eq!(e.part, NetworkPart::Position(2));
+        assert!(e.message.contains("through couplings alone"), "{e}");
     }
 
     #[test]
