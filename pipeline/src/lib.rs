@@ -4,7 +4,8 @@
 //! running it: one rayon task per drive mode, each a [`run::ModeChain`] of named stages over
 //! blocks, outputs staged and committed whole ([`run`]), and the Rerun recording of every signal
 //! ([`recording`]); several designs of one file compared ([`study`]); a run split into shards
-//! for a cluster's job array and merged back ([`shard`]). The numerics stay in
+//! for a cluster's job array and merged back ([`shard`]); each gear position's natural modes
+//! ([`modes`]). The numerics stay in
 //! `ptolife-stages`, the table layout in `ptolife-reports`.
 //!
 //! Main types: [`Pipeline`] (a [`Plan`] or a [`Study`]), [`PlanError`], [`RunOptions`],

@@ -437,8 +437,10 @@ fn rating_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
 /// Why each factor the standard defines but the report takes as 1 is 1.
 const FACTORS_TAKEN_AS_ONE: &str = "Factors taken as 1: KA and KV (the load and the dynamics are \
 simulated, so the largest simulated stress carries them), Yβ and Zβ (spur gears), YDT (εα ≤ 2.05 \
-and an accuracy grade coarser than 4), and, unless set, KFβ, KFα, KHβ, KHα (fatigue.load_factors: \
-the load share between the pairs in contact is simulated, the face load distribution is not). \
+and an accuracy grade coarser than 4), YM (each gear's teeth are loaded on one flank: pulsating \
+bending; an idler's, loaded on both, would take ISO's 0.7), and, unless set, KFβ, KFα, KHβ, KHα \
+(fatigue.load_factors: the load share between the pairs in contact is simulated, the face load \
+distribution is not). \
 ZW is 1 for two surface-hardened gears, ZX and YX are 1 up to 10 and 5 mm module; the static \
 ends take ZL·ZV·ZR = ZX = YRrelT = YX = 1 as ISO 6336 does. Every factor of every mode: rating.csv.";
 

@@ -12,12 +12,14 @@
 //! threads or logging: those are the pipeline's.
 //!
 //! Main types, dynamics: [`dynamics::gear::GearPair`], [`dynamics::mesh_stiffness::MeshStiffness`],
-//! [`dynamics::driveline::Driveline`] (bodies and elements as data),
+//! [`dynamics::network::DrivelineNetwork`] (a gearbox's bodies and elements with its gear
+//! positions), [`dynamics::driveline::Driveline`] (one position's bodies and elements as data),
 //! [`dynamics::model::DrivelineModel`] (the assembled equations), [`dynamics::simulate::Simulator`]
 //! (the `simulate` stage), [`dynamics::output_sampler::OutputSampler`] (the output rate from the
 //! fine grid, the accelerations through the acquisition's anti-aliasing filter),
 //! [`dynamics::mesh_force::MeshForceStage`], [`dynamics::signal::Signal`] (owner + quantity, its
-//! column name and Rerun path) with [`dynamics::signal::SignalBlock`], and
+//! column name and Rerun path) with [`dynamics::signal::SignalBlock`],
+//! [`dynamics::modes::NaturalModes`] (the linearised network's natural modes), and
 //! [`dynamics::shao2022::Shao2022Parameters`] (the paper's driveline, documented value by value).
 //!
 //! Main types, fatigue: [`fatigue::tooth_stress::ToothStressStage`] (every tooth's root and flank

@@ -2,7 +2,8 @@
 //! with one name per choice, the name the pipeline file, the command line and the tables use
 //! alike (serde, [`std::str::FromStr`], [`std::fmt::Display`], the JSON schema), and
 //! [`UnknownName`], the error of a name that is none of them. The choices themselves are
-//! defined beside the computations they select (`dynamics::vocabulary`, `fatigue::vocabulary`).
+//! defined beside the computations they select (`dynamics::driveline`, `dynamics::shao2022`,
+//! `fatigue::vocabulary`).
 
 /// A name that is none of a vocabulary's.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

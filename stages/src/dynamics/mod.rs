@@ -1,7 +1,8 @@
 //! The dynamics half: the involute gear geometry, the time-varying mesh stiffness, the
-//! lumped-parameter driveline network and its equations of motion, the integrator, the streaming
-//! `simulate` stage and its output sampling, the step RK4 can take on the network (`stability`), and the `mesh_force` stage that summarises what the
-//! simulation gives.
+//! lumped-parameter driveline network with its gear positions (`network`) and its equations of
+//! motion, the natural modes (`modes`), the integrator, the streaming `simulate` stage and its
+//! output sampling, the step RK4 can take on the network (`stability`), and the `mesh_force`
+//! stage that summarises what the simulation gives.
 
 pub mod driveline;
 pub mod gear;
