@@ -207,13 +207,18 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
                 }
             }
         }
-        for drag in &position.drags {
+        for (k, drag) in position.drags.iter().enumerate() {
             let (x, y) = centre(cells[drag.body], top);
+            // Several drags on one body stack, a line each.
+            let above = position.drags[..k]
+                .iter()
+                .filter(|d| d.body == drag.body)
+                .count() as f64;
             let _ = writeln!(
                 svg,
                 "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"9\" fill=\"{IDLE}\">drag {} N·m</text>",
                 x + 14.0,
-                y - 22.0,
+                y - 22.0 + 10.0 * above,
                 drag.torque_nm
             );
         }

@@ -163,7 +163,8 @@ impl Resolver<'_> {
                     }
                 }
                 (None, Some(g)) => {
-                    self.gear_body(&gears[*g], d.support.as_ref(), path, &material)?
+                    let common = (d.support.as_ref(), format!("{at}.support"));
+                    self.gear_body(&gears[*g], (common.0, &common.1), path, &material)?
                 }
                 (None, None) => unreachable!("every body is a rotor or a gear"),
             };
@@ -436,12 +437,12 @@ impl Resolver<'_> {
         Ok(id.to_string())
     }
 
-    /// The gear `g` as a body: its geometry checked, its mass and inertia from the material, its
-    /// support its own or the driveline's `common` one.
+    /// The gear `g` at `path` as a body: its geometry checked, its mass and inertia from the
+    /// material, its support its own or the driveline's `common` one (at `common_path`).
     fn gear_body(
         &self,
         g: &GearSpec,
-        common: Option<&SupportSpec>,
+        (common, common_path): (Option<&SupportSpec>, &str),
         path: &str,
         material: &GearMaterial,
     ) -> Result<Body, PlanError> {
@@ -488,7 +489,7 @@ impl Resolver<'_> {
         };
         let (s, support_path) = match (&g.support, common) {
             (Some(own), _) => (own, format!("{path}.support")),
-            (None, Some(common)) => (common, "driveline.support".to_string()),
+            (None, Some(common)) => (common, common_path.to_string()),
             (None, None) => return Err(need("support")),
         };
         let field = |v: Option<f64>, f: &str| {
