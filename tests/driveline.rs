@@ -177,6 +177,24 @@ fn the_modes_command_and_the_run_give_each_positions_natural_modes() {
     assert_eq!(strings(&table, "stiffness_of_mode")[0], "rated");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## Natural modes") && report.contains("Campbell diagram"));
+    // A study's variants in turn: the wider 540 pair changes the 540 position's modes.
+    let study = ptolife(&["modes", "pipeline/examples/design-review.yaml"]);
+    assert!(study.status.success());
+    let text = String::from_utf8(study.stdout).unwrap();
+    let variants: Vec<&str> = text.lines().filter(|l| l.starts_with("variant ")).collect();
+    assert_eq!(
+        variants,
+        [
+            "variant baseline:",
+            "variant wider-540:",
+            "variant stiffer-clutch:"
+        ]
+    );
+    let blocks: Vec<&str> = text.split("variant ").skip(1).collect();
+    assert_ne!(
+        blocks[0].replace("baseline:", ""),
+        blocks[1].replace("wider-540:", "")
+    );
 }
 
 #[test]
