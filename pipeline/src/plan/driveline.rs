@@ -103,12 +103,11 @@ impl Resolver<'_> {
         let gears = d.gears.as_deref().ok_or_else(|| need("gears"))?;
         let engine = d.engine.as_deref().ok_or_else(|| need("engine"))?;
         let load = d.load.as_deref().ok_or_else(|| need("load"))?;
-        let id_of = |id: &Option<String>, path: String| self.item_id(id, &path);
         // Coordinates in the order: the engine, the gears as listed, the other rotors, the load.
         let rotor_ids = rotors
             .iter()
             .enumerate()
-            .map(|(i, b)| id_of(&b.id, place("bodies", i)))
+            .map(|(i, b)| self.item_id(&b.id, &place("bodies", i)))
             .collect::<Result<Vec<_>, _>>()?;
         let rotor_index = |name: &str, field: &str| {
             rotor_ids.iter().position(|r| r == name).ok_or_else(|| {
@@ -211,7 +210,7 @@ impl Resolver<'_> {
         let mut stated_centre_distances = Vec::new();
         for (i, spec) in d.meshes.as_deref().unwrap_or_default().iter().enumerate() {
             let path = place("meshes", i);
-            let id = id_of(&spec.id, path.clone())?;
+            let id = self.item_id(&spec.id, &path)?;
             let (a, b) = two(&spec.gears, format!("{path}.gears"), "gears")?;
             let (pinion, wheel) = (
                 body(&a, format!("{path}.gears"))?,
@@ -265,7 +264,7 @@ impl Resolver<'_> {
             .enumerate()
         {
             let path = place("couplings", i);
-            let id = id_of(&spec.id, path.clone())?;
+            let id = self.item_id(&spec.id, &path)?;
             let (a, b) = two(&spec.bodies, format!("{path}.bodies"), "bodies")?;
             if element_ids
                 .insert(id.clone(), Element::Coupling(i))
@@ -316,13 +315,8 @@ impl Resolver<'_> {
         let mut positions: Vec<GearPositionDefinition> = Vec::new();
         for (i, spec) in position_specs.iter().enumerate() {
             let path = place("positions", i);
-            let id = id_of(&spec.id, path.clone())?;
-            if positions.iter().any(|p| p.id == id) {
-                return Err(self.error(
-                    format!("{path}.id"),
-                    format!("`{id}` is already the id of a position"),
-                ));
-            }
+            // Unique within the list: `complete_driveline` checks every list's ids.
+            let id = self.item_id(&spec.id, &path)?;
             let engaged = spec
                 .engage
                 .as_deref()

@@ -404,29 +404,55 @@ impl Driveline {
     }
 
     /// Speed of every body relative to the engine's, from the kinematics of the couplings
-    /// (equal speeds) and meshes (ratio of tooth counts); `None` for a body not connected.
+    /// (equal speeds) and meshes (ratio of tooth counts); `None` for a body not connected. Two
+    /// paths that give one body two speeds lock the train, and are refused.
     pub fn nominal_speed_ratios(&self) -> Result<Vec<Option<f64>>, ParameterError> {
-        let mut ratio = vec![None; self.bodies.len()];
-        ratio[self.engine] = Some(1.0);
-        let mut links: Vec<(BodyId, BodyId, f64)> = self
+        let mut links: Vec<SpeedLink> = self
             .torsional_couplings
             .iter()
-            .map(|c| (c.bodies.0, c.bodies.1, 1.0))
+            .map(|c| SpeedLink {
+                bodies: c.bodies,
+                ratio: 1.0,
+                name: format!("coupling {}", c.name),
+            })
             .collect();
         for (i, m) in self.meshes.iter().enumerate() {
-            links.push((m.pinion, m.wheel, 1.0 / self.gear_pair(i)?.ratio()));
+            links.push(SpeedLink {
+                bodies: (m.pinion, m.wheel),
+                ratio: 1.0 / self.gear_pair(i)?.ratio(),
+                name: format!("mesh {}", m.name),
+            });
         }
+        let mut ratio = vec![None; self.bodies.len()];
+        ratio[self.engine] = Some(1.0);
         loop {
             let mut changed = false;
-            for &(a, b, r) in &links {
+            for link in &links {
+                let (a, b) = link.bodies;
                 match (ratio[a], ratio[b]) {
                     (Some(ra), None) => {
-                        ratio[b] = Some(ra * r);
+                        ratio[b] = Some(ra * link.ratio);
                         changed = true;
                     }
                     (None, Some(rb)) => {
-                        ratio[a] = Some(rb / r);
+                        ratio[a] = Some(rb / link.ratio);
                         changed = true;
+                    }
+                    (Some(ra), Some(rb))
+                        if ((ra * link.ratio - rb) / rb).abs() > LOCK_TOLERANCE =>
+                    {
+                        return Err(ParameterError::new(
+                            format!("bodies[{}]", self.bodies[b].name),
+                            format!(
+                                "what is engaged locks the train: {} would turn {} at {:.4} of \
+                                 the engine's speed, another engaged path at {:.4}; engage one \
+                                 power path",
+                                link.name,
+                                self.bodies[b].name,
+                                ra * link.ratio,
+                                rb
+                            ),
+                        ));
                     }
                     _ => {}
                 }
@@ -436,4 +462,15 @@ impl Driveline {
             }
         }
     }
+}
+
+/// Relative difference of two kinematic speed ratios of one body above which two paths lock the
+/// train.
+const LOCK_TOLERANCE: f64 = 1e-9;
+
+/// A coupling or mesh as kinematics sees it: the speed of its second body over its first.
+struct SpeedLink {
+    bodies: (BodyId, BodyId),
+    ratio: f64,
+    name: String,
 }

@@ -79,9 +79,6 @@ pub struct NetworkError {
     pub message: String,
 }
 
-/// Relative difference of two kinematic speed ratios above which two paths lock the train.
-const LOCK_TOLERANCE: f64 = 1e-9;
-
 /// A driveline network with its gear positions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrivelineNetwork {
@@ -233,7 +230,40 @@ impl DrivelineNetwork {
         let meshes: Vec<usize> = (0..self.meshes.len())
             .filter(|&i| self.engaged(position, Element::Mesh(i)))
             .collect();
-        let speeds = self.kinematics(position, &couplings, &meshes)?;
+        let mut driveline = Driveline {
+            name: format!("{} ({})", self.name, p.id),
+            material: self.material,
+            bodies: self.bodies.clone(),
+            torsional_couplings: couplings
+                .iter()
+                .map(|c| TorsionalCoupling {
+                    name: c.name.clone(),
+                    bodies: c.bodies,
+                    stiffness_nm_per_rad: c.stiffness_nm_per_rad,
+                    damping_nm_s_per_rad: c.damping_nm_s_per_rad,
+                })
+                .collect(),
+            radial_couplings: couplings
+                .iter()
+                .filter_map(|c| {
+                    c.radial.map(|r| RadialCoupling {
+                        name: c.name.clone(),
+                        bodies: c.bodies,
+                        stiffness_n_per_m: r.stiffness_n_per_m,
+                        damping_n_s_per_m: r.damping_n_s_per_m,
+                    })
+                })
+                .collect(),
+            meshes: meshes.iter().map(|&m| self.meshes[m].clone()).collect(),
+            drags: p.drags.clone(),
+            engine: self.engine,
+            load: self.load,
+            // Set below, once the power path is known; the kinematics do not read it.
+            engaged_mesh: 0,
+        };
+        let speeds = driveline
+            .nominal_speed_ratios()
+            .map_err(|e| error(format!("position {}: {}", p.id, e.reason)))?;
         let loaded = self.power_path_meshes(&couplings, &meshes);
         let engaged_mesh = match loaded.as_slice() {
             [] if self.reachable(&couplings, &meshes, self.engine, None)[self.load] => {
@@ -284,110 +314,11 @@ impl DrivelineNetwork {
                 ),
             });
         }
-        let engaged_index = meshes
+        driveline.engaged_mesh = meshes
             .iter()
             .position(|&m| m == engaged_mesh)
             .expect("the power path runs through engaged meshes");
-        Ok(Driveline {
-            name: format!("{} ({})", self.name, p.id),
-            material: self.material,
-            bodies: self.bodies.clone(),
-            torsional_couplings: couplings
-                .iter()
-                .map(|c| TorsionalCoupling {
-                    name: c.name.clone(),
-                    bodies: c.bodies,
-                    stiffness_nm_per_rad: c.stiffness_nm_per_rad,
-                    damping_nm_s_per_rad: c.damping_nm_s_per_rad,
-                })
-                .collect(),
-            radial_couplings: couplings
-                .iter()
-                .filter_map(|c| {
-                    c.radial.map(|r| RadialCoupling {
-                        name: c.name.clone(),
-                        bodies: c.bodies,
-                        stiffness_n_per_m: r.stiffness_n_per_m,
-                        damping_n_s_per_m: r.damping_n_s_per_m,
-                    })
-                })
-                .collect(),
-            meshes: meshes.iter().map(|&m| self.meshes[m].clone()).collect(),
-            drags: p.drags.clone(),
-            engine: self.engine,
-            load: self.load,
-            engaged_mesh: engaged_index,
-        })
-    }
-
-    /// Each body's speed over the engine's in `position`, from its engaged couplings (equal
-    /// speeds) and meshes (the tooth ratio); two paths that give one body two speeds lock the
-    /// train.
-    fn kinematics(
-        &self,
-        position: usize,
-        couplings: &[&Coupling],
-        meshes: &[usize],
-    ) -> Result<Vec<Option<f64>>, NetworkError> {
-        let mut links: Vec<(BodyId, BodyId, f64, String)> = couplings
-            .iter()
-            .map(|c| (c.bodies.0, c.bodies.1, 1.0, format!("coupling {}", c.name)))
-            .collect();
-        for &m in meshes {
-            let mesh = &self.meshes[m];
-            let teeth = |b: BodyId| {
-                f64::from(
-                    self.bodies[b]
-                        .gear
-                        .as_ref()
-                        .expect("checked")
-                        .geometry
-                        .teeth,
-                )
-            };
-            links.push((
-                mesh.pinion,
-                mesh.wheel,
-                teeth(mesh.pinion) / teeth(mesh.wheel),
-                format!("mesh {}", mesh.name),
-            ));
-        }
-        let mut ratio = vec![None; self.bodies.len()];
-        ratio[self.engine] = Some(1.0);
-        loop {
-            let mut changed = false;
-            for (a, b, r, what) in &links {
-                match (ratio[*a], ratio[*b]) {
-                    (Some(ra), None) => {
-                        ratio[*b] = Some(ra * r);
-                        changed = true;
-                    }
-                    (None, Some(rb)) => {
-                        ratio[*a] = Some(rb / r);
-                        changed = true;
-                    }
-                    (Some(ra), Some(rb)) if ((ra * r - rb) / rb).abs() > LOCK_TOLERANCE => {
-                        let p = &self.positions[position];
-                        return Err(NetworkError {
-                            part: NetworkPart::Position(position),
-                            message: format!(
-                                "position {} locks the train: {what} would turn {} at {:.4} of \
-                                 the engine's speed, another engaged path at {:.4}; engage one \
-                                 power path per position",
-                                p.id,
-                                self.bodies[*b].name,
-                                ra * r,
-                                rb
-                            ),
-                        });
-                    }
-                    _ => {}
-                }
-            }
-            if !changed {
-                return Ok(ratio);
-            }
-        }
+        Ok(driveline)
     }
 
     /// The meshes on a path from the engine to the load through the engaged elements: those whose
