@@ -45,6 +45,44 @@ pub(crate) fn f64s(frame: &DataFrame, name: &str) -> Vec<f64> {
         .collect()
 }
 
+/// Row i's value of the column `{name}_{ids[i]}`: a summary column of a mesh or gear by its id,
+/// each row its own (its loaded mesh, that mesh's pinion).
+pub(crate) fn of_rows(frame: &DataFrame, name: &str, ids: &[String]) -> Vec<f64> {
+    ids.iter()
+        .enumerate()
+        .map(|(i, id)| {
+            let column = format!("{name}_{id}");
+            frame
+                .column(&column)
+                .unwrap()
+                .f64()
+                .unwrap()
+                .get(i)
+                .unwrap_or_else(|| panic!("{column} is empty in row {i}"))
+        })
+        .collect()
+}
+
+/// Each summary row's first loaded mesh, the one the engine drives.
+pub(crate) fn first_meshes(summary: &DataFrame) -> Vec<String> {
+    strings(summary, "loaded_meshes")
+        .iter()
+        .map(|m| m.split(' ').next().unwrap().to_string())
+        .collect()
+}
+
+/// The driving gear of each of `shao2022`'s meshes.
+pub(crate) fn shao2022_pinions(meshes: &[String]) -> Vec<String> {
+    meshes
+        .iter()
+        .map(|m| match m.as_str() {
+            "2-4" => "gear2".to_string(),
+            "1-3" => "gear1".to_string(),
+            other => panic!("shao2022 has no mesh {other}"),
+        })
+        .collect()
+}
+
 pub(crate) fn strings(frame: &DataFrame, name: &str) -> Vec<String> {
     let column = frame.column(name).unwrap();
     (0..column.len())
@@ -116,13 +154,17 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
         (ids[0].as_str(), ids[23].as_str()),
         ("pto540-g01", "pto1000-g12")
     );
-    let pairs = strings(&summary, "pair");
+    let pairs = first_meshes(&summary);
+    assert_eq!(pairs, strings(&summary, "loaded_meshes"));
     let (fm, engine_rpm, engine_torque, mean) = (
-        f64s(&summary, "mesh_frequency_hz"),
+        of_rows(&summary, "mesh_frequency_hz", &pairs),
         f64s(&summary, "engine_speed_rpm"),
         f64s(&summary, "engine_torque_nm"),
-        f64s(&summary, "mesh_force_mean_n"),
+        of_rows(&summary, "mesh_force_mean_n", &pairs),
     );
+    // A mesh a mode does not load is empty in its row: the 540 modes have no 2-4 columns.
+    let idle = summary.column("mesh_force_mean_n_2-4").unwrap();
+    assert_eq!(idle.null_count(), 12);
     for i in 0..24 {
         // The pinion turns with the engine: fm = z·n/60 (z = 22 for 2-4, 18 for 1-3), and the
         // mean force is the engine torque over the pinion's base radius, rb = z·m/2·cos 20°.
@@ -151,9 +193,9 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
     assert!((fm[g6] - 683.3).abs() < 0.1);
 
     let (p05, p95, rms) = (
-        f64s(&summary, "mesh_force_p05_n"),
-        f64s(&summary, "mesh_force_p95_n"),
-        f64s(&summary, "accel_lateral_rms_g_pinion"),
+        of_rows(&summary, "mesh_force_p05_n", &pairs),
+        of_rows(&summary, "mesh_force_p95_n", &pairs),
+        of_rows(&summary, "accel_lateral_rms_g", &shao2022_pinions(&pairs)),
     );
     let groups: Vec<u32> = summary
         .column("group")
@@ -272,7 +314,7 @@ fn the_streamed_percentiles_are_within_their_bound_of_the_written_signals() {
         let i = position as usize;
         force[i] + (position - i as f64) * (force[i + 1] - force[i])
     };
-    let bound = f64s(&summary, "mesh_force_percentile_bound_n")[g6];
+    let bound = f64s(&summary, "mesh_force_percentile_bound_n_2-4")[g6];
     // A few 16 384ths of the force's range (the histogram's bins).
     let range = force[force.len() - 1] - force[0];
     assert!(
@@ -286,7 +328,7 @@ fn the_streamed_percentiles_are_within_their_bound_of_the_written_signals() {
         (0.75, "p75"),
         (0.95, "p95"),
     ] {
-        let streamed = f64s(&summary, &format!("mesh_force_{name}_n"))[g6];
+        let streamed = f64s(&summary, &format!("mesh_force_{name}_n_2-4"))[g6];
         assert!(
             (streamed - exact(p)).abs() <= bound,
             "{name}: {streamed} vs {} (bound {bound})",

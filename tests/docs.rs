@@ -65,6 +65,41 @@ fn the_readme_and_the_pipeline_page_show_what_ptolife_init_writes() {
 }
 
 #[test]
+fn the_readme_and_the_driveline_page_show_the_idler_example_as_it_is() {
+    let example = std::fs::read_to_string(root().join("pipeline/examples/idler-pto.yaml")).unwrap();
+    let lines: Vec<&str> = example.lines().collect();
+    for (page, start, end) in [
+        ("README.md", "<!-- idler:", "<!-- end of idler -->"),
+        (
+            "docs/driveline.md",
+            "## An idler, a two-stage train",
+            "- **`direction_deg`**",
+        ),
+    ] {
+        let text = std::fs::read_to_string(root().join(page)).unwrap();
+        let from = text
+            .find(start)
+            .unwrap_or_else(|| panic!("{page}: no {start}"));
+        let section = &text[from..from + text[from..].find(end).unwrap()];
+        let block = section
+            .split("```yaml\n")
+            .nth(1)
+            .unwrap()
+            .split("```")
+            .next()
+            .unwrap();
+        // Every line shown is a line of the example, and in its order.
+        let mut at = 0;
+        for shown in block.lines() {
+            at += lines[at..]
+                .iter()
+                .position(|l| *l == shown)
+                .unwrap_or_else(|| panic!("{page}: `{shown}` is not the example's next line"));
+        }
+    }
+}
+
+#[test]
 fn the_results_page_holds_the_codes_column_reference() {
     assert_generated(
         &root().join("docs/results.md"),

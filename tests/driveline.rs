@@ -1,13 +1,15 @@
-//! A driveline the user writes as a network: the one-speed and four-speed examples run and each
-//! loaded mesh carries the static torque; the natural modes are printed and written; networks
+//! A driveline the user writes as a network: the one-speed, four-speed and idler examples run and
+//! each loaded mesh carries the static torque; the idler's root is rated on reversed bending; the natural modes are printed and written; networks
 //! that cannot run are refused at their line; the old spelling of the paper's driveline is
 //! refused with the way to write it now.
 
-use crate::cli::{f64s, pipeline_file, ptolife, read_csv, strings};
+use crate::cli::{f64s, of_rows, pipeline_file, ptolife, read_csv, strings};
+use crate::field::read_parquet;
 use std::path::Path;
 
 const EXAMPLE: &str = include_str!("../pipeline/examples/one-speed-pto.yaml");
 const FOUR_SPEED: &str = include_str!("../pipeline/examples/four-speed-pto.yaml");
+const IDLER: &str = include_str!("../pipeline/examples/idler-pto.yaml");
 
 /// Example `text` with its output in the test's folder, a short simulation and no recording.
 fn shortened(name: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf) {
@@ -51,12 +53,12 @@ fn a_network_written_out_runs_and_its_mesh_carries_the_static_torque() {
     let (code, stderr) = stderr_of(&file);
     assert_eq!(code, Some(0), "{stderr}");
     let summary = read_csv(&out.join("summary.csv"));
-    assert_eq!(strings(&summary, "pair"), ["main", "main"]);
+    assert_eq!(strings(&summary, "loaded_meshes"), ["main", "main"]);
     // The mean mesh force is the engine torque, T_PTO / (66/17), over the pinion's base radius,
     // 17 × 4.5 / 2 × cos 20° mm: the mean of the dynamic force differs from the static one by
     // the drag-free losses only (friction on y), well below 0.5 %.
     let base_radius_m = 17.0 * 4.5e-3 / 2.0 * 20f64.to_radians().cos();
-    for (mean, torque) in f64s(&summary, "mesh_force_mean_n")
+    for (mean, torque) in f64s(&summary, "mesh_force_mean_n_main")
         .into_iter()
         .zip([600.0, 1500.0])
     {
@@ -203,10 +205,8 @@ fn each_position_of_the_four_speed_box_loads_its_own_pair_with_the_static_torque
     let (code, stderr) = stderr_of(&file);
     assert_eq!(code, Some(0), "{stderr}");
     let summary = read_csv(&out.join("summary.csv"));
-    assert_eq!(
-        strings(&summary, "pair"),
-        ["18-66", "20-64", "29-55", "33-51"]
-    );
+    let meshes = strings(&summary, "loaded_meshes");
+    assert_eq!(meshes, ["18-66", "20-64", "29-55", "33-51"]);
     // (pinion teeth, wheel teeth, PTO torque) of each mode's pair, from the file.
     let pairs = [
         (18.0, 66.0, 1000.0),
@@ -214,7 +214,7 @@ fn each_position_of_the_four_speed_box_loads_its_own_pair_with_the_static_torque
         (29.0, 55.0, 1400.0),
         (33.0, 51.0, 800.0),
     ];
-    let means = f64s(&summary, "mesh_force_mean_n");
+    let means = of_rows(&summary, "mesh_force_mean_n", &meshes);
     for ((z1, z2, torque), mean) in pairs.into_iter().zip(means) {
         // The engine torque T/(z2/z1) over the pinion's base radius; the three idle pairs'
         // drags (2 N·m each) and the tooth friction move the mean by less than 0.5 %.
@@ -259,4 +259,142 @@ fn each_position_of_the_four_speed_box_loads_its_own_pair_with_the_static_torque
     assert_eq!(positions, ["pto540", "pto540e", "pto1000", "pto1000e"]);
     // Three rotors and eight gears: 27 coordinates, 26 elastic modes in each position.
     assert_eq!(modes.height(), 4 * 26);
+}
+
+#[test]
+fn the_idler_carries_the_torque_through_both_meshes_and_its_root_is_bent_both_ways() {
+    let (file, out) = shortened("idler", IDLER);
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(0), "{stderr}");
+    let summary = read_csv(&out.join("summary.csv"));
+    assert_eq!(
+        strings(&summary, "loaded_meshes"),
+        ["input-idler idler-output", "input-idler idler-output"]
+    );
+    // Both meshes carry the input torque T/(66/18) over the input's base radius: the idler's
+    // torque balance makes the second force the first (its base radius cancels). The tooth
+    // friction, which acts across the lines of action only, moves the means by far less than
+    // 0.5 %.
+    let base_radius_m = 18.0 * 4.5e-3 / 2.0 * 20f64.to_radians().cos();
+    for mesh in ["input-idler", "idler-output"] {
+        let means = f64s(&summary, &format!("mesh_force_mean_n_{mesh}"));
+        for (mean, torque) in means.into_iter().zip([600.0, 1000.0]) {
+            let expected = torque / (66.0 / 18.0) / base_radius_m;
+            assert!(
+                (mean / expected - 1.0).abs() < 5e-3,
+                "{mesh}: {mean} vs {expected}"
+            );
+        }
+    }
+    // Every gear is rated; the idler's root on ISO's alternating strength, YM = 0.7.
+    let rating = read_csv(&out.join("rating.csv"));
+    let (gears, symbols, flanks, values) = (
+        strings(&rating, "gear"),
+        strings(&rating, "symbol"),
+        strings(&rating, "flank"),
+        f64s(&rating, "value"),
+    );
+    for (gear, flank, ym) in [
+        ("input", "leading", 1.0),
+        ("idler", "both", 0.7),
+        ("output", "trailing", 1.0),
+    ] {
+        let rows: Vec<f64> = (0..gears.len())
+            .filter(|&i| gears[i] == gear && symbols[i] == "YM")
+            .map(|i| {
+                assert_eq!(flanks[i], flank, "{gear}");
+                values[i]
+            })
+            .collect();
+        assert_eq!(rows, [ym, ym], "{gear}: one YM row per mode");
+    }
+    // The idler's two flanks are rated apart, each on its own contact history.
+    let damage = read_csv(&out.join("damage.csv"));
+    let rows: Vec<(String, String, String)> = strings(&damage, "gear")
+        .into_iter()
+        .zip(strings(&damage, "flank"))
+        .zip(strings(&damage, "failure_mode"))
+        .filter(|((g, _), _)| g == "idler")
+        .map(|((g, f), m)| (g, f, m))
+        .collect();
+    let expected: Vec<(String, String, String)> = [
+        ("both", "bending"),
+        ("trailing", "contact"),
+        ("leading", "contact"),
+    ]
+    .iter()
+    .cycle()
+    .take(6)
+    .map(|(f, m)| ("idler".to_string(), f.to_string(), m.to_string()))
+    .collect();
+    assert_eq!(rows, expected);
+
+    // Its root's cycles run from the first mesh's tension to the second's compression. A gear
+    // loaded on one flank has ranges from zero to its peak at most; the idler's reach past that
+    // peak towards twice it (not to twice: with an 18-tooth mate on one side and a 66-tooth one on
+    // the other, its load point and so its root stress differ between the two meshes).
+    let peak = f64s(&summary, "bending_stress_max_mpa_idler")[1];
+    let cycles = read_parquet(&out.join("cycles/rated.parquet"));
+    let signal = strings(&cycles, "signal");
+    let (range, mean) = (f64s(&cycles, "range_mpa"), f64s(&cycles, "mean_mpa"));
+    let idler: Vec<usize> = (0..signal.len())
+        .filter(|&i| signal[i] == "idler.bending")
+        .collect();
+    let tension = idler
+        .iter()
+        .map(|&i| mean[i] + range[i] / 2.0)
+        .fold(f64::MIN, f64::max);
+    let compression = idler
+        .iter()
+        .map(|&i| mean[i] - range[i] / 2.0)
+        .fold(f64::MAX, f64::min);
+    let largest = idler.iter().map(|&i| range[i]).fold(0.0, f64::max);
+    println!("idler root: tension {tension:.1} MPa, compression {compression:.1} MPa, largest range {largest:.1} MPa, peak {peak:.1} MPa");
+    // The peak is the larger of the two sides (1e-9: the same numbers).
+    assert!((tension.max(-compression) / peak - 1.0).abs() < 1e-9);
+    assert!(
+        compression < -0.5 * tension,
+        "{compression} against {tension}"
+    );
+    assert!(
+        largest > 1.5 * peak && largest <= 2.0 * peak,
+        "{largest} against {peak}"
+    );
+    // Every tooth meets both meshes once a turn: its largest cycles span both sides, within the
+    // spread of the dynamic force between the turns that set the two extremes.
+    assert!(largest > 0.9 * (tension - compression), "{largest}");
+    // The gears loaded on one flank are never compressed.
+    let others = (0..signal.len()).filter(|&i| signal[i] == "input.bending");
+    assert!(others.map(|i| mean[i] - range[i] / 2.0).all(|v| v >= 0.0));
+
+    // With the same 18-tooth mate on both sides (a 1:1 train at the same input torque and speed),
+    // the two sides load the idler's root alike and its ranges reach twice its peak: 1.98 measured,
+    // short of 2 by the dynamic force, which peaks in different turns in the two meshes.
+    let (file, out) = shortened(
+        "idler-symmetric",
+        &IDLER
+            .replace(
+                "id: output, teeth: 66, module_mm: 4.5, face_width_mm: 30, pressure_angle_deg: 20, bore_mm: 60",
+                "id: output, teeth: 18, module_mm: 4.5, face_width_mm: 30, pressure_angle_deg: 20, bore_mm: 50",
+            )
+            .replace("centre_distance_mm: 227.25", "centre_distance_mm: 119.25")
+            .replace("pto_speed_rpm: 540, pto_torque_nm: 1000", "pto_speed_rpm: 1980, pto_torque_nm: 272.7"),
+    );
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(0), "{stderr}");
+    let peak = f64s(
+        &read_csv(&out.join("summary.csv")),
+        "bending_stress_max_mpa_idler",
+    )[1];
+    let cycles = read_parquet(&out.join("cycles/rated.parquet"));
+    let signal = strings(&cycles, "signal");
+    let range = f64s(&cycles, "range_mpa");
+    let largest = (0..signal.len())
+        .filter(|&i| signal[i] == "idler.bending")
+        .map(|i| range[i])
+        .fold(0.0, f64::max);
+    assert!(
+        largest > 1.9 * peak && largest <= 2.0 * peak,
+        "{largest} against {peak}"
+    );
 }

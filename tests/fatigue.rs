@@ -2,7 +2,7 @@
 //! the paper's point that the 540 mode needs the attention, the damage traced back to its cycles
 //! by hand, block invariance of the whole chain, and bad fatigue input.
 
-use crate::cli::{default_sweep, f64s, pipeline_file, ptolife, read_csv, strings, SHORT};
+use crate::cli::{default_sweep, f64s, of_rows, pipeline_file, ptolife, read_csv, strings, SHORT};
 use crate::paper_validation::spearman;
 use polars::prelude::*;
 use ptolife::stages::fatigue::damage::{limiting_duty_cycle, DutyCycleDamage, GearDutyCycle};
@@ -51,17 +51,24 @@ fn the_default_sweep_rates_both_gears_of_every_mode_and_the_duty_cycle() {
 
     let summary = read_csv(&out.join("summary.csv"));
     let ids = strings(&summary, "mode_id");
-    let column = |name: &str| f64s(&summary, name);
+    // Each mode's pinion and wheel by their ids: 1-3 in the 540 position, 2-4 in the 1000.
+    let meshes = strings(&summary, "loaded_meshes");
+    let [pinions, wheels]: [Vec<String>; 2] = [0, 1].map(|g| {
+        meshes
+            .iter()
+            .map(|m| format!("gear{}", &m[2 * g..2 * g + 1]))
+            .collect()
+    });
     let (bp, bw, cp, cw) = (
-        column("bending_damage_per_hour_pinion"),
-        column("bending_damage_per_hour_wheel"),
-        column("contact_damage_per_hour_pinion"),
-        column("contact_damage_per_hour_wheel"),
+        of_rows(&summary, "bending_damage_per_hour", &pinions),
+        of_rows(&summary, "bending_damage_per_hour", &wheels),
+        of_rows(&summary, "contact_damage_per_hour", &pinions),
+        of_rows(&summary, "contact_damage_per_hour", &wheels),
     );
     let (life_p, life_w, life_mode) = (
-        column("life_hours_pinion"),
-        column("life_hours_wheel"),
-        column("life_hours"),
+        of_rows(&summary, "life_hours", &pinions),
+        of_rows(&summary, "life_hours", &wheels),
+        f64s(&summary, "life_hours"),
     );
     for i in 0..24 {
         // The summary's life is the first failure of either gear in either mode.
@@ -187,6 +194,7 @@ fn the_default_verdict_is_pinned() {
     let rows: Vec<GearDutyCycle> = (0..duty.height())
         .map(|i| GearDutyCycle {
             gear: gear[i].clone(),
+            flanks: ptolife_stages::fatigue::histories::LoadedFlanks::Both,
             failure: failure[i].parse().expect("a failure mode"),
             damage: DutyCycleDamage {
                 hours: 0.0,

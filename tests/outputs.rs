@@ -411,7 +411,7 @@ fn a_study_a_shard_a_merge_and_a_calibration_are_marked_and_refuse_a_users_folde
     let targets = dir.join("targets.csv");
     std::fs::write(
         &targets,
-        "mode_id,statistic,value\npto1000-g06,mesh_force_std_n,500\n",
+        "mode_id,statistic,value\npto1000-g06,mesh_force_std_n_2-4,500\n",
     )
     .unwrap();
     refuses(&[

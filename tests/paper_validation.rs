@@ -34,7 +34,7 @@ fn simulate(modes: &str, driveline: &str, simulation: &str) -> Vec<ModeRun> {
     plan.modes
         .iter()
         .map(|planned| ModeRun {
-            mesh_frequency_hz: planned.mesh_frequency_hz(),
+            mesh_frequency_hz: planned.mesh_frequency_hz(0),
             engine_torque_nm: planned.engine_torque_nm,
             signals: ModeChain::new(&plan, planned, 0, &planned.mode.id)
                 .and_then(ModeChain::collect_signals)

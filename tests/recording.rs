@@ -181,8 +181,8 @@ fn the_recording_holds_every_entity_with_its_decimated_points_and_peaks() {
     // of the summary (which also sees the instants between samples where a pair enters or
     // leaves contact), and within 2 % of it (0.4 % measured): the tip load is held over part of a sample period only.
     for (gear, column) in [
-        ("gear2", "bending_stress_max_mpa_pinion"),
-        ("gear4", "bending_stress_max_mpa_wheel"),
+        ("gear2", "bending_stress_max_mpa_gear2"),
+        ("gear4", "bending_stress_max_mpa_gear4"),
     ] {
         let stress = max(&recording[&format!("{mode}/stress/{gear}/bending")]
             .points

@@ -2,7 +2,9 @@
 //! `summary.csv`, the HTML damage table against `damage.csv`, and the page rendered in headless
 //! Chromium, its first screen the verdict and no table wider than the page.
 
-use crate::cli::{default_sweep, f64s, read_csv, scratch, strings};
+use crate::cli::{
+    default_sweep, f64s, first_meshes, of_rows, read_csv, scratch, shao2022_pinions, strings,
+};
 use std::path::Path;
 use std::process::Command;
 
@@ -70,17 +72,40 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
             .find_map(|t| t[0].iter().position(|h| h == column).map(|j| (t, j)))
             .unwrap_or_else(|| panic!("no column {column}"))
     };
-    for (column, decimals) in [
-        ("pto_speed_rpm", 2),
-        ("pto_torque_nm", 2),
-        ("mesh_frequency_hz", 2),
-        ("mesh_force_mean_n", 1),
-        ("mesh_force_p05_n", 1),
-        ("mesh_force_p95_n", 1),
-        ("accel_lateral_rms_g_pinion", 4),
+    // The per-mesh and per-gear columns are shown for each row's first loaded mesh and its
+    // driving gear.
+    let meshes = first_meshes(&summary);
+    let pinions = shao2022_pinions(&meshes);
+    for (column, expected, decimals) in [
+        ("pto_speed_rpm", f64s(&summary, "pto_speed_rpm"), 2),
+        ("pto_torque_nm", f64s(&summary, "pto_torque_nm"), 2),
+        (
+            "mesh_frequency_hz_<first>",
+            of_rows(&summary, "mesh_frequency_hz", &meshes),
+            2,
+        ),
+        (
+            "mesh_force_mean_n_<first>",
+            of_rows(&summary, "mesh_force_mean_n", &meshes),
+            1,
+        ),
+        (
+            "mesh_force_p05_n_<first>",
+            of_rows(&summary, "mesh_force_p05_n", &meshes),
+            1,
+        ),
+        (
+            "mesh_force_p95_n_<first>",
+            of_rows(&summary, "mesh_force_p95_n", &meshes),
+            1,
+        ),
+        (
+            "accel_lateral_rms_g_<its pinion>",
+            of_rows(&summary, "accel_lateral_rms_g", &pinions),
+            4,
+        ),
     ] {
         let (table, j) = at(column);
-        let expected = f64s(&summary, column);
         for (i, row) in table[2..].iter().enumerate() {
             assert_eq!(row[0], ids[i]);
             let value: f64 = row[j].parse().unwrap();
@@ -92,6 +117,11 @@ fn the_markdown_tables_parse_and_hold_the_summary() {
                 expected[i]
             );
         }
+    }
+    let (table, j) = at("loaded_meshes");
+    let loaded = strings(&summary, "loaded_meshes");
+    for (i, row) in table[2..].iter().enumerate() {
+        assert_eq!(row[j], loaded[i]);
     }
     // Table 5's 1000 position runs the engine above its rated 2200 r/min from group 8 (2236 r/min)
     // to group 12 (2982 r/min): the summary flags those five modes, and the report marks them.
@@ -250,33 +280,34 @@ fn the_html_damage_table_holds_the_numbers_of_damage_csv() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let rows = html_table(&html, "damage");
     let damage = read_csv(&out.join("damage.csv"));
-    let (modes, roles, failures, per_hour) = (
+    let (modes, gears, failures, per_hour) = (
         strings(&damage, "mode_id"),
-        strings(&damage, "role"),
+        strings(&damage, "gear"),
         strings(&damage, "failure_mode"),
         f64s(&damage, "damage_per_hour"),
     );
     assert_eq!(rows.len(), 24);
-    let column = |role: &str, failure: &str| match (failure, role) {
-        ("bending", "pinion") => 3,
-        ("bending", "wheel") => 4,
-        ("contact", "pinion") => 5,
-        _ => 6,
-    };
-    for k in 0..modes.len() {
-        let row = rows.iter().find(|r| r[0] == modes[k]).unwrap();
-        let cell: f64 = row[column(&roles[k], &failures[k])].parse().unwrap();
-        assert!(
-            close(cell, per_hour[k], 5e-5),
-            "{} {} {}: {cell} vs {}",
-            modes[k],
-            roles[k],
-            failures[k],
-            per_hour[k]
-        );
+    // Each mode's cell holds the largest damage per hour of its failure mode, and its gear.
+    for row in &rows {
+        for (failure, j) in [("bending", 3), ("contact", 4)] {
+            let k = (0..modes.len())
+                .filter(|&k| modes[k] == row[0] && failures[k] == failure)
+                .max_by(|&a, &b| per_hour[a].total_cmp(&per_hour[b]))
+                .unwrap();
+            let (number, gear) = row[j].split_once(" (").unwrap();
+            let cell: f64 = number.parse().unwrap();
+            assert!(
+                close(cell, per_hour[k], 5e-5),
+                "{} {failure}: {cell} vs {}",
+                row[0],
+                per_hour[k]
+            );
+            let named = gear.trim_end_matches(')').split(", ").next().unwrap();
+            assert_eq!(named, gears[k], "{} {failure}", row[0]);
+        }
     }
     // The shares of the limiting damage add up to 100 %, and the largest is highlighted.
-    let shares: Vec<f64> = rows.iter().map(|r| r[9].parse().unwrap()).collect();
+    let shares: Vec<f64> = rows.iter().map(|r| r[7].parse().unwrap()).collect();
     assert!((shares.iter().sum::<f64>() - 100.0).abs() < 0.1 * shares.len() as f64);
     // The limiting gear is marked in the verdict, damage, duty-cycle and rating tables.
     assert_eq!(html.matches("<tr class=\"limiting\">").count(), 4);

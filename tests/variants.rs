@@ -344,10 +344,10 @@ fn synthetic_targets(dir: &str) -> std::path::PathBuf {
         "# a synthetic bench: the model itself at known values\nmode_id,statistic,value\n",
     );
     for column in [
-        "accel_lateral_rms_g_pinion",
-        "accel_vertical_rms_g_pinion",
-        "mesh_force_std_n",
-        "accel_lateral_rms_g_wheel",
+        "accel_lateral_rms_g_gear2",
+        "accel_vertical_rms_g_gear2",
+        "mesh_force_std_n_2-4",
+        "accel_lateral_rms_g_gear4",
     ] {
         text.push_str(&format!(
             "pto1000-g06,{column},{}\n",
@@ -453,7 +453,7 @@ fn calibration_keeps_its_bounds_and_says_which_targets_it_cannot_meet() {
     let bad = out.with_file_name("bad-targets.csv");
     std::fs::write(
         &bad,
-        "mode_id,statistic,value\npto540-g01,mesh_force_std_n,100\n",
+        "mode_id,statistic,value\npto540-g01,mesh_force_std_n_1-3,100\n",
     )
     .unwrap();
     let result = ptolife(&[

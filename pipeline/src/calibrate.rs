@@ -24,7 +24,7 @@ pub const MAX_UNKNOWNS: usize = 4;
 pub struct Target {
     /// The drive mode.
     pub mode_id: String,
-    /// A column of `summary.csv` (`accel_lateral_rms_g_pinion`, `mesh_force_std_n`, …).
+    /// A column of `summary.csv` (`accel_lateral_rms_g_gear2`, `mesh_force_std_n_2-4`, …).
     pub statistic: String,
     /// The measured value.
     pub value: f64,

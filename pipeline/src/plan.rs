@@ -13,7 +13,8 @@ use ptolife_stages::dynamics::network::DrivelineNetwork;
 use ptolife_stages::dynamics::output_sampler::AntiAliasing;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
-use ptolife_stages::fatigue::rating::{FatigueRating, PairRating};
+use ptolife_stages::fatigue::histories::StressHistories;
+use ptolife_stages::fatigue::rating::{FatigueRating, ModeRating};
 use ptolife_stages::fatigue::tooth_rainflow::CycleRecording;
 use ptolife_stages::fatigue::tooth_stress::LoadFactors;
 use ptolife_stages::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
@@ -233,17 +234,19 @@ pub struct PlannedMode {
     pub mode: DriveMode,
     /// The network it runs on: [`FILE_NETWORK`] or the driveline preset the mode names.
     pub network: String,
-    /// The model of its network and gear position at its operating point: the engaged mesh's
+    /// The model of its network and gear position at its operating point: the loaded meshes'
     /// loaded k(φ) and every mesh's friction at this mode's speed.
     pub model: Arc<DrivelineModel>,
     /// Engine speed \[rad/s\].
     pub engine_speed_rad_per_s: f64,
     /// Mean engine torque \[N·m\].
     pub engine_torque_nm: f64,
-    /// Engaged mesh index in the model.
-    pub engaged_mesh: usize,
-    /// The engaged pair's ISO 6336 strength factors and permissible curves at this mode's speed.
-    pub rating: PairRating,
+    /// What the mode rates: each loaded gear's root and flanks, and which loaded mesh stresses
+    /// which.
+    pub histories: StressHistories,
+    /// The loaded pairs' ISO 6336 strength factors and each history's permissible curve at this
+    /// mode's speed.
+    pub rating: ModeRating,
 }
 
 impl PlannedMode {
@@ -254,10 +257,15 @@ impl PlannedMode {
             .estimated_steps(self.model.mesh_jumps_per_s(self.engine_speed_rad_per_s))
     }
 
-    /// The engaged pair's mesh frequency at the mode's engine speed \[Hz\].
-    pub fn mesh_frequency_hz(&self) -> f64 {
+    /// The model's indices of the meshes that carry the power, from the engine to the load.
+    pub fn loaded_meshes(&self) -> &[usize] {
+        &self.model.driveline().loaded_meshes
+    }
+
+    /// The mesh frequency of the `k`-th loaded mesh at the mode's engine speed \[Hz\].
+    pub fn mesh_frequency_hz(&self, k: usize) -> f64 {
         self.model
-            .mesh_frequency_hz(self.engaged_mesh, self.engine_speed_rad_per_s)
+            .mesh_frequency_hz(self.loaded_meshes()[k], self.engine_speed_rad_per_s)
     }
 }
 

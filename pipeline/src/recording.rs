@@ -5,8 +5,9 @@
 use ptolife_stages::dynamics::signal::{Owner, Quantity, Signal, SignalBlock, SignalLayout};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife_stages::fatigue::from_to::FromToMatrix;
-use ptolife_stages::fatigue::tooth_stress::{stress_signal, ToothSample, INDEX_STEPS_PER_SAMPLE};
-use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
+use ptolife_stages::fatigue::histories::StressHistory;
+use ptolife_stages::fatigue::tooth_stress::{ToothSample, INDEX_STEPS_PER_SAMPLE};
+use ptolife_stages::fatigue::vocabulary::FailureMode;
 use rerun::blueprint::{
     BarChartView, Blueprint, ContainerLike, Grid, Horizontal, Tabs, TensorView, TextDocumentView,
     TimePanel, TimeSeriesView,
@@ -128,44 +129,36 @@ fn presentation(signal: &Signal) -> Option<(String, f64, String)> {
     })
 }
 
-/// One recorded tooth stress series: an engaged gear in one failure mode.
+/// One recorded tooth stress series: a loaded gear's root or flank.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StressSeries {
-    /// Pinion or wheel.
-    pub role: GearRole,
-    /// Bending or contact.
-    pub failure: FailureMode,
-    /// The gear's stress signal.
+    /// The history's stress signal.
     pub signal: Signal,
     /// The series' name in the viewer.
     pub label: String,
 }
 
-/// The stress series of the engaged pinion and wheel `gears`, by role, then failure mode.
-pub fn stress_series(gears: &[String; 2]) -> Vec<StressSeries> {
-    GearRole::ALL
-        .into_iter()
-        .flat_map(|role| {
-            let gear = &gears[role as usize];
-            FailureMode::ALL.map(|failure| StressSeries {
-                role,
-                failure,
-                signal: stress_signal(gear, failure),
-                label: format!("{gear} {failure} stress [MPa]"),
-            })
+/// The stress series of a mode's `histories`, in history order.
+pub fn stress_series(histories: &[StressHistory]) -> Vec<StressSeries> {
+    histories
+        .iter()
+        .map(|h| {
+            let what = match &h.signal.owner {
+                Owner::Flank(gear, flank) => format!("{gear} {} {}", flank.name(), h.failure),
+                _ => format!("{} {}", h.gear, h.failure),
+            };
+            StressSeries {
+                signal: h.signal.clone(),
+                label: format!("{what} stress [MPa]"),
+            }
         })
         .collect()
 }
 
-/// Series a mode records: its signals' and, with the tooth stresses, one per engaged gear and
-/// failure mode.
-pub fn recorded_series(layout: &SignalLayout, tooth_stress: bool) -> usize {
-    let stresses = if tooth_stress {
-        GearRole::ALL.len() * FailureMode::ALL.len()
-    } else {
-        0
-    };
-    signal_series(layout).len() + stresses
+/// Series a mode records: its signals' and, with the tooth stresses, one per stress history
+/// (`histories`).
+pub fn recorded_series(layout: &SignalLayout, histories: Option<&[StressHistory]>) -> usize {
+    signal_series(layout).len() + histories.map_or(0, <[StressHistory]>::len)
 }
 
 /// Points a series of `samples` output samples keeps at `decimation`: every sample at 1, else
@@ -283,8 +276,9 @@ impl PeakDecimator {
     }
 }
 
-/// A gear's stress at the output samples: the largest of its teeth's stresses there, from the
-/// tooth samples of the `tooth_stress` stage (teeth out of contact carry none).
+/// A gear's stress at the output samples: the largest of its teeth's stresses there in magnitude,
+/// with its sign (an idler's root is compressed by its second mesh), from the tooth samples of the
+/// `tooth_stress` stage (teeth out of contact carry none).
 #[derive(Debug, Clone, PartialEq)]
 struct GearStressTrace {
     /// Tooth-sample index steps per output sample.
@@ -310,7 +304,9 @@ impl GearStressTrace {
             return;
         }
         self.complete_until(index / self.steps_per_output, done);
-        self.largest_pa = self.largest_pa.max(stress_pa);
+        if stress_pa.abs() > self.largest_pa.abs() {
+            self.largest_pa = stress_pa;
+        }
     }
 
     /// Complete every output sample before `sample`.
@@ -376,22 +372,22 @@ pub struct ModeRecorder {
     stream: RecordingStream,
     mode_id: String,
     signals: Vec<(SignalSeries, Series)>,
-    /// (role, failure mode, trace, series) of the engaged gears; empty without tooth stresses.
-    stresses: Vec<(GearRole, FailureMode, GearStressTrace, Series)>,
+    /// (trace, series) of each stress history; empty without tooth stresses.
+    stresses: Vec<(GearStressTrace, Series)>,
     output_rate_hz: f64,
 }
 
 impl ModeRecorder {
     /// A recorder of mode `mode_id`'s signals of `layout`, at `output_rate_hz`, decimated by
-    /// `decimation`; with `stress`, the engaged pinion's and wheel's names and the tooth stress
-    /// stage's oversampling, also their stresses. Names each series in the viewer.
+    /// `decimation`; with `stress`, the mode's stress histories and the tooth stress stage's
+    /// oversampling, also their stresses. Names each series in the viewer.
     pub fn new(
         stream: RecordingStream,
         mode_id: &str,
         layout: &SignalLayout,
         output_rate_hz: f64,
         decimation: u32,
-        stress: Option<(&[String; 2], u32)>,
+        stress: Option<(&[StressHistory], u32)>,
     ) -> Result<Self, RecordingError> {
         let signals: Vec<(SignalSeries, Series)> = signal_series(layout)
             .into_iter()
@@ -405,13 +401,13 @@ impl ModeRecorder {
             .map(|(s, series)| (series.entity.clone(), s.label.clone()))
             .collect();
         let mut stresses = Vec::new();
-        if let Some((gears, oversampling)) = stress {
+        if let Some((histories, oversampling)) = stress {
             let steps = INDEX_STEPS_PER_SAMPLE * u64::from(oversampling);
-            for s in stress_series(gears) {
+            for s in stress_series(histories) {
                 let entity = s.signal.entity_path().expect("a stress has an entity");
                 let series = Series::new(mode_id, &entity, decimation);
                 names.push((series.entity.clone(), s.label));
-                stresses.push((s.role, s.failure, GearStressTrace::new(steps), series));
+                stresses.push((GearStressTrace::new(steps), series));
             }
         }
         for (entity, label) in names {
@@ -449,10 +445,7 @@ impl ModeRecorder {
     /// Take in one tooth sample of the `tooth_stress` stage.
     pub fn stress(&mut self, sample: &ToothSample) {
         let rate = self.output_rate_hz;
-        // [`stress_series`] orders them by role, then failure mode.
-        let k = sample.role as usize * 2 + sample.failure as usize;
-        if let Some((role, failure, trace, series)) = self.stresses.get_mut(k) {
-            debug_assert!(*role == sample.role && *failure == sample.failure);
+        if let Some((trace, series)) = self.stresses.get_mut(sample.history as usize) {
             trace.push(sample.index, sample.stress_pa, &mut |j, pa| {
                 series
                     .decimator
@@ -464,7 +457,7 @@ impl ModeRecorder {
     /// Complete the series of a mode of `output_samples` samples and send what is left.
     pub fn finish(mut self, output_samples: usize) -> Result<(), RecordingError> {
         let rate = self.output_rate_hz;
-        for (_, _, trace, series) in &mut self.stresses {
+        for (trace, series) in &mut self.stresses {
             let Series {
                 decimator, points, ..
             } = series;
@@ -485,7 +478,7 @@ impl ModeRecorder {
         self.signals
             .iter_mut()
             .map(|(_, s)| s)
-            .chain(self.stresses.iter_mut().map(|(_, _, _, s)| s))
+            .chain(self.stresses.iter_mut().map(|(_, s)| s))
     }
 
     fn send(&mut self, at_least: usize) -> Result<(), RecordingError> {
@@ -627,10 +620,10 @@ pub struct RecordedMode {
     pub mode_id: String,
     /// Its signals' series.
     pub signals: Vec<SignalSeries>,
-    /// The engaged pair, `1-3` or `2-4`.
-    pub engaged_pair: String,
-    /// The engaged pinion and wheel, when their stresses are recorded.
-    pub stressed_gears: Option<[String; 2]>,
+    /// The loaded meshes, `1-3` or `2-4`.
+    pub loaded_meshes: Vec<String>,
+    /// The stress series, when the tooth stresses are recorded.
+    pub stresses: Option<Vec<StressSeries>>,
     /// Whether their worst teeth's rainflow matrices are.
     pub rainflow: bool,
 }
@@ -664,8 +657,8 @@ pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
             add(&s.view, format!("/{id}/{}", s.entity));
         }
         let mut rainflow = Vec::new();
-        if let Some(gears) = &mode.stressed_gears {
-            for s in stress_series(gears) {
+        if let Some(stresses) = &mode.stresses {
+            for s in stresses {
                 let entity = s.signal.entity_path().expect("a stress has an entity");
                 add("tooth stress [MPa]", format!("/{id}/{entity}"));
                 if !mode.rainflow {
@@ -675,14 +668,15 @@ pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
                     .signal
                     .rainflow_entity_path()
                     .expect("a stress has a matrix");
+                let name = s.label.trim_end_matches(" stress [MPa]");
                 rainflow.push(
-                    TensorView::new(format!("{} {} rainflow", gears[s.role as usize], s.failure))
+                    TensorView::new(format!("{name} rainflow"))
                         .with_origin(format!("/{id}/{matrix}"))
                         .into(),
                 );
             }
         }
-        order_plots(&mut views, &mode.engaged_pair);
+        order_plots(&mut views, &mode.loaded_meshes);
         let plots = views.into_iter().map(|(view, entities)| {
             TimeSeriesView::new(view)
                 .with_origin(format!("/{id}"))
@@ -701,13 +695,13 @@ pub fn blueprint(modes: &[RecordedMode]) -> Blueprint {
         .with_auto_views(false)
 }
 
-/// Put what the fatigue result rests on first: the loads, then the engaged mesh and the tooth
+/// Put what the fatigue result rests on first: the loads, then the loaded meshes and the tooth
 /// stresses, then the vibration, and the idle mesh last; in layout order within each.
-fn order_plots(views: &mut [(String, Vec<String>)], engaged_pair: &str) {
-    let engaged = format!("mesh {engaged_pair} ");
+fn order_plots(views: &mut [(String, Vec<String>)], loaded_meshes: &[String]) {
+    let loaded: Vec<String> = loaded_meshes.iter().map(|m| format!("mesh {m} ")).collect();
     views.sort_by_key(|(view, _)| match view.as_str() {
         v if v.starts_with("excitation") || v.starts_with("speed") => 0,
-        v if v.starts_with(&engaged) || v.starts_with("tooth stress") => 1,
+        v if loaded.iter().any(|l| v.starts_with(l.as_str())) || v.starts_with("tooth stress") => 1,
         v if v.starts_with("mesh ") => 3,
         _ => 2,
     });
@@ -800,8 +794,11 @@ mod tests {
         trace.push(step + 3, 100.0, &mut record);
         // No tooth sample at output sample 1 (nothing in contact): zero.
         trace.push(2 * step, 4.0, &mut record);
-        trace.complete_until(3, &mut record);
-        assert_eq!(done, vec![(0, 7.0), (1, 0.0), (2, 4.0)]);
+        // An idler's root: the compressed tooth is the larger in magnitude, and keeps its sign.
+        trace.push(3 * step, 30.0, &mut record);
+        trace.push(3 * step, -45.0, &mut record);
+        trace.complete_until(4, &mut record);
+        assert_eq!(done, vec![(0, 7.0), (1, 0.0), (2, 4.0), (3, -45.0)]);
     }
 
     #[test]
@@ -819,7 +816,7 @@ mod tests {
         ];
         let mut views: Vec<(String, Vec<String>)> =
             names.iter().map(|n| (n.to_string(), Vec::new())).collect();
-        order_plots(&mut views, "2-4");
+        order_plots(&mut views, &["2-4".to_string()]);
         let order: Vec<&str> = views.iter().map(|v| v.0.as_str()).collect();
         assert_eq!(
             order,

@@ -39,8 +39,7 @@ use ptolife_stages::dynamics::signal::{Quantity, Signal};
 use ptolife_stages::dynamics::simulate::SimulationError;
 use ptolife_stages::fatigue::damage::{GearDamage, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
-use ptolife_stages::fatigue::tooth_stress::stress_signal;
-use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
+use ptolife_stages::fatigue::histories::StressHistory;
 use report::{write_run_report, TraceRecorder, STRESS_CLASSES};
 use rerun::RecordingStream;
 use results::{
@@ -577,17 +576,17 @@ pub(crate) struct ModeResult {
     /// record's bytes are the case's alone.
     #[serde(skip)]
     pub(crate) timings: StageTimings,
-    /// The engaged pinion's and wheel's names.
-    gears: [String; 2],
-    /// With the damage stage: each gear in each failure mode, pinion bending first.
+    /// With the tooth stresses: the largest stress of each history's teeth \[MPa\].
+    stress_peaks_mpa: Option<Vec<f64>>,
+    /// With the damage stage: each stress history's, in history order.
     damage: Vec<GearDamage>,
     /// With the report stage: the signals its figures show.
     traces: Option<ModeTraces>,
     /// With the report stage: the PTO torque's from-to matrix.
     torque_from_to: Option<FromToMatrix>,
-    /// With the report stage and every cycle kept: each gear's worst tooth's stress from-to
-    /// matrix \[MPa\], by gear role and failure mode.
-    tooth_from_to: Vec<(GearRole, FailureMode, FromToMatrix)>,
+    /// With the report stage and every cycle kept: each history's worst tooth's stress from-to
+    /// matrix \[MPa\], by history.
+    tooth_from_to: Vec<(usize, FromToMatrix)>,
 }
 
 /// Where a mode's task writes and reports, and how it runs.
@@ -630,8 +629,8 @@ fn run_mode(
     if beside {
         chain = chain.with_simulation_beside();
     }
-    let pair = chain.pair().clone();
-    let gears = [pair.pinion.clone(), pair.wheel.clone()];
+    let pair = chain.pairs()[0].clone();
+    let histories = &planned.histories.histories;
     let layout = chain.layout().clone();
     let mut signals = match plan.signals.decimation().filter(|_| writes) {
         Some(n) => Some(SignalsOutput::create(
@@ -661,7 +660,9 @@ fn run_mode(
             &layout,
             plan.settings.sample_rate_hz,
             recording.decimation,
-            plan.stages.tooth_stress.then_some((&gears, factor)),
+            plan.stages
+                .tooth_stress
+                .then_some((histories.as_slice(), factor)),
         )?),
         None => None,
     };
@@ -699,32 +700,32 @@ fn run_mode(
     if let (Some(cycles), true) = (&outcome.cycles, writes && plan.cycles_file) {
         let path = dir.join(mode_file("cycles", &mode.id));
         timer.time(Timed::CyclesWrite, || {
-            write_cycles(cycles, &gears, factor, &path)
+            write_cycles(cycles, histories, factor, &path)
         })?;
     }
     // The worst teeth's from-to matrices, for the report and the recording.
-    let tooth_from_to: Vec<(GearRole, FailureMode, FromToMatrix)> = match &outcome.cycles {
+    let tooth_from_to: Vec<(usize, FromToMatrix)> = match &outcome.cycles {
         Some(cycles) if (plan.stages.report || recorder.is_some()) && writes => outcome
             .damage
             .iter()
             .filter_map(|g| {
-                let all = cycles.all(g.role, g.failure, g.worst_tooth)?;
+                let all = cycles.all(g.history, g.worst_tooth)?;
                 let matrix = FromToMatrix::to_peak(all, 1e-6, STRESS_CLASSES);
-                Some((g.role, g.failure, matrix))
+                Some((g.history, matrix))
             })
             .collect(),
         _ => Vec::new(),
     };
     if let Some(recorder) = recorder {
         timer.time(Timed::Recording, || {
-            record_mode_rainflow(recorder, &outcome, &gears, &tooth_from_to, recording)
+            record_mode_rainflow(recorder, &outcome, histories, &tooth_from_to, recording)
         })?;
     }
     let mut torque_from_to = None;
     if let Some(spectra) = outcome.spectra.take() {
         let path = dir.join(mode_file("spectra", &mode.id));
         let period_s = 1.0 / plan.settings.sample_rate_hz;
-        write_spectra(&outcome, &spectra, &gears, period_s, &path)?;
+        write_spectra(&outcome, &spectra, histories, period_s, &path)?;
         if plan.stages.report {
             torque_from_to = Some(spectra.torque_from_to);
         }
@@ -735,7 +736,10 @@ fn run_mode(
     Ok(ModeResult {
         row: summary_row(plan, planned, &outcome),
         timings: timer.timings().clone(),
-        gears,
+        stress_peaks_mpa: outcome
+            .stress_peaks_pa
+            .as_ref()
+            .map(|p| p.iter().map(|s| s * 1e-6).collect()),
         damage: outcome.damage,
         traces: traces.map(|t| t.finish(&mode.id)),
         torque_from_to,
@@ -748,8 +752,8 @@ fn run_mode(
 fn record_mode_rainflow(
     recorder: ModeRecorder,
     outcome: &ModeOutcome,
-    gears: &[String; 2],
-    tooth_from_to: &[(GearRole, FailureMode, FromToMatrix)],
+    histories: &[StressHistory],
+    tooth_from_to: &[(usize, FromToMatrix)],
     stream: Option<&RecordingStream>,
 ) -> Result<(), RunError> {
     let mode_id = recorder.mode_id().to_string();
@@ -758,11 +762,9 @@ fn record_mode_rainflow(
         return Ok(());
     };
     for g in &outcome.damage {
-        let from_to = tooth_from_to
-            .iter()
-            .find(|(role, failure, _)| *role == g.role && *failure == g.failure);
-        let matrix = match (from_to, cycles.bins(g.role, g.failure, g.worst_tooth)) {
-            (Some((_, _, matrix)), _) => RecordedRainflow::FromTo(matrix),
+        let from_to = tooth_from_to.iter().find(|(h, _)| *h == g.history);
+        let matrix = match (from_to, cycles.bins(g.history, g.worst_tooth)) {
+            (Some((_, matrix)), _) => RecordedRainflow::FromTo(matrix),
             (None, Some(bins)) => RecordedRainflow::Ranges {
                 bins: bins
                     .bins()
@@ -775,7 +777,7 @@ fn record_mode_rainflow(
         record_rainflow(
             stream,
             &mode_id,
-            &stress_signal(&gears[g.role as usize], g.failure),
+            &histories[g.history].signal,
             g.worst_tooth,
             &matrix,
         )?;

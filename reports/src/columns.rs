@@ -59,25 +59,25 @@ pub const TABLES: &[TableDoc] = &[
             column("engine_speed_rpm", "r/min", "simulate", "the engine's speed: the PTO's times the engaged ratio (66/18 or 41/22)"),
             column("engine_torque_nm", "N·m", "simulate", "the engine's mean torque: the PTO's over the ratio"),
             column("engine_above_rated_speed", "", "simulate", "whether the engine runs above `engine_rated_speed_rpm` (2200): Table 5's 1000 position, groups 8–12"),
-            column("pair", "", "simulate", "the engaged pair, `1-3` or `2-4`"),
-            column("mesh_frequency_hz", "Hz", "simulate", "fm = z_pinion · n_engine / 60"),
-            column("mesh_force_{mean,std,min,p05,p25,median,p75,p95,max}_n", "N", "mesh_force", "the engaged pair's dynamic mesh force over the analysed window (the paper's Fig. 10 box plots); std divides by n; mean, std and extremes exact, percentiles from a streaming histogram"),
-            column("mesh_force_percentile_bound_n", "N", "mesh_force", "the largest error of those percentiles: one bin of the histogram"),
-            column("accel_{lateral,vertical}_{rms,std,max}_g_{pinion,wheel}", "g", "mesh_force", "the pair's pinion and wheel acceleration (g = 9.8 m/s²), lateral along the line of action, as a bench acquires it (through the anti-aliasing filter); `max` the largest absolute value; `accel_lateral_rms_g_pinion` is the paper's Fig. 11"),
-            column("bending_stress_max_mpa_{pinion,wheel}", "MPa", "tooth_stress", "the largest root stress of any tooth"),
-            column("contact_stress_max_mpa_{pinion,wheel}", "MPa", "tooth_stress", "the largest flank contact stress of any tooth"),
-            column("{bending,contact}_damage_per_hour_{pinion,wheel}", "1/h", "damage", "the worst tooth's Miner damage per operating hour in this mode"),
-            column("life_hours_{pinion,wheel}", "h", "damage", "hours in this mode to damage 1: the gear's first failure, bending or pitting"),
-            column("life_hours", "h", "damage", "the pair's: the shorter of the two"),
+            column("loaded_meshes", "", "simulate", "the ids of the meshes that carry the power in this mode, from the engine to the load, separated by spaces: `1-3` or `2-4`; two for an idler or a two-stage train"),
+            column("mesh_frequency_hz_<mesh>", "Hz", "simulate", "fm = z_pinion · n_pinion / 60 of each mesh any mode loads (`mesh_frequency_hz_2-4`); empty in a mode that does not load it"),
+            column("mesh_force_{mean,std,min,p05,p25,median,p75,p95,max}_n_<mesh>", "N", "mesh_force", "each loaded mesh's dynamic mesh force over the analysed window (the paper's Fig. 10 box plots); std divides by n; mean, std and extremes exact, percentiles from a streaming histogram"),
+            column("mesh_force_percentile_bound_n_<mesh>", "N", "mesh_force", "the largest error of those percentiles: one bin of the histogram"),
+            column("accel_{lateral,vertical}_{rms,std,max}_g_<gear>", "g", "mesh_force", "the acceleration of each gear the loaded meshes turn (g = 9.8 m/s²), lateral along the line of action of the gear's first mesh, as a bench acquires it (through the anti-aliasing filter); `max` the largest absolute value; `accel_lateral_rms_g_gear2` in the 1000 position is the paper's Fig. 11"),
+            column("bending_stress_max_mpa_<gear>", "MPa", "tooth_stress", "the largest root stress of any tooth (its magnitude, for an idler's root bent both ways)"),
+            column("contact_stress_max_mpa_<gear>", "MPa", "tooth_stress", "the largest flank contact stress of any tooth, on either flank"),
+            column("{bending,contact}_damage_per_hour_<gear>", "1/h", "damage", "the worst tooth's Miner damage per operating hour in this mode (contact: of the worse flank)"),
+            column("life_hours_<gear>", "h", "damage", "hours in this mode to damage 1: the gear's first failure, bending or pitting"),
+            column("life_hours", "h", "damage", "the mode's: the shortest of its gears'"),
         ],
     },
     TableDoc {
         files: "damage.parquet, damage.csv",
-        row: "one drive mode × gear of the engaged pair × failure mode",
+        row: "one drive mode × stress history: each loaded gear's root, and each flank a loaded mesh works on",
         columns: &[
             column("mode_id", "", "damage", "the drive mode"),
             column("gear", "", "damage", "`gear1` … `gear4`"),
-            column("role", "", "damage", "`pinion` or `wheel` of the engaged pair"),
+            column("flank", "", "damage", "the flank the stresses come from: `leading` (a driving gear's) or `trailing` (a driven gear's); `both` for an idler's root, bent one way in one mesh and the other way in the next"),
             column("failure_mode", "", "damage", "`bending` (tooth root) or `contact` (pitting)"),
             column("worst_tooth", "", "damage", "the tooth with the largest damage, 0 … z − 1; the columns below are its"),
             column("cycles", "", "damage", "rainflow cycles counted on it (half cycles count 0.5)"),
@@ -102,7 +102,7 @@ pub const TABLES: &[TableDoc] = &[
         columns: &[
             column("mode_id", "", "damage", "the drive mode"),
             column("gear", "", "damage", "the gear"),
-            column("role", "", "damage", "`pinion` or `wheel`"),
+            column("flank", "", "damage", "`leading`, `trailing`, or `both` for an idler's root (as `damage.csv`)"),
             column("failure_mode", "", "damage", "`bending` or `contact`"),
             column("symbol", "", "damage", "ISO 6336's symbol in ASCII: `YF`, `sigma_F0`, `KHbeta`, `ZL`, …"),
             column("value", "", "damage", "its value, in `unit`"),
@@ -112,9 +112,10 @@ pub const TABLES: &[TableDoc] = &[
     },
     TableDoc {
         files: "duty_cycle.parquet, duty_cycle.csv",
-        row: "one gear × failure mode, the drive modes combined over `fatigue.duty_cycle`",
+        row: "one gear's root, or one flank of a gear, the drive modes combined over `fatigue.duty_cycle`",
         columns: &[
             column("gear", "", "damage", "the gear"),
+            column("flank", "", "damage", "a contact row's flank; a bending row's flanks over the modes (`both` where some mode loads both)"),
             column("failure_mode", "", "damage", "`bending` or `contact`"),
             column("loaded_hours", "h", "damage", "hours of the duty cycle in modes where the gear carries load"),
             column("duty_cycle_hours", "h", "damage", "all the duty cycle's hours"),
@@ -129,7 +130,7 @@ pub const TABLES: &[TableDoc] = &[
         files: "cycles/<mode_id>.parquet",
         row: "one rainflow cycle of one tooth (realization 0); with `outputs.cycles: binned`, one tooth's 0.1 MPa range bin",
         columns: &[
-            column("signal", "", "rainflow", "`<gear>.bending` or `<gear>.contact`"),
+            column("signal", "", "rainflow", "`<gear>.bending` or `<gear>.contact`; `<gear>.leading_contact` and `<gear>.trailing_contact` for a gear whose two flanks the mode loads (an idler)"),
             column("tooth", "", "rainflow", "the tooth, from 0"),
             column("range_mpa", "MPa", "rainflow", "the cycle's range, peak to valley (not an amplitude); binned, the bin's centre"),
             column("mean_mpa", "MPa", "rainflow", "its mean stress; empty when binned"),
@@ -385,7 +386,11 @@ mod tests {
         // A placeholder is one part: it does not swallow a `.`.
         assert!(!matches("<body>.angle_rad", "a.b.angle_rad"));
         assert!(!matches("<body>.angle_rad", ".angle_rad"));
-        assert!(matches("life_hours", "life_hours") && !matches("life_hours", "life_hours_pinion"));
+        assert!(matches("life_hours", "life_hours") && !matches("life_hours", "life_hours_gear1"));
+        assert!(matches(
+            "mesh_force_{mean,std}_n_<mesh>",
+            "mesh_force_std_n_1-3"
+        ));
     }
 
     #[test]
@@ -413,18 +418,18 @@ mod tests {
         let header: Vec<String> = [
             "mode_id",
             "life_hours",
-            "accel_vertical_max_g_wheel",
+            "accel_vertical_max_g_gear4",
             "extra",
         ]
         .map(String::from)
         .to_vec();
         let (extra, missing) = undocumented(summary, &header);
         assert_eq!(extra, ["extra"]);
-        assert!(missing.contains(&"pair".to_string()));
+        assert!(missing.contains(&"loaded_meshes".to_string()));
         assert!(!missing.contains(&"life_hours".to_string()));
-        // A family is whole only with every member.
-        assert!(missing.contains(&"accel_vertical_max_g_pinion".to_string()));
-        assert!(!missing.contains(&"accel_vertical_max_g_wheel".to_string()));
+        // A family is whole only with every member; a placeholder with one match.
+        assert!(missing.contains(&"accel_vertical_rms_g_<gear>".to_string()));
+        assert!(!missing.contains(&"accel_vertical_max_g_<gear>".to_string()));
         assert_eq!(
             expansions("a_{x,y}_{1,2}"),
             ["a_x_1", "a_x_2", "a_y_1", "a_y_2"]

@@ -7,27 +7,29 @@ use crate::error::{polars_error, TableError};
 use crate::tables::RowColumns;
 use polars::prelude::*;
 use ptolife_stages::fatigue::damage::GearDutyCycle;
-use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole, ResiduePolicy};
+use ptolife_stages::fatigue::histories::LoadedFlanks;
+use ptolife_stages::fatigue::vocabulary::{FailureMode, ResiduePolicy};
 
-/// What the `tooth_stress` stage adds to a summary row: the largest stress of any tooth over the
-/// analysed window, pinion then wheel \[MPa\].
+/// What the `tooth_stress` stage adds to a gear's summary columns: the largest stress of any
+/// tooth over the analysed window (its magnitude, for a root bent both ways), over its flanks
+/// \[MPa\].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StressColumns {
     /// Largest root stress.
-    pub bending_max_mpa: [f64; 2],
+    pub bending_max_mpa: f64,
     /// Largest flank contact stress.
-    pub contact_max_mpa: [f64; 2],
+    pub contact_max_mpa: f64,
 }
 
-/// What the `damage` stage adds to a summary row, pinion then wheel.
+/// What the `damage` stage adds to a gear's summary columns.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DamageColumns {
     /// Bending damage per operating hour of the worst tooth \[1/h\].
-    pub bending_damage_per_hour: [f64; 2],
-    /// Contact damage per operating hour of the worst tooth \[1/h\].
-    pub contact_damage_per_hour: [f64; 2],
+    pub bending_damage_per_hour: f64,
+    /// Contact damage per operating hour of the worst tooth of the worse flank \[1/h\].
+    pub contact_damage_per_hour: f64,
     /// Hours to the first failure of the gear, in either failure mode \[h\].
-    pub life_hours: [f64; 2],
+    pub life_hours: f64,
 }
 
 /// One row of `damage.*`: one gear in one failure mode in one drive mode.
@@ -37,8 +39,8 @@ pub struct DamageRow {
     pub mode_id: String,
     /// The gear, `gear1` … `gear4`.
     pub gear: String,
-    /// Its role in the engaged pair.
-    pub role: GearRole,
+    /// The flank its stresses come from: a contact's, or a root's (`both` for an idler's).
+    pub flanks: LoadedFlanks,
     /// Bending or contact.
     pub failure_mode: FailureMode,
     /// The tooth with the largest damage, from 0.
@@ -78,6 +80,16 @@ pub struct DamageRow {
     pub damage_per_hour_p95: f64,
 }
 
+impl DamageRow {
+    /// Whether this row is one of those the duty-cycle row `row` sums: its gear's root, or the
+    /// same flank.
+    pub fn sums_into(&self, row: &GearDutyCycle) -> bool {
+        self.gear == row.gear
+            && self.failure_mode == row.failure
+            && (self.failure_mode == FailureMode::Bending || self.flanks == row.flanks)
+    }
+}
+
 /// The rainflow cycles of one drive mode, column by column.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CycleColumns {
@@ -109,7 +121,7 @@ pub fn damage_frame(rows: &[DamageRow]) -> Result<DataFrame, TableError> {
     DataFrame::new_infer_height(vec![
         columns.text("mode_id", |r| &r.mode_id),
         columns.text("gear", |r| &r.gear),
-        columns.text("role", |r| r.role.name()),
+        columns.text("flank", |r| r.flanks.name()),
         columns.text("failure_mode", |r| r.failure_mode.name()),
         Column::new(
             "worst_tooth".into(),
@@ -150,8 +162,8 @@ pub struct RatingRow {
     pub mode_id: String,
     /// The gear.
     pub gear: String,
-    /// Its role in the engaged pair.
-    pub role: GearRole,
+    /// The flank the stresses come from: a contact's, or a root's (`both` for an idler's).
+    pub flanks: LoadedFlanks,
     /// Bending or contact.
     pub failure_mode: FailureMode,
     /// ISO 6336's symbol, ASCII: `YF`, `sigma_F0`, `ZL`, …
@@ -170,7 +182,7 @@ pub fn rating_frame(rows: &[RatingRow]) -> Result<DataFrame, TableError> {
     DataFrame::new_infer_height(vec![
         columns.text("mode_id", |r| &r.mode_id),
         columns.text("gear", |r| &r.gear),
-        columns.text("role", |r| r.role.name()),
+        columns.text("flank", |r| r.flanks.name()),
         columns.text("failure_mode", |r| r.failure_mode.name()),
         columns.text("symbol", |r| r.symbol),
         columns.number("value", |r| r.value),
@@ -185,6 +197,7 @@ pub fn duty_cycle_frame(rows: &[GearDutyCycle]) -> Result<DataFrame, TableError>
     let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
         columns.text("gear", |r| &r.gear),
+        columns.text("flank", |r| r.flanks.name()),
         columns.text("failure_mode", |r| r.failure.name()),
         columns.number("loaded_hours", |r| r.damage.hours),
         columns.number("duty_cycle_hours", |r| r.damage.duty_cycle_hours),
@@ -260,13 +273,14 @@ pub fn spectra_frame(c: SpectraColumns) -> Result<DataFrame, TableError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ptolife_stages::dynamics::placement::Flank;
 
     #[test]
     fn the_damage_table_keeps_a_missing_safety_factor_as_null() {
         let row = DamageRow {
             mode_id: "m".into(),
             gear: "gear2".into(),
-            role: GearRole::Pinion,
+            flanks: LoadedFlanks::One(Flank::Leading),
             failure_mode: FailureMode::Bending,
             worst_tooth: 3,
             cycles: 100.0,

@@ -42,8 +42,9 @@ pub use report::{
 pub use tables::{
     duty_cycle_text, mesh_stiffness_frame, natural_modes_frame, read_column, read_columns,
     signals_frame, summary_frame, summary_numbers, summary_text, timings_frame, write_csv,
-    write_parquet, ColumnError, MeshColumns, MeshStiffnessCurve, ParquetStream, PositionModes,
-    SignalsWriter, StageTimings, SummaryRow, VibrationColumns, FILE_NETWORK,
+    write_parquet, ColumnError, ForceColumns, GearColumns, LoadedMeshColumns, MeshStiffnessCurve,
+    ParquetStream, PositionModes, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
+    FILE_NETWORK,
 };
 pub use variants::{
     sensitivity_frame, uncertainty_frame, variant_rows, variant_verdicts, variants_frame,

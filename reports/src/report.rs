@@ -4,7 +4,7 @@
 
 use crate::comparison::ComparisonTable;
 use crate::error::TableError;
-use crate::fatigue::{DamageRow, RatingRow};
+use crate::fatigue::{DamageColumns, DamageRow, RatingRow};
 use crate::figures::{self, BoxRow, Figure, FigureError, Series};
 use crate::schematic::schematic;
 use crate::tables::{MeshStiffnessCurve, PositionModes, SummaryRow};
@@ -12,7 +12,7 @@ use crate::verdict;
 use ptolife_stages::dynamics::network::DrivelineNetwork;
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use ptolife_stages::fatigue::from_to::FromToMatrix;
-use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
+use ptolife_stages::fatigue::vocabulary::FailureMode;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -191,7 +191,8 @@ fn parameters_table(input: &ReportInput) -> Table {
 }
 
 /// The per-mode summary in two tables narrow enough for the page, each column named as in
-/// `summary.csv`: the operating point, then the mesh force, the RMS acceleration and the life.
+/// `summary.csv` (`<first>` the first loaded mesh, from the engine): the operating point, then
+/// the mesh force, the RMS acceleration of that mesh's pinion and the life.
 fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
     let operating = summary
         .iter()
@@ -205,23 +206,23 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
                 } else {
                     fixed(r.engine_speed_rpm, 0)
                 },
-                fixed(r.mesh_frequency_hz, 2),
+                r.loaded_meshes(),
+                fixed(r.first_mesh().frequency_hz, 2),
             ]
         })
         .collect();
     let response = summary
         .iter()
         .map(|r| {
-            let mesh = r.mesh.as_ref();
+            let force = r.first_mesh().force.as_ref();
+            let vibration = r.first_pinion().and_then(|g| g.vibration);
             vec![
                 r.mode_id.clone(),
-                mesh.map_or("—".into(), |m| fixed(m.force_n.mean, 1)),
-                mesh.map_or("—".into(), |m| fixed(m.force_n.p05, 1)),
-                mesh.map_or("—".into(), |m| fixed(m.force_n.p95, 1)),
-                mesh.map_or("—".into(), |m| fixed(m.pinion[0].rms, 4)),
-                r.damage.as_ref().map_or("—".into(), |d| {
-                    sci(Some(d.life_hours[0].min(d.life_hours[1])))
-                }),
+                force.map_or("—".into(), |f| fixed(f.force_n.mean, 1)),
+                force.map_or("—".into(), |f| fixed(f.force_n.p05, 1)),
+                force.map_or("—".into(), |f| fixed(f.force_n.p95, 1)),
+                vibration.map_or("—".into(), |v| fixed(v[0].rms, 4)),
+                r.life_hours().map_or("—".into(), |l| sci(Some(l))),
             ]
         })
         .collect();
@@ -233,7 +234,8 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
                 "pto_speed_rpm",
                 "pto_torque_nm",
                 "engine_speed_rpm",
-                "mesh_frequency_hz",
+                "loaded_meshes",
+                "mesh_frequency_hz_<first>",
             ]),
             rows: operating,
             marked: Vec::new(),
@@ -241,10 +243,10 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
         Table {
             header: header(&[
                 "mode_id",
-                "mesh_force_mean_n",
-                "mesh_force_p05_n",
-                "mesh_force_p95_n",
-                "accel_lateral_rms_g_pinion",
+                "mesh_force_mean_n_<first>",
+                "mesh_force_p05_n_<first>",
+                "mesh_force_p95_n_<first>",
+                "accel_lateral_rms_g_<its pinion>",
                 "life_hours",
             ]),
             rows: response,
@@ -259,25 +261,32 @@ fn damage_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
         "mode",
         "PTO speed [r/min]",
         "PTO torque [N·m]",
-        "bending D/h pinion",
-        "bending D/h wheel",
-        "contact D/h pinion",
-        "contact D/h wheel",
+        "largest bending D/h (gear)",
+        "largest contact D/h (gear, flank)",
         "life [h]",
         "smallest S",
         "share of limiting damage [%]",
     ];
-    let find = |mode: &str, role: GearRole, failure: FailureMode| {
+    let largest_of = |mode: &str, failure: FailureMode| {
         input
             .damage
             .iter()
-            .find(|d| d.mode_id == mode && d.role == role && d.failure_mode == failure)
+            .filter(|d| d.mode_id == mode && d.failure_mode == failure)
+            .max_by(|a, b| a.damage_per_hour.total_cmp(&b.damage_per_hour))
+            .map_or("—".into(), |d| match failure {
+                FailureMode::Bending => format!("{} ({})", sci(Some(d.damage_per_hour)), d.gear),
+                FailureMode::Contact => format!(
+                    "{} ({}, {})",
+                    sci(Some(d.damage_per_hour)),
+                    d.gear,
+                    d.flanks.name()
+                ),
+            })
     };
     let shares = limiting.map(|l| crate::verdict::damage_shares(input, l));
     let mut rows = Vec::new();
     let mut largest = (0.0, None);
     for (i, r) in input.summary.iter().enumerate() {
-        let cell = |role, failure| sci(find(&r.mode_id, role, failure).map(|d| d.damage_per_hour));
         let safety = input
             .damage
             .iter()
@@ -301,10 +310,8 @@ fn damage_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
             r.mode_id.clone(),
             fixed(r.pto_speed_rpm, 1),
             fixed(r.pto_torque_nm, 1),
-            cell(GearRole::Pinion, FailureMode::Bending),
-            cell(GearRole::Wheel, FailureMode::Bending),
-            cell(GearRole::Pinion, FailureMode::Contact),
-            cell(GearRole::Wheel, FailureMode::Contact),
+            largest_of(&r.mode_id, FailureMode::Bending),
+            largest_of(&r.mode_id, FailureMode::Contact),
             sci(Some(life)),
             safety,
             fixed(share, 1),
@@ -321,6 +328,7 @@ fn duty_table(duty: &[GearDutyCycle], limiting: Option<&GearDutyCycle>) -> Table
     Table {
         header: [
             "gear",
+            "flank",
             "failure mode",
             "loaded hours",
             "damage",
@@ -335,6 +343,7 @@ fn duty_table(duty: &[GearDutyCycle], limiting: Option<&GearDutyCycle>) -> Table
             .map(|d| {
                 vec![
                     d.gear.clone(),
+                    d.flanks.name().into(),
                     d.failure.name().into(),
                     fixed(d.damage.hours, 1),
                     sci(Some(d.damage.damage)),
@@ -361,7 +370,7 @@ pub(crate) fn most_damaging<'a>(
     input
         .damage
         .iter()
-        .filter(|d| d.gear == duty.gear && d.failure_mode == duty.failure)
+        .filter(|d| d.sums_into(duty))
         .max_by(|a, b| duty_damage(a).total_cmp(&duty_damage(b)))
 }
 
@@ -373,6 +382,7 @@ pub(crate) fn rating_value(input: &ReportInput, d: &DamageRow, symbol: &str) -> 
         .find(|r| {
             r.mode_id == d.mode_id
                 && r.gear == d.gear
+                && r.flanks == d.flanks
                 && r.failure_mode == d.failure_mode
                 && r.symbol == symbol
         })
@@ -437,8 +447,8 @@ fn rating_table(input: &ReportInput, limiting: Option<&GearDutyCycle>) -> Table 
 /// Why each factor the standard defines but the report takes as 1 is 1.
 const FACTORS_TAKEN_AS_ONE: &str = "Factors taken as 1: KA and KV (the load and the dynamics are \
 simulated, so the largest simulated stress carries them), Yβ and Zβ (spur gears), YDT (εα ≤ 2.05 \
-and an accuracy grade coarser than 4), YM (each gear's teeth are loaded on one flank: pulsating \
-bending; an idler's, loaded on both, would take ISO's 0.7), and, unless set, KFβ, KFα, KHβ, KHα \
+and an accuracy grade coarser than 4), YM for a root bent one way (a gear loaded on one flank: \
+pulsating bending; a root bent both ways, an idler's, takes ISO's 0.7, a row of rating.csv), and, unless set, KFβ, KFα, KHβ, KHα \
 (fatigue.load_factors: the load share between the pairs in contact is simulated, the face load \
 distribution is not). \
 ZW is 1 for two surface-hardened gears, ZX and YX are 1 up to 10 and 5 mm module; the static \
@@ -553,7 +563,7 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
             let rows = by_position(input.summary, p)
                 .enumerate()
                 .filter_map(|(i, r)| {
-                    r.mesh.as_ref().map(|m| {
+                    r.first_mesh().force.as_ref().map(|m| {
                         let f = &m.force_n;
                         (
                             r.group.unwrap_or(i as u32 + 1),
@@ -573,9 +583,9 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
                 let points = by_position(input.summary, p)
                     .enumerate()
                     .filter_map(|(i, r)| {
-                        r.mesh
-                            .as_ref()
-                            .map(|m| (f64::from(r.group.unwrap_or(i as u32 + 1)), m.pinion[0].rms))
+                        r.first_pinion()
+                            .and_then(|g| g.vibration)
+                            .map(|v| (f64::from(r.group.unwrap_or(i as u32 + 1)), v[0].rms))
                     })
                     .collect();
                 (format!("{p} pinion"), points)
@@ -597,7 +607,7 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
             .summary
             .iter()
             .find(|r| r.mode_id == t.mode_id)
-            .map_or(0.0, |r| r.mesh_frequency_hz);
+            .map_or(0.0, |r| r.first_mesh().frequency_hz);
         out.push(figures::acceleration_spectrum(
             &format!("the {} pinion", t.mode_id),
             &[
@@ -629,12 +639,15 @@ fn figures_of(input: &ReportInput) -> Result<Vec<Figure>, FigureError> {
         .summary
         .iter()
         .filter_map(|r| {
-            r.damage.as_ref().map(|d| {
+            let damage: Option<Vec<DamageColumns>> = r.gears.iter().map(|g| g.damage).collect();
+            damage.filter(|d| !d.is_empty()).map(|d| {
+                let worst =
+                    |pick: fn(&DamageColumns) -> f64| d.iter().map(pick).fold(0.0, f64::max);
                 (
                     r.mode_id.clone(),
                     [
-                        d.bending_damage_per_hour[0].max(d.bending_damage_per_hour[1]),
-                        d.contact_damage_per_hour[0].max(d.contact_damage_per_hour[1]),
+                        worst(|d| d.bending_damage_per_hour),
+                        worst(|d| d.contact_damage_per_hour),
                     ],
                 )
             })

@@ -106,9 +106,12 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
     for (p, position) in network.positions.iter().enumerate() {
         let top = 28.0 + panel_h * p as f64;
         let driveline = network.driveline(p).ok();
-        let loaded = driveline
-            .as_ref()
-            .map(|d| d.meshes[d.engaged_mesh].name.clone());
+        let loaded: Vec<String> = driveline.as_ref().map_or_else(Vec::new, |d| {
+            d.loaded_meshes
+                .iter()
+                .map(|&m| d.meshes[m].name.clone())
+                .collect()
+        });
         let _ = writeln!(
             svg,
             "<text x=\"{MARGIN}\" y=\"{:.0}\" font-size=\"13\" font-weight=\"bold\">position {}</text>",
@@ -147,7 +150,7 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
         for (i, m) in network.meshes.iter().enumerate() {
             let (a, b) = (centre(cells[m.pinion], top), centre(cells[m.wheel], top));
             let on = engaged(Element::Mesh(i));
-            let colour = if loaded.as_deref() == Some(m.name.as_str()) {
+            let colour = if loaded.contains(&m.name) {
                 LOADED
             } else {
                 IDLE

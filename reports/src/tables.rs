@@ -6,6 +6,7 @@ use crate::fatigue::{DamageColumns, StressColumns};
 use polars::prelude::*;
 use ptolife_stages::dynamics::modes::{Crossing, ExcitationOrder, NaturalMode, NaturalModes};
 use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
+use ptolife_stages::fatigue::vocabulary::FailureMode;
 use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -45,18 +46,41 @@ pub struct VibrationColumns {
     pub max: f64,
 }
 
-/// What the `mesh_force` stage adds to a summary row.
+/// What the `mesh_force` stage adds to a loaded mesh's columns.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct MeshColumns {
-    /// Mesh force of the engaged pair \[N\]: the summary writes mean, std, min, p05, p25,
-    /// median, p75, p95 and max.
+pub struct ForceColumns {
+    /// Mesh force \[N\]: the summary writes mean, std, min, p05, p25, median, p75, p95 and max.
     pub force_n: SummaryStatistics,
     /// The largest error of its percentiles \[N\].
     pub percentile_bound_n: f64,
-    /// Lateral and vertical acceleration of the pinion.
-    pub pinion: [VibrationColumns; 2],
-    /// Lateral and vertical acceleration of the wheel.
-    pub wheel: [VibrationColumns; 2],
+}
+
+/// One loaded mesh of a summary row.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LoadedMeshColumns {
+    /// The mesh's id.
+    pub mesh: String,
+    /// Its driving gear's id.
+    pub pinion: String,
+    /// Its driven gear's id.
+    pub wheel: String,
+    /// Its mesh frequency \[Hz\].
+    pub frequency_hz: f64,
+    /// Present when the `mesh_force` stage ran.
+    pub force: Option<ForceColumns>,
+}
+
+/// One gear the loaded meshes turn, in a summary row.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GearColumns {
+    /// The gear's id.
+    pub gear: String,
+    /// Lateral and vertical acceleration, when the `mesh_force` stage ran.
+    pub vibration: Option<[VibrationColumns; 2]>,
+    /// Present when the `tooth_stress` stage ran.
+    pub stress: Option<StressColumns>,
+    /// Present when the `damage` stage ran.
+    pub damage: Option<DamageColumns>,
 }
 
 /// One row of `summary.parquet` / `summary.csv`: one drive mode.
@@ -79,16 +103,46 @@ pub struct SummaryRow {
     /// Whether the engine runs above its rated speed in this mode (Table 5's 1000 position,
     /// groups 8–12, runs it at 2236–2982 r/min against its rated 2200).
     pub engine_above_rated_speed: bool,
-    /// Engaged pair, `2-4` or `1-3`.
-    pub pair: String,
-    /// Mesh frequency of the engaged pair \[Hz\].
-    pub mesh_frequency_hz: f64,
-    /// Present when the `mesh_force` stage ran.
-    pub mesh: Option<MeshColumns>,
-    /// Present when the `tooth_stress` stage ran.
-    pub stress: Option<StressColumns>,
-    /// Present when the `damage` stage ran.
-    pub damage: Option<DamageColumns>,
+    /// The loaded meshes, from the engine to the load.
+    pub meshes: Vec<LoadedMeshColumns>,
+    /// The gears they turn, from the engine to the load.
+    pub gears: Vec<GearColumns>,
+}
+
+impl SummaryRow {
+    /// The loaded meshes' ids, from the engine to the load, separated by spaces.
+    pub fn loaded_meshes(&self) -> String {
+        self.meshes
+            .iter()
+            .map(|m| m.mesh.as_str())
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// The first loaded mesh: the one the engine drives.
+    pub fn first_mesh(&self) -> &LoadedMeshColumns {
+        &self.meshes[0]
+    }
+
+    /// The gear `id`'s columns, if the mode loads it.
+    pub fn gear(&self, id: &str) -> Option<&GearColumns> {
+        self.gears.iter().find(|g| g.gear == id)
+    }
+
+    /// The driving gear of the first loaded mesh: the pinion a bench's accelerometer sits on.
+    pub fn first_pinion(&self) -> Option<&GearColumns> {
+        self.gear(&self.meshes[0].pinion)
+    }
+
+    /// The shortest life of any loaded gear \[h\], with the damage stage.
+    pub fn life_hours(&self) -> Option<f64> {
+        self.gears
+            .iter()
+            .map(|g| g.damage.map(|d| d.life_hours))
+            .collect::<Option<Vec<f64>>>()
+            .filter(|l| !l.is_empty())
+            .map(|l| l.into_iter().fold(f64::INFINITY, f64::min))
+    }
 }
 
 /// A statistic of the summary by its column's name.
@@ -107,8 +161,22 @@ const FORCE_STATISTICS: [Statistic; 9] = [
     ("max", |s| s.max),
 ];
 
-/// The summary table, rows in the given order. The mesh-force and acceleration columns, the
-/// stress columns and the damage columns are each there when every row has them.
+/// The ids of every row's `ids`, each once, in order of first appearance.
+fn union<'r>(rows: &'r [SummaryRow], ids: impl Fn(&'r SummaryRow) -> Vec<&'r str>) -> Vec<&'r str> {
+    let mut all: Vec<&str> = Vec::new();
+    for r in rows {
+        for id in ids(r) {
+            if !all.contains(&id) {
+                all.push(id);
+            }
+        }
+    }
+    all
+}
+
+/// The summary table, rows in the given order: a column per loaded mesh and per gear of any row
+/// (empty where a row's mode does not load it), the mesh-force, acceleration, stress and damage
+/// columns each there when some row has them.
 pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
     let f64_column = |name: &str, value: &dyn Fn(&SummaryRow) -> f64| {
         Column::new(name.into(), rows.iter().map(value).collect::<Vec<f64>>())
@@ -139,25 +207,51 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
                 .collect::<Vec<bool>>(),
         ),
         Column::new(
-            "pair".into(),
-            rows.iter().map(|r| r.pair.as_str()).collect::<Vec<_>>(),
+            "loaded_meshes".into(),
+            rows.iter()
+                .map(SummaryRow::loaded_meshes)
+                .collect::<Vec<_>>(),
         ),
-        f64_column("mesh_frequency_hz", &|r| r.mesh_frequency_hz),
     ];
-    let mesh: Option<Vec<&MeshColumns>> = rows.iter().map(|r| r.mesh.as_ref()).collect();
-    if let Some(mesh) = mesh.filter(|m| !m.is_empty()) {
-        for (statistic, pick) in FORCE_STATISTICS {
-            columns.push(Column::new(
-                format!("mesh_force_{statistic}_n").into(),
-                mesh.iter().map(|m| pick(&m.force_n)).collect::<Vec<f64>>(),
+    let meshes = union(rows, |r| r.meshes.iter().map(|m| m.mesh.as_str()).collect());
+    let gears = union(rows, |r| r.gears.iter().map(|g| g.gear.as_str()).collect());
+    let of_mesh = |r: &SummaryRow, id: &str| r.meshes.iter().find(|m| m.mesh == id).cloned();
+    let optional = |name: String, values: Vec<Option<f64>>| Column::new(name.into(), values);
+    columns.extend(meshes.iter().map(|&m| {
+        optional(
+            format!("mesh_frequency_hz_{m}"),
+            rows.iter()
+                .map(|r| of_mesh(r, m).map(|x| x.frequency_hz))
+                .collect(),
+        )
+    }));
+    let force = |r: &SummaryRow, m: &str| of_mesh(r, m).and_then(|x| x.force);
+    if rows
+        .iter()
+        .any(|r| r.meshes.iter().any(|m| m.force.is_some()))
+    {
+        for &m in &meshes {
+            for (statistic, pick) in FORCE_STATISTICS {
+                columns.push(optional(
+                    format!("mesh_force_{statistic}_n_{m}"),
+                    rows.iter()
+                        .map(|r| force(r, m).map(|f| pick(&f.force_n)))
+                        .collect(),
+                ));
+            }
+            columns.push(optional(
+                format!("mesh_force_percentile_bound_n_{m}"),
+                rows.iter()
+                    .map(|r| force(r, m).map(|f| f.percentile_bound_n))
+                    .collect(),
             ));
         }
-        columns.push(Column::new(
-            "mesh_force_percentile_bound_n".into(),
-            mesh.iter()
-                .map(|m| m.percentile_bound_n)
-                .collect::<Vec<f64>>(),
-        ));
+    }
+    let gear = |r: &SummaryRow, g: &str| r.gear(g).cloned();
+    if rows
+        .iter()
+        .any(|r| r.gears.iter().any(|g| g.vibration.is_some()))
+    {
         for (d, direction) in ["lateral", "vertical"].iter().enumerate() {
             for (statistic, pick) in [
                 (
@@ -167,64 +261,61 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
                 ("std", |v| v.std),
                 ("max", |v| v.max),
             ] {
-                for (gear, of) in [
-                    (
-                        "pinion",
-                        (|m: &MeshColumns| m.pinion) as fn(&MeshColumns) -> _,
-                    ),
-                    ("wheel", |m| m.wheel),
-                ] {
-                    columns.push(Column::new(
-                        format!("accel_{direction}_{statistic}_g_{gear}").into(),
-                        mesh.iter().map(|m| pick(&of(m)[d])).collect::<Vec<f64>>(),
+                for &g in &gears {
+                    columns.push(optional(
+                        format!("accel_{direction}_{statistic}_g_{g}"),
+                        rows.iter()
+                            .map(|r| gear(r, g).and_then(|x| x.vibration).map(|v| pick(&v[d])))
+                            .collect(),
                     ));
                 }
             }
         }
     }
-    let gears = ["pinion", "wheel"];
-    let stress: Option<Vec<&StressColumns>> = rows.iter().map(|r| r.stress.as_ref()).collect();
-    if let Some(stress) = stress.filter(|s| !s.is_empty()) {
-        for (g, gear) in gears.iter().enumerate() {
-            columns.push(Column::new(
-                format!("bending_stress_max_mpa_{gear}").into(),
-                stress
-                    .iter()
-                    .map(|s| s.bending_max_mpa[g])
-                    .collect::<Vec<f64>>(),
+    if rows
+        .iter()
+        .any(|r| r.gears.iter().any(|g| g.stress.is_some()))
+    {
+        for &g in &gears {
+            let stress = |r: &SummaryRow| gear(r, g).and_then(|x| x.stress);
+            columns.push(optional(
+                format!("bending_stress_max_mpa_{g}"),
+                rows.iter()
+                    .map(|r| stress(r).map(|s| s.bending_max_mpa))
+                    .collect(),
             ));
-            columns.push(Column::new(
-                format!("contact_stress_max_mpa_{gear}").into(),
-                stress
-                    .iter()
-                    .map(|s| s.contact_max_mpa[g])
-                    .collect::<Vec<f64>>(),
+            columns.push(optional(
+                format!("contact_stress_max_mpa_{g}"),
+                rows.iter()
+                    .map(|r| stress(r).map(|s| s.contact_max_mpa))
+                    .collect(),
             ));
         }
     }
-    let damage: Option<Vec<&DamageColumns>> = rows.iter().map(|r| r.damage.as_ref()).collect();
-    if let Some(damage) = damage.filter(|d| !d.is_empty()) {
+    if rows
+        .iter()
+        .any(|r| r.gears.iter().any(|g| g.damage.is_some()))
+    {
         for (name, pick) in [
             (
                 "bending_damage_per_hour",
-                (|d: &DamageColumns| d.bending_damage_per_hour) as fn(&DamageColumns) -> [f64; 2],
+                (|d: &DamageColumns| d.bending_damage_per_hour) as fn(&DamageColumns) -> f64,
             ),
             ("contact_damage_per_hour", |d| d.contact_damage_per_hour),
             ("life_hours", |d| d.life_hours),
         ] {
-            for (g, gear) in gears.iter().enumerate() {
-                columns.push(Column::new(
-                    format!("{name}_{gear}").into(),
-                    damage.iter().map(|d| pick(d)[g]).collect::<Vec<f64>>(),
+            for &g in &gears {
+                columns.push(optional(
+                    format!("{name}_{g}"),
+                    rows.iter()
+                        .map(|r| gear(r, g).and_then(|x| x.damage).map(|d| pick(&d)))
+                        .collect(),
                 ));
             }
         }
-        columns.push(Column::new(
+        columns.push(optional(
             "life_hours".into(),
-            damage
-                .iter()
-                .map(|d| d.life_hours[0].min(d.life_hours[1]))
-                .collect::<Vec<f64>>(),
+            rows.iter().map(SummaryRow::life_hours).collect(),
         ));
     }
     DataFrame::new_infer_height(columns).map_err(polars_error("summary"))
@@ -444,40 +535,58 @@ pub fn timings_frame(rows: &[StageTimings]) -> Result<DataFrame, TableError> {
     .map_err(polars_error("timings"))
 }
 
-/// The summary as a text table for the terminal: the quantities of the paper's Figs. 9–11, and
-/// with the damage stage the damage per hour of pinion and wheel in bending and contact and the
-/// mode's life.
+/// The summary as a text table for the terminal: the quantities of the paper's Figs. 9–11 of
+/// the first loaded mesh and its pinion, and with the damage stage the largest damage per hour of
+/// any loaded gear in bending and in contact, and the mode's life with the gear that sets it.
 pub fn summary_text(rows: &[SummaryRow]) -> String {
-    let mut out = String::from(
-        "mode         pair  fm [Hz]  Fm mean [N]  Fm p05–p95 [N]   a_lat RMS pinion [g]",
+    // The first loaded mesh's id, the one whose force is shown; a long id widens its column.
+    let width = rows
+        .iter()
+        .map(|r| r.first_mesh().mesh.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(4);
+    let mut out = format!(
+        "mode         {:<width$}  fm [Hz]  Fm mean [N]  Fm p05–p95 [N]   a_lat RMS pinion [g]",
+        "mesh"
     );
-    let with_damage = rows.iter().all(|r| r.damage.is_some());
+    let with_damage = rows.iter().all(|r| r.life_hours().is_some());
     if with_damage {
-        out.push_str("  D/h bending pinion, wheel  contact pinion, wheel   life [h]");
+        out.push_str("  D/h bending   contact   life [h]  gear");
     }
     out.push('\n');
     for r in rows {
-        let mesh = r.mesh.as_ref().map_or_else(
-            || "           –                –                 –".to_string(),
-            |m| {
-                format!(
-                    "{:>12.1} {:>8.0}–{:<8.0} {:>12.2}",
-                    m.force_n.mean, m.force_n.p05, m.force_n.p95, m.pinion[0].rms
-                )
-            },
-        );
+        let first = r.first_mesh();
+        let vibration = r.first_pinion().and_then(|g| g.vibration);
+        let mesh = match (&first.force, vibration) {
+            (Some(f), Some(v)) => format!(
+                "{:>12.1} {:>8.0}–{:<8.0} {:>12.2}",
+                f.force_n.mean, f.force_n.p05, f.force_n.p95, v[0].rms
+            ),
+            _ => "           –                –                 –".to_string(),
+        };
         out.push_str(&format!(
-            "{:<12} {:<4} {:>8.1} {mesh}",
-            r.mode_id, r.pair, r.mesh_frequency_hz
+            "{:<12} {:<width$} {:>8.1} {mesh}",
+            r.mode_id, first.mesh, first.frequency_hz
         ));
-        if let Some(d) = r.damage.as_ref().filter(|_| with_damage) {
+        if with_damage {
+            let damage: Vec<(&str, DamageColumns)> = r
+                .gears
+                .iter()
+                .filter_map(|g| g.damage.map(|d| (g.gear.as_str(), d)))
+                .collect();
+            let worst = |pick: fn(&DamageColumns) -> f64| {
+                damage.iter().map(|(_, d)| pick(d)).fold(0.0, f64::max)
+            };
+            let limiting = damage
+                .iter()
+                .min_by(|a, b| a.1.life_hours.total_cmp(&b.1.life_hours))
+                .map_or("", |(g, _)| g);
             out.push_str(&format!(
-                "         {:>9.2e} {:>9.2e}  {:>13.2e} {:>9.2e} {:>10.0}",
-                d.bending_damage_per_hour[0],
-                d.bending_damage_per_hour[1],
-                d.contact_damage_per_hour[0],
-                d.contact_damage_per_hour[1],
-                d.life_hours[0].min(d.life_hours[1])
+                "         {:>9.2e} {:>9.2e} {:>10.0}  {limiting}",
+                worst(|d| d.bending_damage_per_hour),
+                worst(|d| d.contact_damage_per_hour),
+                r.life_hours().unwrap_or(f64::INFINITY)
             ));
         }
         out.push('\n');
@@ -493,19 +602,44 @@ pub fn duty_cycle_text(rows: &[GearDutyCycle]) -> String {
         return String::new();
     };
     let limiting = limiting_duty_cycle(rows);
+    // A gear rated on two flanks (an idler) names the flank of each contact row.
+    let failure = |r: &GearDutyCycle| {
+        let flanks = rows
+            .iter()
+            .filter(|o| o.gear == r.gear && o.failure == FailureMode::Contact)
+            .count();
+        if r.failure == FailureMode::Contact && flanks > 1 {
+            format!("contact ({})", r.flanks.name())
+        } else {
+            r.failure.name().to_string()
+        }
+    };
+    let gear_width = rows
+        .iter()
+        .map(|r| r.gear.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(6);
+    let failure_width = rows
+        .iter()
+        .map(|r| failure(r).len())
+        .max()
+        .unwrap_or(0)
+        .max(8);
     let mut out = format!(
-        "\nduty cycle ({total:.0} h)  gear   failure   damage     life [h]   safety factor\n"
+        "\nduty cycle ({total:.0} h)  {:<gear_width$} {:<failure_width$}  damage     life [h]   safety factor\n",
+        "gear", "failure"
     );
     for r in rows {
         out.push_str(&format!(
-            "{:<20} {:<6} {:<8} {:>9.3e} {:>12.0}   {}\n",
+            "{:<20} {:<gear_width$} {:<failure_width$} {:>9.3e} {:>12.0}   {}\n",
             if limiting.is_some_and(|l| std::ptr::eq(l, r)) {
                 "  limiting →"
             } else {
                 ""
             },
             r.gear,
-            r.failure.name(),
+            failure(r),
             r.damage.damage,
             r.damage.life_hours,
             r.damage
@@ -833,9 +967,11 @@ pub fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, Colu
 mod tests {
     use super::*;
     use ptolife_stages::fatigue::damage::DutyCycleDamage;
+    use ptolife_stages::fatigue::histories::LoadedFlanks;
     use ptolife_stages::fatigue::vocabulary::FailureMode;
 
-    fn row(id: &str, mesh: bool) -> SummaryRow {
+    /// A mode of `mesh` between `gears`, with the `mesh_force` and `damage` stages' columns.
+    fn row(id: &str, mesh: &str, gears: [&str; 2]) -> SummaryRow {
         let v = VibrationColumns {
             rms: 1.0,
             std: 0.9,
@@ -850,35 +986,56 @@ mod tests {
             engine_speed_rpm: 1863.6,
             engine_torque_nm: 783.4,
             engine_above_rated_speed: false,
-            pair: "2-4".into(),
-            mesh_frequency_hz: 683.3,
-            mesh: mesh.then_some(MeshColumns {
-                force_n: SummaryStatistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap(),
-                percentile_bound_n: 0.5,
-                pinion: [v, v],
-                wheel: [v, v],
-            }),
-            stress: None,
-            damage: mesh.then_some(DamageColumns {
-                bending_damage_per_hour: [1e-4, 2e-5],
-                contact_damage_per_hour: [3e-5, 4e-6],
-                life_hours: [1e4, 5e4],
-            }),
+            meshes: vec![LoadedMeshColumns {
+                mesh: mesh.into(),
+                pinion: gears[0].into(),
+                wheel: gears[1].into(),
+                frequency_hz: 683.3,
+                force: Some(ForceColumns {
+                    force_n: SummaryStatistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap(),
+                    percentile_bound_n: 0.5,
+                }),
+            }],
+            gears: gears
+                .iter()
+                .zip([1e4, 5e4])
+                .map(|(g, life_hours)| GearColumns {
+                    gear: g.to_string(),
+                    vibration: Some([v, v]),
+                    stress: None,
+                    damage: Some(DamageColumns {
+                        bending_damage_per_hour: 0.2 / life_hours,
+                        contact_damage_per_hour: 1.0 / life_hours,
+                        life_hours,
+                    }),
+                })
+                .collect(),
         }
     }
 
     #[test]
-    fn the_summary_has_the_design_columns_and_round_trips_through_parquet() {
-        let mut frame = summary_frame(&[row("a", true), row("b", true)]).unwrap();
-        // 10 mode columns + 9 force statistics and their bound + 2 directions × 3 statistics × 2
-        // gears + damage and life of 2 gears in 2 failure modes, their life and the mode's.
-        assert_eq!(frame.width(), 10 + 10 + 12 + 6 + 1);
+    fn the_summary_has_a_column_per_mesh_and_gear_and_round_trips_through_parquet() {
+        let rows = [
+            row("a", "2-4", ["gear2", "gear4"]),
+            row("b", "1-3", ["gear1", "gear3"]),
+        ];
+        let mut frame = summary_frame(&rows).unwrap();
+        // 9 mode columns; per mesh (2) its frequency, 9 force statistics and their bound; per gear
+        // (4) 2 directions × 3 statistics, damage in 2 failure modes and life; the mode's life.
+        assert_eq!(frame.width(), 9 + 2 * 11 + 4 * (6 + 3) + 1);
+        let column = |name: &str| {
+            let c = frame.column(name).unwrap().f64().unwrap().clone();
+            (c.get(0), c.get(1))
+        };
+        assert_eq!(column("life_hours"), (Some(1e4), Some(1e4)));
+        // A gear or mesh a mode does not load is empty in its row.
+        assert_eq!(column("life_hours_gear4"), (Some(5e4), None));
+        assert_eq!(column("accel_vertical_max_g_gear1"), (None, Some(4.0)));
+        assert_eq!(column("mesh_force_p95_n_1-3").0, None);
         assert_eq!(
-            frame.column("life_hours").unwrap().f64().unwrap().get(0),
-            Some(1e4)
+            frame.column("loaded_meshes").unwrap().str().unwrap().get(1),
+            Some("1-3")
         );
-        assert!(frame.column("accel_vertical_max_g_wheel").is_ok());
-        assert!(frame.column("mesh_force_p95_n").is_ok());
         // std's temporary folder rather than the tempfile crate: as a dev-dependency it turns on
         // features of rustix that polars and rerun depend on, and the test build would compile
         // both a second time.
@@ -897,6 +1054,7 @@ mod tests {
     fn the_duty_cycle_text_marks_the_shortest_life() {
         let row = |gear: &str, life_hours: f64| GearDutyCycle {
             gear: gear.into(),
+            flanks: LoadedFlanks::Both,
             failure: FailureMode::Contact,
             damage: DutyCycleDamage {
                 hours: 1000.0,
@@ -931,7 +1089,13 @@ mod tests {
 
     #[test]
     fn without_the_mesh_force_stage_only_the_mode_columns_remain() {
-        let frame = summary_frame(&[row("a", false)]).unwrap();
+        let mut simulated = row("a", "2-4", ["gear2", "gear4"]);
+        simulated.meshes[0].force = None;
+        for g in &mut simulated.gears {
+            (g.vibration, g.damage) = (None, None);
+        }
+        let frame = summary_frame(&[simulated]).unwrap();
+        // The mode's columns and the mesh frequency.
         assert_eq!(frame.width(), 10);
     }
 }

@@ -66,7 +66,7 @@ pub fn variant_rows(variants: &[VariantOutcome], required_life_h: f64) -> Vec<Va
         for (row, limiting_mode) in v.duty_cycle.iter().zip(&v.limiting_modes) {
             let same = reference
                 .iter()
-                .find(|r| r.gear == row.gear && r.failure == row.failure);
+                .find(|r| r.gear == row.gear && r.flanks == row.flanks && r.failure == row.failure);
             let (life, safety) = (row.damage.life_hours, row.damage.safety_factor);
             let life_ratio = match same.map(|r| r.damage.life_hours) {
                 Some(l) if l.is_infinite() && life.is_infinite() => 1.0,
@@ -633,10 +633,12 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
 mod tests {
     use super::*;
     use ptolife_stages::fatigue::damage::DutyCycleDamage;
+    use ptolife_stages::fatigue::histories::LoadedFlanks;
 
     fn row(gear: &str, failure: FailureMode, life: f64, safety: f64) -> GearDutyCycle {
         GearDutyCycle {
             gear: gear.into(),
+            flanks: LoadedFlanks::Both,
             failure,
             damage: DutyCycleDamage {
                 hours: 100.0,

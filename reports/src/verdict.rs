@@ -115,9 +115,7 @@ pub(crate) fn damage_shares(input: &ReportInput, row: &GearDutyCycle) -> Vec<(St
             let d = input
                 .damage
                 .iter()
-                .filter(|d| {
-                    d.mode_id == mode.mode_id && d.gear == row.gear && d.failure_mode == row.failure
-                })
+                .filter(|d| d.mode_id == mode.mode_id && d.sums_into(row))
                 .map(|d| hours * d.damage_per_hour)
                 // From +0: an empty float sum is −0, printed "-0.0".
                 .fold(0.0, |a, b| a + b);
@@ -192,13 +190,19 @@ pub(crate) fn failing_reason(
 mod tests {
     use super::*;
     use crate::fatigue::{DamageRow, RatingRow};
-    use crate::tables::SummaryRow;
+    use crate::tables::{LoadedMeshColumns, SummaryRow};
+    use ptolife_stages::dynamics::placement::Flank;
     use ptolife_stages::fatigue::damage::DutyCycleDamage;
-    use ptolife_stages::fatigue::vocabulary::{GearRole, ResiduePolicy};
+    use ptolife_stages::fatigue::histories::LoadedFlanks;
+    use ptolife_stages::fatigue::vocabulary::ResiduePolicy;
 
     fn duty(gear: &str, failure: FailureMode, life_hours: f64, s: Option<f64>) -> GearDutyCycle {
         GearDutyCycle {
             gear: gear.into(),
+            flanks: match failure {
+                FailureMode::Bending => LoadedFlanks::One(Flank::Leading),
+                FailureMode::Contact => LoadedFlanks::One(Flank::Leading),
+            },
             failure,
             damage: DutyCycleDamage {
                 hours: 100.0,
@@ -222,11 +226,14 @@ mod tests {
             engine_speed_rpm: 1980.0,
             engine_torque_nm: 272.7,
             engine_above_rated_speed: false,
-            pair: "1-3".into(),
-            mesh_frequency_hz: 594.0,
-            mesh: None,
-            stress: None,
-            damage: None,
+            meshes: vec![LoadedMeshColumns {
+                mesh: "1-3".into(),
+                pinion: "gear1".into(),
+                wheel: "gear3".into(),
+                frequency_hz: 594.0,
+                force: None,
+            }],
+            gears: Vec::new(),
         }
     }
 
@@ -234,7 +241,7 @@ mod tests {
         DamageRow {
             mode_id: mode.into(),
             gear: "gear1".into(),
-            role: GearRole::Pinion,
+            flanks: LoadedFlanks::One(Flank::Leading),
             failure_mode: FailureMode::Contact,
             worst_tooth: tooth,
             cycles: 1.0,
@@ -260,7 +267,7 @@ mod tests {
         RatingRow {
             mode_id: mode.into(),
             gear: "gear1".into(),
-            role: GearRole::Pinion,
+            flanks: LoadedFlanks::One(Flank::Leading),
             failure_mode: FailureMode::Contact,
             symbol,
             value,

@@ -25,6 +25,8 @@ use ptolife_stages::dynamics::network::{
 use ptolife_stages::dynamics::shao2022::GearParameters;
 use ptolife_stages::dynamics::simulate::SimulationSettings;
 use ptolife_stages::dynamics::stability::{step_limit, DIVERGED_DEFLECTION_M};
+use ptolife_stages::fatigue::histories::StressHistories;
+use ptolife_stages::fatigue::rating::RatingError;
 use ptolife_stages::fatigue::tooth_stress::RimThickness;
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -251,6 +253,7 @@ impl Resolver<'_> {
                     velocity_m_per_s => FrictionLaw::Regularised { velocity_m_per_s },
                 },
                 contact: d.mesh_contact.ok_or_else(|| need("mesh_contact"))?,
+                direction_rad: spec.direction_deg.unwrap_or(0.0).to_radians(),
             };
             stated_centre_distances.push(spec.centre_distance_mm.map(|c| c.0));
             meshes.push(definition);
@@ -756,20 +759,27 @@ impl Resolver<'_> {
                 }
                 self.check_step(&model, &mode.id, &point, settings, fatigue.oversampling)?;
                 let driveline = model.driveline();
-                let engaged_mesh = driveline.engaged_mesh;
-                let pinion = driveline.meshes[engaged_mesh].pinion;
-                let pinion_speed = engine_speed
-                    * driveline.nominal_speed_ratios().expect("validated")[pinion]
-                        .expect("validated");
-                let pair = driveline.gear_pair(engaged_mesh).expect("validated");
+                let speeds = driveline.nominal_speed_ratios().expect("validated");
+                let rating_error = |e: RatingError| self.error("fatigue.material", e.to_string());
+                let pairs = driveline
+                    .loaded_meshes
+                    .iter()
+                    .map(|&m| {
+                        let pinion = driveline.meshes[m].pinion;
+                        let pinion_speed = engine_speed * speeds[pinion].expect("validated");
+                        let pair = driveline.gear_pair(m).expect("validated");
+                        fatigue.rating.for_pair(&pair, pinion_speed).map_err(rating_error)
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                let histories = StressHistories::of(driveline).map_err(wrap)?;
                 let rating = fatigue
                     .rating
-                    .for_pair(&pair, pinion_speed)
-                    .map_err(|e| self.error("fatigue.material", e.to_string()))?;
+                    .for_histories(pairs, &histories)
+                    .map_err(rating_error)?;
                 Ok(PlannedMode {
                     network: network.name.clone(),
                     engine_torque_nm: point.engine_torque_nm,
-                    engaged_mesh,
+                    histories,
                     engine_speed_rad_per_s: engine_speed,
                     rating,
                     model,

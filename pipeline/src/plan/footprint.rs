@@ -83,25 +83,21 @@ impl Plan {
             (layout.len() + 1) as f64 * rows * 8.0
         });
         let cycles = if self.stages.rainflow && self.cycles_file {
-            let driveline = planned.model.driveline();
-            let engaged = &driveline.meshes[planned.engaged_mesh];
-            let teeth: f64 = [engaged.pinion, engaged.wheel]
+            let histories = &planned.histories.histories;
+            let teeth: f64 = histories.iter().map(|h| f64::from(h.teeth)).sum();
+            // Each history has fm engagements per second over its teeth, fm of the mesh that
+            // stresses it (an idler's root, of both).
+            let engagements: f64 = histories
                 .iter()
-                .map(|&b| {
-                    driveline.bodies[b]
-                        .gear
-                        .as_ref()
-                        .map_or(0.0, |g| f64::from(g.geometry.teeth))
-                })
-                .sum();
-            // Each gear of the pair has fm engagements per second over its teeth, in bending and
-            // in contact.
-            let engagements = planned.mesh_frequency_hz() * self.settings.duration_s;
-            let all = 2.0 * 2.0 * engagements * CYCLE_BYTES_PER_ENGAGEMENT;
+                .flat_map(|h| &h.meshes)
+                .map(|&k| planned.mesh_frequency_hz(k))
+                .sum::<f64>()
+                * self.settings.duration_s;
+            let all = engagements * CYCLE_BYTES_PER_ENGAGEMENT;
             match self.cycles {
                 CycleRecording::All => all,
                 CycleRecording::Binned { .. } => {
-                    all.min(2.0 * teeth * BINNED_ROWS_PER_TOOTH * BINNED_BYTES_PER_ROW)
+                    all.min(teeth * BINNED_ROWS_PER_TOOTH * BINNED_BYTES_PER_ROW)
                 }
             }
         } else {
@@ -120,7 +116,11 @@ impl Plan {
     pub fn estimated_recording_bytes(&self, mode: usize) -> f64 {
         self.recording.as_ref().map_or(0.0, |plan| {
             let layout = SignalLayout::of(&self.modes[mode].model);
-            let series = recorded_series(&layout, self.stages.tooth_stress);
+            let histories = &self.modes[mode].histories.histories;
+            let series = recorded_series(
+                &layout,
+                self.stages.tooth_stress.then_some(histories.as_slice()),
+            );
             let points = recorded_points(self.settings.sample_count(), plan.decimation) as f64;
             series as f64 * points * BYTES_PER_POINT
         })

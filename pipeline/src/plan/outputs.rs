@@ -81,7 +81,12 @@ impl Resolver<'_> {
             .iter()
             .map(|m| {
                 let layout = SignalLayout::of(&m.model);
-                recorded_series(&layout, stages.tooth_stress)
+                recorded_series(
+                    &layout,
+                    stages
+                        .tooth_stress
+                        .then_some(m.histories.histories.as_slice()),
+                )
             })
             .sum();
         let bytes = |n: u32| recording_bytes(series, samples, n);

@@ -446,7 +446,7 @@ fn the_bytes_a_plan_writes_are_counted_from_what_it_asks_for() {
     // Every cycle: 683.3 engagements a second for each gear of the engaged pair, in bending and
     // contact, at 135 bytes each, and the spectra's 16 kB.
     let all = with("rerun: off\nstages: [simulate, mesh_force, tooth_stress, rainflow]\n");
-    let fm = all.modes[0].mesh_frequency_hz();
+    let fm = all.modes[0].mesh_frequency_hz(0);
     assert!((fm - 683.33).abs() < 0.01);
     assert!((mode(&all) - (4.0 * fm * 135.0 + 16e3)).abs() < 1e-6);
     // Binned, 10 s: at most 1000 bins of 4 bytes for each of the 22 + 41 teeth in bending and
@@ -463,7 +463,7 @@ fn the_bytes_a_plan_writes_are_counted_from_what_it_asks_for() {
     let decimation = recorded.recording.as_ref().unwrap().decimation;
     let layout = SignalLayout::of(&recorded.modes[0].model);
     let points = crate::recording::recorded_points(6000, decimation);
-    let series = crate::recording::recorded_series(&layout, false);
+    let series = crate::recording::recorded_series(&layout, None);
     let recording = (series * points) as f64 * 22.5;
     assert!((recorded.estimated_recording_bytes(0) - recording).abs() < 1e-6);
     let tables = |p: &Plan| (64e3 + 48e3) as u64 + p.resolved_yaml().len() as u64;

@@ -17,6 +17,7 @@ use ptolife_stages::dynamics::signal::{SignalBlock, SignalLayout};
 use ptolife_stages::dynamics::simulate::{SimulationSettings, Simulator};
 use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
 use ptolife_stages::fatigue::damage::{rate_gears, GearDamage};
+use ptolife_stages::fatigue::histories::HistoryMerge;
 use ptolife_stages::fatigue::tooth_rainflow::{ToothCycles, ToothRainflow};
 use ptolife_stages::fatigue::tooth_stress::{ToothSample, ToothStressModel, ToothStressStage};
 use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
@@ -134,17 +135,18 @@ impl ModeOutput for SignalCollector {
 /// What one drive mode's stages found.
 #[derive(Debug)]
 pub struct ModeOutcome {
-    /// The engaged pair.
-    pub pair: EngagedPair,
-    /// The `mesh_force` stage's summary.
-    pub mesh: Option<MeshForceSummary>,
-    /// The load spectra of the PTO torque and the mesh force, with `mesh_force`.
+    /// The loaded pairs, from the engine to the load.
+    pub pairs: Vec<EngagedPair>,
+    /// The `mesh_force` stage's summary of each loaded pair; empty without it.
+    pub mesh: Vec<MeshForceSummary>,
+    /// The load spectra of the PTO torque and the first loaded mesh's force, with `mesh_force`.
     pub spectra: Option<LoadSpectra>,
-    /// The largest stress of any tooth, `[role][failure]` \[Pa\], with `tooth_stress`.
-    pub stress_peaks_pa: Option<[[f64; 2]; 2]>,
+    /// The largest stress of any tooth of each history (its magnitude) \[Pa\], with
+    /// `tooth_stress`.
+    pub stress_peaks_pa: Option<Vec<f64>>,
     /// Every tooth's cycles, with `rainflow`.
     pub cycles: Option<ToothCycles>,
-    /// Each gear in each failure mode, pinion bending first, with `damage`.
+    /// Each history's damage, in history order, with `damage`.
     pub damage: Vec<GearDamage>,
     /// Output samples of the analysed window.
     pub output_samples: usize,
@@ -167,15 +169,21 @@ pub struct ModeChain<'a> {
 struct Downstream<'a> {
     plan: &'a Plan,
     planned: &'a PlannedMode,
-    pair: EngagedPair,
+    pairs: Vec<EngagedPair>,
     sampler: OutputSampler,
     /// The analysed window of the fine grid, which the tooth stresses read.
     window_s: (f64, f64),
     /// The fine grid's rate \[Hz\].
     fine_rate_hz: f64,
-    mesh_force: Option<MeshForceStage>,
+    /// One per loaded mesh, with `mesh_force`.
+    mesh_force: Vec<MeshForceStage>,
     load_spectrum: Option<LoadSpectrumStage>,
-    tooth_stress: Option<ToothStressStage>,
+    /// One per loaded mesh, with `tooth_stress`.
+    tooth_stress: Vec<ToothStressStage>,
+    /// Where two meshes stress one history (an idler's root): their samples merged.
+    merge: Option<HistoryMerge>,
+    /// A loaded mesh's tooth samples of the current block, before the merge.
+    mesh_samples: Vec<ToothSample>,
     /// The tooth samples of the current block, kept to hand them on as one slice.
     tooth_samples: Vec<ToothSample>,
     rainflow: Option<ToothRainflow>,
@@ -195,12 +203,18 @@ impl<'a> ModeChain<'a> {
     ) -> Result<Self, RunError> {
         let model = &planned.model;
         let driveline = model.driveline();
-        let engaged = &driveline.meshes[planned.engaged_mesh];
-        let pair = EngagedPair {
-            mesh: engaged.name.clone(),
-            pinion: driveline.bodies[engaged.pinion].name.clone(),
-            wheel: driveline.bodies[engaged.wheel].name.clone(),
-        };
+        let pairs: Vec<EngagedPair> = planned
+            .loaded_meshes()
+            .iter()
+            .map(|&m| {
+                let mesh = &driveline.meshes[m];
+                EngagedPair {
+                    mesh: mesh.name.clone(),
+                    pinion: driveline.bodies[mesh.pinion].name.clone(),
+                    wheel: driveline.bodies[mesh.wheel].name.clone(),
+                }
+            })
+            .collect();
         // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer
         // grid; the output sampler takes it down to the output grid the other stages read.
         let factor = fine_grid_factor(plan);
@@ -238,59 +252,70 @@ impl<'a> ModeChain<'a> {
         let layout = simulate.layout().clone();
         let stages = plan.stages;
         let fatigue = &plan.fatigue;
-        let mesh_force = stages.mesh_force.then(|| {
-            MeshForceStage::new(&layout, &pair).expect("simulate writes the pair's signals")
-        });
+        let mesh_force: Vec<MeshForceStage> = pairs
+            .iter()
+            .filter(|_| stages.mesh_force)
+            .map(|pair| {
+                MeshForceStage::new(&layout, pair).expect("simulate writes the pair's signals")
+            })
+            .collect();
         // The spectra are written for realization 0 only.
         let load_spectrum = (stages.mesh_force && realization == 0).then(|| {
-            let pinion = driveline
-                .gear_pair(planned.engaged_mesh)
-                .expect("a gear pair")
-                .pinion;
+            let first = planned.loaded_meshes()[0];
+            let pinion = driveline.gear_pair(first).expect("a gear pair").pinion;
             LoadSpectrumStage::new(
                 &layout,
-                &pair.force(),
+                &pairs[0].force(),
                 planned.mode.pto_torque_nm,
                 planned.engine_torque_nm / pinion.base_radius_m(),
                 fatigue.method,
             )
             .expect("simulate writes the load and the pair's force")
         });
-        let tooth_stress = stages.tooth_stress.then(|| {
-            let teeth = ToothStressModel::new(
-                &driveline
-                    .gear_pair(planned.engaged_mesh)
-                    .expect("the plan built the model from gears"),
-                &driveline.material,
-                model.mesh_stiffness(planned.engaged_mesh).clone(),
-                model.mesh_conditions(planned.engaged_mesh).contact,
-                fatigue.load_factors,
-            )
-            .expect("the plan checked the rims");
-            ToothStressStage::new(&layout, &pair.mesh, &pair.pinion, teeth)
-                .expect("simulate writes the pair's signals")
+        let histories = &planned.histories;
+        let tooth_stress: Vec<ToothStressStage> = planned
+            .loaded_meshes()
+            .iter()
+            .zip(&pairs)
+            .zip(&histories.feeds)
+            .filter(|_| stages.tooth_stress)
+            .map(|((&m, pair), &feed)| {
+                let teeth = ToothStressModel::new(
+                    &driveline
+                        .gear_pair(m)
+                        .expect("the plan built the model from gears"),
+                    &driveline.material,
+                    model.mesh_stiffness(m).clone(),
+                    model.mesh_conditions(m).contact,
+                    fatigue.load_factors,
+                )
+                .expect("the plan checked the rims");
+                ToothStressStage::new(&layout, &pair.mesh, &pair.pinion, teeth, feed)
+                    .expect("simulate writes the pair's signals")
+            })
+            .collect();
+        let rainflow = (stages.tooth_stress && stages.rainflow).then(|| {
+            let teeth: Vec<u32> = histories.histories.iter().map(|h| h.teeth).collect();
+            let hysteresis = vec![fatigue.hysteresis_pa; teeth.len()];
+            ToothRainflow::new(&teeth, fatigue.method, &hysteresis, plan.cycles)
         });
-        let rainflow = tooth_stress.as_ref().filter(|_| stages.rainflow).map(|s| {
-            ToothRainflow::new(
-                GearRole::ALL.map(|r| s.model().teeth(r)),
-                fatigue.method,
-                [fatigue.hysteresis_pa; 2],
-                plan.cycles,
-            )
-        });
+        let merge =
+            (stages.tooth_stress && histories.merged()).then(|| HistoryMerge::new(histories));
         Ok(Self {
             block_samples: plan.block_samples * factor as usize,
             beside: false,
             downstream: Downstream {
                 plan,
                 planned,
-                pair,
+                pairs,
                 sampler,
                 window_s,
                 fine_rate_hz: simulate.settings().sample_rate_hz,
                 mesh_force,
                 load_spectrum,
                 tooth_stress,
+                merge,
+                mesh_samples: Vec::new(),
                 tooth_samples: Vec::new(),
                 rainflow,
                 output_samples: 0,
@@ -309,9 +334,9 @@ impl<'a> ModeChain<'a> {
         self
     }
 
-    /// The engaged pair.
-    pub fn pair(&self) -> &EngagedPair {
-        &self.downstream.pair
+    /// The loaded pairs, from the engine to the load.
+    pub fn pairs(&self) -> &[EngagedPair] {
+        &self.downstream.pairs
     }
 
     /// The signals of the output blocks.
@@ -415,16 +440,31 @@ impl Downstream<'_> {
 
     /// The stages closed once the last block is through.
     fn finish(mut self, outputs: &mut [&mut dyn ModeOutput]) -> Result<ModeOutcome, RunError> {
-        let mesh = self.mesh_force.take().and_then(MeshForceStage::finish);
-        let stress_peaks_pa = self
-            .tooth_stress
-            .as_ref()
-            .map(|s| GearRole::ALL.map(|r| FailureMode::ALL.map(|f| s.peak_pa(r, f))));
+        let mesh = std::mem::take(&mut self.mesh_force)
+            .into_iter()
+            .filter_map(MeshForceStage::finish)
+            .collect();
+        let stress_peaks_pa = (!self.tooth_stress.is_empty()).then(|| {
+            let mut peaks = vec![0.0f64; self.planned.histories.histories.len()];
+            for (stage, feed) in self.tooth_stress.iter().zip(&self.planned.histories.feeds) {
+                for role in GearRole::ALL {
+                    let side = feed.side(role);
+                    for (failure, history) in [
+                        (FailureMode::Bending, side.bending),
+                        (FailureMode::Contact, side.contact),
+                    ] {
+                        let peak = &mut peaks[history as usize];
+                        *peak = peak.max(stage.peak_pa(role, failure));
+                    }
+                }
+            }
+            peaks
+        });
         let cycles = self.rainflow(outputs);
         let damage = self.damage(cycles.as_ref());
         let residue = self.plan.fatigue.residue;
         Ok(ModeOutcome {
-            pair: self.pair,
+            pairs: self.pairs,
             mesh,
             spectra: self.load_spectrum.map(|s| s.finish(residue)),
             stress_peaks_pa,
@@ -443,7 +483,7 @@ impl Downstream<'_> {
         analysed: std::ops::Range<usize>,
     ) -> (SignalBlock, Option<SignalBlock>) {
         let sampler = &mut self.sampler;
-        let read = self.tooth_stress.is_some();
+        let read = !self.tooth_stress.is_empty();
         self.timer.time(Timed::OutputSampling, || {
             (sampler.push(fine), read.then(|| fine.samples(analysed)))
         })
@@ -453,7 +493,7 @@ impl Downstream<'_> {
     fn mesh_force(&mut self, block: &SignalBlock) {
         let (stage, spectra) = (&mut self.mesh_force, &mut self.load_spectrum);
         self.timer.time(Timed::MeshForce, || {
-            if let Some(stage) = stage {
+            for stage in stage.iter_mut() {
                 stage.push(block);
             }
             if let Some(spectra) = spectra {
@@ -464,23 +504,58 @@ impl Downstream<'_> {
 
     /// `tooth_stress` over the fine window; its samples to `rainflow` and the outputs.
     fn tooth_stress(&mut self, window: &SignalBlock, outputs: &mut [&mut dyn ModeOutput]) {
-        let (stage, samples) = (&mut self.tooth_stress, &mut self.tooth_samples);
-        let Some(stage) = stage else { return };
-        self.timer.time(Timed::ToothStressRainflow, || {
-            samples.clear();
-            stage.push(window, &mut |s| samples.push(s));
-        });
+        if self.tooth_stress.is_empty() {
+            return;
+        }
+        self.stresses(Some(window));
         self.pass_on(outputs);
+    }
+
+    /// Every loaded mesh's `tooth_stress` stage over `window`, or finished without one, its
+    /// samples into `tooth_samples`: as they come for one mesh, merged for several.
+    fn stresses(&mut self, window: Option<&SignalBlock>) {
+        fn step(
+            stage: &mut ToothStressStage,
+            window: Option<&SignalBlock>,
+            out: &mut impl FnMut(ToothSample),
+        ) {
+            match window {
+                Some(window) => stage.push(window, out),
+                None => stage.finish(out),
+            }
+        }
+        let Self {
+            tooth_stress,
+            merge,
+            mesh_samples,
+            tooth_samples,
+            timer,
+            ..
+        } = self;
+        timer.time(Timed::ToothStressRainflow, || {
+            tooth_samples.clear();
+            match merge {
+                None => {
+                    for stage in tooth_stress.iter_mut() {
+                        step(stage, window, &mut |s| tooth_samples.push(s));
+                    }
+                }
+                Some(merge) => {
+                    for (k, stage) in tooth_stress.iter_mut().enumerate() {
+                        mesh_samples.clear();
+                        step(stage, window, &mut |s| mesh_samples.push(s));
+                        merge.push(k, mesh_samples);
+                    }
+                    merge.drain(tooth_samples);
+                }
+            }
+        });
     }
 
     /// The last tooth samples, and the `rainflow` stage closed with the plan's residue policy.
     fn rainflow(&mut self, outputs: &mut [&mut dyn ModeOutput]) -> Option<ToothCycles> {
-        let (stage, samples) = (&mut self.tooth_stress, &mut self.tooth_samples);
-        if let Some(stage) = stage {
-            self.timer.time(Timed::ToothStressRainflow, || {
-                samples.clear();
-                stage.finish(&mut |s| samples.push(s));
-            });
+        if !self.tooth_stress.is_empty() {
+            self.stresses(None);
             self.pass_on(outputs);
         }
         let (rainflow, residue) = (&mut self.rainflow, self.plan.fatigue.residue);
@@ -509,11 +584,18 @@ impl Downstream<'_> {
         let Some(cycles) = cycles.filter(|_| plan.stages.damage) else {
             return Vec::new();
         };
+        let failures: Vec<FailureMode> = planned
+            .histories
+            .histories
+            .iter()
+            .map(|h| h.failure)
+            .collect();
         self.timer.time(Timed::Damage, || {
             rate_gears(
                 cycles,
                 &plan.fatigue.rating,
-                |role, failure| planned.rating.curve(role, failure),
+                &failures,
+                &planned.rating.curves,
                 plan.settings.duration_s,
             )
         })
@@ -574,9 +656,10 @@ mod tests {
         let plan = group6("");
         let planned = &plan.modes[0];
         let chain = ModeChain::new(&plan, planned, 0, "g06").unwrap();
-        assert_eq!(chain.pair().mesh, "2-4");
+        assert_eq!(chain.pairs().len(), 1);
+        assert_eq!(chain.pairs()[0].mesh, "2-4");
         assert_eq!(chain.collect_signals().unwrap().len(), 300);
-        assert!((planned.mesh_frequency_hz() - 683.33).abs() < 0.01);
+        assert!((planned.mesh_frequency_hz(0) - 683.33).abs() < 0.01);
     }
 
     #[test]

@@ -13,10 +13,10 @@ use ptolife_reports::{
     SpectraColumns,
 };
 use ptolife_stages::dynamics::signal::{Quantity, Signal, SignalBlock};
+use ptolife_stages::fatigue::histories::StressHistory;
 use ptolife_stages::fatigue::spectrum::cumulative_levels_mpa;
 use ptolife_stages::fatigue::tooth_rainflow::ToothCycles;
-use ptolife_stages::fatigue::tooth_stress::{stress_signal, ToothSample, INDEX_STEPS_PER_SAMPLE};
-use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
+use ptolife_stages::fatigue::tooth_stress::{ToothSample, INDEX_STEPS_PER_SAMPLE};
 use std::path::Path;
 
 /// `signals/<mode_id>.parquet`: every `decimation`-th output sample, streamed as it comes.
@@ -97,7 +97,7 @@ const CYCLE_ROWS_PER_GROUP: usize = 1 << 16;
 /// grid is `factor` times finer than the output samples the indices are given in.
 pub(super) fn write_cycles(
     cycles: &ToothCycles,
-    gears: &[String; 2],
+    histories: &[StressHistory],
     factor: u32,
     path: &Path,
 ) -> Result<(), RunError> {
@@ -108,50 +108,48 @@ pub(super) fn write_cycles(
         .clone();
     let mut stream = ParquetStream::create(path, &schema)?;
     let mut c = CycleColumns::default();
-    for role in GearRole::ALL {
-        for failure in FailureMode::ALL {
-            let signal = stress_signal(&gears[role as usize], failure).column_name();
-            for tooth in 0..cycles.teeth(role) {
-                let mut row = |range_pa: f64,
-                               mean_pa: Option<f64>,
-                               count,
-                               samples: Option<(u64, u64)>,
-                               residue,
-                               width| {
-                    c.signal.push(signal.clone());
-                    c.tooth.push(tooth);
-                    c.range_mpa.push(range_pa * 1e-6);
-                    c.mean_mpa.push(mean_pa.map(|m| m * 1e-6));
-                    c.count.push(count);
-                    c.start_sample.push(samples.map(|(start, _)| start));
-                    c.end_sample.push(samples.map(|(_, end)| end));
-                    c.from_residue.push(residue);
-                    c.bin_width_mpa.push(width * 1e-6);
-                };
-                if let Some(all) = cycles.all(role, failure, tooth) {
-                    for cycle in all {
-                        row(
-                            cycle.range,
-                            Some(cycle.mean),
-                            cycle.count,
-                            Some((cycle.from.index / steps, cycle.to.index / steps)),
-                            cycle.from_residue,
-                            0.0,
-                        );
-                    }
-                } else if let Some(bins) = cycles.bins(role, failure, tooth) {
-                    let w = bins.width_pa();
-                    for (lower, closed, residue) in bins.bins() {
-                        for (count, from_residue) in [(closed, false), (residue, true)] {
-                            if count > 0.0 {
-                                row(lower + 0.5 * w, None, count, None, from_residue, w);
-                            }
+    for (h, history) in histories.iter().enumerate() {
+        let signal = history.signal.column_name();
+        for tooth in 0..cycles.teeth(h) {
+            let mut row = |range_pa: f64,
+                           mean_pa: Option<f64>,
+                           count,
+                           samples: Option<(u64, u64)>,
+                           residue,
+                           width| {
+                c.signal.push(signal.clone());
+                c.tooth.push(tooth);
+                c.range_mpa.push(range_pa * 1e-6);
+                c.mean_mpa.push(mean_pa.map(|m| m * 1e-6));
+                c.count.push(count);
+                c.start_sample.push(samples.map(|(start, _)| start));
+                c.end_sample.push(samples.map(|(_, end)| end));
+                c.from_residue.push(residue);
+                c.bin_width_mpa.push(width * 1e-6);
+            };
+            if let Some(all) = cycles.all(h, tooth) {
+                for cycle in all {
+                    row(
+                        cycle.range,
+                        Some(cycle.mean),
+                        cycle.count,
+                        Some((cycle.from.index / steps, cycle.to.index / steps)),
+                        cycle.from_residue,
+                        0.0,
+                    );
+                }
+            } else if let Some(bins) = cycles.bins(h, tooth) {
+                let w = bins.width_pa();
+                for (lower, closed, residue) in bins.bins() {
+                    for (count, from_residue) in [(closed, false), (residue, true)] {
+                        if count > 0.0 {
+                            row(lower + 0.5 * w, None, count, None, from_residue, w);
                         }
                     }
                 }
-                if c.signal.len() >= CYCLE_ROWS_PER_GROUP {
-                    stream.write(&cycles_frame(std::mem::take(&mut c))?)?;
-                }
+            }
+            if c.signal.len() >= CYCLE_ROWS_PER_GROUP {
+                stream.write(&cycles_frame(std::mem::take(&mut c))?)?;
             }
         }
     }
@@ -245,35 +243,35 @@ fn spectra_columns(
     c
 }
 
-/// `spectra/<mode_id>.parquet` of a finished mode whose gears are `gears`, its output samples
+/// `spectra/<mode_id>.parquet` of a finished mode whose stress histories are `histories`, its output samples
 /// `sample_period_s` apart.
 pub(super) fn write_spectra(
     outcome: &ModeOutcome,
     spectra: &LoadSpectra,
-    gears: &[String; 2],
+    histories: &[StressHistory],
     sample_period_s: f64,
     path: &Path,
 ) -> Result<(), RunError> {
     let worst: Vec<WorstTooth> = match &outcome.cycles {
-        Some(cycles) => GearRole::ALL
-            .into_iter()
-            .flat_map(|role| FailureMode::ALL.map(|failure| (role, failure)))
-            .map(|(role, failure)| {
+        Some(cycles) => histories
+            .iter()
+            .enumerate()
+            .map(|(h, history)| {
                 let tooth = outcome
                     .damage
                     .iter()
-                    .find(|g| g.role == role && g.failure == failure)
+                    .find(|g| g.history == h)
                     .map_or(0, |g| g.worst_tooth);
                 WorstTooth {
-                    signal: stress_signal(&gears[role as usize], failure).column_name(),
+                    signal: history.signal.column_name(),
                     tooth,
-                    spectrum: cycles.spectrum(role, failure, tooth, false),
+                    spectrum: cycles.spectrum(h, tooth, false),
                 }
             })
             .collect(),
         None => Vec::new(),
     };
-    let columns = spectra_columns(spectra, &outcome.pair.force(), sample_period_s, &worst);
+    let columns = spectra_columns(spectra, &outcome.pairs[0].force(), sample_period_s, &worst);
     Ok(write_parquet(&mut spectra_frame(columns)?, path)?)
 }
 

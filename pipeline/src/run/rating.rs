@@ -16,49 +16,45 @@ use std::f64::consts::TAU;
 /// One quantity: symbol, value, unit, meaning.
 type Quantity = (&'static str, f64, &'static str, &'static str);
 
-/// Every mode's rating rows, in the plan's order, pinion bending first.
+/// Every mode's rating rows, in the plan's order, history by history (each gear's root, then its
+/// flanks).
 pub(super) fn rating_rows(plan: &Plan, results: &[ModeResult]) -> Vec<RatingRow> {
     let mut rows = Vec::new();
     for (result, planned) in results.iter().zip(&plan.modes) {
-        for role in GearRole::ALL {
-            for failure in FailureMode::ALL {
-                let peak_mpa = result.row.stress.map(|s| match failure {
-                    FailureMode::Bending => s.bending_max_mpa[role as usize],
-                    FailureMode::Contact => s.contact_max_mpa[role as usize],
+        for (h, history) in planned.histories.histories.iter().enumerate() {
+            let peak_mpa = result.stress_peaks_mpa.as_ref().map(|p| p[h]);
+            for (symbol, value, unit, meaning) in quantities(plan, planned, h, peak_mpa) {
+                rows.push(RatingRow {
+                    mode_id: result.row.mode_id.clone(),
+                    gear: history.gear.clone(),
+                    flanks: history.flanks,
+                    failure_mode: history.failure,
+                    symbol,
+                    value,
+                    unit,
+                    meaning,
                 });
-                for (symbol, value, unit, meaning) in
-                    quantities(plan, planned, role, failure, peak_mpa)
-                {
-                    rows.push(RatingRow {
-                        mode_id: result.row.mode_id.clone(),
-                        gear: result.gears[role as usize].clone(),
-                        role,
-                        failure_mode: failure,
-                        symbol,
-                        value,
-                        unit,
-                        meaning,
-                    });
-                }
             }
         }
     }
     rows
 }
 
-/// The quantities of one gear in one failure mode; `peak_mpa` is the largest simulated stress of
-/// any of its teeth, when the stresses were computed.
+/// The quantities of history `h` (a gear's root or flank); `peak_mpa` is the largest simulated
+/// stress of any of its teeth, when the stresses were computed.
 fn quantities(
     plan: &Plan,
     planned: &PlannedMode,
-    role: GearRole,
-    failure: FailureMode,
+    h: usize,
     peak_mpa: Option<f64>,
 ) -> Vec<Quantity> {
+    let history = &planned.histories.histories[h];
+    let (role, failure) = (history.role, history.failure);
     let driveline = planned.model.driveline();
-    let mesh = &driveline.meshes[planned.engaged_mesh];
+    let m = planned.loaded_meshes()[history.meshes[0]];
+    let mesh = &driveline.meshes[m];
     let pair = driveline
-        .gear_pair(planned.engaged_mesh)
+        .gear_pair(m)
         .expect("the plan built the model from gears");
     let ratios = driveline.nominal_speed_ratios().expect("validated");
     let pinion_ratio = ratios[mesh.pinion].expect("validated");
@@ -70,8 +66,9 @@ fn quantities(
         GearRole::Pinion => &pair.pinion,
         GearRole::Wheel => &pair.wheel,
     };
-    let strength: &GearStrength = &planned.rating.gears[role as usize];
-    let permissible = strength.curve(failure);
+    let strength: &GearStrength = planned.rating.strength(&planned.histories, h);
+    let permissible = &planned.rating.curves[h];
+    let mean_stress_factor = planned.rating.mean_stress_factors[h];
     let material = match failure {
         FailureMode::Bending => &plan.fatigue.rating.bending,
         FailureMode::Contact => &plan.fatigue.rating.contact,
@@ -134,8 +131,9 @@ fn quantities(
                 ("YRrelT_static", b.surface.at_static, "1", "relative surface factor, static"),
                 ("YX", b.size.at_reference, "1", "size factor 1.05 − 0.01·mn above 5 mm, case-hardened"),
                 ("YX_static", b.size.at_static, "1", "size factor, static"),
-                ("sigma_FG_reference", permissible.reference.1 * 1e-6, "MPa", "permissible root stress at the knee, σFE·YδrelT·YRrelT·YX"),
-                ("sigma_FG_static", permissible.curve.points()[0].1 * 1e-6, "MPa", "permissible root stress at the static end, σFE·YNT·YδrelT·YRrelT·YX (static values)"),
+                ("YM", mean_stress_factor, "1", "mean stress influence factor, ISO 6336-3: 1 for a root bent one way (pulsating), 0.7 of the pulsating strength for a root bent both ways (an idler's, ISO 6336-5); a reversed cycle's range is twice its peak, so its ranges rate on 2·YM times the pulsating curve"),
+                ("sigma_FG_reference", permissible.reference.1 * 1e-6, "MPa", "permissible root stress range at the knee, σFE·YδrelT·YRrelT·YX (times 2·YM for a root bent both ways)"),
+                ("sigma_FG_static", permissible.curve.points()[0].1 * 1e-6, "MPa", "permissible root stress range at the static end, σFE·YNT·YδrelT·YRrelT·YX (static values; times 2·YM for a root bent both ways)"),
             ]);
         }
         FailureMode::Contact => {
@@ -282,7 +280,9 @@ fn quantities(
         "permissible stress at N_L on the life-factor line (and the long-life line, if chosen)",
     ));
     if let Some(peak) = peak_mpa.filter(|&p| p > 0.0) {
-        q.push(("S_single", permissible_at_life / peak, "1", "ISO's single-stress safety factor σG(N_L)/σ_max: every one of the N_L cycles at the largest simulated stress; the Miner safety factor over the spectrum is damage.csv's"));
+        // A root bent both ways swings from its largest stress one way to as much the other.
+        let range = if history.reversed() { 2.0 * peak } else { peak };
+        q.push(("S_single", permissible_at_life / range, "1", "ISO's single-stress safety factor σG(N_L)/σ_max: every one of the N_L cycles at the largest simulated stress (from it to as much the other way, for a root bent both ways); the Miner safety factor over the spectrum is damage.csv's"));
     }
     q
 }

@@ -140,9 +140,7 @@ pub(super) fn write_run_report(
             .flat_map(|((r, planned), &hours)| {
                 r.damage
                     .iter()
-                    .filter(|g| {
-                        r.gears[g.role as usize] == limit.gear && g.failure == limit.failure
-                    })
+                    .filter(|g| limit.rates(&planned.histories.histories[g.history]))
                     .map(move |g| (hours * g.damage_per_hour, r, planned, g))
             })
             .max_by(|a, b| a.0.total_cmp(&b.0))
@@ -160,10 +158,7 @@ pub(super) fn write_run_report(
                 fatigue.rating.required_life_h
             ),
             cumulative: cumulative_levels_mpa(&g.spectrum, scale),
-            curve: curve_points(
-                &planned.rating.curve(g.role, g.failure).curve,
-                fatigue.rating.rule,
-            ),
+            curve: curve_points(&planned.rating.curves[g.history].curve, fatigue.rating.rule),
         }
     });
     // The rainflow matrix: the limiting tooth's stress where every cycle was kept, else the PTO
@@ -171,9 +166,9 @@ pub(super) fn write_run_report(
     let tooth_matrix = worst.and_then(|(limit, r, _, g)| {
         r.tooth_from_to
             .iter()
-            .find(|(role, failure, _)| *role == g.role && *failure == g.failure)
-            .filter(|(_, _, matrix)| !matrix.is_empty())
-            .map(|(_, _, matrix)| RainflowFigure {
+            .find(|(h, _)| *h == g.history)
+            .filter(|(_, matrix)| !matrix.is_empty())
+            .map(|(_, matrix)| RainflowFigure {
                 signal: format!(
                     "the {} {} stress of tooth {}, {}",
                     limit.gear, limit.failure, g.worst_tooth, r.row.mode_id
@@ -225,11 +220,13 @@ fn validation_tables(results: &[ModeResult]) -> Vec<(String, ComparisonTable)> {
     let Some(r) = results.iter().find(|r| r.row.mode_id == PAPER_MODE) else {
         return Vec::new();
     };
-    let Some(mesh) = &r.row.mesh else {
+    let first = r.row.first_mesh();
+    let vibration = [&first.pinion, &first.wheel].map(|g| r.row.gear(g).and_then(|g| g.vibration));
+    let [Some(pinion), Some(wheel)] = vibration else {
         return Vec::new();
     };
     let mut table3 = ComparisonTable::new();
-    for (paper, gear) in TABLE3_SIMULATED.iter().zip([&mesh.pinion, &mesh.wheel]) {
+    for (paper, gear) in TABLE3_SIMULATED.iter().zip([pinion, wheel]) {
         let g = paper.gear;
         table3
             .row(
@@ -261,7 +258,7 @@ fn validation_tables(results: &[ModeResult]) -> Vec<(String, ComparisonTable)> {
         table3,
     )];
     if let Some(traces) = r.traces.as_ref().filter(|t| !t.lateral_psd.is_empty()) {
-        let fm = r.row.mesh_frequency_hz;
+        let fm = r.row.first_mesh().frequency_hz;
         let mut table4 = ComparisonTable::new();
         for (k, &paper) in TABLE4_SIMULATED_HZ.iter().enumerate() {
             let harmonic = (k + 1) as f64 * fm;

@@ -6,15 +6,18 @@ use crate::plan::{Plan, PlannedMode};
 use crate::recording::{record_summary, LimitingDamage};
 use ptolife_reports::{
     damage_frame, duty_cycle_frame, mesh_stiffness_frame, write_csv, write_parquet, DamageColumns,
-    DamageRow, MeshColumns, MeshStiffnessCurve, StressColumns, SummaryRow, VibrationColumns,
+    DamageRow, ForceColumns, GearColumns, LoadedMeshColumns, MeshStiffnessCurve, StressColumns,
+    SummaryRow, VibrationColumns,
 };
 use ptolife_stages::dynamics::mesh_force::GearVibration;
 use ptolife_stages::dynamics::mesh_stiffness::MeshContact;
+use ptolife_stages::dynamics::placement::Flank;
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife_stages::fatigue::damage::{
     life_of, limiting_duty_cycle, rate_duty_cycle, DutyCycleEntry, GearDutyCycle,
 };
-use ptolife_stages::fatigue::vocabulary::{FailureMode, GearRole};
+use ptolife_stages::fatigue::histories::{LoadedFlanks, StressHistory};
+use ptolife_stages::fatigue::vocabulary::FailureMode;
 use ptolife_stages::statistics::SummaryStatistics;
 use rerun::RecordingStream;
 use std::path::Path;
@@ -25,7 +28,7 @@ use super::chain::ModeOutcome;
 /// of a period are resolved.
 const MESH_STIFFNESS_POINTS: usize = 256;
 
-/// `mesh_stiffness.csv`: every pair's unloaded k(φ), and the engaged pair's loaded k(φ) of every
+/// `mesh_stiffness.csv`: every pair's unloaded k(φ), and each loaded pair's loaded k(φ) of every
 /// mode whose contact is loaded. Returns the curves the report's Fig. 5 shows: the unloaded ones
 /// and the loaded ones of group 6 (or each position's first mode).
 pub(super) fn write_mesh_stiffness(
@@ -51,8 +54,10 @@ pub(super) fn write_mesh_stiffness(
         }
     }
     for m in &plan.modes {
-        let i = m.engaged_mesh;
-        if let MeshContact::Loaded { force_n } = m.model.mesh_conditions(i).contact {
+        for &i in m.loaded_meshes() {
+            let MeshContact::Loaded { force_n } = m.model.mesh_conditions(i).contact else {
+                continue;
+            };
             curves.push(MeshStiffnessCurve {
                 pair: m.model.driveline().meshes[i].name.clone(),
                 curve: "loaded",
@@ -67,10 +72,10 @@ pub(super) fn write_mesh_stiffness(
     }
     write_csv(&mut mesh_stiffness_frame(&curves)?, path)?;
     let shown_mode = |pair: &str| {
-        let of_pair = plan
-            .modes
-            .iter()
-            .filter(|m| m.model.driveline().meshes[m.engaged_mesh].name == pair);
+        let of_pair = plan.modes.iter().filter(|m| {
+            let meshes = &m.model.driveline().meshes;
+            m.loaded_meshes().iter().any(|&i| meshes[i].name == pair)
+        });
         of_pair
             .clone()
             .find(|m| m.mode.group == Some(6))
@@ -95,9 +100,10 @@ pub(super) fn write_damage(
 ) -> Result<(Vec<DamageRow>, Vec<GearDutyCycle>), RunError> {
     let fatigue = &plan.fatigue;
     let mut rows: Vec<DamageRow> = Vec::new();
-    for realizations in modes {
+    for (realizations, planned) in modes.iter().zip(&plan.modes) {
         let first = realizations[0];
         for (j, g) in first.damage.iter().enumerate() {
+            let history = &planned.histories.histories[g.history];
             let per_hour: Vec<f64> = realizations
                 .iter()
                 .map(|r| r.damage[j].damage_per_hour)
@@ -105,8 +111,8 @@ pub(super) fn write_damage(
             let spread = SummaryStatistics::of(&per_hour).expect("realization 0 is there");
             rows.push(DamageRow {
                 mode_id: first.row.mode_id.clone(),
-                gear: first.gears[g.role as usize].clone(),
-                role: g.role,
+                gear: history.gear.clone(),
+                flanks: history.flanks,
                 failure_mode: g.failure,
                 worst_tooth: g.worst_tooth,
                 cycles: g.cycles,
@@ -133,36 +139,58 @@ pub(super) fn write_damage(
     write_csv(&mut frame, &dir.join("damage.csv"))?;
     let results: Vec<(&ModeResult, &PlannedMode)> =
         modes.iter().map(|r| r[0]).zip(&plan.modes).collect();
-    let mut gears: Vec<&str> = results
-        .iter()
-        .flat_map(|(r, _)| r.gears.iter().map(String::as_str))
-        .collect();
-    gears.sort_unstable();
-    gears.dedup();
-    let mut duty = Vec::new();
-    for gear in gears {
-        for failure in FailureMode::ALL {
-            let entries: Vec<DutyCycleEntry> = results
-                .iter()
-                .zip(&fatigue.duty_hours)
-                .filter(|(_, &hours)| hours > 0.0)
-                .flat_map(|((r, planned), &hours)| {
-                    r.damage
-                        .iter()
-                        .filter(move |g| r.gears[g.role as usize] == gear && g.failure == failure)
-                        .map(move |g| DutyCycleEntry {
-                            hours,
-                            damage: g,
-                            curve: planned.rating.curve(g.role, g.failure),
-                        })
-                })
-                .collect();
-            duty.push(GearDutyCycle {
-                gear: gear.into(),
-                failure,
-                damage: rate_duty_cycle(&entries, fatigue.duty_total_h, &fatigue.rating),
-            });
+    // A gear's root, and each flank of it, over every mode that loads it: the same flank of one
+    // gear is one flank whichever mesh works on it.
+    let mut keys: Vec<(&str, FailureMode, Option<Flank>)> = Vec::new();
+    for (_, planned) in &results {
+        for h in &planned.histories.histories {
+            let flank = match (h.failure, h.flanks) {
+                (FailureMode::Contact, LoadedFlanks::One(f)) => Some(f),
+                _ => None,
+            };
+            keys.push((h.gear.as_str(), h.failure, flank));
         }
+    }
+    keys.sort_unstable();
+    keys.dedup();
+    let mut duty = Vec::new();
+    for (gear, failure, flank) in keys {
+        let of_key = |h: &StressHistory| {
+            h.gear == gear
+                && h.failure == failure
+                && (flank.is_none() || h.flanks == LoadedFlanks::One(flank.unwrap()))
+        };
+        let mut flanks: Option<LoadedFlanks> = flank.map(LoadedFlanks::One);
+        let entries: Vec<DutyCycleEntry> = results
+            .iter()
+            .zip(&fatigue.duty_hours)
+            .filter(|(_, &hours)| hours > 0.0)
+            .flat_map(|((r, planned), &hours)| {
+                r.damage
+                    .iter()
+                    .filter(|g| of_key(&planned.histories.histories[g.history]))
+                    .map(move |g| DutyCycleEntry {
+                        hours,
+                        damage: g,
+                        curve: &planned.rating.curves[g.history],
+                    })
+            })
+            .collect();
+        for (_, planned) in &results {
+            for h in planned.histories.histories.iter().filter(|h| of_key(h)) {
+                flanks = Some(match flanks {
+                    None => h.flanks,
+                    Some(f) if f == h.flanks => f,
+                    Some(_) => LoadedFlanks::Both,
+                });
+            }
+        }
+        duty.push(GearDutyCycle {
+            gear: gear.into(),
+            flanks: flanks.expect("a key comes from a history"),
+            failure,
+            damage: rate_duty_cycle(&entries, fatigue.duty_total_h, &fatigue.rating),
+        });
     }
     let mut frame = duty_cycle_frame(&duty)?;
     write_parquet(&mut frame, &dir.join("duty_cycle.parquet"))?;
@@ -190,6 +218,7 @@ pub(super) fn record_run_summary(
                         d.mode_id == m.mode.id
                             && d.gear == limit.gear
                             && d.failure_mode == limit.failure
+                            && (d.failure_mode == FailureMode::Bending || d.flanks == limit.flanks)
                     })
                     .map_or(0.0, |d| d.damage_per_hour);
                 (m.mode.id.clone(), per_hour)
@@ -215,38 +244,79 @@ pub(super) fn summary_row(plan: &Plan, planned: &PlannedMode, outcome: &ModeOutc
             max: m.max_abs(),
         })
     };
-    let mesh = outcome.mesh.as_ref().map(|s| MeshColumns {
-        force_n: s.force_n,
-        percentile_bound_n: s.percentile_bound_n,
-        pinion: vibration(&s.pinion),
-        wheel: vibration(&s.wheel),
-    });
-    let stress = outcome.stress_peaks_pa.map(|peaks| {
-        let of = |failure: FailureMode| {
-            GearRole::ALL.map(|r| peaks[r as usize][failure as usize] * 1e-6)
-        };
-        StressColumns {
-            bending_max_mpa: of(FailureMode::Bending),
-            contact_max_mpa: of(FailureMode::Contact),
+    let meshes: Vec<LoadedMeshColumns> = outcome
+        .pairs
+        .iter()
+        .enumerate()
+        .map(|(k, pair)| LoadedMeshColumns {
+            mesh: pair.mesh.clone(),
+            pinion: pair.pinion.clone(),
+            wheel: pair.wheel.clone(),
+            frequency_hz: planned.mesh_frequency_hz(k),
+            force: outcome.mesh.get(k).map(|s| ForceColumns {
+                force_n: s.force_n,
+                percentile_bound_n: s.percentile_bound_n,
+            }),
+        })
+        .collect();
+    let histories = &planned.histories.histories;
+    let mut gears: Vec<GearColumns> = Vec::new();
+    for history in histories {
+        if gears.iter().any(|g| g.gear == history.gear) {
+            continue;
         }
-    });
-    let damage = &outcome.damage;
-    let damage_columns = (!damage.is_empty()).then(|| {
-        let per_hour = |role: GearRole, failure: FailureMode| {
-            damage
+        let of_gear: Vec<usize> = (0..histories.len())
+            .filter(|&j| histories[j].gear == history.gear)
+            .collect();
+        let worst = |values: &dyn Fn(usize) -> Option<f64>, failure: FailureMode| {
+            of_gear
                 .iter()
-                .find(|g| g.role == role && g.failure == failure)
-                .map_or(0.0, |g| g.damage_per_hour)
+                .filter(|&&j| histories[j].failure == failure)
+                .map(|&j| values(j))
+                .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)))
         };
-        let of = |failure| GearRole::ALL.map(|r| per_hour(r, failure));
-        let bending = of(FailureMode::Bending);
-        let contact = of(FailureMode::Contact);
-        DamageColumns {
-            bending_damage_per_hour: bending,
-            contact_damage_per_hour: contact,
-            life_hours: [0, 1].map(|g| life_of(bending[g].max(contact[g]))),
-        }
-    });
+        let peak = |j: usize| outcome.stress_peaks_pa.as_ref().map(|p| p[j] * 1e-6);
+        let per_hour = |j: usize| {
+            outcome
+                .damage
+                .iter()
+                .find(|g| g.history == j)
+                .map(|g| g.damage_per_hour)
+        };
+        let stress = outcome.stress_peaks_pa.is_some().then(|| StressColumns {
+            bending_max_mpa: worst(&peak, FailureMode::Bending).expect("with the peaks"),
+            contact_max_mpa: worst(&peak, FailureMode::Contact).expect("with the peaks"),
+        });
+        let damage = (!outcome.damage.is_empty()).then(|| {
+            let bending = worst(&per_hour, FailureMode::Bending).expect("with the damage");
+            let contact = worst(&per_hour, FailureMode::Contact).expect("with the damage");
+            DamageColumns {
+                bending_damage_per_hour: bending,
+                contact_damage_per_hour: contact,
+                life_hours: life_of(bending.max(contact)),
+            }
+        });
+        // The first loaded mesh that turns the gear watched its vibration.
+        let vibration = outcome
+            .pairs
+            .iter()
+            .zip(&outcome.mesh)
+            .find_map(|(pair, s)| {
+                if pair.pinion == history.gear {
+                    Some(vibration(&s.pinion))
+                } else if pair.wheel == history.gear {
+                    Some(vibration(&s.wheel))
+                } else {
+                    None
+                }
+            });
+        gears.push(GearColumns {
+            gear: history.gear.clone(),
+            vibration,
+            stress,
+            damage,
+        });
+    }
     let engine_speed_rpm = rad_per_s_to_rpm(planned.engine_speed_rad_per_s);
     SummaryRow {
         mode_id: mode.id.clone(),
@@ -257,10 +327,7 @@ pub(super) fn summary_row(plan: &Plan, planned: &PlannedMode, outcome: &ModeOutc
         engine_speed_rpm,
         engine_torque_nm: planned.engine_torque_nm,
         engine_above_rated_speed: engine_speed_rpm > plan.engine_rated_speed_rpm,
-        pair: outcome.pair.mesh.clone(),
-        mesh_frequency_hz: planned.mesh_frequency_hz(),
-        mesh,
-        stress,
-        damage: damage_columns,
+        meshes,
+        gears,
     }
 }

@@ -5,7 +5,7 @@
 use super::ownership::check_recording_file;
 use super::RunError;
 use crate::plan::{Plan, RecordingPlan, RecordingSink, DEFAULT_RECORDING_FILE};
-use crate::recording::{blueprint, signal_series, RecordedMode, RecordingError};
+use crate::recording::{blueprint, signal_series, stress_series, RecordedMode, RecordingError};
 use ptolife_stages::dynamics::signal::SignalLayout;
 use rerun::{RecordingStream, RecordingStreamBuilder, RecordingStreamError};
 use std::path::{Component, Path, PathBuf};
@@ -254,14 +254,18 @@ fn recorded_modes(plan: &Plan) -> Vec<RecordedMode> {
         .iter()
         .map(|m| {
             let driveline = m.model.driveline();
-            let engaged = &driveline.meshes[m.engaged_mesh];
             RecordedMode {
                 mode_id: m.mode.id.clone(),
                 signals: signal_series(&SignalLayout::of(&m.model)),
-                engaged_pair: engaged.name.clone(),
-                stressed_gears: plan.stages.tooth_stress.then(|| {
-                    [engaged.pinion, engaged.wheel].map(|b| driveline.bodies[b].name.clone())
-                }),
+                loaded_meshes: m
+                    .loaded_meshes()
+                    .iter()
+                    .map(|&i| driveline.meshes[i].name.clone())
+                    .collect(),
+                stresses: plan
+                    .stages
+                    .tooth_stress
+                    .then(|| stress_series(&m.histories.histories)),
                 rainflow: plan.stages.damage,
             }
         })

@@ -172,6 +172,13 @@ pub struct MeshSpec {
     /// Tooth friction coefficient; the driveline's `friction_coefficient` when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<NonNegative>,
+    /// Direction of the driven gear's centre seen from the driving gear's \[°\], counter-clockwise,
+    /// looking at the gearbox so that the engine turns counter-clockwise; 0 when left out (the
+    /// gears in a row). It matters only for a gear in two meshes, an idler: it sets the angle
+    /// between the idler's two lines of action, so its bearing load, and the phase of its second
+    /// mesh.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction_deg: Option<f64>,
 }
 
 /// A torsional coupling between two bodies, with a radial part where it centres one gear in

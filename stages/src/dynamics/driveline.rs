@@ -149,6 +149,11 @@ pub struct GearMeshDefinition {
     pub friction_law: FrictionLaw,
     /// The contact the mesh stiffness follows when the pair is in power flow.
     pub contact: ContactModel,
+    /// Direction of the driven gear's centre seen from the driving gear's, in the housing,
+    /// counter-clockwise with the engine turning counter-clockwise \[rad\]. It matters only where
+    /// a gear meshes twice (an idler): it sets the angle between the two lines of action and the
+    /// phase of the second mesh.
+    pub direction_rad: f64,
 }
 
 /// A constant torque opposing the rotation of a body: churning and bearing drag of an idle gear.
@@ -181,8 +186,9 @@ pub struct Driveline {
     pub engine: BodyId,
     /// The body the load torque acts on.
     pub load: BodyId,
-    /// Index in `meshes` of the pair that carries the power.
-    pub engaged_mesh: usize,
+    /// Indices in `meshes` of the pairs that carry the power, from the engine to the load: one,
+    /// or several in series (an idler, a two-stage train).
+    pub loaded_meshes: Vec<usize>,
 }
 
 fn positive(parameter: String, value: f64) -> Result<(), ParameterError> {
@@ -232,9 +238,11 @@ impl Driveline {
         })
     }
 
-    /// Speed ratio engine / load through the engaged pair.
+    /// Speed ratio engine / load through the loaded pairs.
     pub fn transmission_ratio(&self) -> Result<f64, ParameterError> {
-        Ok(self.gear_pair(self.engaged_mesh)?.ratio())
+        self.loaded_meshes
+            .iter()
+            .try_fold(1.0, |ratio, &m| Ok(ratio * self.gear_pair(m)?.ratio()))
     }
 
     /// Check every parameter: masses, inertias, stiffnesses and geometry positive and finite,
@@ -328,20 +336,22 @@ impl Driveline {
             positive(format!("{at}.stiffness_n_per_m"), c.stiffness_n_per_m)?;
             non_negative(format!("{at}.damping_n_s_per_m"), c.damping_n_s_per_m)?;
         }
-        if self.engaged_mesh >= self.meshes.len() {
+        if let Some(&m) = self.loaded_meshes.iter().find(|&&m| m >= self.meshes.len()) {
             return Err(ParameterError::new(
-                "engaged_mesh",
-                format!(
-                    "no mesh {}; there are {}",
-                    self.engaged_mesh,
-                    self.meshes.len()
-                ),
+                "loaded_meshes",
+                format!("no mesh {m}; there are {}", self.meshes.len()),
             ));
         }
         for (i, m) in self.meshes.iter().enumerate() {
             let at = format!("meshes[{}]", m.name);
             non_negative(format!("{at}.damping_ratio"), m.damping_ratio)?;
             non_negative(format!("{at}.friction_coefficient"), m.friction_coefficient)?;
+            if !m.direction_rad.is_finite() {
+                return Err(ParameterError::new(
+                    format!("{at}.direction_rad"),
+                    format!("must be a finite angle, got {}", m.direction_rad),
+                ));
+            }
             if let FrictionLaw::Regularised { velocity_m_per_s } = m.friction_law {
                 positive(
                     format!("{at}.friction_law.velocity_m_per_s"),
@@ -400,6 +410,7 @@ impl Driveline {
                 "is not connected to the engine by any coupling or mesh",
             ));
         }
+        self.placements()?;
         Ok(())
     }
 

@@ -1,6 +1,6 @@
 //! The dynamics half: the involute gear geometry, the time-varying mesh stiffness, the
 //! lumped-parameter driveline network with its gear positions (`network`) and its equations of
-//! motion, the natural modes (`modes`), the integrator, the streaming `simulate` stage and its
+//! motion with each mesh's place in the housing (`placement`), the natural modes (`modes`), the integrator, the streaming `simulate` stage and its
 //! output sampling, the step RK4 can take on the network (`stability`), and the `mesh_force`
 //! stage that summarises what the simulation gives.
 
@@ -13,6 +13,7 @@ pub mod model;
 pub mod modes;
 pub mod network;
 pub mod output_sampler;
+pub mod placement;
 pub mod shao2022;
 pub mod signal;
 pub mod simulate;

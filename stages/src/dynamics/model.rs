@@ -6,6 +6,7 @@ use crate::dynamics::driveline::{ContactModel, DampingMass, Driveline, Parameter
 use crate::dynamics::mesh_stiffness::{
     fractional_part, MeshConditions, MeshContact, MeshPhaseTable, MeshStiffness,
 };
+use crate::dynamics::placement::Projection;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -45,9 +46,15 @@ struct SupportBlock {
 struct CompiledMesh {
     pinion: GearDofs,
     wheel: GearDofs,
+    /// Where this mesh is not a gear's first, its line of action in that gear's frame: pinion,
+    /// wheel. `None` for both on every mesh of a train without idlers, whose evaluation then
+    /// takes the gears' x as the line of action.
+    projections: Option<[Option<Projection>; 2]>,
     pinion_teeth: f64,
     /// Mesh periods per radian of pinion rotation, z1/2π.
     phase_per_rad: f64,
+    /// Mesh periods added to the phase: 0 but for the second mesh of an idler.
+    phase_offset: f64,
     pinion_base_radius_m: f64,
     wheel_base_radius_m: f64,
     /// 2ξ·√m_e: the damping is this times √k.
@@ -59,14 +66,77 @@ struct CompiledMesh {
     table: MeshPhaseTable,
 }
 
+/// A gear's displacement along (`row` 0) or across (1) a mesh's line of action.
+#[inline]
+fn projected(q: &[f64], dofs: GearDofs, projection: Option<Projection>, row: usize) -> f64 {
+    match projection {
+        Some(p) => p[row][0] * q[dofs.lateral] + p[row][1] * q[dofs.vertical],
+        None => {
+            q[if row == 0 {
+                dofs.lateral
+            } else {
+                dofs.vertical
+            }]
+        }
+    }
+}
+
+/// Add `force` along (`row` 0) or across (1) a mesh's line of action to a gear's x and y.
+#[inline]
+fn add_projected(
+    acc: &mut [f64],
+    dofs: GearDofs,
+    projection: Option<Projection>,
+    row: usize,
+    force: f64,
+) {
+    match projection {
+        Some(p) => {
+            acc[dofs.lateral] += p[row][0] * force;
+            acc[dofs.vertical] += p[row][1] * force;
+        }
+        None => {
+            acc[if row == 0 {
+                dofs.lateral
+            } else {
+                dofs.vertical
+            }] += force
+        }
+    }
+}
+
 impl CompiledMesh {
-    /// rb1·θ1 − rb2·θ2 + x1 − x2 for coordinates (or, given velocities, its rate).
+    /// rb1·θ1 − rb2·θ2 + x1 − x2 for coordinates (or, given velocities, its rate), x along this
+    /// mesh's line of action.
     #[inline]
     fn relative_displacement(&self, q: &[f64]) -> f64 {
-        self.pinion_base_radius_m * q[self.pinion.angle]
-            - self.wheel_base_radius_m * q[self.wheel.angle]
-            + q[self.pinion.lateral]
-            - q[self.wheel.lateral]
+        match self.projections {
+            None => {
+                self.pinion_base_radius_m * q[self.pinion.angle]
+                    - self.wheel_base_radius_m * q[self.wheel.angle]
+                    + q[self.pinion.lateral]
+                    - q[self.wheel.lateral]
+            }
+            Some([p, w]) => {
+                self.pinion_base_radius_m * q[self.pinion.angle]
+                    - self.wheel_base_radius_m * q[self.wheel.angle]
+                    + projected(q, self.pinion, p, 0)
+                    - projected(q, self.wheel, w, 0)
+            }
+        }
+    }
+
+    /// The relative displacement across the line of action, y1 − y2 (or its rate).
+    #[cfg(test)]
+    fn relative_sliding(&self, q: &[f64]) -> f64 {
+        let [p, w] = self.projections.unwrap_or([None, None]);
+        projected(q, self.pinion, p, 1) - projected(q, self.wheel, w, 1)
+    }
+
+    /// The mesh phase at pinion angle `angle_rad`, not wrapped.
+    #[inline]
+    fn phase(&self, angle_rad: f64) -> f64 {
+        self.phase_per_rad * angle_rad + self.phase_offset
     }
 }
 
@@ -179,11 +249,13 @@ impl DrivelineModel {
                 damping: c.damping_n_s_per_m,
             })
         }));
+        let placements = driveline.placements()?;
         let meshes = driveline
             .meshes
             .iter()
+            .zip(&placements)
             .enumerate()
-            .map(|(i, m)| {
+            .map(|(i, (m, placement))| {
                 let pair = driveline.gear_pair(i)?;
                 let stiffness = Arc::new(MeshStiffness::new(&pair, &driveline.material));
                 let (rb1, rb2) = (pair.pinion.base_radius_m(), pair.wheel.base_radius_m());
@@ -204,11 +276,17 @@ impl DrivelineModel {
                     }
                 };
                 let conditions = MeshConditions::UNLOADED;
+                let projections = [placement.pinion.projection, placement.wheel.projection];
                 Ok(CompiledMesh {
                     pinion: gear_dofs[m.pinion].unwrap(),
                     wheel: gear_dofs[m.wheel].unwrap(),
+                    projections: projections
+                        .iter()
+                        .any(Option::is_some)
+                        .then_some(projections),
                     pinion_teeth: f64::from(pair.pinion.teeth),
                     phase_per_rad: f64::from(pair.pinion.teeth) / TAU,
+                    phase_offset: placement.phase_offset,
                     pinion_base_radius_m: rb1,
                     wheel_base_radius_m: rb2,
                     damping_per_sqrt_stiffness: 2.0 * m.damping_ratio * equivalent_mass_kg.sqrt(),
@@ -306,7 +384,7 @@ impl DrivelineModel {
 
     /// The stiffness matrix of the network linearised about rest: the couplings and supports,
     /// and each mesh at its mean stiffness along its line of action, k·g·gᵀ with
-    /// g = (rb1 at θ1, −rb2 at θ2, 1 at x1, −1 at x2). Friction, which couples y to the mesh force
+    /// g = (rb1 at θ1, −rb2 at θ2, 1 at x1, −1 at x2), x1 and x2 along the mesh's line of action. Friction, which couples y to the mesh force
     /// without a potential, and the drags are left out: the matrix is symmetric.
     pub fn stiffness_matrix(&self) -> DMatrix<f64> {
         let n = self.dof_count();
@@ -326,12 +404,17 @@ impl DrivelineModel {
             spring(&[(s.first_dof + i, 1.0)], stiffness);
         }
         for (index, m) in self.meshes.iter().enumerate() {
+            let [p, w] = m.projections.unwrap_or([None, None]);
+            let along = |projection: Option<Projection>| projection.map_or([1.0, 0.0], |p| p[0]);
+            let (p, w) = (along(p), along(w));
             spring(
                 &[
                     (m.pinion.angle, m.pinion_base_radius_m),
                     (m.wheel.angle, -m.wheel_base_radius_m),
-                    (m.pinion.lateral, 1.0),
-                    (m.wheel.lateral, -1.0),
+                    (m.pinion.lateral, p[0]),
+                    (m.pinion.vertical, p[1]),
+                    (m.wheel.lateral, -w[0]),
+                    (m.wheel.vertical, -w[1]),
                 ],
                 self.mean_mesh_stiffness_n_per_m(index),
             );
@@ -339,7 +422,7 @@ impl DrivelineModel {
         k
     }
 
-    /// The model to run at `point`: the mesh in power flow loaded by its static mean force when
+    /// The model to run at `point`: the meshes in power flow loaded by their static mean force when
     /// its definition asks for loaded contact, every mesh's friction law at its pinion's speed.
     /// The static force comes from this model's static deflection under the mean torques.
     pub fn at_operating_point(&self, point: &OperatingPoint) -> Result<Self, ParameterError> {
@@ -354,7 +437,7 @@ impl DrivelineModel {
         let mut scratch = vec![0.0; self.dof_count()];
         self.accelerations(&q, &speeds, inputs, &mut scratch, Some(&mut samples));
         let mut model = self.clone();
-        let engaged = self.driveline.engaged_mesh;
+        let loaded = &self.driveline.loaded_meshes;
         for (i, (mesh, definition)) in model
             .meshes
             .iter_mut()
@@ -362,7 +445,7 @@ impl DrivelineModel {
             .enumerate()
         {
             let contact = match definition.contact {
-                ContactModel::Loaded if i == engaged => MeshContact::Loaded {
+                ContactModel::Loaded if loaded.contains(&i) => MeshContact::Loaded {
                     force_n: samples[i].force_n.max(0.0),
                 },
                 _ => MeshContact::Unloaded,
@@ -495,7 +578,7 @@ impl DrivelineModel {
         }
         for (i, m) in self.meshes.iter().enumerate() {
             let (p, w) = (m.pinion, m.wheel);
-            let phase = m.phase_per_rad * (q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
+            let phase = m.phase(q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
             let state = m.table.state_at(phase);
             let k = state.stiffness_n_per_m;
             // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
@@ -505,10 +588,20 @@ impl DrivelineModel {
             let friction = m.friction_coefficient * state.friction_direction * force;
             acc[p.angle] -= m.pinion_base_radius_m * force;
             acc[w.angle] += m.wheel_base_radius_m * force;
-            acc[p.lateral] -= force;
-            acc[w.lateral] += force;
-            acc[p.vertical] += friction;
-            acc[w.vertical] -= friction;
+            match m.projections {
+                None => {
+                    acc[p.lateral] -= force;
+                    acc[w.lateral] += force;
+                    acc[p.vertical] += friction;
+                    acc[w.vertical] -= friction;
+                }
+                Some([pp, wp]) => {
+                    add_projected(acc, p, pp, 0, -force);
+                    add_projected(acc, w, wp, 0, force);
+                    add_projected(acc, p, pp, 1, friction);
+                    add_projected(acc, w, wp, 1, -friction);
+                }
+            }
             if let Some(out) = meshes.as_deref_mut() {
                 out[i] = MeshSample {
                     force_n: force,
@@ -540,7 +633,7 @@ impl DrivelineModel {
             if rate <= 0.0 || m.table.jump_phases().is_empty() {
                 continue;
             }
-            let phase = m.phase_per_rad * (q[m.pinion.angle] + lead_s * v[m.pinion.angle]);
+            let phase = m.phase(q[m.pinion.angle] + lead_s * v[m.pinion.angle]);
             let frac = fractional_part(phase);
             let ahead = m
                 .table
@@ -587,7 +680,7 @@ impl DrivelineModel {
             .map(|m| {
                 let k = m
                     .table
-                    .state_at(m.phase_per_rad * q[m.pinion.angle])
+                    .state_at(m.phase(q[m.pinion.angle]))
                     .stiffness_n_per_m;
                 (k, m.relative_displacement(q))
             })
@@ -621,14 +714,14 @@ impl DrivelineModel {
             .sum::<f64>();
         let mut friction = 0.0;
         for m in &self.meshes {
-            let state = m.table.state_at(m.phase_per_rad * q[m.pinion.angle]);
+            let state = m.table.state_at(m.phase(q[m.pinion.angle]));
             let k = state.stiffness_n_per_m;
             let rate = m.relative_displacement(v);
             let c = m.damping_per_sqrt_stiffness * k.sqrt();
             dissipated += c * rate * rate;
             let force = k * m.relative_displacement(q) + c * rate;
             let friction_force = m.friction_coefficient * state.friction_direction * force;
-            friction += friction_force * (v[m.pinion.vertical] - v[m.wheel.vertical]);
+            friction += friction_force * m.relative_sliding(v);
         }
         [engine, load, dissipated, friction]
     }

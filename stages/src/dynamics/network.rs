@@ -216,7 +216,7 @@ impl DrivelineNetwork {
     }
 
     /// The driveline of position `position`: its engaged couplings and meshes, its drags, the
-    /// mesh on its power path from the engine to the load as the loaded one.
+    /// meshes on its power path from the engine to the load as the loaded ones.
     pub fn driveline(&self, position: usize) -> Result<Driveline, NetworkError> {
         let p = &self.positions[position];
         let error = |message: String| NetworkError {
@@ -259,42 +259,28 @@ impl DrivelineNetwork {
             engine: self.engine,
             load: self.load,
             // Set below, once the power path is known; the kinematics do not read it.
-            engaged_mesh: 0,
+            loaded_meshes: Vec::new(),
         };
         let speeds = driveline
             .nominal_speed_ratios()
             .map_err(|e| error(format!("position {}: {}", p.id, e.reason)))?;
         let loaded = self.power_path_meshes(&couplings, &meshes);
-        let engaged_mesh = match loaded.as_slice() {
-            [] if self.reachable(&couplings, &meshes, self.engine, None)[self.load] => {
-                return Err(error(format!(
+        if loaded.is_empty() {
+            let message = if self.reachable(&couplings, &meshes, self.engine, None)[self.load] {
+                format!(
                     "position {} drives {} (the load) from {} (the engine) through couplings \
                      alone: no mesh carries its power, so there is no gear to rate",
                     p.id, self.bodies[self.load].name, self.bodies[self.engine].name
-                )))
-            }
-            [] => {
-                return Err(error(format!(
+                )
+            } else {
+                format!(
                     "position {} has no power path: no chain of engaged couplings and meshes \
                      leads from {} (the engine) to {} (the load)",
                     p.id, self.bodies[self.engine].name, self.bodies[self.load].name
-                )))
-            }
-            [one] => *one,
-            several => {
-                return Err(error(format!(
-                    "position {} carries the power through meshes {} (in series, an idler or a \
-                     two-stage train, or side by side); the tooth stress and rating take one \
-                     loaded mesh per position, so this layout cannot be rated yet",
-                    p.id,
-                    several
-                        .iter()
-                        .map(|&m| self.meshes[m].name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(" and ")
-                )))
-            }
-        };
+                )
+            };
+            return Err(error(message));
+        }
         if let Some(i) = speeds.iter().position(Option::is_none) {
             return Err(error(format!(
                 "in position {}, {} is joined to nothing that turns: engage a coupling or mesh \
@@ -302,22 +288,33 @@ impl DrivelineNetwork {
                 p.id, self.bodies[i].name
             )));
         }
-        let pinion = self.meshes[engaged_mesh].pinion;
-        let wheel = self.meshes[engaged_mesh].wheel;
-        if self.nearer_to_engine(&couplings, &meshes, wheel, pinion) {
-            return Err(NetworkError {
-                part: NetworkPart::Mesh(engaged_mesh),
-                message: format!(
-                    "in position {}, {} drives {}: list the driving gear first in the mesh's \
-                     `gears`",
-                    p.id, self.bodies[wheel].name, self.bodies[pinion].name
-                ),
-            });
+        for &m in &loaded {
+            let (pinion, wheel) = (self.meshes[m].pinion, self.meshes[m].wheel);
+            if self.nearer_to_engine(&couplings, &meshes, wheel, pinion) {
+                return Err(NetworkError {
+                    part: NetworkPart::Mesh(m),
+                    message: format!(
+                        "in position {}, {} drives {}: list the driving gear first in the mesh's \
+                         `gears`",
+                        p.id, self.bodies[wheel].name, self.bodies[pinion].name
+                    ),
+                });
+            }
         }
-        driveline.engaged_mesh = meshes
+        // From the engine to the load: each loaded mesh's driving gear is nearer the engine than
+        // the next one's.
+        let mut ordered = loaded;
+        let hops = self.hops_from_engine(&couplings, &meshes);
+        ordered.sort_by_key(|&m| hops[self.meshes[m].pinion]);
+        driveline.loaded_meshes = ordered
             .iter()
-            .position(|&m| m == engaged_mesh)
-            .expect("the power path runs through engaged meshes");
+            .map(|&l| {
+                meshes
+                    .iter()
+                    .position(|&m| m == l)
+                    .expect("the power path runs through engaged meshes")
+            })
+            .collect();
         Ok(driveline)
     }
 
@@ -361,6 +358,39 @@ impl DrivelineNetwork {
             .collect();
         self.reachable(couplings, &others, self.engine, Some(b))[a]
             && !self.reachable(couplings, &others, self.engine, Some(a))[b]
+    }
+
+    /// Every body's distance from the engine in couplings and meshes passed.
+    fn hops_from_engine(&self, couplings: &[&Coupling], meshes: &[usize]) -> Vec<usize> {
+        let mut edges: Vec<(BodyId, BodyId)> = couplings.iter().map(|c| c.bodies).collect();
+        edges.extend(
+            meshes
+                .iter()
+                .map(|&m| (self.meshes[m].pinion, self.meshes[m].wheel)),
+        );
+        let mut hops = vec![usize::MAX; self.bodies.len()];
+        hops[self.engine] = 0;
+        let mut frontier = vec![self.engine];
+        while !frontier.is_empty() {
+            let mut next = Vec::new();
+            for &at in &frontier {
+                for &(a, b) in &edges {
+                    let other = if a == at {
+                        b
+                    } else if b == at {
+                        a
+                    } else {
+                        continue;
+                    };
+                    if hops[other] == usize::MAX {
+                        hops[other] = hops[at] + 1;
+                        next.push(other);
+                    }
+                }
+            }
+            frontier = next;
+        }
+        hops
     }
 
     /// The bodies `from` reaches through `couplings` and `meshes` without entering `avoid`.
@@ -426,7 +456,8 @@ mod tests {
             let d = network
                 .driveline(network.position(position.id()).unwrap())
                 .unwrap();
-            assert_eq!(d.meshes[d.engaged_mesh].name, loaded);
+            assert_eq!(d.loaded_meshes.len(), 1);
+            assert_eq!(d.meshes[d.loaded_meshes[0]].name, loaded);
             assert_eq!(d.bodies[d.drags[0].body].name, idle);
             // Both meshes stay in mesh, one sleeve is engaged.
             assert_eq!(

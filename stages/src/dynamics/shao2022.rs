@@ -231,6 +231,7 @@ impl Shao2022Parameters {
             friction_coefficient: self.friction_coefficient,
             friction_law: self.friction_law,
             contact: self.mesh_contact,
+            direction_rad: 0.0,
         }
     }
 
@@ -382,6 +383,65 @@ impl Shao2022Parameters {
         self.reduced_network()
             .driveline(0)
             .expect("the preset is a valid network")
+    }
+}
+
+#[cfg(test)]
+impl Shao2022Parameters {
+    /// The 1000 pair with a 31-tooth idler (module 6, lumped as gear 4) between its gears, for
+    /// the tests of gears in two meshes: engine —clutch— gear2 ⟶ idler ⟶ gear4 —coupling— load,
+    /// the idler to the right of gear 2 and gear 4's centre at `direction_rad` seen from the
+    /// idler's.
+    pub(crate) fn idler_driveline(&self, direction_rad: f64) -> Driveline {
+        let idler = GearParameters {
+            geometry: GearGeometry {
+                teeth: 31,
+                ..self.gear4.geometry.clone()
+            },
+            ..self.gear4.clone()
+        };
+        let network = DrivelineNetwork {
+            name: "idler".into(),
+            material: self.material,
+            bodies: vec![
+                Self::rotor("engine", self.engine_inertia_kg_m2),
+                self.gear_body("gear2", &self.gear2),
+                self.gear_body("idler", &idler),
+                self.gear_body("gear4", &self.gear4),
+                Self::rotor("load", self.load_inertia_kg_m2),
+            ],
+            couplings: vec![
+                Self::coupling(
+                    "clutch",
+                    0,
+                    1,
+                    self.clutch_stiffness_nm_per_rad,
+                    self.clutch_damping_nm_s_per_rad,
+                ),
+                Self::coupling(
+                    "coupling",
+                    3,
+                    4,
+                    self.coupling_stiffness_nm_per_rad,
+                    self.coupling_damping_nm_s_per_rad,
+                ),
+            ],
+            meshes: vec![
+                self.mesh("2-i", 1, 2),
+                GearMeshDefinition {
+                    direction_rad,
+                    ..self.mesh("i-4", 2, 3)
+                },
+            ],
+            engine: 0,
+            load: 4,
+            positions: vec![GearPositionDefinition {
+                id: "pto1000".into(),
+                engaged: Vec::new(),
+                drags: Vec::new(),
+            }],
+        };
+        network.driveline(0).expect("a valid network")
     }
 }
 

@@ -5,6 +5,7 @@
 //! layout's signals.
 
 use crate::dynamics::model::DrivelineModel;
+use crate::dynamics::placement::Flank;
 use std::fmt;
 use std::sync::Arc;
 
@@ -78,6 +79,8 @@ pub enum Owner {
     Body(String),
     /// A gear mesh, by its name (`2-4`).
     Mesh(String),
+    /// One flank of a gear, by the gear's name, where a mode loads both flanks (an idler).
+    Flank(String, Flank),
 }
 
 /// One signal: an owner and a quantity.
@@ -114,14 +117,24 @@ impl Signal {
         }
     }
 
+    /// The contact stress of one flank of gear `gear`, for a gear whose two flanks a mode
+    /// loads.
+    pub fn flank(gear: &str, flank: Flank) -> Self {
+        Self {
+            owner: Owner::Flank(gear.to_string(), flank),
+            quantity: Quantity::ContactStress,
+        }
+    }
+
     /// The column name in signal tables: `engine_torque_nm`, `gear2.accel_lateral_g`,
-    /// `mesh2-4.force_n`.
+    /// `mesh2-4.force_n`, `idler.leading_contact`.
     pub fn column_name(&self) -> String {
         let suffix = self.quantity.column_suffix();
         match &self.owner {
             Owner::Excitation => suffix.to_string(),
             Owner::Body(body) => format!("{body}.{suffix}"),
             Owner::Mesh(mesh) => format!("mesh{mesh}.{suffix}"),
+            Owner::Flank(gear, flank) => format!("{gear}.{}_{suffix}", flank.name()),
         }
     }
 
@@ -149,6 +162,9 @@ impl Signal {
             (Owner::Mesh(mesh), Quantity::MeshStiffness) => format!("mesh/{mesh}/stiffness"),
             (Owner::Body(gear), Quantity::BendingStress) => format!("stress/{gear}/bending"),
             (Owner::Body(gear), Quantity::ContactStress) => format!("stress/{gear}/contact"),
+            (Owner::Flank(gear, flank), Quantity::ContactStress) => {
+                format!("stress/{gear}/contact/{}", flank.name())
+            }
             _ => return None,
         };
         Some(path)
@@ -164,6 +180,9 @@ impl Signal {
         };
         match &self.owner {
             Owner::Body(gear) => Some(format!("rainflow/{gear}/{failure}")),
+            Owner::Flank(gear, flank) => {
+                Some(format!("rainflow/{gear}/{failure}/{}", flank.name()))
+            }
             _ => None,
         }
     }

@@ -557,6 +557,7 @@ fn driven<'a, E>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::driveline::Driveline;
     use crate::dynamics::shao2022::Position;
     use crate::dynamics::shao2022::Shao2022Parameters;
     use crate::dynamics::signal::{Quantity, Signal};
@@ -720,14 +721,14 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_power_balance_closes_over_a_window() {
-        // Over 50 ms of group 6 with firing pulses, loaded contact and regularised friction:
-        // engine work = load work + dissipated + change in stored energy − work of the tooth
-        // friction on the gears − work of the stiffness variation (the parametric ½·k̇·δ², summed
-        // exactly as ½·Δk·(δ0² + δ1²)/2 between samples, so the idle mesh's jumps count too).
-        // Each term is computed from its physics, not from the equations of motion, so a wrong
-        // sign in any force of the model breaks the balance.
+    /// Over 50 ms of group 6 with loaded contact and regularised friction, in the 1000 position
+    /// of `driveline`:
+    /// engine work = load work + dissipated + change in stored energy − work of the tooth
+    /// friction on the gears − work of the stiffness variation (the parametric ½·k̇·δ², summed
+    /// exactly as ½·Δk·(δ0² + δ1²)/2 between samples, so an idle mesh's jumps count too).
+    /// Each term is computed from its physics, not from the equations of motion, so a wrong
+    /// sign in any force of the model breaks the balance.
+    fn assert_power_balance(driveline: Driveline) {
         let ratio = 41.0 / 22.0;
         let excitation = ConstantTorques {
             engine_nm: 1460.0 / ratio,
@@ -739,7 +740,7 @@ mod tests {
             engine_torque_nm: excitation.engine_nm,
             load_torque_nm: excitation.load_nm,
         };
-        let model = DrivelineModel::new(Shao2022Parameters::default().full(Position::Pto1000))
+        let model = DrivelineModel::new(driveline)
             .unwrap()
             .at_operating_point(&point)
             .unwrap();
@@ -804,6 +805,18 @@ mod tests {
             "residual {residual:e} J against {small:e} J"
         );
         assert!(dissipated > 0.0 && friction.abs() > 0.0 && parametric.abs() > 0.0);
+    }
+
+    #[test]
+    fn the_power_balance_closes_over_a_window() {
+        assert_power_balance(Shao2022Parameters::default().full(Position::Pto1000));
+    }
+
+    #[test]
+    fn the_power_balance_closes_through_an_idler() {
+        // The idler's second mesh acts through the projection of its frame and its own phase: a
+        // wrong sign or angle in either breaks the balance as a wrong force would.
+        assert_power_balance(Shao2022Parameters::default().idler_driveline(-1.2));
     }
 
     #[test]

@@ -3,16 +3,19 @@
 //! drive modes over a duty cycle ([`rate_duty_cycle`]), and which gear limits the design
 //! ([`limiting_duty_cycle`]).
 
+use crate::fatigue::histories::{LoadedFlanks, StressHistory};
 use crate::fatigue::rating::{FatigueRating, PermissibleCurve};
 use crate::fatigue::sn_curve::{safety_factor, SpectrumOnCurve};
 use crate::fatigue::tooth_rainflow::ToothCycles;
-use crate::fatigue::vocabulary::{FailureMode, GearRole};
+use crate::fatigue::vocabulary::FailureMode;
 
-/// The damage of one gear in one failure mode over one drive mode: its worst tooth's.
+/// The damage of one stress history (a gear's root or one flank) over one drive mode: its worst
+/// tooth's.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GearDamage {
-    /// Pinion or wheel.
-    pub role: GearRole,
+    /// The history, by its place among the mode's
+    /// ([`crate::fatigue::histories::StressHistories::histories`]).
+    pub history: usize,
     /// Bending or contact.
     pub failure: FailureMode,
     /// The tooth with the largest damage.
@@ -45,69 +48,64 @@ pub struct GearDamage {
     pub duration_h: f64,
 }
 
-/// The damage stage: Miner damage of every tooth of both gears in both failure modes over an
-/// analysed duration of `duration_s`, each gear on its permissible curve (`curve_of`, for example
-/// [`crate::fatigue::rating::PairRating::curve`]), reduced to each gear's worst tooth, pinion bending first.
-pub fn rate_gears<'a>(
+/// The damage stage: Miner damage of every tooth of every history over an analysed duration of
+/// `duration_s`, history `h` in failure mode `failures[h]` on its permissible curve `curves[h]`,
+/// reduced to each history's worst tooth, in history order.
+pub fn rate_gears(
     cycles: &ToothCycles,
     rating: &FatigueRating,
-    curve_of: impl Fn(GearRole, FailureMode) -> &'a PermissibleCurve,
+    failures: &[FailureMode],
+    curves: &[PermissibleCurve],
     duration_s: f64,
 ) -> Vec<GearDamage> {
     let duration_h = duration_s / 3600.0;
     let repetitions = rating.required_life_h / duration_h;
     let mut rows = Vec::new();
-    for role in GearRole::ALL {
-        for failure in FailureMode::ALL {
-            let permissible = curve_of(role, failure);
-            let curve = &permissible.curve;
-            // (tooth, damage, spectrum) of the worst tooth so far.
-            let mut worst: Option<(u32, f64, Spectrum)> = None;
-            let mut safety_factor: Option<f64> = None;
-            let mut exceeds_static = false;
-            for tooth in 0..cycles.teeth(role) {
-                let spectrum = cycles.spectrum(role, failure, tooth, false);
-                let damage = curve.damage(spectrum.iter().copied(), rating.rule);
-                if let Some(s) = curve.safety_factor(&spectrum, rating.rule, repetitions) {
-                    safety_factor = Some(safety_factor.map_or(s, |m: f64| m.min(s)));
-                }
-                exceeds_static |= spectrum.iter().any(|&(s, _)| curve.exceeds_static(s));
-                if worst.as_ref().is_none_or(|(_, d, _)| damage > *d) {
-                    worst = Some((tooth, damage, spectrum));
-                }
+    for (history, (&failure, permissible)) in failures.iter().zip(curves).enumerate() {
+        let curve = &permissible.curve;
+        // (tooth, damage, spectrum) of the worst tooth so far.
+        let mut worst: Option<(u32, f64, Spectrum)> = None;
+        let mut safety_factor: Option<f64> = None;
+        let mut exceeds_static = false;
+        for tooth in 0..cycles.teeth(history) {
+            let spectrum = cycles.spectrum(history, tooth, false);
+            let damage = curve.damage(spectrum.iter().copied(), rating.rule);
+            if let Some(s) = curve.safety_factor(&spectrum, rating.rule, repetitions) {
+                safety_factor = Some(safety_factor.map_or(s, |m: f64| m.min(s)));
             }
-            let (worst_tooth, damage, spectrum) = worst.unwrap_or((0, 0.0, Vec::new()));
-            let residue_damage = curve.damage(
-                cycles.spectrum(role, failure, worst_tooth, true),
-                rating.rule,
-            );
-            let reference_stress = permissible.reference.1;
-            let below_reference_damage = curve.damage(
-                spectrum
-                    .iter()
-                    .copied()
-                    .filter(|&(s, _)| s < reference_stress),
-                rating.rule,
-            );
-            let share = |part: f64| if damage > 0.0 { part / damage } else { 0.0 };
-            let damage_per_hour = damage / duration_h;
-            rows.push(GearDamage {
-                role,
-                failure,
-                worst_tooth,
-                damage,
-                damage_per_hour,
-                life_hours: life_of(damage_per_hour),
-                safety_factor,
-                residue_damage_share: share(residue_damage),
-                below_reference_damage_share: share(below_reference_damage),
-                cycles: cycles.count(role, failure, worst_tooth),
-                max_range_pa: cycles.max_range_pa(role, failure, worst_tooth),
-                exceeds_static,
-                spectrum,
-                duration_h,
-            });
+            exceeds_static |= spectrum.iter().any(|&(s, _)| curve.exceeds_static(s));
+            if worst.as_ref().is_none_or(|(_, d, _)| damage > *d) {
+                worst = Some((tooth, damage, spectrum));
+            }
         }
+        let (worst_tooth, damage, spectrum) = worst.unwrap_or((0, 0.0, Vec::new()));
+        let residue_damage = curve.damage(cycles.spectrum(history, worst_tooth, true), rating.rule);
+        let reference_stress = permissible.reference.1;
+        let below_reference_damage = curve.damage(
+            spectrum
+                .iter()
+                .copied()
+                .filter(|&(s, _)| s < reference_stress),
+            rating.rule,
+        );
+        let share = |part: f64| if damage > 0.0 { part / damage } else { 0.0 };
+        let damage_per_hour = damage / duration_h;
+        rows.push(GearDamage {
+            history,
+            failure,
+            worst_tooth,
+            damage,
+            damage_per_hour,
+            life_hours: life_of(damage_per_hour),
+            safety_factor,
+            residue_damage_share: share(residue_damage),
+            below_reference_damage_share: share(below_reference_damage),
+            cycles: cycles.count(history, worst_tooth),
+            max_range_pa: cycles.max_range_pa(history, worst_tooth),
+            exceeds_static,
+            spectrum,
+            duration_h,
+        });
     }
     rows
 }
@@ -148,10 +146,22 @@ pub struct DutyCycleDamage {
 pub struct GearDutyCycle {
     /// The gear, by its body name.
     pub gear: String,
+    /// The flank: a contact's, or those the root's stresses come from over the modes.
+    pub flanks: LoadedFlanks,
     /// Bending or contact.
     pub failure: FailureMode,
     /// Its damage over the duty cycle.
     pub damage: DutyCycleDamage,
+}
+
+impl GearDutyCycle {
+    /// Whether `history` is one of the mode histories this row sums: the gear's root, or the
+    /// same flank of it.
+    pub fn rates(&self, history: &StressHistory) -> bool {
+        history.gear == self.gear
+            && history.failure == self.failure
+            && (self.failure == FailureMode::Bending || history.flanks == self.flanks)
+    }
 }
 
 /// The row that limits the design: the shortest finite life, or, when nothing accumulates
@@ -251,26 +261,32 @@ mod tests {
 
     fn rate(cycles: &ToothCycles, rule: MinerRule, duration_s: f64) -> Vec<GearDamage> {
         let curves = material_curves();
-        rate_gears(
-            cycles,
-            &rating(rule),
-            |_, failure| &curves[failure as usize],
-            duration_s,
+        let failures = [FailureMode::Bending, FailureMode::Contact].repeat(2);
+        let curves: Vec<PermissibleCurve> = failures
+            .iter()
+            .map(|&f| curves[f as usize].clone())
+            .collect();
+        rate_gears(cycles, &rating(rule), &failures, &curves, duration_s)
+    }
+
+    /// Counters of a pair of `teeth` (pinion, wheel): pinion bending, pinion contact, wheel
+    /// bending, wheel contact.
+    fn pair_rainflow(teeth: [u32; 2], recording: CycleRecording) -> ToothRainflow {
+        let [p, w] = teeth;
+        ToothRainflow::new(
+            &[p, p, w, w],
+            RainflowMethod::FourPoint,
+            &[0.0; 4],
+            recording,
         )
     }
 
     /// Pulses 0 → `peak_pa` → 0 on pinion tooth 0 (bending), `n` of them, one sample apart.
     fn pulsating(n: u64, peak_pa: f64, teeth: [u32; 2]) -> ToothCycles {
-        let mut stage = ToothRainflow::new(
-            teeth,
-            RainflowMethod::FourPoint,
-            [0.0; 2],
-            CycleRecording::All,
-        );
+        let mut stage = pair_rainflow(teeth, CycleRecording::All);
         for i in 0..=2 * n {
             stage.push(ToothSample {
-                role: GearRole::Pinion,
-                failure: FailureMode::Bending,
+                history: 0,
                 tooth: 0,
                 index: i,
                 stress_pa: if i % 2 == 1 { peak_pa } else { 0.0 },
@@ -298,10 +314,7 @@ mod tests {
                 let cycles = pulsating(n, stress, [3, 5]);
                 let rows = rate(&cycles, rule, 3600.0);
                 let row = &rows[0];
-                assert_eq!(
-                    (row.role, row.failure),
-                    (GearRole::Pinion, FailureMode::Bending)
-                );
+                assert_eq!((row.history, row.failure), (0, FailureMode::Bending));
                 assert_eq!(row.cycles, n as f64);
                 let expected = if stress > knee_s {
                     n as f64 / expected_cycles
@@ -357,8 +370,7 @@ mod tests {
             CycleRecording::Binned { width_pa: 0.1e6 },
         ];
         let [all, binned] = recordings.map(|recording| {
-            let mut stage =
-                ToothRainflow::new([2, 3], RainflowMethod::FourPoint, [0.0; 2], recording);
+            let mut stage = pair_rainflow([2, 3], recording);
             let mut x: u64 = 12345;
             for i in 0..200_000u64 {
                 x = x
@@ -366,8 +378,7 @@ mod tests {
                     .wrapping_add(1442695040888963407);
                 let peak = 600e6 + 600e6 * ((x >> 11) as f64 / (1u64 << 53) as f64);
                 stage.push(ToothSample {
-                    role: GearRole::Wheel,
-                    failure: FailureMode::Bending,
+                    history: 2,
                     tooth: 1,
                     index: i,
                     stress_pa: if i % 2 == 1 { peak } else { 0.0 },
@@ -389,26 +400,16 @@ mod tests {
             b.safety_factor.unwrap(),
             max_relative = bound
         );
-        let bins = binned
-            .bins(GearRole::Wheel, FailureMode::Bending, 1)
-            .unwrap();
+        let bins = binned.bins(2, 1).unwrap();
         // The memory is the range over the width, not the 100 000 cycles.
         assert!(bins.len() <= 12_001, "{}", bins.len());
-        assert!(binned
-            .all(GearRole::Wheel, FailureMode::Bending, 1)
-            .is_none());
+        assert!(binned.all(2, 1).is_none());
     }
 
     #[test]
     fn without_cycles_or_hours_the_life_is_infinite() {
         let rows = rate(
-            &ToothRainflow::new(
-                [3, 5],
-                RainflowMethod::FourPoint,
-                [0.0; 2],
-                CycleRecording::All,
-            )
-            .finish(ResiduePolicy::Half),
+            &pair_rainflow([3, 5], CycleRecording::All).finish(ResiduePolicy::Half),
             MinerRule::Elementary,
             10.0,
         );
@@ -450,6 +451,7 @@ mod tests {
     fn the_limiting_row_is_the_shortest_life_else_the_smallest_safety_factor() {
         let row = |gear: &str, life_hours: f64, safety_factor: Option<f64>| GearDutyCycle {
             gear: gear.into(),
+            flanks: LoadedFlanks::Both,
             failure: FailureMode::Contact,
             damage: DutyCycleDamage {
                 hours: 1.0,

@@ -10,6 +10,7 @@
 //! law. Beyond the reference the long-life line ([`LongLife`]) decides.
 
 use crate::dynamics::gear::{GearGeometry, GearPair};
+use crate::fatigue::histories::StressHistories;
 use crate::fatigue::sn_curve::{DamageScatter, SnCurve, SnCurveError};
 use crate::fatigue::tooth_stress::{NominalRootStress, RimTooThin};
 use crate::fatigue::vocabulary::MinerRule;
@@ -414,7 +415,75 @@ impl PairRating {
     }
 }
 
+/// ISO 6336-3's mean stress influence factor YM of a root bent both ways, an idler's, when nothing
+/// better is known: 0.7 of the pulsating strength (ISO 6336-5, alternating bending). ISO applies
+/// it to the peak stress; the curves here are of stress ranges, and a fully reversed cycle's range
+/// is twice its peak, so a root bent both ways rates its ranges on 2·YM = 1.4 times the pulsating
+/// curve.
+pub const ALTERNATING_BENDING_FACTOR: f64 = 0.7;
+
+/// What a drive mode rates on: each loaded mesh's pair, and each stress history's permissible
+/// curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeRating {
+    /// The pairs of the loaded meshes, in the mode's order.
+    pub pairs: Vec<PairRating>,
+    /// Per history ([`crate::fatigue::histories::StressHistories::histories`]).
+    pub curves: Vec<PermissibleCurve>,
+    /// The mean stress influence factor YM of each history: 1 for a root bent one way and for a
+    /// flank, [`ALTERNATING_BENDING_FACTOR`] for a root bent both ways.
+    pub mean_stress_factors: Vec<f64>,
+}
+
+impl ModeRating {
+    /// The strength of history `history`'s gear in the pair that rates it.
+    pub fn strength(&self, histories: &StressHistories, history: usize) -> &GearStrength {
+        let h = &histories.histories[history];
+        &self.pairs[h.meshes[0]].gears[h.role as usize]
+    }
+}
+
 impl FatigueRating {
+    /// The rating of a mode's `histories` from the `pairs` of its loaded meshes: each history on
+    /// its gear's curve in the pair that rates it, a root bent both ways with YM on its ranges
+    /// ([`ALTERNATING_BENDING_FACTOR`]).
+    pub fn for_histories(
+        &self,
+        pairs: Vec<PairRating>,
+        histories: &StressHistories,
+    ) -> Result<ModeRating, RatingError> {
+        let mut curves = Vec::with_capacity(histories.histories.len());
+        let mut mean_stress_factors = Vec::with_capacity(histories.histories.len());
+        for h in &histories.histories {
+            let strength = &pairs[h.meshes[0]].gears[h.role as usize];
+            if h.reversed() {
+                let pulsating = strength.bending.product();
+                let range_factor = 2.0 * ALTERNATING_BENDING_FACTOR;
+                let factors = FactorEnds {
+                    at_reference: pulsating.at_reference * range_factor,
+                    at_static: pulsating.at_static * range_factor,
+                };
+                curves.push(
+                    PermissibleCurve::new(&self.bending, factors, self.conditions.long_life)
+                        .map_err(|source| RatingError::Curve {
+                            role: h.role,
+                            failure: h.failure,
+                            source,
+                        })?,
+                );
+                mean_stress_factors.push(ALTERNATING_BENDING_FACTOR);
+            } else {
+                curves.push(strength.curve(h.failure).clone());
+                mean_stress_factors.push(1.0);
+            }
+        }
+        Ok(ModeRating {
+            pairs,
+            curves,
+            mean_stress_factors,
+        })
+    }
+
     /// The probability of failure at the required life of a gear that accumulates
     /// `damage_per_hour`; `None` without a scatter.
     pub fn failure_probability(&self, damage_per_hour: f64) -> Option<f64> {

@@ -1,10 +1,10 @@
-//! The `rainflow` stage over the teeth of the engaged pair ([`ToothRainflow`]: one streaming
-//! counter per tooth and failure mode) and what it keeps of the cycles ([`CycleRecording`]:
+//! The `rainflow` stage over the teeth of a mode's stress histories ([`ToothRainflow`]: one
+//! streaming counter per tooth of each gear's root and flanks) and what it keeps of the cycles ([`CycleRecording`]:
 //! every cycle, or counts in stress-range bins), as pyLife splits detection from recording.
 
 use crate::fatigue::rainflow::{RainflowCounter, RainflowCycle};
 use crate::fatigue::tooth_stress::ToothSample;
-use crate::fatigue::vocabulary::{FailureMode, GearRole, RainflowMethod, ResiduePolicy};
+use crate::fatigue::vocabulary::{RainflowMethod, ResiduePolicy};
 
 /// What the rainflow stage keeps of each tooth's cycles (pyLife's split: the counter finds
 /// cycles, the recording decides what is kept of them).
@@ -116,38 +116,39 @@ impl ToothRecord {
 /// cycle is recorded with its tooth.
 #[derive(Debug, Clone)]
 pub struct ToothRainflow {
-    /// `[role][failure][tooth]`.
-    counters: [[Vec<RainflowCounter>; 2]; 2],
-    records: [[Vec<ToothRecord>; 2]; 2],
+    /// `[history][tooth]`.
+    counters: Vec<Vec<RainflowCounter>>,
+    records: Vec<Vec<ToothRecord>>,
 }
 
 impl ToothRainflow {
-    /// Counters for `teeth` (pinion, wheel) by `method`, with the turning-point gate
-    /// `hysteresis_pa` for bending and for contact stress \[Pa\], recording as `recording` says.
+    /// Counters for the `teeth` of each history by `method`, with each history's turning-point
+    /// gate `hysteresis_pa` \[Pa\], recording as `recording` says.
     pub fn new(
-        teeth: [u32; 2],
+        teeth: &[u32],
         method: RainflowMethod,
-        hysteresis_pa: [f64; 2],
+        hysteresis_pa: &[f64],
         recording: CycleRecording,
     ) -> Self {
-        let per_tooth = |role: usize, failure: usize| {
-            (0..teeth[role])
-                .map(|_| RainflowCounter::new(method, hysteresis_pa[failure]))
-                .collect::<Vec<_>>()
-        };
-        let empty = |role: usize| vec![ToothRecord::new(recording); teeth[role] as usize];
         Self {
-            counters: [0, 1].map(|r| [per_tooth(r, 0), per_tooth(r, 1)]),
-            records: [0, 1].map(|r| [empty(r), empty(r)]),
+            counters: teeth
+                .iter()
+                .zip(hysteresis_pa)
+                .map(|(&z, &h)| (0..z).map(|_| RainflowCounter::new(method, h)).collect())
+                .collect(),
+            records: teeth
+                .iter()
+                .map(|&z| vec![ToothRecord::new(recording); z as usize])
+                .collect(),
         }
     }
 
     /// Take in one tooth sample.
     #[inline]
     pub fn push(&mut self, sample: ToothSample) {
-        let (r, f, t) = key(sample.role, sample.failure, sample.tooth);
-        let record = &mut self.records[r][f][t];
-        self.counters[r][f][t].push_at(sample.index, sample.stress_pa, &mut |c| record.add(c));
+        let (h, t) = (sample.history as usize, sample.tooth as usize);
+        let record = &mut self.records[h][t];
+        self.counters[h][t].push_at(sample.index, sample.stress_pa, &mut |c| record.add(c));
     }
 
     /// Close every counter with the residue `policy`.
@@ -156,57 +157,45 @@ impl ToothRainflow {
             counters,
             mut records,
         } = self;
-        for (r, per_role) in counters.into_iter().enumerate() {
-            for (f, per_failure) in per_role.into_iter().enumerate() {
-                for (t, counter) in per_failure.into_iter().enumerate() {
-                    let record = &mut records[r][f][t];
-                    counter.finish(policy, &mut |c| record.add(c));
-                }
+        for (h, per_history) in counters.into_iter().enumerate() {
+            for (t, counter) in per_history.into_iter().enumerate() {
+                let record = &mut records[h][t];
+                counter.finish(policy, &mut |c| record.add(c));
             }
         }
         ToothCycles { records, policy }
     }
 }
 
-fn key(role: GearRole, failure: FailureMode, tooth: u32) -> (usize, usize, usize) {
-    (role as usize, failure as usize, tooth as usize)
-}
-
 /// The counted cycles of every tooth, as recorded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ToothCycles {
-    records: [[Vec<ToothRecord>; 2]; 2],
+    records: Vec<Vec<ToothRecord>>,
     /// The residue policy the cycles were closed with.
     pub policy: ResiduePolicy,
 }
 
 impl ToothCycles {
-    /// Teeth of `role`.
-    pub fn teeth(&self, role: GearRole) -> u32 {
-        self.records[role as usize][0].len() as u32
+    /// Teeth of history `history`.
+    pub fn teeth(&self, history: usize) -> u32 {
+        self.records[history].len() as u32
     }
 
-    fn record(&self, role: GearRole, failure: FailureMode, tooth: u32) -> &ToothRecord {
-        let (r, f, t) = key(role, failure, tooth);
-        &self.records[r][f][t]
+    fn record(&self, history: usize, tooth: u32) -> &ToothRecord {
+        &self.records[history][tooth as usize]
     }
 
     /// Every cycle of one tooth, closed ones first, then the residue's; `None` when binned.
-    pub fn all(
-        &self,
-        role: GearRole,
-        failure: FailureMode,
-        tooth: u32,
-    ) -> Option<&[RainflowCycle]> {
-        match self.record(role, failure, tooth) {
+    pub fn all(&self, history: usize, tooth: u32) -> Option<&[RainflowCycle]> {
+        match self.record(history, tooth) {
             ToothRecord::All(cycles) => Some(cycles),
             ToothRecord::Binned(_) => None,
         }
     }
 
     /// The bins of one tooth; `None` when every cycle is kept.
-    pub fn bins(&self, role: GearRole, failure: FailureMode, tooth: u32) -> Option<&RangeBins> {
-        match self.record(role, failure, tooth) {
+    pub fn bins(&self, history: usize, tooth: u32) -> Option<&RangeBins> {
+        match self.record(history, tooth) {
             ToothRecord::All(_) => None,
             ToothRecord::Binned(bins) => Some(bins),
         }
@@ -214,14 +203,8 @@ impl ToothCycles {
 
     /// (stress range \[Pa\], count) of one tooth, binned cycles at their bin's centre; with
     /// `residue_only`, of the residue's cycles alone.
-    pub fn spectrum(
-        &self,
-        role: GearRole,
-        failure: FailureMode,
-        tooth: u32,
-        residue_only: bool,
-    ) -> Vec<(f64, f64)> {
-        match self.record(role, failure, tooth) {
+    pub fn spectrum(&self, history: usize, tooth: u32, residue_only: bool) -> Vec<(f64, f64)> {
+        match self.record(history, tooth) {
             ToothRecord::All(cycles) => cycles
                 .iter()
                 .filter(|c| !residue_only || c.from_residue)
@@ -243,15 +226,15 @@ impl ToothCycles {
     }
 
     /// Cycles counted on one tooth (full cycles count 1, half cycles 0.5).
-    pub fn count(&self, role: GearRole, failure: FailureMode, tooth: u32) -> f64 {
-        self.spectrum(role, failure, tooth, false)
+    pub fn count(&self, history: usize, tooth: u32) -> f64 {
+        self.spectrum(history, tooth, false)
             .iter()
             .fold(0.0, |n, &(_, c)| n + c)
     }
 
     /// The largest stress range on one tooth, exact in both recordings \[Pa\].
-    pub fn max_range_pa(&self, role: GearRole, failure: FailureMode, tooth: u32) -> f64 {
-        match self.record(role, failure, tooth) {
+    pub fn max_range_pa(&self, history: usize, tooth: u32) -> f64 {
+        match self.record(history, tooth) {
             ToothRecord::All(cycles) => cycles.iter().map(|c| c.range).fold(0.0, f64::max),
             ToothRecord::Binned(bins) => bins.max_range_pa,
         }

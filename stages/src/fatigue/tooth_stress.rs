@@ -9,6 +9,7 @@
 use crate::dynamics::gear::{involute, GearGeometry, GearMaterial, GearPair};
 use crate::dynamics::mesh_stiffness::{MeshContact, MeshStiffness};
 use crate::dynamics::signal::{MissingSignal, Quantity, Signal, SignalBlock, SignalLayout};
+use crate::fatigue::histories::MeshFeed;
 use crate::fatigue::vocabulary::{FailureMode, GearRole};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6, TAU};
 use std::sync::Arc;
@@ -521,10 +522,9 @@ const CONTACT_CHANGE_OFFSET: f64 = 1e-9;
 /// One stress sample of one tooth.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ToothSample {
-    /// Pinion or wheel.
-    pub role: GearRole,
-    /// Root (bending) or flank (contact) stress.
-    pub failure: FailureMode,
+    /// The history, a gear's root or flank, by its place in
+    /// [`crate::fatigue::histories::StressHistories::histories`].
+    pub history: u32,
     /// Tooth number, 0 to z − 1.
     pub tooth: u32,
     /// Position in time from the start of the analysed window, in [`INDEX_STEPS_PER_SAMPLE`]ths
@@ -542,8 +542,9 @@ struct MeshSampleAt {
     deflection_m: f64,
 }
 
-/// The `tooth_stress` stage: from the pinion angle and the mesh force of each block, the stress of
-/// every tooth of the engaged pair.
+/// The `tooth_stress` stage of one loaded mesh: from the pinion angle and the mesh force of each
+/// block, the stress of every tooth of its two gears, sent to their histories as its
+/// [`MeshFeed`] says.
 ///
 /// A tooth's stress is its pair's force k_pair·δ times a factor of its place on the path. It jumps
 /// where the pair enters or leaves contact, at the tips, where the root stresses are largest; the
@@ -566,6 +567,7 @@ struct MeshSampleAt {
 #[derive(Debug, Clone)]
 pub struct ToothStressStage {
     model: ToothStressModel,
+    feed: MeshFeed,
     /// Column of the pinion angle, the mesh force and the mesh stiffness.
     columns: [usize; 3],
     /// z1/2π: mesh cycles per radian of pinion rotation.
@@ -584,15 +586,18 @@ pub struct ToothStressStage {
 }
 
 impl ToothStressStage {
-    /// A stage reading the pinion's angle and the mesh's force and stiffness of `layout`.
+    /// A stage reading the pinion's angle and the mesh's force and stiffness of `layout`,
+    /// sending its teeth's stresses as `feed` says.
     pub fn new(
         layout: &SignalLayout,
         mesh: &str,
         pinion: &str,
         model: ToothStressModel,
+        feed: MeshFeed,
     ) -> Result<Self, MissingSignal> {
         let of_mesh = |quantity| layout.index(&Signal::mesh(mesh, quantity));
         Ok(Self {
+            feed,
             cycles_per_rad: f64::from(model.teeth(GearRole::Pinion)) / TAU,
             change_phases: model.contact_change_phases(),
             columns: [
@@ -625,7 +630,7 @@ impl ToothStressStage {
         let [angle, force, stiffness] = self.columns.map(|c| block.columns[c].as_slice());
         for ((&theta, &f), &k) in angle.iter().zip(force).zip(stiffness) {
             let sample = MeshSampleAt {
-                position: theta * self.cycles_per_rad,
+                position: theta * self.cycles_per_rad + self.feed.phase_offset,
                 force_n: f,
                 deflection_m: f / k,
             };
@@ -700,8 +705,11 @@ impl ToothStressStage {
         self.model.pairs_in_contact(position, force_n, &mut current);
         let teeth = GearRole::ALL.map(|r| self.model.teeth(r));
         let peak_pa = &mut self.peak_pa;
+        let feed = &self.feed;
         let mut emit = |role: GearRole, entered: i64, pair: Option<&PairStress>| {
-            let tooth = entered.rem_euclid(i64::from(teeth[role as usize])) as u32;
+            let side = feed.side(role);
+            let tooth =
+                (entered + side.tooth_offset).rem_euclid(i64::from(teeth[role as usize])) as u32;
             for failure in FailureMode::ALL {
                 let stress_pa = pair.map_or(0.0, |p| match failure {
                     FailureMode::Bending => p.bending_pa[role as usize],
@@ -709,9 +717,12 @@ impl ToothStressStage {
                 });
                 let peak = &mut peak_pa[role as usize][failure as usize];
                 *peak = peak.max(stress_pa);
+                let (history, stress_pa) = match failure {
+                    FailureMode::Bending => (side.bending, side.bending_sign * stress_pa),
+                    FailureMode::Contact => (side.contact, stress_pa),
+                };
                 out(ToothSample {
-                    role,
-                    failure,
+                    history,
                     tooth,
                     index,
                     stress_pa,
@@ -1002,10 +1013,11 @@ mod tests {
                 continuous = continuous.max(pair.bending_pa[0]);
             }
         }
-        let mut stage = ToothStressStage::new(&block.layout, "2-4", "gear2", model).unwrap();
+        let mut stage =
+            ToothStressStage::new(&block.layout, "2-4", "gear2", model, MeshFeed::ALONE).unwrap();
         let mut peak = [0.0f64; 22];
         let mut record = |s: ToothSample| {
-            if (s.role, s.failure) == (GearRole::Pinion, FailureMode::Bending) {
+            if s.history == 0 {
                 peak[s.tooth as usize] = peak[s.tooth as usize].max(s.stress_pa);
             }
         };
@@ -1028,8 +1040,14 @@ mod tests {
         let per_sample = TAU / 22.0 / 9.0;
         let samples = 3 * 22 * 9;
         let block = rotation(&model, samples, per_sample, 10_000.0);
-        let mut stage =
-            ToothStressStage::new(&block.layout, "2-4", "gear2", model.clone()).unwrap();
+        let mut stage = ToothStressStage::new(
+            &block.layout,
+            "2-4",
+            "gear2",
+            model.clone(),
+            MeshFeed::ALONE,
+        )
+        .unwrap();
         let mut emitted = Vec::new();
         stage.push(&block, &mut |s| emitted.push(s));
         stage.finish(&mut |s| emitted.push(s));
@@ -1038,10 +1056,7 @@ mod tests {
         let steps = INDEX_STEPS_PER_SAMPLE as usize;
         let mut dense = vec![f64::NAN; samples * steps];
         let mut seen = 0;
-        for s in emitted
-            .iter()
-            .filter(|s| (s.role, s.failure, s.tooth) == (GearRole::Pinion, FailureMode::Bending, 5))
-        {
+        for s in emitted.iter().filter(|s| (s.history, s.tooth) == (0, 5)) {
             dense[s.index as usize] = s.stress_pa;
             seen += 1;
         }
@@ -1062,20 +1077,18 @@ mod tests {
             .count();
         assert_eq!(pulses, 3);
         let mut sparse = ToothRainflow::new(
-            [22, 41],
+            &[22, 22, 41, 41],
             RainflowMethod::FourPoint,
-            [0.0; 2],
+            &[0.0; 4],
             CycleRecording::All,
         );
         emitted.iter().for_each(|&s| sparse.push(s));
         let sparse = sparse.finish(ResiduePolicy::Half);
         let dense = count_cycles(&dense, RainflowMethod::FourPoint, 0.0, ResiduePolicy::Half);
-        assert_eq!(
-            sparse.all(GearRole::Pinion, FailureMode::Bending, 5),
-            Some(dense.cycles.as_slice())
-        );
+        assert_eq!(sparse.all(0, 5), Some(dense.cycles.as_slice()));
         // Split into blocks anywhere, the stage emits the same samples.
-        let mut pieces = ToothStressStage::new(&block.layout, "2-4", "gear2", model).unwrap();
+        let mut pieces =
+            ToothStressStage::new(&block.layout, "2-4", "gear2", model, MeshFeed::ALONE).unwrap();
         let mut again = Vec::new();
         for part in split(&block, 101) {
             pieces.push(&part, &mut |s| again.push(s));

@@ -3,7 +3,7 @@
 //! [`ResiduePolicy`]) and how stresses below the knee count ([`MinerRule`]).
 
 crate::vocabulary! {
-    /// Which gear of the engaged pair.
+    /// Which gear of a mesh.
     pub enum GearRole ("gear role") {
         /// The driving gear.
         Pinion = "pinion",
