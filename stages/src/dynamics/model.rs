@@ -48,8 +48,9 @@ struct CompiledMesh {
     wheel: GearDofs,
     /// Where this mesh is not a gear's first, its line of action in that gear's frame: pinion,
     /// wheel. `None` for both on every mesh of a train without idlers, whose evaluation then
-    /// takes the gears' x as the line of action.
-    projections: Option<[Option<Projection>; 2]>,
+    /// takes the gears' x as the line of action. Boxed: only the out-of-line part of the
+    /// evaluation reads it, and the fields every mesh's evaluation reads stay together.
+    projections: Option<Box<[Option<Projection>; 2]>>,
     pinion_teeth: f64,
     /// Mesh periods per radian of pinion rotation, z1/2π.
     phase_per_rad: f64,
@@ -108,33 +109,51 @@ fn add_projected(
 impl CompiledMesh {
     /// rb1·θ1 − rb2·θ2 + x1 − x2 for coordinates (or, given velocities, its rate), x along this
     /// mesh's line of action.
-    #[inline]
     fn relative_displacement(&self, q: &[f64]) -> f64 {
-        match self.projections {
-            None => {
-                self.pinion_base_radius_m * q[self.pinion.angle]
-                    - self.wheel_base_radius_m * q[self.wheel.angle]
-                    + q[self.pinion.lateral]
-                    - q[self.wheel.lateral]
-            }
-            Some([p, w]) => {
-                self.pinion_base_radius_m * q[self.pinion.angle]
-                    - self.wheel_base_radius_m * q[self.wheel.angle]
-                    + projected(q, self.pinion, p, 0)
-                    - projected(q, self.wheel, w, 0)
-            }
+        match &self.projections {
+            None => self.in_line_displacement(q),
+            Some(projections) => self.projected_displacement(q, projections),
         }
+    }
+
+    /// [`Self::relative_displacement`] of a mesh that is both its gears' first.
+    #[inline(always)]
+    fn in_line_displacement(&self, q: &[f64]) -> f64 {
+        self.pinion_base_radius_m * q[self.pinion.angle]
+            - self.wheel_base_radius_m * q[self.wheel.angle]
+            + q[self.pinion.lateral]
+            - q[self.wheel.lateral]
+    }
+
+    /// [`Self::relative_displacement`] of an idler's second mesh.
+    fn projected_displacement(&self, q: &[f64], [p, w]: &[Option<Projection>; 2]) -> f64 {
+        self.pinion_base_radius_m * q[self.pinion.angle]
+            - self.wheel_base_radius_m * q[self.wheel.angle]
+            + projected(q, self.pinion, *p, 0)
+            - projected(q, self.wheel, *w, 0)
+    }
+
+    /// The mesh's state at `phase` and its force and friction at `deflection` and its `rate`:
+    /// (stiffness, force, friction).
+    #[inline(always)]
+    fn force(&self, phase: f64, deflection: f64, rate: f64) -> (f64, f64, f64) {
+        let state = self.table.state_at(phase);
+        let k = state.stiffness_n_per_m;
+        // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
+        let force = k * deflection + self.damping_per_sqrt_stiffness * k.sqrt() * rate;
+        let friction = self.friction_coefficient * state.friction_direction * force;
+        (k, force, friction)
     }
 
     /// The relative displacement across the line of action, y1 − y2 (or its rate).
     #[cfg(test)]
     fn relative_sliding(&self, q: &[f64]) -> f64 {
-        let [p, w] = self.projections.unwrap_or([None, None]);
+        let [p, w] = self.projections.as_deref().copied().unwrap_or([None, None]);
         projected(q, self.pinion, p, 1) - projected(q, self.wheel, w, 1)
     }
 
     /// The mesh phase at pinion angle `angle_rad`, not wrapped.
-    #[inline]
+    #[inline(always)]
     fn phase(&self, angle_rad: f64) -> f64 {
         self.phase_per_rad * angle_rad + self.phase_offset
     }
@@ -190,6 +209,8 @@ pub struct DrivelineModel {
     couplings: Vec<CompiledCoupling>,
     supports: SupportBlock,
     meshes: Vec<CompiledMesh>,
+    /// Whether some mesh is an idler's second, which the evaluation takes out of line.
+    with_idlers: bool,
     drags: Vec<(usize, f64)>,
 }
 
@@ -250,7 +271,7 @@ impl DrivelineModel {
             })
         }));
         let placements = driveline.placements()?;
-        let meshes = driveline
+        let meshes: Vec<CompiledMesh> = driveline
             .meshes
             .iter()
             .zip(&placements)
@@ -283,7 +304,7 @@ impl DrivelineModel {
                     projections: projections
                         .iter()
                         .any(Option::is_some)
-                        .then_some(projections),
+                        .then(|| Box::new(projections)),
                     pinion_teeth: f64::from(pair.pinion.teeth),
                     phase_per_rad: f64::from(pair.pinion.teeth) / TAU,
                     phase_offset: placement.phase_offset,
@@ -308,6 +329,7 @@ impl DrivelineModel {
             gear_dofs,
             couplings,
             supports,
+            with_idlers: meshes.iter().any(|m| m.projections.is_some()),
             meshes,
             drags,
             driveline,
@@ -404,7 +426,7 @@ impl DrivelineModel {
             spring(&[(s.first_dof + i, 1.0)], stiffness);
         }
         for (index, m) in self.meshes.iter().enumerate() {
-            let [p, w] = m.projections.unwrap_or([None, None]);
+            let [p, w] = m.projections.as_deref().copied().unwrap_or([None, None]);
             let along = |projection: Option<Projection>| projection.map_or([1.0, 0.0], |p| p[0]);
             let (p, w) = (along(p), along(w));
             spring(
@@ -577,31 +599,20 @@ impl DrivelineModel {
             acc[dof] -= torque.copysign(v[dof]);
         }
         for (i, m) in self.meshes.iter().enumerate() {
+            if m.projections.is_some() {
+                continue;
+            }
             let (p, w) = (m.pinion, m.wheel);
-            let phase = m.phase(q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
-            let state = m.table.state_at(phase);
-            let k = state.stiffness_n_per_m;
-            // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
-            let deflection = m.relative_displacement(q);
-            let rate = m.relative_displacement(v);
-            let force = k * deflection + m.damping_per_sqrt_stiffness * k.sqrt() * rate;
-            let friction = m.friction_coefficient * state.friction_direction * force;
+            // A mesh that is both its gears' first has no phase offset.
+            let phase = m.phase_per_rad * (q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
+            let (k, force, friction) =
+                m.force(phase, m.in_line_displacement(q), m.in_line_displacement(v));
             acc[p.angle] -= m.pinion_base_radius_m * force;
             acc[w.angle] += m.wheel_base_radius_m * force;
-            match m.projections {
-                None => {
-                    acc[p.lateral] -= force;
-                    acc[w.lateral] += force;
-                    acc[p.vertical] += friction;
-                    acc[w.vertical] -= friction;
-                }
-                Some([pp, wp]) => {
-                    add_projected(acc, p, pp, 0, -force);
-                    add_projected(acc, w, wp, 0, force);
-                    add_projected(acc, p, pp, 1, friction);
-                    add_projected(acc, w, wp, 1, -friction);
-                }
-            }
+            acc[p.lateral] -= force;
+            acc[w.lateral] += force;
+            acc[p.vertical] += friction;
+            acc[w.vertical] -= friction;
             if let Some(out) = meshes.as_deref_mut() {
                 out[i] = MeshSample {
                     force_n: force,
@@ -611,8 +622,54 @@ impl DrivelineModel {
                 };
             }
         }
+        if self.with_idlers {
+            self.add_idler_mesh_forces(q, v, inputs, acc, meshes);
+        }
         for (a, inv_m) in acc.iter_mut().zip(&self.inverse_mass) {
             *a *= inv_m;
+        }
+    }
+
+    /// The part of [`Self::accelerations`] for the meshes an idler's frame projects (before
+    /// the division by the masses). Out of line: a train without idlers, whose evaluation is
+    /// inlined into the integrator, never calls it, and its code stays near what it was before
+    /// there were idlers (the simulation of one 17-DOF mode: 7 % more instructions than then with
+    /// this path in the loop, 3 % with it here).
+    #[inline(never)]
+    fn add_idler_mesh_forces(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        inputs: Inputs,
+        acc: &mut [f64],
+        mut meshes: Option<&mut [MeshSample]>,
+    ) {
+        for (i, m) in self.meshes.iter().enumerate() {
+            let Some(projections) = &m.projections else {
+                continue;
+            };
+            let (p, w) = (m.pinion, m.wheel);
+            let [pp, wp] = **projections;
+            let phase = m.phase(q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
+            let (k, force, friction) = m.force(
+                phase,
+                m.projected_displacement(q, projections),
+                m.projected_displacement(v, projections),
+            );
+            acc[p.angle] -= m.pinion_base_radius_m * force;
+            acc[w.angle] += m.wheel_base_radius_m * force;
+            add_projected(acc, p, pp, 0, -force);
+            add_projected(acc, w, wp, 0, force);
+            add_projected(acc, p, pp, 1, friction);
+            add_projected(acc, w, wp, 1, -friction);
+            if let Some(out) = meshes.as_deref_mut() {
+                out[i] = MeshSample {
+                    force_n: force,
+                    friction_n: friction,
+                    stiffness_n_per_m: k,
+                    phase: fractional_part(phase),
+                };
+            }
         }
     }
 

@@ -221,6 +221,27 @@ impl Shao2022Parameters {
         }
     }
 
+    /// The clutch from the engine to the first gear, and the coupling from the last gear to the
+    /// load: the two ends every variant of the train shares.
+    fn ends(&self, engine: usize, first: usize, last: usize, load: usize) -> [Coupling; 2] {
+        [
+            Self::coupling(
+                "clutch",
+                engine,
+                first,
+                self.clutch_stiffness_nm_per_rad,
+                self.clutch_damping_nm_s_per_rad,
+            ),
+            Self::coupling(
+                "coupling",
+                last,
+                load,
+                self.coupling_stiffness_nm_per_rad,
+                self.coupling_damping_nm_s_per_rad,
+            ),
+        ]
+    }
+
     fn mesh(&self, name: &str, pinion: usize, wheel: usize) -> GearMeshDefinition {
         GearMeshDefinition {
             name: name.into(),
@@ -351,22 +372,7 @@ impl Shao2022Parameters {
                 gear45,
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
-            couplings: vec![
-                Self::coupling(
-                    "clutch",
-                    0,
-                    1,
-                    self.clutch_stiffness_nm_per_rad,
-                    self.clutch_damping_nm_s_per_rad,
-                ),
-                Self::coupling(
-                    "coupling",
-                    2,
-                    3,
-                    self.coupling_stiffness_nm_per_rad,
-                    self.coupling_damping_nm_s_per_rad,
-                ),
-            ],
+            couplings: self.ends(0, 1, 2, 3).into(),
             meshes: vec![self.mesh("2-4", 1, 2)],
             engine: 0,
             load: 3,
@@ -410,22 +416,7 @@ impl Shao2022Parameters {
                 self.gear_body("gear4", &self.gear4),
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
-            couplings: vec![
-                Self::coupling(
-                    "clutch",
-                    0,
-                    1,
-                    self.clutch_stiffness_nm_per_rad,
-                    self.clutch_damping_nm_s_per_rad,
-                ),
-                Self::coupling(
-                    "coupling",
-                    3,
-                    4,
-                    self.coupling_stiffness_nm_per_rad,
-                    self.coupling_damping_nm_s_per_rad,
-                ),
-            ],
+            couplings: self.ends(0, 1, 3, 4).into(),
             meshes: vec![
                 self.mesh("2-i", 1, 2),
                 GearMeshDefinition {
