@@ -253,6 +253,7 @@ impl Driveline {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::driveline::{Body, GearMeshDefinition, RadialCoupling};
     use crate::dynamics::model::{DrivelineModel, Inputs, MeshSample};
     use crate::dynamics::shao2022::Shao2022Parameters;
 
@@ -347,5 +348,40 @@ mod tests {
             let shift = (half[1].phase_offset - here[1].phase_offset).rem_euclid(1.0);
             assert!((shift - 0.5).abs() < 1e-9, "{theta}: {shift}");
         }
+    }
+
+    #[test]
+    fn a_ring_of_gears_and_a_radial_coupling_across_two_lines_of_action_are_refused() {
+        // A second idler after gear 4 meshing back into gear 2 closes a ring of four gears; the
+        // senses of rotation alternate, so only the placement sees it.
+        let mut ring = Shao2022Parameters::default().idler_driveline(0.0);
+        let idler = ring.bodies[2].clone();
+        ring.bodies.push(Body {
+            name: "idler2".into(),
+            ..idler
+        });
+        let closing = |name: &str, pinion, wheel| GearMeshDefinition {
+            name: name.into(),
+            pinion,
+            wheel,
+            ..ring.meshes[0].clone()
+        };
+        let (to_second, back) = (closing("4-i2", 3, 5), closing("i2-2", 5, 1));
+        ring.meshes.extend([to_second, back]);
+        let e = ring.placements().unwrap_err();
+        assert_eq!(e.parameter, "meshes[i2-2]");
+        assert!(e.reason.contains("closed ring"), "{}", e.reason);
+        // The idler's x lies along its first mesh, gear 4's along the second: a radial coupling
+        // between them would join different directions.
+        let mut radial = Shao2022Parameters::default().idler_driveline(0.5);
+        radial.radial_couplings.push(RadialCoupling {
+            name: "centring".into(),
+            bodies: (2, 3),
+            stiffness_n_per_m: 1e9,
+            damping_n_s_per_m: 1e4,
+        });
+        let e = radial.placements().unwrap_err();
+        assert_eq!(e.parameter, "radial_couplings[centring]");
+        assert!(e.reason.contains("parallel"), "{}", e.reason);
     }
 }
