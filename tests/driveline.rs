@@ -398,3 +398,31 @@ fn the_idler_carries_the_torque_through_both_meshes_and_its_root_is_bent_both_wa
         "{largest} against {peak}"
     );
 }
+
+#[test]
+fn a_compound_idler_centred_across_two_lines_of_action_is_refused_at_its_coupling() {
+    // Two gears on one idler shaft, the first meshing with the input and the second with the
+    // output 70° further round: their meshes' lines of action lie 150° apart, which a radial
+    // coupling between them cannot join.
+    let idler_b = "    - { id: idler-b, teeth: 35, module_mm: 4.5, face_width_mm: 30, pressure_angle_deg: 20, bore_mm: 50,\n        lumped_mass_kg: 1.5, lumped_inertia_kg_m2: 0 }\n    - { id: output,";
+    let compound = "    - { id: compound, bodies: [idler, idler-b], stiffness_nm_per_rad: 1.0e6, damping_nm_s_per_rad: 5,\n        radial_stiffness_n_per_m: 1.0e9, radial_damping_n_s_per_m: 1.2e4 }\n    - { id: stub-shaft,";
+    let text = IDLER
+        .replacen("    - { id: output,", idler_b, 1)
+        .replacen("gears: [idler, output]", "gears: [idler-b, output]", 1)
+        .replacen("    - { id: stub-shaft,", compound, 1);
+    let (file, out) = shortened("compound-idler", &text);
+    let written = std::fs::read_to_string(&file).unwrap();
+    let line = written
+        .lines()
+        .position(|l| l.contains("id: compound"))
+        .unwrap()
+        + 1;
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("parallel"), "{stderr}");
+    assert!(
+        stderr.contains(&format!(".yaml:{line}:")),
+        "expected line {line}: {stderr}"
+    );
+    assert!(!out.exists(), "nothing is written");
+}

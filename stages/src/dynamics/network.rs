@@ -8,6 +8,7 @@ use crate::dynamics::driveline::{
     Body, BodyId, DragTorque, Driveline, GearMeshDefinition, RadialCoupling, TorsionalCoupling,
 };
 use crate::dynamics::gear::GearMaterial;
+use crate::dynamics::placement::PlacementPart;
 
 /// The radial part of a coupling between two gears: the centring of a splined sleeve in the gear
 /// it engages, acting alike on x and y.
@@ -223,9 +224,12 @@ impl DrivelineNetwork {
             part: NetworkPart::Position(position),
             message,
         };
-        let couplings: Vec<&Coupling> = (0..self.couplings.len())
+        let engaged_couplings: Vec<usize> = (0..self.couplings.len())
             .filter(|&i| self.engaged(position, Element::Coupling(i)))
-            .map(|i| &self.couplings[i])
+            .collect();
+        let couplings: Vec<&Coupling> = engaged_couplings
+            .iter()
+            .map(|&i| &self.couplings[i])
             .collect();
         let meshes: Vec<usize> = (0..self.meshes.len())
             .filter(|&i| self.engaged(position, Element::Mesh(i)))
@@ -315,6 +319,21 @@ impl DrivelineNetwork {
                     .expect("the power path runs through engaged meshes")
             })
             .collect();
+        driveline.placements().map_err(|e| {
+            let radial: Vec<usize> = engaged_couplings
+                .iter()
+                .copied()
+                .filter(|&i| self.couplings[i].radial.is_some())
+                .collect();
+            NetworkError {
+                part: match e.part {
+                    PlacementPart::Mesh(i) => NetworkPart::Mesh(meshes[i]),
+                    PlacementPart::RadialCoupling(j) => NetworkPart::Coupling(radial[j]),
+                    PlacementPart::Driveline => NetworkPart::Position(position),
+                },
+                message: format!("in position {}, {}", p.id, e.error.reason),
+            }
+        })?;
         Ok(driveline)
     }
 

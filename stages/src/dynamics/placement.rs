@@ -44,6 +44,32 @@ pub struct MeshPlacement {
     pub wheel: MeshSide,
 }
 
+/// What in a driveline a [`PlacementError`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlacementPart {
+    /// [`Driveline::meshes`]`[i]`.
+    Mesh(usize),
+    /// [`Driveline::radial_couplings`]`[i]`.
+    RadialCoupling(usize),
+    /// The driveline as a whole: two engaged paths that turn a body both ways.
+    Driveline,
+}
+
+/// A driveline whose meshes cannot be placed in the housing: which part, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacementError {
+    /// The part at fault.
+    pub part: PlacementPart,
+    /// The parameter and the reason.
+    pub error: ParameterError,
+}
+
+impl From<PlacementError> for ParameterError {
+    fn from(e: PlacementError) -> Self {
+        e.error
+    }
+}
+
 type Vector = [f64; 2];
 
 fn dot(a: Vector, b: Vector) -> f64 {
@@ -111,8 +137,11 @@ impl Driveline {
     /// Every mesh's place in the housing, in mesh order. A mesh whose two gears both met earlier
     /// meshes (a closed ring of gears) is refused, and so is a radial coupling between gears whose
     /// frames differ: its x and y would join different directions.
-    pub fn placements(&self) -> Result<Vec<MeshPlacement>, ParameterError> {
-        let sense = self.rotation_senses()?;
+    pub fn placements(&self) -> Result<Vec<MeshPlacement>, PlacementError> {
+        let at = |part| move |error| PlacementError { part, error };
+        let sense = self
+            .rotation_senses()
+            .map_err(at(PlacementPart::Driveline))?;
         // Each mesh's line of action n, the direction of the force on its driven gear, and m across
         // it, towards the driven gear: both turn with the layout, so a mirror image of a gearbox is
         // the same gearbox.
@@ -121,7 +150,11 @@ impl Driveline {
             .iter()
             .enumerate()
             .map(|(i, mesh)| {
-                let alpha = self.gear_pair(i)?.pinion.pressure_angle_rad;
+                let alpha = self
+                    .gear_pair(i)
+                    .map_err(at(PlacementPart::Mesh(i)))?
+                    .pinion
+                    .pressure_angle_rad;
                 let to_pinion = unit(mesh.direction_rad + std::f64::consts::PI);
                 let s = sense[mesh.wheel];
                 let tangent = [-s * to_pinion[1], s * to_pinion[0]];
@@ -135,7 +168,7 @@ impl Driveline {
                 }
                 Ok([n, m])
             })
-            .collect::<Result<_, ParameterError>>()?;
+            .collect::<Result<_, PlacementError>>()?;
         let first_mesh: Vec<Option<usize>> = (0..self.bodies.len())
             .map(|b| {
                 self.meshes
@@ -154,22 +187,22 @@ impl Driveline {
                 _ => {}
             }
         }
-        for c in &self.radial_couplings {
+        for (j, c) in self.radial_couplings.iter().enumerate() {
             let (a, b) = c.bodies;
             if let (Some(fa), Some(fb)) = (frames[a], frames[b]) {
                 let angle = dot(fa[0], fb[0]).clamp(-1.0, 1.0).acos();
                 if angle > SAME_FRAME || dot(fa[1], fb[1]) < 0.0 {
-                    return Err(ParameterError::new(
+                    return Err(at(PlacementPart::RadialCoupling(j))(ParameterError::new(
                         format!("radial_couplings[{}]", c.name),
                         format!(
                             "it centres {} in {}, whose meshes' lines of action lie {:.1}° apart \
                              in the housing; a radial coupling is modelled between gears whose \
-                             lines of action are parallel",
+                             lines of action are parallel: leave its radial part out",
                             self.bodies[a].name,
                             self.bodies[b].name,
                             angle.to_degrees()
                         ),
-                    ));
+                    )));
                 }
             }
         }
@@ -194,14 +227,14 @@ impl Driveline {
                 placement.wheel.projection.is_some(),
             ) {
                 (true, true) => {
-                    return Err(ParameterError::new(
+                    return Err(at(PlacementPart::Mesh(i))(ParameterError::new(
                         format!("meshes[{}]", mesh.name),
                         format!(
                             "both its gears, {} and {}, mesh in earlier meshes too: a closed ring \
                              of gears is not modelled",
                             self.bodies[mesh.pinion].name, self.bodies[mesh.wheel].name
                         ),
-                    ))
+                    )))
                 }
                 (true, false) => Some(mesh.pinion),
                 (false, true) => Some(mesh.wheel),
@@ -209,7 +242,10 @@ impl Driveline {
             };
             if let Some(gear) = shared {
                 let reference = first_mesh[gear].expect("the gear met an earlier mesh");
-                let geometry = &self.gear(gear, "")?.geometry;
+                let geometry = &self
+                    .gear(gear, "")
+                    .map_err(at(PlacementPart::Mesh(i)))?
+                    .geometry;
                 let z = f64::from(geometry.teeth);
                 // The angle the gear turns from a tooth's entry into its first mesh to the same
                 // tooth's entry into this one, in mesh periods.
@@ -231,7 +267,9 @@ impl Driveline {
                     };
                     Ok(sense[gear] * to_mate + angle)
                 };
-                let turn = (entry(i)? - entry(reference)?).rem_euclid(TAU);
+                let turn = (entry(i).map_err(at(PlacementPart::Mesh(i)))?
+                    - entry(reference).map_err(at(PlacementPart::Mesh(reference)))?)
+                .rem_euclid(TAU);
                 let reference_offset = placements[reference].phase_offset;
                 let periods = z * turn / TAU;
                 // rem_euclid of a hair below zero rounds to 1.
@@ -369,8 +407,9 @@ mod tests {
         let (to_second, back) = (closing("4-i2", 3, 5), closing("i2-2", 5, 1));
         ring.meshes.extend([to_second, back]);
         let e = ring.placements().unwrap_err();
-        assert_eq!(e.parameter, "meshes[i2-2]");
-        assert!(e.reason.contains("closed ring"), "{}", e.reason);
+        assert_eq!(e.part, PlacementPart::Mesh(3));
+        assert_eq!(e.error.parameter, "meshes[i2-2]");
+        assert!(e.error.reason.contains("closed ring"), "{}", e.error.reason);
         // The idler's x lies along its first mesh, gear 4's along the second: a radial coupling
         // between them would join different directions.
         let mut radial = Shao2022Parameters::default().idler_driveline(0.5);
@@ -381,7 +420,8 @@ mod tests {
             damping_n_s_per_m: 1e4,
         });
         let e = radial.placements().unwrap_err();
-        assert_eq!(e.parameter, "radial_couplings[centring]");
-        assert!(e.reason.contains("parallel"), "{}", e.reason);
+        assert_eq!(e.part, PlacementPart::RadialCoupling(0));
+        assert_eq!(e.error.parameter, "radial_couplings[centring]");
+        assert!(e.error.reason.contains("parallel"), "{}", e.error.reason);
     }
 }
