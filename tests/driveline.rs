@@ -1,7 +1,8 @@
 //! A driveline the user writes as a network: the one-speed, four-speed and idler examples run and
-//! each loaded mesh carries the static torque; the idler's root is rated on reversed bending; the natural modes are printed and written; networks
-//! that cannot run are refused at their line; the old spelling of the paper's driveline is
-//! refused with the way to write it now.
+//! each loaded mesh carries the static torque; the idler's root is rated on reversed bending; the
+//! natural modes are printed and written; networks that cannot run (a ring of gears and a
+//! compound idler centred across two lines of action among them) are refused at their line; the
+//! old spelling of the paper's driveline is refused with the way to write it now.
 
 use crate::cli::{f64s, of_rows, pipeline_file, ptolife, read_csv, strings};
 use crate::field::read_parquet;
@@ -420,6 +421,34 @@ fn a_compound_idler_centred_across_two_lines_of_action_is_refused_at_its_couplin
     let (code, stderr) = stderr_of(&file);
     assert_eq!(code, Some(2), "{stderr}");
     assert!(stderr.contains("parallel"), "{stderr}");
+    assert!(
+        stderr.contains(&format!(".yaml:{line}:")),
+        "expected line {line}: {stderr}"
+    );
+    assert!(!out.exists(), "nothing is written");
+}
+
+#[test]
+fn two_idlers_side_by_side_close_a_ring_that_is_refused_at_its_last_mesh() {
+    // The power split between two idlers from the input to the output: the second idler's mesh
+    // with the output closes a ring of four gears, which the placement does not model.
+    let idler2 = "    - { id: idler2, teeth: 35, module_mm: 4.5, face_width_mm: 30, pressure_angle_deg: 20, bore_mm: 50,\n        lumped_mass_kg: 1.5, lumped_inertia_kg_m2: 0 }\n    - { id: output,";
+    let meshes = "    - { id: input-idler2, gears: [input, idler2] }\n    - { id: idler2-output, gears: [idler2, output] }\n  mesh_damping_ratio:";
+    let text = IDLER.replacen("    - { id: output,", idler2, 1).replacen(
+        "  mesh_damping_ratio:",
+        meshes,
+        1,
+    );
+    let (file, out) = shortened("idler-ring", &text);
+    let written = std::fs::read_to_string(&file).unwrap();
+    let line = written
+        .lines()
+        .position(|l| l.contains("id: idler2-output"))
+        .unwrap()
+        + 1;
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("closed ring"), "{stderr}");
     assert!(
         stderr.contains(&format!(".yaml:{line}:")),
         "expected line {line}: {stderr}"
