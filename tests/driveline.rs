@@ -400,6 +400,22 @@ fn the_idler_carries_the_torque_through_both_meshes_and_its_root_is_bent_both_wa
     );
 }
 
+/// The idler example with `text` in place of it, refused at the line holding `item`, saying
+/// `says`, and nothing written.
+fn refused_at(name: &str, text: &str, item: &str, says: &str) {
+    let (file, out) = shortened(name, text);
+    let written = std::fs::read_to_string(&file).unwrap();
+    let line = written.lines().position(|l| l.contains(item)).unwrap() + 1;
+    let (code, stderr) = stderr_of(&file);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains(says), "{stderr}");
+    assert!(
+        stderr.contains(&format!(".yaml:{line}:")),
+        "expected line {line}: {stderr}"
+    );
+    assert!(!out.exists(), "nothing is written");
+}
+
 #[test]
 fn a_compound_idler_centred_across_two_lines_of_action_is_refused_at_its_coupling() {
     // Two gears on one idler shaft, the first meshing with the input and the second with the
@@ -411,21 +427,7 @@ fn a_compound_idler_centred_across_two_lines_of_action_is_refused_at_its_couplin
         .replacen("    - { id: output,", idler_b, 1)
         .replacen("gears: [idler, output]", "gears: [idler-b, output]", 1)
         .replacen("    - { id: stub-shaft,", compound, 1);
-    let (file, out) = shortened("compound-idler", &text);
-    let written = std::fs::read_to_string(&file).unwrap();
-    let line = written
-        .lines()
-        .position(|l| l.contains("id: compound"))
-        .unwrap()
-        + 1;
-    let (code, stderr) = stderr_of(&file);
-    assert_eq!(code, Some(2), "{stderr}");
-    assert!(stderr.contains("parallel"), "{stderr}");
-    assert!(
-        stderr.contains(&format!(".yaml:{line}:")),
-        "expected line {line}: {stderr}"
-    );
-    assert!(!out.exists(), "nothing is written");
+    refused_at("compound-idler", &text, "id: compound", "parallel");
 }
 
 #[test]
@@ -439,19 +441,5 @@ fn two_idlers_side_by_side_close_a_ring_that_is_refused_at_its_last_mesh() {
         meshes,
         1,
     );
-    let (file, out) = shortened("idler-ring", &text);
-    let written = std::fs::read_to_string(&file).unwrap();
-    let line = written
-        .lines()
-        .position(|l| l.contains("id: idler2-output"))
-        .unwrap()
-        + 1;
-    let (code, stderr) = stderr_of(&file);
-    assert_eq!(code, Some(2), "{stderr}");
-    assert!(stderr.contains("closed ring"), "{stderr}");
-    assert!(
-        stderr.contains(&format!(".yaml:{line}:")),
-        "expected line {line}: {stderr}"
-    );
-    assert!(!out.exists(), "nothing is written");
+    refused_at("idler-ring", &text, "id: idler2-output", "closed ring");
 }
