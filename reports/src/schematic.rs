@@ -9,6 +9,8 @@ use ptolife_stages::dynamics::network::{DrivelineNetwork, Element};
 use std::fmt::Write as _;
 
 /// Grid cell \[px\].
+/// A white outline under a label, so that it reads over lines and boxes.
+const HALO: &str = "stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\"";
 const CELL_W: f64 = 104.0;
 const CELL_H: f64 = 92.0;
 const MARGIN: f64 = 34.0;
@@ -118,6 +120,9 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
             top + 18.0,
             escape(&position.id)
         );
+        // Drawn last, over the bodies, with a white halo: a short coupling's label would
+        // otherwise run under the box at its end, a gear's name under a mesh's lines.
+        let mut labels = Vec::new();
         let shiftable = |e: Element| network.positions.iter().any(|p| p.engaged.contains(&e));
         let engaged = |e: Element| !shiftable(e) || position.engaged.contains(&e);
         for (i, c) in network.couplings.iter().enumerate() {
@@ -133,19 +138,18 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
             };
             let _ = writeln!(
                 svg,
-                "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" {style}/>\
-                 <text x=\"{:.1}\" y=\"{:.1}\" fill=\"{}\" font-size=\"10\">{}</text>",
-                a.0,
-                a.1,
-                b.0,
-                b.1,
+                "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" {style}/>",
+                a.0, a.1, b.0, b.1,
+            );
+            labels.push(format!(
+                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{}\" font-size=\"10\" {HALO}>{}</text>",
                 // A third of the way from the first body, so that two couplings into one body
                 // keep their labels apart.
                 a.0 + 0.35 * (b.0 - a.0) + 5.0,
                 a.1 + 0.35 * (b.1 - a.1) - 5.0,
                 if on { ENGAGED } else { IDLE },
                 escape(&c.name)
-            );
+            ));
         }
         for (i, m) in network.meshes.iter().enumerate() {
             let (a, b) = (centre(cells[m.pinion], top), centre(cells[m.wheel], top));
@@ -166,13 +170,12 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
                     b.1
                 );
             }
-            let _ = writeln!(
-                svg,
-                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{colour}\" font-size=\"10\">{}</text>",
+            labels.push(format!(
+                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{colour}\" font-size=\"10\" {HALO}>{}</text>",
                 0.5 * (a.0 + b.0) + 7.0,
                 0.5 * (a.1 + b.1) + 4.0,
                 escape(&m.name)
-            );
+            ));
         }
         for (id, body) in network.bodies.iter().enumerate() {
             let (x, y) = centre(cells[id], top);
@@ -187,7 +190,7 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
                         "<line x1=\"{x:.1}\" y1=\"{:.1}\" x2=\"{x:.1}\" y2=\"{ground:.1}\" stroke=\"#444\"/>\
                          <line x1=\"{:.1}\" y1=\"{ground:.1}\" x2=\"{:.1}\" y2=\"{ground:.1}\" stroke=\"#444\"/>\
                          <circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r:.1}\" fill=\"#f4f4f4\" stroke=\"#222\" stroke-width=\"1.5\"/>\
-                         <text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{name}</text>\
+                         <text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\" {HALO}>{name}</text>\
                          <text x=\"{:.1}\" y=\"{:.1}\" font-size=\"9\" fill=\"#555\">z {}</text>",
                         y + r,
                         x - 8.0,
@@ -209,6 +212,9 @@ pub fn schematic(network: &DrivelineNetwork) -> Figure {
                     );
                 }
             }
+        }
+        for label in labels {
+            let _ = writeln!(svg, "{label}");
         }
         for (k, drag) in position.drags.iter().enumerate() {
             let (x, y) = centre(cells[drag.body], top);
