@@ -83,7 +83,8 @@ fn unit(angle_rad: f64) -> Vector {
 /// A gear's frame in the housing: its x and y axes.
 type Frame = [Vector; 2];
 
-/// Frames of two gears further apart than this in angle are not one frame \[rad\].
+/// Frames of two gears whose x axes' cosine falls short of 1 by more than this are not one frame:
+/// about 4.5e-5 rad, far above the round-off of two frames computed apart.
 const SAME_FRAME: f64 = 1e-9;
 
 impl Driveline {
@@ -143,8 +144,10 @@ impl Driveline {
             .rotation_senses()
             .map_err(at(PlacementPart::Driveline))?;
         // Each mesh's line of action n, the direction of the force on its driven gear, and m across
-        // it, towards the driven gear: both turn with the layout, so a mirror image of a gearbox is
-        // the same gearbox.
+        // it, towards the driving gear: before the pitch point the driving gear's flank slides
+        // towards the driven gear, and the tooth friction pushes it back along m, the sign the
+        // equations of motion give the friction on the driving gear's y. Both turn with the layout, so a
+        // mirror image of a gearbox is the same gearbox.
         let axes: Vec<Frame> = self
             .meshes
             .iter()
@@ -163,7 +166,7 @@ impl Driveline {
                     alpha.cos() * tangent[1] - alpha.sin() * to_pinion[1],
                 ];
                 let mut m = [-n[1], n[0]];
-                if dot(m, to_pinion) > 0.0 {
+                if dot(m, to_pinion) < 0.0 {
                     m = [-m[0], -m[1]];
                 }
                 Ok([n, m])
@@ -191,7 +194,7 @@ impl Driveline {
             let (a, b) = c.bodies;
             if let (Some(fa), Some(fb)) = (frames[a], frames[b]) {
                 let angle = dot(fa[0], fb[0]).clamp(-1.0, 1.0).acos();
-                if angle > SAME_FRAME || dot(fa[1], fb[1]) < 0.0 {
+                if 1.0 - dot(fa[0], fb[0]) > SAME_FRAME || dot(fa[1], fb[1]) < 0.0 {
                     return Err(at(PlacementPart::RadialCoupling(j))(ParameterError::new(
                         format!("radial_couplings[{}]", c.name),
                         format!(
@@ -324,8 +327,8 @@ mod tests {
     fn an_idlers_bearing_carries_the_sum_of_its_two_mesh_forces() {
         // With the first centre line along x and the idler turning clockwise, the driving gear
         // pushes it with F·(sin α, cos α), the driven gear with F·(−sin(α + θ), cos(α + θ)), θ the
-        // driven gear's direction: the bearing load is 2F·|cos(α + θ/2)|, 2F·cos α in a row and
-        // nothing at θ = −2α, where the two forces cancel.
+        // driven gear's direction: the bearing load is 2F·|cos(α + θ/2)|, 2F·cos α in a row, 2F
+        // at θ = −2α and nothing at θ = 180° − 2α, where the two forces cancel.
         let alpha = 20f64.to_radians();
         let support = Shao2022Parameters::default()
             .support
@@ -333,7 +336,7 @@ mod tests {
         let load_nm = 1460.0;
         let base_radius_m = Shao2022Parameters::default().gear4.geometry.base_radius_m();
         let force_n = load_nm / base_radius_m;
-        for theta_deg in [0.0, 90.0, -40.0, -120.0, 150.0] {
+        for theta_deg in [0.0, 90.0, -40.0, 140.0, -120.0, 150.0] {
             let (xy, forces) = static_idler(theta_deg, load_nm);
             // Both meshes carry the load gear's torque over its base radius: without friction and
             // drags the static solution leaves nothing else (round-off of a Newton solve).
