@@ -27,6 +27,7 @@ pub mod paper;
 mod report;
 mod schematic;
 mod tables;
+mod terminal;
 mod variants;
 mod verdict;
 
@@ -40,12 +41,12 @@ pub use report::{
     write_report, LimitingSpectrum, ModeTraces, RainflowFigure, ReportError, ReportInput,
 };
 pub use tables::{
-    duty_cycle_text, mesh_stiffness_frame, natural_modes_frame, read_column, read_columns,
-    signals_frame, summary_frame, summary_numbers, summary_text, timings_frame, write_csv,
-    write_parquet, ColumnError, ForceColumns, GearColumns, LoadedMeshColumns, MeshStiffnessCurve,
-    ParquetStream, PositionModes, SignalsWriter, StageTimings, SummaryRow, VibrationColumns,
-    FILE_NETWORK,
+    mesh_stiffness_frame, natural_modes_frame, read_column, read_columns, signals_frame,
+    summary_frame, summary_numbers, timings_frame, write_csv, write_parquet, ColumnError,
+    ForceColumns, GearColumns, LoadedMeshColumns, MeshStiffnessCurve, ParquetStream, PositionModes,
+    SignalsWriter, StageTimings, SummaryRow, VibrationColumns, FILE_NETWORK,
 };
+pub use terminal::{duty_cycle_text, summary_text};
 pub use variants::{
     sensitivity_frame, uncertainty_frame, variant_rows, variant_verdicts, variants_frame,
     write_variants_report, SensitivityRow, UncertaintyRow, VariantOutcome, VariantRow,
