@@ -172,6 +172,19 @@ pub struct MeshSample {
     pub phase: f64,
 }
 
+impl MeshSample {
+    /// The sample at mesh phase `phase` (not wrapped) with stiffness `k`, force and friction.
+    #[inline(always)]
+    fn of(phase: f64, k: f64, force: f64, friction: f64) -> Self {
+        Self {
+            force_n: force,
+            friction_n: friction,
+            stiffness_n_per_m: k,
+            phase: fractional_part(phase),
+        }
+    }
+}
+
 /// The mean operating point a model's mesh tables are built for: the loaded mesh's force comes
 /// from the static deflection under the mean torques, the sliding velocities from the speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -614,12 +627,7 @@ impl DrivelineModel {
             acc[p.vertical] += friction;
             acc[w.vertical] -= friction;
             if let Some(out) = meshes.as_deref_mut() {
-                out[i] = MeshSample {
-                    force_n: force,
-                    friction_n: friction,
-                    stiffness_n_per_m: k,
-                    phase: fractional_part(phase),
-                };
+                out[i] = MeshSample::of(phase, k, force, friction);
             }
         }
         if self.with_idlers {
@@ -663,12 +671,7 @@ impl DrivelineModel {
             add_projected(acc, p, pp, 1, friction);
             add_projected(acc, w, wp, 1, -friction);
             if let Some(out) = meshes.as_deref_mut() {
-                out[i] = MeshSample {
-                    force_n: force,
-                    friction_n: friction,
-                    stiffness_n_per_m: k,
-                    phase: fractional_part(phase),
-                };
+                out[i] = MeshSample::of(phase, k, force, friction);
             }
         }
     }
