@@ -140,7 +140,7 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
     let stdout = std::fs::read_to_string(out.with_file_name("stdout.txt")).unwrap();
     let tail: Vec<&str> = stdout.lines().rev().take(2).collect();
     assert!(
-        tail[1].starts_with("FAIL: gear1 in contact lasts 449 h (S = 0.875)"),
+        tail[1].starts_with("FAIL: gear1 in contact lasts 385 h (S = 0.863)"),
         "{stdout}"
     );
     assert_eq!(
@@ -760,7 +760,7 @@ fn geometry_and_steps_that_cannot_run_exit_2_naming_the_cause_and_a_step_that_wo
     refused(
         "face-width",
         &with_gears("[{}, {face_width_mm: 0.001}]"),
-        &["pair 2-4 deflects 2.187e-1 m", "face widths"],
+        &["pair 2-4 deflects 2.220e-1 m", "face widths"],
     );
     // Five steps per 6000 Hz sample: 33 µs against the 24 µs the supports' damping allows.
     let coarse = "name: coarse\noutput: OUT\ndrive_modes: { preset: table5, only: [pto540-g06] }\n\

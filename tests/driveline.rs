@@ -56,15 +56,20 @@ fn a_network_written_out_runs_and_its_mesh_carries_the_static_torque() {
     let summary = read_csv(&out.join("summary.csv"));
     assert_eq!(strings(&summary, "loaded_meshes"), ["main", "main"]);
     // The mean mesh force is the engine torque, T_PTO / (66/17), over the pinion's base radius,
-    // 17 × 4.5 / 2 × cos 20° mm: the mean of the dynamic force differs from the static one by
-    // the drag-free losses only (friction on y), well below 0.5 %.
+    // 17 × 4.5 / 2 × cos 20° mm, and a little more: the tooth friction's moment on the wheel,
+    // μ·Σ share·direction·ρ2·Fm, holds the wheel back mostly in the approach, where ρ2 is long,
+    // so the teeth carry the load torque and that moment (μ·ρ2/rb2 is under 3 %: 0.4–0.6 %
+    // here). Above it, and within 1 %.
     let base_radius_m = 17.0 * 4.5e-3 / 2.0 * 20f64.to_radians().cos();
     for (mean, torque) in f64s(&summary, "mesh_force_mean_n_main")
         .into_iter()
         .zip([600.0, 1500.0])
     {
         let expected = torque / (66.0 / 17.0) / base_radius_m;
-        assert!((mean / expected - 1.0).abs() < 5e-3, "{mean} vs {expected}");
+        assert!(
+            mean > expected && mean / expected - 1.0 < 1e-2,
+            "{mean} vs {expected}"
+        );
     }
     // Both gears are rated under their own ids.
     let rating = read_csv(&out.join("rating.csv"));
@@ -274,15 +279,15 @@ fn the_idler_carries_the_torque_through_both_meshes_and_its_root_is_bent_both_wa
     );
     // Both meshes carry the input torque T/(66/18) over the input's base radius: the idler's
     // torque balance makes the second force the first (its base radius cancels). The tooth
-    // friction, which acts across the lines of action only, moves the means by far less than
-    // 0.5 %.
+    // friction's moments add their means, as in the one-mesh train, and the input mesh carries
+    // those of both: above it, and within 2 % (measured +1.25 % and +0.31 % at 600 N·m).
     let base_radius_m = 18.0 * 4.5e-3 / 2.0 * 20f64.to_radians().cos();
     for mesh in ["input-idler", "idler-output"] {
         let means = f64s(&summary, &format!("mesh_force_mean_n_{mesh}"));
         for (mean, torque) in means.into_iter().zip([600.0, 1000.0]) {
             let expected = torque / (66.0 / 18.0) / base_radius_m;
             assert!(
-                (mean / expected - 1.0).abs() < 5e-3,
+                mean > expected && mean / expected - 1.0 < 2e-2,
                 "{mesh}: {mean} vs {expected}"
             );
         }

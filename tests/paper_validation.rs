@@ -139,7 +139,8 @@ fn mean_mesh_force_is_engine_torque_over_the_pinion_base_radius() {
     let rb2 = 0.066 * 20f64.to_radians().cos();
     let expected = run.engine_torque_nm / rb2;
     let mean = stats(run, &force_2_4()).mean;
-    // 1 %: the idle pair's 2 N·m drag and the firing pulses' nonlinear effects are far smaller.
+    // 1 %: the wheel's friction moment adds 0.46 % (docs/validation.md); the idle pair's 2 N·m
+    // drag and the firing pulses' nonlinear effects are far smaller.
     assert!(
         (mean / expected - 1.0).abs() < 0.01,
         "mean {mean:.1} N, T_e/rb2 = {expected:.1} N"
@@ -187,27 +188,65 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
             lateral.std > vertical.std && lateral.max_abs > vertical.max_abs,
             "{gear}"
         );
-        // Like for like with the bench: ptolife's gears, sampled as the bench samples, vibrate
-        // less than the housing the bench's sensors sit on, which also carries the bearings, the
-        // idle mesh, the engine and the loading motor and its own resonances (0.11–0.36 of the
-        // tested values). Each tested value stands for both gears.
-        for (ours, measured) in [
-            (lateral.max_abs, tested.lateral_max_g),
-            (vertical.max_abs, tested.vertical_max_g),
-            (lateral.std, tested.lateral_std_g),
-            (vertical.std, tested.vertical_std_g),
-        ] {
-            assert!(
-                ours < measured,
-                "{gear}: {ours} g against the housing's {measured} g"
-            );
-        }
+        // Like for like on the standard deviation, which the whole record sets; a maximum is
+        // one sample of a band-limited signal, a rare spike.
+        //
+        // Against the paper's simulation, sampled as it sampled (instantaneous 6000 Hz): the
+        // lateral std is the mesh force's doing, 1.53 (gear 2) and 1.04 (gear 4) of the
+        // paper's; its stepped k(φ) gives 3.6 and 2.1. The paper's gear 4 vibrating as much as
+        // the lighter gear 2 is not explained (docs/validation.md). Asserted: 1–1.6. The
+        // vertical std is the friction's, whose coefficient is assumed and whose law is
+        // regularised: 0.3–0.6 of the paper's.
+        let (inst_lateral, inst_vertical) = (of(&instantaneous, true), of(&instantaneous, false));
+        let paper_lateral = inst_lateral.std / row.lateral_std_g;
+        assert!(
+            (1.0..1.6).contains(&paper_lateral),
+            "{gear}: {paper_lateral}"
+        );
+        let paper_vertical = inst_vertical.std / row.vertical_std_g;
+        assert!(
+            (0.3..0.6).contains(&paper_vertical),
+            "{gear}: {paper_vertical}"
+        );
+        // Against the bench, processed as it acquires (the mean acceleration through the
+        // anti-aliasing filter): its sensors sit on the housing, which also carries the
+        // bearings, the idle mesh, the engine and the loading motor with their own responses,
+        // and one tested value stands for both gears. ptolife's gears give 0.47 and 0.43 of the
+        // housing's lateral std and 0.12 and 0.11 of its vertical: the housing carries about
+        // twice the gears' lateral vibration and eight times their vertical. Asserted: 0.3–0.6
+        // and 0.05–0.25.
+        let housing_lateral = lateral.std / tested.lateral_std_g;
+        let housing_vertical = vertical.std / tested.vertical_std_g;
+        assert!(
+            (0.3..0.6).contains(&housing_lateral),
+            "{gear}: {housing_lateral}"
+        );
+        assert!(
+            (0.05..0.25).contains(&housing_vertical),
+            "{gear}: {housing_vertical}"
+        );
+        println!(
+            "{gear} std (g), lateral / vertical: bench processing {:.2} / {:.2}, instantaneous \
+             {:.2} / {:.2}, paper's mesh instantaneous {:.2} / {:.2}",
+            lateral.std,
+            vertical.std,
+            of(&instantaneous, true).std,
+            of(&instantaneous, false).std,
+            of(&paper_mesh, true).std,
+            of(&paper_mesh, false).std,
+        );
         // Against the paper's own simulation, sampled as it sampled: its peaks are set by how
         // abruptly the tooth pairs change, which its stiffness (Fig. 5, from another paper) does
         // not fix; they lie between ptolife's loaded contact (ramps) and its unloaded involutes
         // (steps).
         let loaded = of(&instantaneous, true).max_abs;
         let stepped = of(&paper_mesh, true).max_abs;
+        println!(
+            "{gear} max (g), lateral / vertical: instantaneous {loaded:.2} / {:.2}, paper's mesh \
+             instantaneous {stepped:.2} / {:.2}",
+            of(&instantaneous, false).max_abs,
+            of(&paper_mesh, false).max_abs,
+        );
         assert!(
             loaded < row.lateral_max_g && row.lateral_max_g < stepped,
             "{gear}: {loaded} < {} < {stepped}",
@@ -368,7 +407,7 @@ fn full_and_reduced_models_agree_at_group6() {
     );
     assert!((f.mean / r.mean - 1.0).abs() < 0.01);
     // 15 %: the full model adds the idle 1-3 pair, the spline's torsional flexibility between
-    // gears 4 and 5 and gear 5's own support (12.9 % here; docs/validation.md shows that the
+    // gears 4 and 5 and gear 5's own support (13.8 % here; docs/validation.md shows that the
     // doubled support is not what moves the force: giving the reduced model's merged body the
     // same double support changes its std by 3 %).
     assert!(

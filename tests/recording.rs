@@ -104,7 +104,7 @@ fn expected_series() -> Vec<String> {
         }
     }
     for pair in ["1-3", "2-4"] {
-        for q in ["force", "friction", "stiffness"] {
+        for q in ["force", "friction", "stiffness", "friction_loss"] {
             paths.push(format!("mesh/{pair}/{q}"));
         }
     }

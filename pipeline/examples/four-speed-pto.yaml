@@ -58,7 +58,7 @@ driveline:
     - { id: 33-51, gears: [in-1000e, out-1000e], centre_distance_mm: 189 }
   mesh_damping_ratio: 0.07
   friction_coefficient: 0.06
-  mesh_damping_mass: translational
+  mesh_damping_mass: torsional
   mesh_contact: loaded
   friction_regularisation_m_per_s: 0.1
   couplings:

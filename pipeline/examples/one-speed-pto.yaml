@@ -27,7 +27,7 @@ driveline:
     - { id: main, gears: [pinion, wheel], centre_distance_mm: 186.75 }
   mesh_damping_ratio: 0.07
   friction_coefficient: 0.06
-  mesh_damping_mass: translational
+  mesh_damping_mass: torsional
   mesh_contact: loaded
   friction_regularisation_m_per_s: 0.1
   couplings:

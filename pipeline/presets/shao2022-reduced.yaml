@@ -45,7 +45,7 @@ meshes:
   centre_distance_mm: 189.0
 mesh_damping_ratio: 0.07
 friction_coefficient: 0.06
-mesh_damping_mass: translational
+mesh_damping_mass: torsional
 mesh_contact: loaded
 friction_regularisation_m_per_s: 0.1
 couplings:

@@ -77,7 +77,7 @@ meshes:
   centre_distance_mm: 189.0
 mesh_damping_ratio: 0.07  # paper, section 2.2.1
 friction_coefficient: 0.06  # assumed: mixed lubrication, 0.04-0.08 (Benedict-Kelley)
-mesh_damping_mass: translational  # paper, section 2.1.3: the gear masses
+mesh_damping_mass: torsional  # the equivalent mass of the torsional mesh mode, which realises the damping ratio (the paper, section 2.1.3, names the gear masses: translational)
 mesh_contact: loaded  # extended tooth contact under the mean mesh force
 friction_regularisation_m_per_s: 0.1  # a few per cent slide-to-roll at 4-6 m/s rolling
 couplings:

@@ -583,6 +583,7 @@ impl Resolver<'_> {
             sample_rate_hz: sim.sample_rate_hz.0,
             steps_per_sample: sim.steps_per_sample,
             margin_samples: 0,
+            ..Default::default()
         };
         let anti_aliasing = self.anti_aliasing(&sim.anti_aliasing, &spec.fatigue, &settings)?;
         let block_samples = (sim.block_s.0 * settings.sample_rate_hz).round().max(1.0) as usize;

@@ -117,6 +117,7 @@ fn presentation(signal: &Signal) -> Option<(String, f64, String)> {
                 Quantity::MeshForce => ("force", "N", "force and friction"),
                 Quantity::MeshFriction => ("friction", "N", "force and friction"),
                 Quantity::MeshStiffness => ("stiffness", "N/m", "stiffness"),
+                Quantity::MeshFrictionLoss => ("friction loss", "W", "friction loss"),
                 _ => return None,
             };
             (

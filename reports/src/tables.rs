@@ -51,6 +51,10 @@ pub struct ForceColumns {
     pub force_n: SummaryStatistics,
     /// The largest error of its percentiles \[N\].
     pub percentile_bound_n: f64,
+    /// Mean power its tooth friction dissipates \[W\].
+    pub friction_loss_w: f64,
+    /// Its efficiency: 1 − friction loss over the power the pinion puts in.
+    pub efficiency: f64,
 }
 
 /// One loaded mesh of a summary row.
@@ -241,6 +245,18 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
                 format!("mesh_force_percentile_bound_n_{m}"),
                 rows.iter()
                     .map(|r| force(r, m).map(|f| f.percentile_bound_n))
+                    .collect(),
+            ));
+            columns.push(optional(
+                format!("mesh_friction_loss_w_{m}"),
+                rows.iter()
+                    .map(|r| force(r, m).map(|f| f.friction_loss_w))
+                    .collect(),
+            ));
+            columns.push(optional(
+                format!("mesh_efficiency_{m}"),
+                rows.iter()
+                    .map(|r| force(r, m).map(|f| f.efficiency))
                     .collect(),
             ));
         }
@@ -874,6 +890,8 @@ mod tests {
                 force: Some(ForceColumns {
                     force_n: SummaryStatistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap(),
                     percentile_bound_n: 0.5,
+                    friction_loss_w: 1500.0,
+                    efficiency: 0.99,
                 }),
             }],
             gears: gears
@@ -893,6 +911,11 @@ mod tests {
         }
     }
 
+    fn column_of(frame: &DataFrame, name: &str) -> (Option<f64>, Option<f64>) {
+        let c = frame.column(name).unwrap().f64().unwrap().clone();
+        (c.get(0), c.get(1))
+    }
+
     #[test]
     fn the_summary_has_a_column_per_mesh_and_gear_and_round_trips_through_parquet() {
         let rows = [
@@ -900,13 +923,12 @@ mod tests {
             row("b", "1-3", ["gear1", "gear3"]),
         ];
         let mut frame = summary_frame(&rows).unwrap();
-        // 9 mode columns; per mesh (2) its frequency, 9 force statistics and their bound; per gear
-        // (4) 2 directions × 3 statistics, damage in 2 failure modes and life; the mode's life.
-        assert_eq!(frame.width(), 9 + 2 * 11 + 4 * (6 + 3) + 1);
-        let column = |name: &str| {
-            let c = frame.column(name).unwrap().f64().unwrap().clone();
-            (c.get(0), c.get(1))
-        };
+        // 9 mode columns; per mesh (2) its frequency, 9 force statistics and their bound, its
+        // friction loss and efficiency; per gear (4) 2 directions × 3 statistics, damage in 2
+        // failure modes and life; the mode's life.
+        assert_eq!(frame.width(), 9 + 2 * 13 + 4 * (6 + 3) + 1);
+        assert_eq!(column_of(&frame, "mesh_efficiency_2-4"), (Some(0.99), None));
+        let column = |name: &str| column_of(&frame, name);
         assert_eq!(column("life_hours"), (Some(1e4), Some(1e4)));
         // A gear or mesh a mode does not load is empty in its row.
         assert_eq!(column("life_hours_gear4"), (Some(5e4), None));

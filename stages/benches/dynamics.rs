@@ -84,6 +84,7 @@ fn dynamics(c: &mut Criterion) {
                 sample_rate_hz: 30_000.0,
                 steps_per_sample: 2,
                 margin_samples: 0,
+                ..Default::default()
             };
             let mut simulator = Simulator::new(
                 "pto1000-g06",

@@ -6,7 +6,7 @@ use crate::spec::AntiAliasingSpec;
 use crate::spec::FatigueSpec;
 use ptolife_stages::dynamics::output_sampler::AntiAliasing;
 use ptolife_stages::dynamics::output_sampler::AntiAliasingFilter;
-use ptolife_stages::dynamics::simulate::SimulationSettings;
+use ptolife_stages::dynamics::simulate::{AccelerationSampling, SimulationSettings};
 
 impl Resolver<'_> {
     /// The anti-aliasing filter, checked against the fine grid it reads and the warm-up its
@@ -60,7 +60,13 @@ impl Resolver<'_> {
                 ),
             ));
         }
-        let delay_samples = AntiAliasingFilter::design(&filter, factor as usize).delay();
+        // The delay is half the filter's length, whatever the input it equalises.
+        let delay_samples = AntiAliasingFilter::design(
+            &filter,
+            factor as usize,
+            AccelerationSampling::Instantaneous,
+        )
+        .delay();
         let fine_rate = settings.sample_rate_hz * f64::from(factor);
         let lead_in_s = delay_samples as f64 / fine_rate;
         if settings.warmup_s < lead_in_s {

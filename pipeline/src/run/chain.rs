@@ -14,7 +14,7 @@ use ptolife_reports::StageTimings;
 use ptolife_stages::dynamics::mesh_force::{EngagedPair, MeshForceStage, MeshForceSummary};
 use ptolife_stages::dynamics::output_sampler::{AntiAliasingFilter, OutputSampler};
 use ptolife_stages::dynamics::signal::{SignalBlock, SignalLayout};
-use ptolife_stages::dynamics::simulate::{SimulationSettings, Simulator};
+use ptolife_stages::dynamics::simulate::{AccelerationSampling, SimulationSettings, Simulator};
 use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
 use ptolife_stages::fatigue::damage::{rate_gears, GearDamage};
 use ptolife_stages::fatigue::histories::HistoryMerge;
@@ -212,23 +212,36 @@ impl<'a> ModeChain<'a> {
                     mesh: mesh.name.clone(),
                     pinion: driveline.bodies[mesh.pinion].name.clone(),
                     wheel: driveline.bodies[mesh.wheel].name.clone(),
+                    pinion_base_radius_m: driveline
+                        .gear_pair(m)
+                        .expect("a loaded mesh is a gear pair")
+                        .pinion
+                        .base_radius_m(),
                 }
             })
             .collect();
         // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer
         // grid; the output sampler takes it down to the output grid the other stages read.
         let factor = fine_grid_factor(plan);
+        // With the filter, the simulator gives it the mean accelerations an acquisition's
+        // integrating front end takes in, and the filter equalises that mean's response.
+        let accelerations = if plan.anti_aliasing.is_some() {
+            AccelerationSampling::MeanOverTwoPeriods
+        } else {
+            AccelerationSampling::Instantaneous
+        };
         let sampler = OutputSampler::new(
             &Arc::new(SignalLayout::of(model)),
             factor as usize,
             plan.settings.sample_count(),
             plan.anti_aliasing
-                .map(|a| AntiAliasingFilter::design(&a, factor as usize)),
+                .map(|a| AntiAliasingFilter::design(&a, factor as usize, accelerations)),
         );
         let fine = SimulationSettings {
             sample_rate_hz: plan.settings.sample_rate_hz * f64::from(factor),
             steps_per_sample: plan.settings.steps_per_sample / factor,
             margin_samples: sampler.margin_samples(),
+            accelerations,
             ..plan.settings
         };
         // Sample times from 0 to the duration, half a fine sample of tolerance, without the
@@ -747,6 +760,16 @@ mod tests {
                     d.torque_nm * speed.iter().map(|w| w.abs()).sum::<f64>() / speed.len() as f64
                 })
                 .sum();
+            // The tooth friction of every mesh, as each mesh's signal says: about 1 % of the
+            // power per loaded mesh.
+            let friction: f64 = driveline
+                .meshes
+                .iter()
+                .map(|m| {
+                    let loss = column(Signal::mesh(&m.name, Quantity::MeshFrictionLoss));
+                    loss.iter().sum::<f64>() / loss.len() as f64
+                })
+                .sum();
             // The rotation's kinetic energy the window ends with over the one it starts with, per
             // second: a 0.1 % swing of the stub's speed is some 80 W.
             let window_s = signals.len() as f64 / plan.settings.sample_rate_hz;
@@ -759,14 +782,15 @@ mod tests {
                     0.5 * b.inertia_kg_m2 * (last * last - first * first) / window_s
                 })
                 .sum();
-            // What the engine gives, the load takes, less the drags and the change in kinetic
-            // energy: the rest, what the dampers and the tooth friction dissipate and what the
-            // springs store, is below 0.1 % of the power (the four positions give −0.05 to
-            // +0.02 %); a drag or a mesh force of the wrong sign would be a per cent or more.
-            let lost = (engine - load - drags - stored) / engine;
+            // What the engine gives, the load takes, less the drags, the tooth friction and the
+            // change in kinetic energy: the rest, what the dampers dissipate and what the springs
+            // store, is below 0.1 % of the power; a drag, a friction moment or a mesh force of
+            // the wrong sign would be a per cent or more.
+            let lost = (engine - load - drags - friction - stored) / engine;
             assert!(
                 lost.abs() < 1e-3,
-                "{}: {engine} W in, {load} W out, {drags} W in the drags, {stored} W stored",
+                "{}: {engine} W in, {load} W out, {drags} W in the drags, {friction} W in the \
+                 teeth, {stored} W stored",
                 planned.mode.id
             );
         }

@@ -256,6 +256,8 @@ pub(super) fn summary_row(plan: &Plan, planned: &PlannedMode, outcome: &ModeOutc
             force: outcome.mesh.get(k).map(|s| ForceColumns {
                 force_n: s.force_n,
                 percentile_bound_n: s.percentile_bound_n,
+                friction_loss_w: s.friction_loss_w,
+                efficiency: s.efficiency,
             }),
         })
         .collect();

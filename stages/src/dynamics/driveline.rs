@@ -125,7 +125,8 @@ crate::vocabulary! {
         /// them).
         Translational = "translational",
         /// The torsional equivalent mass of the mesh mode, m_e = J1·J2/(J1·rb2² + J2·rb1²), as in
-        /// Amabili & Rivola (1997), whom the paper cites for the formula.
+        /// Amabili & Rivola (1997), whom the paper cites for the formula: the teeth then give
+        /// the torsional mesh mode the damping ratio ξ itself.
         Torsional = "torsional",
     }
 }

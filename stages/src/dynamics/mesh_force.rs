@@ -80,7 +80,7 @@ impl RunningMoments {
 }
 
 /// The engaged pair the stage watches: its mesh and its two gears, by name.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct EngagedPair {
     /// Mesh name, `2-4` or `1-3`.
     pub mesh: String,
@@ -88,6 +88,8 @@ pub struct EngagedPair {
     pub pinion: String,
     /// Body name of the driven gear, `gear4`.
     pub wheel: String,
+    /// The driving gear's base radius, at which the mesh force takes its power \[m\].
+    pub pinion_base_radius_m: f64,
 }
 
 impl EngagedPair {
@@ -118,6 +120,11 @@ pub struct MeshForceSummary {
     pub pinion: GearVibration,
     /// Wheel vibration.
     pub wheel: GearVibration,
+    /// Mean power the tooth friction dissipates \[W\].
+    pub friction_loss_w: f64,
+    /// The mesh's efficiency, 1 − (mean friction loss)/(mean power Fm·rb1·ω1 the pinion puts
+    /// in).
+    pub efficiency: f64,
 }
 
 /// The `mesh_force` stage: [`MeshForceStage::push`] every block of one drive mode, then
@@ -125,9 +132,13 @@ pub struct MeshForceSummary {
 /// histogram (128 kB whatever the duration), the accelerations as running moments.
 #[derive(Debug, Clone)]
 pub struct MeshForceStage {
-    /// Column indices: force, pinion lateral, pinion vertical, wheel lateral, wheel vertical.
-    columns: [usize; 5],
+    /// Column indices: force, pinion lateral, pinion vertical, wheel lateral, wheel vertical,
+    /// friction loss, pinion speed.
+    columns: [usize; 7],
+    pinion_base_radius_m: f64,
     force_moments: RunningMoments,
+    friction_loss_w: RunningMoments,
+    input_power_w: RunningMoments,
     force_percentiles: StreamingPercentiles,
     pinion: GearVibration,
     wheel: GearVibration,
@@ -144,8 +155,13 @@ impl MeshForceStage {
                 gear(&pair.pinion, Quantity::VerticalAcceleration)?,
                 gear(&pair.wheel, Quantity::LateralAcceleration)?,
                 gear(&pair.wheel, Quantity::VerticalAcceleration)?,
+                layout.index(&Signal::mesh(&pair.mesh, Quantity::MeshFrictionLoss))?,
+                gear(&pair.pinion, Quantity::Speed)?,
             ],
+            pinion_base_radius_m: pair.pinion_base_radius_m,
             force_moments: RunningMoments::default(),
+            friction_loss_w: RunningMoments::default(),
+            input_power_w: RunningMoments::default(),
             force_percentiles: StreamingPercentiles::default(),
             pinion: GearVibration::default(),
             wheel: GearVibration::default(),
@@ -154,10 +170,14 @@ impl MeshForceStage {
 
     /// Take in one block.
     pub fn push(&mut self, block: &SignalBlock) {
-        let [force, pl, pv, wl, wv] = self.columns.map(|c| block.columns[c].as_slice());
-        for &f in force {
+        let [force, pl, pv, wl, wv, loss, speed] =
+            self.columns.map(|c| block.columns[c].as_slice());
+        for ((&f, &loss), &speed) in force.iter().zip(loss).zip(speed) {
             self.force_moments.push(f);
             self.force_percentiles.push(f);
+            self.friction_loss_w.push(loss);
+            self.input_power_w
+                .push(f * self.pinion_base_radius_m * speed);
         }
         for (moments, samples) in [
             (&mut self.pinion.lateral_g, pl),
@@ -190,6 +210,8 @@ impl MeshForceStage {
             percentile_bound_n: p.error_bound(),
             pinion: self.pinion,
             wheel: self.wheel,
+            friction_loss_w: self.friction_loss_w.mean(),
+            efficiency: 1.0 - self.friction_loss_w.mean() / self.input_power_w.mean(),
         })
     }
 }

@@ -92,8 +92,13 @@ fn beam_energy_densities(
     ]
 }
 
-fn simpson<const N: usize>(a: f64, b: f64, f: impl Fn(f64) -> [f64; N]) -> [f64; N] {
-    let n = SIMPSON_INTERVALS;
+/// Simpson's rule for N integrands at once over \[a, b\] in `n` (even) intervals.
+pub(crate) fn simpson<const N: usize>(
+    a: f64,
+    b: f64,
+    n: usize,
+    f: impl Fn(f64) -> [f64; N],
+) -> [f64; N] {
     let step = (b - a) / n as f64;
     let mut sum = [0.0; N];
     for i in 0..=n {
@@ -162,7 +167,7 @@ impl ToothModel {
         let involute_start_m = rf.max(rb);
         let t0 = (involute_start_m.powi(2) - rb * rb).max(0.0).sqrt();
         let tc = (radius_m * radius_m - rb * rb).max(0.0).sqrt();
-        let involute = simpson(t0, tc, |t| {
+        let involute = simpson(t0, tc, SIMPSON_INTERVALS, |t| {
             let r = rb.hypot(t);
             let psi = psi_b - (t / rb - (t / rb).atan());
             let (sp, cp) = psi.sin_cos();
@@ -174,7 +179,7 @@ impl ToothModel {
             let hb = rb * psi_b.sin();
             let x_root = (rf * rf - hb * hb).sqrt();
             let x_base = rb * psi_b.cos();
-            simpson(x_root, x_base, |x| {
+            simpson(x_root, x_base, SIMPSON_INTERVALS, |x| {
                 beam_energy_densities(&self.material, b, &load, x, hb)
             })
         } else {
@@ -234,6 +239,10 @@ pub struct MeshState {
     /// before the pitch point, −1 after, or the regularised law between): the friction force is
     /// μ·(this)·Fm.
     pub friction_direction: f64,
+    /// Σ share_i·s_i·(friction direction of pair i), s_i the pair's line-of-action position
+    /// from the pinion's base-circle tangent point \[m\]: the pinion's friction moment is
+    /// μ·(this)·Fm, its contact point lying s_i along the line of action from that point.
+    pub friction_arm_m: f64,
 }
 
 /// How the tooth pairs of a mesh come into and out of contact.
@@ -413,6 +422,9 @@ pub struct MeshStiffness {
     contact_length_m: f64,
     base_pitch_m: f64,
     pitch_point_m: f64,
+    /// Between the gears' base-circle tangent points, T1T2 = a·sin α \[m\]: the wheel's contact
+    /// point of a pair at position s lies this less s from its tangent point.
+    line_of_action_length_m: f64,
     contact_ratio: f64,
     /// 1 + 1/u: the sliding velocity is ω1 times this times the distance from the pitch point.
     sliding_per_pinion_rad: f64,
@@ -457,6 +469,7 @@ impl MeshStiffness {
             contact_length_m: length,
             base_pitch_m: pair.pinion.base_pitch_m(),
             pitch_point_m: pair.pitch_point_m(),
+            line_of_action_length_m: pair.line_of_action_length_m(),
             contact_ratio: pair.contact_ratio(),
             sliding_per_pinion_rad: 1.0 + 1.0 / pair.ratio(),
             pair_stiffness_n_per_m,
@@ -468,6 +481,11 @@ impl MeshStiffness {
     /// The transverse contact ratio εα of the pair.
     pub fn contact_ratio(&self) -> f64 {
         self.contact_ratio
+    }
+
+    /// The length of the line of action between the base-circle tangent points, T1T2 \[m\].
+    pub fn line_of_action_length_m(&self) -> f64 {
+        self.line_of_action_length_m
     }
 
     /// The mesh phase at which a pair passes the pitch point.
@@ -632,6 +650,11 @@ impl MeshStiffness {
                 .iter()
                 .map(|p| p.share * direction(p.position_m))
                 .sum(),
+            friction_arm_m: contact
+                .pairs()
+                .iter()
+                .map(|p| p.share * p.position_m * direction(p.position_m))
+                .sum(),
         }
     }
 
@@ -678,8 +701,9 @@ pub struct MeshPhaseTable {
     first_node: [usize; 3],
     /// Intervals of each segment.
     intervals: [usize; 3],
-    stiffness_n_per_m: Vec<f64>,
-    friction_direction: Vec<f64>,
+    /// (stiffness, friction direction, friction arm) at each node: one lookup reads its two
+    /// nodes' values from one or two cache lines.
+    nodes: Vec<[f64; 3]>,
     jumps: Vec<f64>,
 }
 
@@ -697,21 +721,23 @@ impl MeshPhaseTable {
         let mut scale = [0.0; 3];
         let mut first_node = [0; 3];
         let mut intervals = [1; 3];
-        let mut stiffness_n_per_m = Vec::new();
-        let mut friction_direction = Vec::new();
+        let mut nodes = Vec::new();
         for (i, w) in breaks.windows(2).enumerate() {
             let (a, b) = (w[0], w[1]);
             let n = ((PHASE_TABLE_INTERVALS as f64 * (b - a)).round() as usize).max(16);
             start[i] = a;
             scale[i] = n as f64 / (b - a);
-            first_node[i] = stiffness_n_per_m.len();
+            first_node[i] = nodes.len();
             intervals[i] = n;
             let inset = 1e-9 * (b - a);
             for j in 0..=n {
                 let phase = (a + (b - a) * j as f64 / n as f64).clamp(a + inset, b - inset);
                 let state = mesh.state_at(phase, conditions);
-                stiffness_n_per_m.push(state.stiffness_n_per_m);
-                friction_direction.push(state.friction_direction);
+                nodes.push([
+                    state.stiffness_n_per_m,
+                    state.friction_direction,
+                    state.friction_arm_m,
+                ]);
             }
         }
         Self {
@@ -719,8 +745,7 @@ impl MeshPhaseTable {
             scale,
             first_node,
             intervals,
-            stiffness_n_per_m,
-            friction_direction,
+            nodes,
             jumps,
         }
     }
@@ -734,10 +759,12 @@ impl MeshPhaseTable {
         let i = (u as usize).min(self.intervals[segment] - 1);
         let w = u - i as f64;
         let node = self.first_node[segment] + i;
-        let lerp = |t: &[f64]| t[node] + w * (t[node + 1] - t[node]);
+        let (a, b) = (&self.nodes[node], &self.nodes[node + 1]);
+        let lerp = |i: usize| a[i] + w * (b[i] - a[i]);
         MeshState {
-            stiffness_n_per_m: lerp(&self.stiffness_n_per_m),
-            friction_direction: lerp(&self.friction_direction),
+            stiffness_n_per_m: lerp(0),
+            friction_direction: lerp(1),
+            friction_arm_m: lerp(2),
         }
     }
 
@@ -785,6 +812,12 @@ mod tests {
             worst = worst.max((a.stiffness_n_per_m / b.stiffness_n_per_m - 1.0).abs());
             assert!(
                 (a.friction_direction - b.friction_direction).abs() < 1e-4,
+                "{phase}"
+            );
+            // The arm is the direction's sum weighted by positions up to T1T2: the same 1e-4.
+            let length = mesh.line_of_action_length_m();
+            assert!(
+                (a.friction_arm_m - b.friction_arm_m).abs() < 1e-4 * length,
                 "{phase}"
             );
         }

@@ -58,6 +58,8 @@ struct CompiledMesh {
     phase_offset: f64,
     pinion_base_radius_m: f64,
     wheel_base_radius_m: f64,
+    /// T1T2, between the base-circle tangent points: a pair s from T1 is this less s from T2.
+    line_of_action_length_m: f64,
     /// 2ξ·√m_e: the damping is this times √k.
     damping_per_sqrt_stiffness: f64,
     friction_coefficient: f64,
@@ -133,16 +135,24 @@ impl CompiledMesh {
             - projected(q, self.wheel, *w, 0)
     }
 
-    /// The mesh's state at `phase` and its force and friction at `deflection` and its `rate`:
-    /// (stiffness, force, friction).
+    /// The mesh's state at `phase` and its forces at `deflection` and its `rate`.
     #[inline(always)]
-    fn force(&self, phase: f64, deflection: f64, rate: f64) -> (f64, f64, f64) {
+    fn force(&self, phase: f64, deflection: f64, rate: f64) -> MeshForces {
         let state = self.table.state_at(phase);
         let k = state.stiffness_n_per_m;
         // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
         let force = k * deflection + self.damping_per_sqrt_stiffness * k.sqrt() * rate;
         let friction = self.friction_coefficient * state.friction_direction * force;
-        (k, force, friction)
+        let pinion_moment = self.friction_coefficient * state.friction_arm_m * force;
+        MeshForces {
+            stiffness: k,
+            force,
+            friction,
+            pinion_moment,
+            // A pair s from T1 is T1T2 − s from T2, and the wheel turns the other way: its
+            // moment is −μ·Σ share·(T1T2 − s)·direction·Fm.
+            wheel_moment: pinion_moment - self.line_of_action_length_m * friction,
+        }
     }
 
     /// The relative displacement across the line of action, y1 − y2 (or its rate).
@@ -159,6 +169,33 @@ impl CompiledMesh {
     }
 }
 
+/// What a mesh exerts at one instant, as [`CompiledMesh::force`] gives it.
+#[derive(Debug, Clone, Copy)]
+struct MeshForces {
+    /// k(φ) \[N/m\].
+    stiffness: f64,
+    /// Fm along the line of action \[N\].
+    force: f64,
+    /// The tooth friction μ·f·Fm across it, on the pinion's y (the wheel's takes its opposite)
+    /// \[N\].
+    friction: f64,
+    /// The friction's moment about the pinion's axis, in its sense of rotation \[N·m\]: the
+    /// sliding force at the contact points' distances from the axis' tangent point.
+    pinion_moment: f64,
+    /// The same about the wheel's axis, in the wheel's sense of rotation \[N·m\].
+    wheel_moment: f64,
+}
+
+impl MeshForces {
+    /// Add the forces to the pinion's and wheel's angles (`dofs` pinion, wheel); the
+    /// translations are the caller's, which knows the frames.
+    #[inline(always)]
+    fn add_to_angles(&self, acc: &mut [f64], mesh: &CompiledMesh) {
+        acc[mesh.pinion.angle] += self.pinion_moment - mesh.pinion_base_radius_m * self.force;
+        acc[mesh.wheel.angle] += self.wheel_moment + mesh.wheel_base_radius_m * self.force;
+    }
+}
+
 /// The instantaneous state of one mesh.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MeshSample {
@@ -170,17 +207,25 @@ pub struct MeshSample {
     pub stiffness_n_per_m: f64,
     /// Mesh phase φ in \[0, 1).
     pub phase: f64,
+    /// The power the tooth friction takes out of the gears, −(M1·θ̇1 + M2·θ̇2 + Ff·(ẏ1 − ẏ2)),
+    /// its moments M and its force Ff across the line of action \[W\].
+    pub friction_loss_w: f64,
 }
 
 impl MeshSample {
-    /// The sample at mesh phase `phase` (not wrapped) with stiffness `k`, force and friction.
+    /// The sample at mesh phase `phase` (not wrapped) of `mesh` exerting `forces`, its gears
+    /// turning at `pinion_speed` and `wheel_speed` \[rad/s\] and sliding apart across the line
+    /// of action at `sliding` (ẏ1 − ẏ2) \[m/s\].
     #[inline(always)]
-    fn of(phase: f64, k: f64, force: f64, friction: f64) -> Self {
+    fn of(phase: f64, forces: &MeshForces, [pinion_speed, wheel_speed, sliding]: [f64; 3]) -> Self {
         Self {
-            force_n: force,
-            friction_n: friction,
-            stiffness_n_per_m: k,
+            force_n: forces.force,
+            friction_n: forces.friction,
+            stiffness_n_per_m: forces.stiffness,
             phase: fractional_part(phase),
+            friction_loss_w: -(forces.pinion_moment * pinion_speed
+                + forces.wheel_moment * wheel_speed
+                + forces.friction * sliding),
         }
     }
 }
@@ -323,6 +368,7 @@ impl DrivelineModel {
                     phase_offset: placement.phase_offset,
                     pinion_base_radius_m: rb1,
                     wheel_base_radius_m: rb2,
+                    line_of_action_length_m: stiffness.line_of_action_length_m(),
                     damping_per_sqrt_stiffness: 2.0 * m.damping_ratio * equivalent_mass_kg.sqrt(),
                     friction_coefficient: m.friction_coefficient,
                     table: MeshPhaseTable::new(&stiffness, &conditions),
@@ -419,24 +465,53 @@ impl DrivelineModel {
 
     /// The stiffness matrix of the network linearised about rest: the couplings and supports,
     /// and each mesh at its mean stiffness along its line of action, k·g·gᵀ with
-    /// g = (rb1 at θ1, −rb2 at θ2, 1 at x1, −1 at x2), x1 and x2 along the mesh's line of action. Friction, which couples y to the mesh force
-    /// without a potential, and the drags are left out: the matrix is symmetric.
+    /// g = (rb1 at θ1, −rb2 at θ2, 1 at x1, −1 at x2), x1 and x2 along the mesh's line of action.
+    /// Friction, which couples y to the mesh force without a potential, and the drags are left
+    /// out: the matrix is symmetric.
     pub fn stiffness_matrix(&self) -> DMatrix<f64> {
+        self.linearised(
+            |c| c.stiffness,
+            &self.supports.stiffness,
+            |index| self.mean_mesh_stiffness_n_per_m(index),
+        )
+    }
+
+    /// The damping matrix of the same linearisation: the couplings' and supports' dampers, and
+    /// each mesh's 2ξ·√(m_e·k) at its mean stiffness, along the same g.
+    #[cfg(test)]
+    pub(crate) fn damping_matrix(&self) -> DMatrix<f64> {
+        self.linearised(
+            |c| c.damping,
+            &self.supports.damping,
+            |index| {
+                self.meshes[index].damping_per_sqrt_stiffness
+                    * self.mean_mesh_stiffness_n_per_m(index).sqrt()
+            },
+        )
+    }
+
+    /// Σ of every element's coefficient times g·gᵀ over its coordinates: `coupling` and `mesh`
+    /// give each coupling's and mesh's coefficient, `support` the supports' in layout order.
+    fn linearised(
+        &self,
+        coupling: impl Fn(&CompiledCoupling) -> f64,
+        support: &[f64],
+        mesh: impl Fn(usize) -> f64,
+    ) -> DMatrix<f64> {
         let n = self.dof_count();
         let mut k = DMatrix::zeros(n, n);
-        let mut spring = |entries: &[(usize, f64)], stiffness: f64| {
+        let mut spring = |entries: &[(usize, f64)], coefficient: f64| {
             for &(i, gi) in entries {
                 for &(j, gj) in entries {
-                    k[(i, j)] += stiffness * gi * gj;
+                    k[(i, j)] += coefficient * gi * gj;
                 }
             }
         };
         for c in &self.couplings {
-            spring(&[(c.a, 1.0), (c.b, -1.0)], c.stiffness);
+            spring(&[(c.a, 1.0), (c.b, -1.0)], coupling(c));
         }
-        let s = &self.supports;
-        for (i, &stiffness) in s.stiffness.iter().enumerate() {
-            spring(&[(s.first_dof + i, 1.0)], stiffness);
+        for (i, &coefficient) in support.iter().enumerate() {
+            spring(&[(self.supports.first_dof + i, 1.0)], coefficient);
         }
         for (index, m) in self.meshes.iter().enumerate() {
             let [p, w] = m.projections.as_deref().copied().unwrap_or([None, None]);
@@ -451,7 +526,7 @@ impl DrivelineModel {
                     (m.wheel.lateral, -w[0]),
                     (m.wheel.vertical, -w[1]),
                 ],
-                self.mean_mesh_stiffness_n_per_m(index),
+                mesh(index),
             );
         }
         k
@@ -618,16 +693,15 @@ impl DrivelineModel {
             let (p, w) = (m.pinion, m.wheel);
             // A mesh that is both its gears' first has no phase offset.
             let phase = m.phase_per_rad * (q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
-            let (k, force, friction) =
-                m.force(phase, m.in_line_displacement(q), m.in_line_displacement(v));
-            acc[p.angle] -= m.pinion_base_radius_m * force;
-            acc[w.angle] += m.wheel_base_radius_m * force;
-            acc[p.lateral] -= force;
-            acc[w.lateral] += force;
-            acc[p.vertical] += friction;
-            acc[w.vertical] -= friction;
+            let forces = m.force(phase, m.in_line_displacement(q), m.in_line_displacement(v));
+            forces.add_to_angles(acc, m);
+            acc[p.lateral] -= forces.force;
+            acc[w.lateral] += forces.force;
+            acc[p.vertical] += forces.friction;
+            acc[w.vertical] -= forces.friction;
             if let Some(out) = meshes.as_deref_mut() {
-                out[i] = MeshSample::of(phase, k, force, friction);
+                let speeds = [v[p.angle], v[w.angle], v[p.vertical] - v[w.vertical]];
+                out[i] = MeshSample::of(phase, &forces, speeds);
             }
         }
         if self.with_idlers {
@@ -659,19 +733,19 @@ impl DrivelineModel {
             let (p, w) = (m.pinion, m.wheel);
             let [pp, wp] = **projections;
             let phase = m.phase(q[p.angle] + inputs.mesh_lead_s * v[p.angle]);
-            let (k, force, friction) = m.force(
+            let forces = m.force(
                 phase,
                 m.projected_displacement(q, projections),
                 m.projected_displacement(v, projections),
             );
-            acc[p.angle] -= m.pinion_base_radius_m * force;
-            acc[w.angle] += m.wheel_base_radius_m * force;
-            add_projected(acc, p, pp, 0, -force);
-            add_projected(acc, w, wp, 0, force);
-            add_projected(acc, p, pp, 1, friction);
-            add_projected(acc, w, wp, 1, -friction);
+            forces.add_to_angles(acc, m);
+            add_projected(acc, p, pp, 0, -forces.force);
+            add_projected(acc, w, wp, 0, forces.force);
+            add_projected(acc, p, pp, 1, forces.friction);
+            add_projected(acc, w, wp, 1, -forces.friction);
             if let Some(out) = meshes.as_deref_mut() {
-                out[i] = MeshSample::of(phase, k, force, friction);
+                let sliding = projected(v, p, pp, 1) - projected(v, w, wp, 1);
+                out[i] = MeshSample::of(phase, &forces, [v[p.angle], v[w.angle], sliding]);
             }
         }
     }
@@ -780,8 +854,16 @@ impl DrivelineModel {
             let c = m.damping_per_sqrt_stiffness * k.sqrt();
             dissipated += c * rate * rate;
             let force = k * m.relative_displacement(q) + c * rate;
-            let friction_force = m.friction_coefficient * state.friction_direction * force;
-            friction += friction_force * m.relative_sliding(v);
+            let mu_force = m.friction_coefficient * force;
+            let friction_force = mu_force * state.friction_direction;
+            // The moments of the sliding force at the contact points: s from the pinion's
+            // tangent point, T1T2 − s from the wheel's, which turns the other way.
+            let pinion_moment = mu_force * state.friction_arm_m;
+            let wheel_moment = -mu_force
+                * (m.line_of_action_length_m * state.friction_direction - state.friction_arm_m);
+            friction += friction_force * m.relative_sliding(v)
+                + pinion_moment * v[m.pinion.angle]
+                + wheel_moment * v[m.wheel.angle];
         }
         [engine, load, dissipated, friction]
     }

@@ -134,6 +134,7 @@ pub fn crossings(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::driveline::{DampingMass, Support};
     use crate::dynamics::shao2022::Shao2022Parameters;
 
     #[test]
@@ -272,6 +273,98 @@ mod tests {
         let name = |m: &NaturalMode| modes.coordinates[m.dominant(1)[0].0].as_str();
         assert_eq!(name(&modes.modes[0]), "load rotation");
         assert_eq!(name(modes.modes.last().unwrap()), "gear2 rotation");
+    }
+
+    /// The damped mode of `model` nearest in frequency to `frequency_hz`, by the complex
+    /// eigenvalues λ of the first-order system ẏ = [[0, I], [−K̃, −C̃]]·y, K̃ = M^-½·K·M^-½ and C̃
+    /// likewise, with every coupling of the modes through C kept: ζ = −Re λ/|λ|.
+    fn damping_ratio_near(model: &DrivelineModel, frequency_hz: f64) -> f64 {
+        let n = model.dof_count();
+        let scale: Vec<f64> = (0..n).map(|i| 1.0 / model.mass(i).sqrt()).collect();
+        let (k, c) = (model.stiffness_matrix(), model.damping_matrix());
+        let a = DMatrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => 0.0,
+            (true, false) => f64::from(u8::from(j - n == i)),
+            (false, true) => -k[(i - n, j)] * scale[i - n] * scale[j],
+            (false, false) => -c[(i - n, j - n)] * scale[i - n] * scale[j - n],
+        });
+        let distance = |l: &nalgebra::Complex<f64>| (l.norm() / TAU - frequency_hz).abs();
+        let nearest = a
+            .complex_eigenvalues()
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+            .copied()
+            .unwrap();
+        -nearest.re / nearest.norm()
+    }
+
+    #[test]
+    fn the_torsional_equivalent_mass_gives_the_mesh_mode_the_stated_damping_ratio() {
+        let xi = 0.07;
+        let with = |mass| Shao2022Parameters {
+            mesh_damping_mass: mass,
+            ..Shao2022Parameters::default()
+        };
+        let (torsional, translational) = (
+            with(DampingMass::Torsional),
+            with(DampingMass::Translational),
+        );
+        // The teeth's own damping: the gears' centres held and the clutch and coupling without
+        // dampers, so that only the mesh damps gear 2 turning against gear 4.
+        let teeth_only = |p: &Shao2022Parameters| {
+            let p = Shao2022Parameters {
+                support: Support {
+                    lateral_stiffness_n_per_m: 1e14,
+                    vertical_stiffness_n_per_m: 1e14,
+                    lateral_damping_n_s_per_m: 0.0,
+                    vertical_damping_n_s_per_m: 0.0,
+                },
+                clutch_damping_nm_s_per_rad: 0.0,
+                coupling_damping_nm_s_per_rad: 0.0,
+                ..p.clone()
+            };
+            DrivelineModel::new(p.reduced()).unwrap()
+        };
+        // The held network's mesh mode: the one in which gears 2 and 4 turn the most.
+        let mesh_mode_damping = |model: &DrivelineModel| {
+            let gears = |m: &&NaturalMode| m.energy_shares[1] + m.energy_shares[2];
+            let modes = NaturalModes::of(model).modes;
+            let mode = modes
+                .iter()
+                .max_by(|a, b| gears(a).total_cmp(&gears(b)))
+                .unwrap();
+            damping_ratio_near(model, mode.frequency_hz)
+        };
+        // c = 2ξ·√(k·Je) and ζ = c/(2·√(k·Je)): ξ itself, but for what the clutch's spring
+        // changes of the mode: 2e4 N·m/rad on gear 2 against the teeth's k·rb2² = 1.7e6, 1 %.
+        let zeta = mesh_mode_damping(&teeth_only(&torsional));
+        assert!((zeta / xi - 1.0).abs() < 1e-2, "{zeta}");
+        // The gear masses, 2.1 times the torsional equivalent mass here, give ξ·√(mt/mτ).
+        let model = teeth_only(&translational);
+        let d = model.driveline();
+        let (g2, g4) = (
+            d.bodies[1].gear.as_ref().unwrap(),
+            d.bodies[2].gear.as_ref().unwrap(),
+        );
+        let (j2, j4) = (d.bodies[1].inertia_kg_m2, d.bodies[2].inertia_kg_m2);
+        let (rb2, rb4) = (g2.geometry.base_radius_m(), g4.geometry.base_radius_m());
+        let m_torsional = j2 * j4 / (j2 * rb4 * rb4 + j4 * rb2 * rb2);
+        let m_translational = g2.mass_kg * g4.mass_kg / (g2.mass_kg + g4.mass_kg);
+        let expected = xi * (m_translational / m_torsional).sqrt();
+        let zeta = mesh_mode_damping(&model);
+        assert!((zeta / expected - 1.0).abs() < 1e-2, "{zeta} vs {expected}");
+        // In the whole network the mesh mode, its highest, moves the supports and gear 2's
+        // clutch too, whose dampers add to the teeth's: 0.155 with the torsional mass, 0.214
+        // with the gear masses.
+        let whole = |p: &Shao2022Parameters| {
+            let model = DrivelineModel::new(p.reduced()).unwrap();
+            let mode = NaturalModes::of(&model).modes.pop().unwrap();
+            damping_ratio_near(&model, mode.frequency_hz)
+        };
+        let (torsional, translational) = (whole(&torsional), whole(&translational));
+        assert!((torsional - 0.155).abs() < 5e-3, "{torsional}");
+        assert!((translational - 0.214).abs() < 5e-3, "{translational}");
     }
 
     #[test]

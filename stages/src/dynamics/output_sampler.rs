@@ -5,7 +5,9 @@
 //! time base; the simulator supplies the fine samples the filter needs either side of the window
 //! ([`crate::dynamics::simulate::SimulationSettings::margin_samples`]).
 
+use crate::dynamics::mesh_stiffness::simpson;
 use crate::dynamics::signal::{SignalBlock, SignalLayout};
+use crate::dynamics::simulate::AccelerationSampling;
 use std::f64::consts::PI;
 use std::iter::StepBy;
 use std::ops::Range;
@@ -37,7 +39,9 @@ impl Default for AntiAliasing {
 
 /// A symmetric FIR low-pass at the fine rate, designed by the Kaiser window method: cut-off
 /// midway between the band edges, length and window from the transition width and attenuation
-/// (Kaiser's formulas), unit gain at zero frequency.
+/// (Kaiser's formulas), unit gain at zero frequency. Fed the mean accelerations over two fine
+/// periods ([`AccelerationSampling::MeanOverTwoPeriods`]), its pass band is the inverse of that
+/// mean's response, so that the two together pass the band flat.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AntiAliasingFilter {
     /// The 2D + 1 taps, symmetric about tap D.
@@ -45,8 +49,9 @@ pub struct AntiAliasingFilter {
 }
 
 impl AntiAliasingFilter {
-    /// The filter of `spec` for an output rate `decimation` times slower than its input.
-    pub fn design(spec: &AntiAliasing, decimation: usize) -> Self {
+    /// The filter of `spec` for an output rate `decimation` times slower than its input, fed
+    /// the accelerations as `input` samples them.
+    pub fn design(spec: &AntiAliasing, decimation: usize, input: AccelerationSampling) -> Self {
         let rate = decimation as f64;
         // Band edges in cycles per input sample.
         let (pass, stop) = (spec.pass_band / rate, spec.stop_band / rate);
@@ -65,13 +70,18 @@ impl AntiAliasingFilter {
         let mut taps: Vec<f64> = (0..=2 * half)
             .map(|n| {
                 let x = n as f64 - half as f64;
-                let sinc = if x == 0.0 {
-                    2.0 * cutoff
-                } else {
-                    (2.0 * PI * cutoff * x).sin() / (PI * x)
+                let ideal = match input {
+                    AccelerationSampling::Instantaneous => {
+                        if x == 0.0 {
+                            2.0 * cutoff
+                        } else {
+                            (2.0 * PI * cutoff * x).sin() / (PI * x)
+                        }
+                    }
+                    AccelerationSampling::MeanOverTwoPeriods => equalised_low_pass(cutoff, x),
                 };
                 let r = x / half as f64;
-                sinc * bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / i0_beta
+                ideal * bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / i0_beta
             })
             .collect();
         let sum: f64 = taps.iter().sum();
@@ -95,6 +105,31 @@ impl AntiAliasingFilter {
             .sum::<f64>()
             .abs()
     }
+}
+
+/// The response of the mean over two sample periods either side, (v(t + h) − v(t − h))/2h, at
+/// `cycles_per_sample`: sin(2πf)/(2πf).
+fn mean_over_two_periods_gain(cycles_per_sample: f64) -> f64 {
+    let w = 2.0 * PI * cycles_per_sample;
+    if w == 0.0 {
+        1.0
+    } else {
+        w.sin() / w
+    }
+}
+
+/// Intervals of the Simpson rule for [`equalised_low_pass`]: the integrand is smooth over the
+/// band (the mean's response stays above 0.9 below a cut-off of at most a tenth of the rate), so
+/// 256 intervals reach 1e-12.
+const EQUALISER_INTERVALS: usize = 256;
+
+/// The ideal impulse response at tap offset `x` of a low-pass to `cutoff` (cycles per sample)
+/// whose band is the inverse of [`mean_over_two_periods_gain`]: 2·∫₀^fc cos(2πfx)/H(f) df.
+fn equalised_low_pass(cutoff: f64, x: f64) -> f64 {
+    let [integral] = simpson(0.0, cutoff, EQUALISER_INTERVALS, |f| {
+        [(2.0 * PI * f * x).cos() / mean_over_two_periods_gain(f)]
+    });
+    2.0 * integral
 }
 
 /// Σ h_t·(x_t + x_{2D−t}) + h_D·x_D over a window of 2D + 1 samples, in eight interleaved
@@ -307,23 +342,38 @@ mod tests {
     #[test]
     fn the_default_filter_passes_to_0_46_and_stops_from_0_54_of_the_output_rate() {
         // At 5× oversampling (30 kHz in, 6 kHz out): 100 dB is a gain of 1e-5. Kaiser's design
-        // gives ripple and attenuation of the same size, so the pass band is flat to 1e-5.
-        let f = AntiAliasingFilter::design(&AntiAliasing::default(), 5);
-        let (pass, stop) = (0.46 / 5.0, 0.54 / 5.0);
-        for i in 0..=400 {
-            let x = pass * i as f64 / 400.0;
-            assert!(
-                (f.gain(x) - 1.0).abs() < 2e-5,
-                "pass band {x}: {}",
-                f.gain(x)
-            );
+        // gives ripple and attenuation of the same size, so the pass band is flat to 1e-5. Fed
+        // the mean over two fine periods, whose own response falls to 0.945 at the band's
+        // edge, the filter and that mean together are as flat.
+        for input in [
+            AccelerationSampling::Instantaneous,
+            AccelerationSampling::MeanOverTwoPeriods,
+        ] {
+            let f = AntiAliasingFilter::design(&AntiAliasing::default(), 5, input);
+            let gain = |x: f64| match input {
+                AccelerationSampling::Instantaneous => f.gain(x),
+                AccelerationSampling::MeanOverTwoPeriods => {
+                    f.gain(x) * mean_over_two_periods_gain(x)
+                }
+            };
+            let (pass, stop) = (0.46 / 5.0, 0.54 / 5.0);
+            for i in 0..=400 {
+                let x = pass * i as f64 / 400.0;
+                assert!(
+                    (gain(x) - 1.0).abs() < 2e-5,
+                    "{input:?}, pass band {x}: {}",
+                    gain(x)
+                );
+            }
+            for i in 0..=2000 {
+                let x = stop + (0.5 - stop) * i as f64 / 2000.0;
+                assert!(gain(x) < 2e-5, "{input:?}, stop band {x}: {}", gain(x));
+            }
+            // Kaiser's length for 100 dB over a 0.016-cycle transition: about 400 taps.
+            assert!((380..420).contains(&f.taps.len()), "{}", f.taps.len());
         }
-        for i in 0..=2000 {
-            let x = stop + (0.5 - stop) * i as f64 / 2000.0;
-            assert!(f.gain(x) < 2e-5, "stop band {x}: {}", f.gain(x));
-        }
-        // Kaiser's length for 100 dB over a 0.016-cycle transition: about 400 taps.
-        assert!((380..420).contains(&f.taps.len()), "{}", f.taps.len());
+        let droop = mean_over_two_periods_gain(0.46 / 5.0);
+        assert!((droop - 0.9455).abs() < 1e-3, "{droop}");
     }
 
     fn block(layout: &Arc<SignalLayout>, range: std::ops::Range<i64>, rate: f64) -> SignalBlock {
@@ -353,7 +403,11 @@ mod tests {
             Signal::mesh("2-4", Quantity::MeshForce),
         ]));
         let rate = 30_000.0;
-        let filter = AntiAliasingFilter::design(&AntiAliasing::default(), 5);
+        let filter = AntiAliasingFilter::design(
+            &AntiAliasing::default(),
+            5,
+            AccelerationSampling::Instantaneous,
+        );
         let margin = filter.delay() as i64;
         let outputs = 600;
         let fine = block(&layout, -margin..5 * outputs as i64 + margin, rate);
@@ -389,7 +443,12 @@ mod tests {
 
     #[test]
     fn the_inner_loop_is_the_filter_sum() {
-        let h = AntiAliasingFilter::design(&AntiAliasing::default(), 5).taps;
+        let h = AntiAliasingFilter::design(
+            &AntiAliasing::default(),
+            5,
+            AccelerationSampling::Instantaneous,
+        )
+        .taps;
         // An irregular window, so that a pairing error or a lost remainder shows.
         let window: Vec<f64> = (0..h.len())
             .map(|i| (0.37 * i as f64).sin() + 1e-3 * i as f64)

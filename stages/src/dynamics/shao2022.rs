@@ -122,8 +122,10 @@ pub struct Shao2022Parameters {
     pub friction_coefficient: f64,
     /// Drag on the idle driven gear (churning and needle bearing), assumed 2 N·m.
     pub idle_drag_torque_nm: f64,
-    /// The mesh damping's equivalent mass: the translating gear masses, as the paper's formula
-    /// (§2.1.3, after Amabili & Rivola) writes m2, m4.
+    /// The mesh damping's equivalent mass: the torsional one, J2·J4/(J2·rb4² + J4·rb2²), with
+    /// which the teeth give the torsional mesh mode the damping ratio ξ. The paper's formula
+    /// (§2.1.3, after Amabili & Rivola) writes the gear masses m2, m4, which here are 2.1 times
+    /// it and give ζ = 0.10 for ξ = 0.07.
     pub mesh_damping_mass: DampingMass,
     /// Tooth friction: regularised Coulomb friction, v_r = 0.1 m/s (see
     /// [`DEFAULT_FRICTION_REGULARISATION_M_PER_S`]).
@@ -180,7 +182,7 @@ impl Default for Shao2022Parameters {
             mesh_damping_ratio: 0.07,
             friction_coefficient: 0.06,
             idle_drag_torque_nm: 2.0,
-            mesh_damping_mass: DampingMass::Translational,
+            mesh_damping_mass: DampingMass::Torsional,
             friction_law: FrictionLaw::Regularised {
                 velocity_m_per_s: DEFAULT_FRICTION_REGULARISATION_M_PER_S,
             },

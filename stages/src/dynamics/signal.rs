@@ -34,6 +34,8 @@ pub enum Quantity {
     MeshFriction,
     /// A mesh's stiffness \[N/m\].
     MeshStiffness,
+    /// The power a mesh's tooth friction dissipates \[W\].
+    MeshFrictionLoss,
     /// A gear's tooth-root bending stress \[Pa\]: the `tooth_stress` stage's, tooth by tooth.
     BendingStress,
     /// A gear's flank contact stress \[Pa\].
@@ -55,6 +57,7 @@ impl Quantity {
             Quantity::MeshForce => "force_n",
             Quantity::MeshFriction => "friction_n",
             Quantity::MeshStiffness => "stiffness_n_per_m",
+            Quantity::MeshFrictionLoss => "friction_loss_w",
             Quantity::BendingStress => "bending",
             Quantity::ContactStress => "contact",
         }
@@ -160,6 +163,9 @@ impl Signal {
             (Owner::Mesh(mesh), Quantity::MeshForce) => format!("mesh/{mesh}/force"),
             (Owner::Mesh(mesh), Quantity::MeshFriction) => format!("mesh/{mesh}/friction"),
             (Owner::Mesh(mesh), Quantity::MeshStiffness) => format!("mesh/{mesh}/stiffness"),
+            (Owner::Mesh(mesh), Quantity::MeshFrictionLoss) => {
+                format!("mesh/{mesh}/friction_loss")
+            }
             (Owner::Body(gear), Quantity::BendingStress) => format!("stress/{gear}/bending"),
             (Owner::Body(gear), Quantity::ContactStress) => format!("stress/{gear}/contact"),
             (Owner::Flank(gear, flank), Quantity::ContactStress) => {
@@ -243,7 +249,7 @@ impl SignalLayout {
 
     /// The signals a [`crate::dynamics::simulate::Simulator`] of `model` writes: the excitation
     /// torques, each body's angle and speed, each gear's displacements and accelerations, each
-    /// mesh's force, friction and stiffness.
+    /// mesh's force, friction, stiffness and friction loss.
     pub fn of(model: &DrivelineModel) -> SignalLayout {
         let d = model.driveline();
         let mut signals = vec![
@@ -269,6 +275,7 @@ impl SignalLayout {
                 Quantity::MeshForce,
                 Quantity::MeshFriction,
                 Quantity::MeshStiffness,
+                Quantity::MeshFrictionLoss,
             ] {
                 signals.push(Signal::mesh(&mesh.name, q));
             }
@@ -382,12 +389,12 @@ mod tests {
     }
 
     #[test]
-    fn the_layout_of_the_17_dof_model_has_its_42_signals_and_finds_each_by_value() {
+    fn the_layout_of_the_17_dof_model_has_its_44_signals_and_finds_each_by_value() {
         let model =
             DrivelineModel::new(Shao2022Parameters::default().full(Position::Pto1000)).unwrap();
         let layout = SignalLayout::of(&model);
-        // 2 torques, 7 bodies × (angle, speed), 5 gears × 4, 2 meshes × 3.
-        assert_eq!(layout.len(), 2 + 7 * 2 + 5 * 4 + 2 * 3);
+        // 2 torques, 7 bodies × (angle, speed), 5 gears × 4, 2 meshes × 4.
+        assert_eq!(layout.len(), 2 + 7 * 2 + 5 * 4 + 2 * 4);
         for (i, s) in layout.signals().iter().enumerate() {
             assert_eq!(layout.index(s), Ok(i));
             assert_eq!(layout.names()[i], s.column_name());

@@ -4,7 +4,7 @@
 use crate::dynamics::driveline::ParameterError;
 use crate::dynamics::integrator::{Integrator, OdeSystem, Rk4};
 use crate::dynamics::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
-use crate::dynamics::signal::{SignalBlock, SignalLayout};
+use crate::dynamics::signal::{Quantity, Signal, SignalBlock, SignalLayout};
 use std::sync::Arc;
 
 /// What drives the model: the engine's torque and the machine's load torque.
@@ -66,6 +66,22 @@ pub struct SimulationSettings {
     /// Samples emitted before the analysed window (at negative times, out of the end of the
     /// warm-up) and after it, for an output filter that needs them (default 0).
     pub margin_samples: usize,
+    /// What the acceleration columns hold (default the instantaneous values).
+    pub accelerations: AccelerationSampling,
+}
+
+/// How the acceleration columns sample the gears' accelerations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AccelerationSampling {
+    /// The acceleration at the sample's instant.
+    #[default]
+    Instantaneous,
+    /// The mean acceleration over the sample periods either side, (v(t + h) − v(t − h))/2h: what
+    /// an acquisition's integrating front end takes in, so that nothing of the motion between
+    /// two samples is lost to a sample falling beside it (its response, sin(2πfh)/(2πfh), is a
+    /// low-pass with zeros at multiples of half the rate). The simulator then integrates one
+    /// sample ahead of the one it records.
+    MeanOverTwoPeriods,
 }
 
 impl Default for SimulationSettings {
@@ -76,6 +92,7 @@ impl Default for SimulationSettings {
             sample_rate_hz: 6000.0,
             steps_per_sample: 10,
             margin_samples: 0,
+            accelerations: AccelerationSampling::Instantaneous,
         }
     }
 }
@@ -258,6 +275,11 @@ pub struct Simulator<E: Excitation, I: Integrator = Rk4> {
     /// evaluates it, and the step that follows takes it as its first stage.
     derivative_is_current: bool,
     meshes: Vec<MeshSample>,
+    /// For [`AccelerationSampling::MeanOverTwoPeriods`]: the velocities one and two samples
+    /// before the present state, each once the integration has passed it, and the columns of
+    /// the accelerations with their coordinates.
+    earlier_velocities: [Option<Vec<f64>>; 2],
+    acceleration_columns: Vec<(usize, usize)>,
     sample_index: u64,
     emitted: usize,
     warmed_up: bool,
@@ -320,6 +342,26 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         }
         let layout = Arc::new(SignalLayout::of(&model));
         let meshes = vec![MeshSample::default(); model.driveline().meshes.len()];
+        let acceleration_columns = model
+            .driveline()
+            .bodies
+            .iter()
+            .enumerate()
+            .filter_map(|(id, body)| Some((body, model.gear_dofs(id)?)))
+            .flat_map(|(body, dofs)| {
+                [
+                    (Quantity::LateralAcceleration, dofs.lateral),
+                    (Quantity::VerticalAcceleration, dofs.vertical),
+                ]
+                .map(|(quantity, dof)| {
+                    let column = layout.index(&Signal::body(&body.name, quantity));
+                    (
+                        column.expect("the layout has every gear's accelerations"),
+                        dof,
+                    )
+                })
+            })
+            .collect();
         let mut sim = Self {
             label: label.into(),
             excitation,
@@ -332,6 +374,8 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
             derivative: Vec::new(),
             derivative_is_current: false,
             meshes,
+            earlier_velocities: [None, None],
+            acceleration_columns,
             sample_index: 0,
             emitted: 0,
             warmed_up: false,
@@ -394,6 +438,15 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         let mut t = self.time_s();
         let t_end = (self.sample_index + 1) as f64 / self.settings.sample_rate_hz;
         self.excitation.prepare(t_end);
+        if self.settings.accelerations == AccelerationSampling::MeanOverTwoPeriods {
+            let [one, two] = &mut self.earlier_velocities;
+            std::mem::swap(one, two);
+            let v = &self.state[n..2 * n];
+            match one {
+                Some(one) => one.copy_from_slice(v),
+                None => *one = Some(v.to_vec()),
+            }
+        }
         while t < t_end {
             let mut h = dt.min(t_end - t);
             let (q, v) = self.state[..2 * n].split_at(n);
@@ -483,15 +536,42 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
                 .collect(),
         };
         let warmup_s = self.settings.analysis_start_s();
+        let mean = self.settings.accelerations == AccelerationSampling::MeanOverTwoPeriods;
         for _ in 0..count {
-            // Sample 0 is the state at the end of the warm-up; each later one is a sample period on.
-            if self.emitted > 0 {
+            // Sample 0 is the state at the end of the warm-up; each later one is a sample period
+            // on. The mean accelerations need the next sample's velocities: the state is
+            // already there.
+            if self.emitted > 0 && !mean {
                 self.advance_one_sample()?;
             }
             self.record(&mut block, warmup_s);
+            if mean {
+                self.advance_one_sample()?;
+                self.record_mean_accelerations(&mut block);
+            }
             self.emitted += 1;
         }
         Ok(Some(block))
+    }
+
+    /// Overwrite the last row's accelerations with their means over the sample periods either
+    /// side of it, the state being one sample past it; over the one period after it where the
+    /// run has no sample before it (a warm-up no longer than the filter's lead-in).
+    fn record_mean_accelerations(&self, block: &mut SignalBlock) {
+        let n = self.model.dof_count();
+        let h = 1.0 / self.settings.sample_rate_hz;
+        let after = &self.state[n..2 * n];
+        let (before, span) = match &self.earlier_velocities {
+            [_, Some(before)] => (before, 2.0 * h),
+            [Some(at), None] => (at, h),
+            [None, None] => unreachable!("the state is a sample past the row"),
+        };
+        for &(column, dof) in &self.acceleration_columns {
+            let row = block.columns[column]
+                .last_mut()
+                .expect("the row just recorded");
+            *row = (after[dof] - before[dof]) / span / GRAVITY_M_PER_S2;
+        }
     }
 
     fn record(&mut self, block: &mut SignalBlock, warmup_s: f64) {
@@ -532,6 +612,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
             push(m.force_n);
             push(m.friction_n);
             push(m.stiffness_n_per_m);
+            push(m.friction_loss_w);
         }
     }
 }
@@ -563,6 +644,7 @@ mod tests {
     use crate::dynamics::signal::{Quantity, Signal};
     use crate::dynamics::speed::rpm_to_rad_per_s;
 
+    #[derive(Clone, Copy)]
     struct ConstantTorques {
         engine_nm: f64,
         load_nm: f64,
@@ -721,6 +803,36 @@ mod tests {
         }
     }
 
+    /// A simulator of `driveline` under constant `excitation` with the engine at `speed`, its
+    /// meshes tabulated for that operating point.
+    fn at_operating_point(
+        label: &str,
+        driveline: Driveline,
+        excitation: ConstantTorques,
+        speed: f64,
+        settings: SimulationSettings,
+    ) -> Simulator<ConstantTorques> {
+        let point = crate::dynamics::model::OperatingPoint {
+            engine_speed_rad_per_s: speed,
+            engine_torque_nm: excitation.engine_nm,
+            load_torque_nm: excitation.load_nm,
+        };
+        let model = DrivelineModel::new(driveline)
+            .unwrap()
+            .at_operating_point(&point)
+            .unwrap();
+        let governor = Governor::default();
+        Simulator::new(
+            label,
+            Arc::new(model),
+            excitation,
+            governor,
+            speed,
+            settings,
+        )
+        .unwrap()
+    }
+
     /// Over 50 ms of group 6 with loaded contact and regularised friction, in the 1000 position
     /// of `driveline`:
     /// engine work = load work + dissipated + change in stored energy − work of the tooth
@@ -735,31 +847,15 @@ mod tests {
             load_nm: 1460.0,
         };
         let speed = rpm_to_rad_per_s(1000.0 * ratio);
-        let point = crate::dynamics::model::OperatingPoint {
-            engine_speed_rad_per_s: speed,
-            engine_torque_nm: excitation.engine_nm,
-            load_torque_nm: excitation.load_nm,
-        };
-        let model = DrivelineModel::new(driveline)
-            .unwrap()
-            .at_operating_point(&point)
-            .unwrap();
         let settings = SimulationSettings {
             warmup_s: 0.2,
             duration_s: 0.05,
             sample_rate_hz: 240_000.0,
             steps_per_sample: 1,
             margin_samples: 0,
+            ..Default::default()
         };
-        let mut sim = Simulator::new(
-            "balance",
-            Arc::new(model),
-            excitation,
-            Governor::default(),
-            speed,
-            settings,
-        )
-        .unwrap();
+        let mut sim = at_operating_point("balance", driveline, excitation, speed, settings);
         // Through the warm-up to the window's start.
         sim.next_block(1).unwrap();
         let n = sim.model.dof_count();
@@ -767,19 +863,22 @@ mod tests {
             let (q, v) = (&sim.state[..n], &sim.state[n..2 * n]);
             let system = driven(&sim.model, &sim.excitation, sim.governor, speed);
             let mut dydt = vec![0.0; sim.state.len()];
-            let inputs = system.evaluate(sim.time_s(), &sim.state, &mut dydt, None);
+            let mut samples = vec![MeshSample::default(); sim.meshes.len()];
+            let inputs = system.evaluate(sim.time_s(), &sim.state, &mut dydt, Some(&mut samples));
             let (energy, meshes) = sim.model.stored_energy_j(q, v);
-            (energy, meshes, sim.model.power_flows_w(q, v, inputs))
+            let mut flows = sim.model.power_flows_w(q, v, inputs).to_vec();
+            flows.push(samples.iter().map(|s| s.friction_loss_w).sum());
+            (energy, meshes, flows)
         };
         let dt = 1.0 / settings.sample_rate_hz;
         let (first_energy, mut meshes, mut flows) = sample(&sim);
-        let mut work = [0.0f64; 4];
+        let mut work = [0.0f64; 5];
         let mut parametric = 0.0;
         let mut energy = first_energy;
         for _ in 0..settings.sample_count() {
             sim.advance_one_sample().unwrap();
             let (e, m, f) = sample(&sim);
-            for i in 0..4 {
+            for i in 0..5 {
                 work[i] += 0.5 * dt * (flows[i] + f[i]);
             }
             for ((k0, d0), (k1, d1)) in meshes.iter().zip(&m) {
@@ -787,7 +886,7 @@ mod tests {
             }
             (energy, meshes, flows) = (e, m, f);
         }
-        let [engine, load, dissipated, friction] = work;
+        let [engine, load, dissipated, friction, friction_loss] = work;
         let stored = energy - first_energy;
         let residual = engine - load - dissipated - stored + friction + parametric;
         println!(
@@ -805,6 +904,11 @@ mod tests {
             "residual {residual:e} J against {small:e} J"
         );
         assert!(dissipated > 0.0 && friction.abs() > 0.0 && parametric.abs() > 0.0);
+        // The friction's moments make it dissipate (its work across the line of action alone
+        // averages to nothing), and the loss each mesh's sample reports is that work, summed
+        // in another order.
+        assert!(friction < 0.0);
+        assert!((friction_loss / -friction - 1.0).abs() < 1e-9);
     }
 
     #[test]
@@ -817,6 +921,61 @@ mod tests {
         // The idler's second mesh acts through the projection of its frame and its own phase: a
         // wrong sign or angle in either breaks the balance as a wrong force would.
         assert_power_balance(Shao2022Parameters::default().idler_driveline(-1.2));
+    }
+
+    #[test]
+    fn the_mesh_efficiency_is_within_a_quarter_of_niemanns_sliding_loss() {
+        // Niemann's gear loss factor (Ohlendorf): P_loss = μ·P_in·H_V with
+        // H_V = π·(u + 1)/(z1·u)·(1 − εα + ε1² + ε2²), ε1 and ε2 the recess and approach
+        // paths over the base pitch, for a spur pair sharing the load equally in double
+        // contact. ptolife shares it by stiffness and extends the path under load, so the two
+        // can differ; the bound is 25 %.
+        use crate::dynamics::mesh_force::{EngagedPair, MeshForceStage};
+        for (position, pto_rpm, pto_nm) in [
+            (Position::Pto1000, 1000.0, 1460.0),
+            (Position::Pto540, 540.0, 1357.6),
+        ] {
+            let p = Shao2022Parameters::default();
+            let driveline = p.full(position);
+            let mesh = driveline.loaded_meshes[0];
+            let pair = driveline.gear_pair(mesh).unwrap();
+            let (pinion, wheel) = (driveline.meshes[mesh].pinion, driveline.meshes[mesh].wheel);
+            let ratio = driveline.nominal_speed_ratios().unwrap()[driveline.load].unwrap();
+            let excitation = ConstantTorques {
+                engine_nm: pto_nm * ratio,
+                load_nm: pto_nm,
+            };
+            let speed = rpm_to_rad_per_s(pto_rpm / ratio);
+            let settings = SimulationSettings {
+                warmup_s: 0.1,
+                duration_s: 0.1,
+                ..Default::default()
+            };
+            let mut sim =
+                at_operating_point("efficiency", driveline.clone(), excitation, speed, settings);
+            let engaged = EngagedPair {
+                mesh: driveline.meshes[mesh].name.clone(),
+                pinion: driveline.bodies[pinion].name.clone(),
+                wheel: driveline.bodies[wheel].name.clone(),
+                pinion_base_radius_m: pair.pinion.base_radius_m(),
+            };
+            let mut stage = MeshForceStage::new(sim.layout(), &engaged).unwrap();
+            while let Some(block) = sim.next_block(1000).unwrap() {
+                stage.push(&block);
+            }
+            let efficiency = stage.finish().unwrap().efficiency;
+            let pb = pair.pinion.base_pitch_m();
+            let recess = (pair.contact_end_m() - pair.pitch_point_m()) / pb;
+            let approach = (pair.pitch_point_m() - pair.contact_start_m()) / pb;
+            let u = pair.ratio();
+            let z1 = f64::from(pair.pinion.teeth);
+            let h_v = std::f64::consts::PI * (u + 1.0) / (z1 * u)
+                * (1.0 - pair.contact_ratio() + recess * recess + approach * approach);
+            let niemann = p.friction_coefficient * h_v;
+            let loss = 1.0 - efficiency;
+            println!("{position:?}: loss {loss:.5}, Niemann {niemann:.5} (H_V {h_v:.4})");
+            assert!((loss / niemann - 1.0).abs() < 0.25, "{loss} vs {niemann}");
+        }
     }
 
     #[test]
@@ -859,6 +1018,52 @@ mod tests {
         ) {
             self.steps.set(self.steps.get() + 1);
             self.rk4.step_from(system, t_s, dt_s, y, derivative);
+        }
+    }
+
+    #[test]
+    fn the_mean_accelerations_are_the_velocity_changes_over_two_sample_periods() {
+        let settings = SimulationSettings {
+            duration_s: 0.01,
+            warmup_s: 0.01,
+            sample_rate_hz: 30_000.0,
+            steps_per_sample: 2,
+            ..Default::default()
+        };
+        let driveline = Shao2022Parameters::default().full(Position::Pto1000);
+        let mean = SimulationSettings {
+            accelerations: AccelerationSampling::MeanOverTwoPeriods,
+            ..settings
+        };
+        // The instantaneous run, sample by sample, with the velocities of every coordinate.
+        let mut instantaneous = simulator(driveline.clone(), settings).unwrap();
+        let n = instantaneous.model.dof_count();
+        let mut rows = Vec::new();
+        let mut velocities = Vec::new();
+        while let Some(block) = instantaneous.next_block(1).unwrap() {
+            rows.push(block);
+            velocities.push(instantaneous.state[n..2 * n].to_vec());
+        }
+        let mut averaged = simulator(driveline, mean).unwrap();
+        let block = averaged.next_block(usize::MAX).unwrap().unwrap();
+        assert!(averaged.next_block(1).unwrap().is_none());
+        let accelerations = averaged.acceleration_columns.clone();
+        assert_eq!(accelerations.len(), 10, "five gears, two directions");
+        let h = 1.0 / settings.sample_rate_hz;
+        for i in 1..rows.len() - 1 {
+            for (c, column) in block.columns.iter().enumerate() {
+                match accelerations.iter().find(|(col, _)| *col == c) {
+                    // The same steps, so the same trajectory, bit for bit.
+                    None => assert_eq!(column[i], rows[i].columns[c][0], "column {c}"),
+                    Some(&(_, dof)) => {
+                        let expected = (velocities[i + 1][dof] - velocities[i - 1][dof])
+                            / (2.0 * h)
+                            / GRAVITY_M_PER_S2;
+                        // Both divide the same difference of velocities: rounding only.
+                        assert!((column[i] - expected).abs() <= 1e-12 * expected.abs());
+                    }
+                }
+            }
         }
     }
 
