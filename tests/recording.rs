@@ -104,7 +104,13 @@ fn expected_series() -> Vec<String> {
         }
     }
     for pair in ["1-3", "2-4"] {
-        for q in ["force", "friction", "stiffness", "friction_loss"] {
+        for q in [
+            "force",
+            "friction",
+            "stiffness",
+            "friction_loss",
+            "transmission_error",
+        ] {
             paths.push(format!("mesh/{pair}/{q}"));
         }
     }

@@ -13,6 +13,7 @@ use ptolife_stages::dynamics::network::DrivelineNetwork;
 use ptolife_stages::dynamics::output_sampler::AntiAliasing;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
+use ptolife_stages::dynamics::transmission_error::TransmissionErrorSummary;
 use ptolife_stages::fatigue::histories::StressHistories;
 use ptolife_stages::fatigue::rating::{FatigueRating, ModeRating};
 use ptolife_stages::fatigue::tooth_rainflow::CycleRecording;
@@ -267,7 +268,20 @@ impl PlannedMode {
         self.model
             .mesh_frequency_hz(self.loaded_meshes()[k], self.engine_speed_rad_per_s)
     }
+
+    /// The static transmission error of the `k`-th loaded mesh under the mode's mean torques:
+    /// its peak-to-peak and mesh harmonics over one mesh period.
+    pub fn static_transmission_error(&self, k: usize) -> TransmissionErrorSummary {
+        let period = self
+            .model
+            .static_transmission_error_m(self.loaded_meshes()[k], STATIC_TE_POINTS);
+        TransmissionErrorSummary::of_period(&period).expect("a period has points")
+    }
 }
+
+/// Phases of a mesh period the static transmission error is evaluated at: 1024 resolve the
+/// loaded contact's ramps, each some 10 % of a period, by about 100 points.
+const STATIC_TE_POINTS: usize = 1024;
 
 /// CPU time of the whole chain per integration step \[s\]: the default sweep's 11.4 s of CPU
 /// over its 24 modes' 2.0e7 estimated steps, on the 2-core VM of docs/performance.md (2026-12-16; the

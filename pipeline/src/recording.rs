@@ -118,6 +118,13 @@ fn presentation(signal: &Signal) -> Option<(String, f64, String)> {
                 Quantity::MeshFriction => ("friction", "N", "force and friction"),
                 Quantity::MeshStiffness => ("stiffness", "N/m", "stiffness"),
                 Quantity::MeshFrictionLoss => ("friction loss", "W", "friction loss"),
+                Quantity::TransmissionError => {
+                    return Some((
+                        format!("mesh {pair} transmission error [µm]"),
+                        micrometres,
+                        format!("mesh {pair} transmission error [µm]"),
+                    ))
+                }
                 _ => return None,
             };
             (

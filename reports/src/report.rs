@@ -221,6 +221,17 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
                 force.map_or("—".into(), |f| fixed(f.force_n.mean, 1)),
                 force.map_or("—".into(), |f| fixed(f.force_n.p05, 1)),
                 force.map_or("—".into(), |f| fixed(f.force_n.p95, 1)),
+                force.map_or("—".into(), |f| fixed(f.efficiency, 4)),
+                fixed(
+                    1e6 * r.first_mesh().static_transmission_error.peak_to_peak_m,
+                    2,
+                ),
+                force.map_or("—".into(), |f| {
+                    fixed(1e6 * f.transmission_error.peak_to_peak_m, 2)
+                }),
+                force.map_or("—".into(), |f| {
+                    fixed(1e6 * f.transmission_error.harmonics_m[0], 2)
+                }),
                 vibration.map_or("—".into(), |v| fixed(v[0].rms, 4)),
                 r.life_hours().map_or("—".into(), |l| sci(Some(l))),
             ]
@@ -246,6 +257,10 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
                 "mesh_force_mean_n_<first>",
                 "mesh_force_p05_n_<first>",
                 "mesh_force_p95_n_<first>",
+                "mesh_efficiency_<first>",
+                "static_te_pp_um_<first>",
+                "te_pp_um_<first>",
+                "te_h1_um_<first>",
                 "accel_lateral_rms_g_<its pinion>",
                 "life_hours",
             ]),

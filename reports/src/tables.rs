@@ -5,6 +5,7 @@ use crate::error::{polars_error, TableError};
 use crate::fatigue::{DamageColumns, StressColumns};
 use polars::prelude::*;
 use ptolife_stages::dynamics::modes::{Crossing, ExcitationOrder, NaturalMode, NaturalModes};
+use ptolife_stages::dynamics::transmission_error::TransmissionErrorSummary;
 use ptolife_stages::statistics::SummaryStatistics;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -55,6 +56,8 @@ pub struct ForceColumns {
     pub friction_loss_w: f64,
     /// Its efficiency: 1 − friction loss over the power the pinion puts in.
     pub efficiency: f64,
+    /// Its dynamic transmission error: peak-to-peak and mesh harmonics.
+    pub transmission_error: TransmissionErrorSummary,
 }
 
 /// One loaded mesh of a summary row.
@@ -68,6 +71,8 @@ pub struct LoadedMeshColumns {
     pub wheel: String,
     /// Its mesh frequency \[Hz\].
     pub frequency_hz: f64,
+    /// Its static transmission error under the mode's mean torques.
+    pub static_transmission_error: TransmissionErrorSummary,
     /// Present when the `mesh_force` stage ran.
     pub force: Option<ForceColumns>,
 }
@@ -227,6 +232,35 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
                 .collect(),
         )
     }));
+    let transmission_error_columns =
+        |prefix: &str, m: &str, of: &dyn Fn(&SummaryRow) -> Option<TransmissionErrorSummary>| {
+            let micrometres = |s: TransmissionErrorSummary| {
+                [
+                    s.peak_to_peak_m,
+                    s.harmonics_m[0],
+                    s.harmonics_m[1],
+                    s.harmonics_m[2],
+                ]
+                .map(|x| 1e6 * x)
+            };
+            ["pp", "h1", "h2", "h3"]
+                .iter()
+                .enumerate()
+                .map(|(i, statistic)| {
+                    optional(
+                        format!("{prefix}_{statistic}_um_{m}"),
+                        rows.iter()
+                            .map(|r| of(r).map(|s| micrometres(s)[i]))
+                            .collect(),
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+    for &m in &meshes {
+        columns.extend(transmission_error_columns("static_te", m, &|r| {
+            of_mesh(r, m).map(|x| x.static_transmission_error)
+        }));
+    }
     let force = |r: &SummaryRow, m: &str| of_mesh(r, m).and_then(|x| x.force);
     if rows
         .iter()
@@ -259,6 +293,9 @@ pub fn summary_frame(rows: &[SummaryRow]) -> Result<DataFrame, TableError> {
                     .map(|r| force(r, m).map(|f| f.efficiency))
                     .collect(),
             ));
+            columns.extend(transmission_error_columns("te", m, &|r| {
+                force(r, m).map(|f| f.transmission_error)
+            }));
         }
     }
     let gear = |r: &SummaryRow, g: &str| r.gear(g).cloned();
@@ -887,11 +924,19 @@ mod tests {
                 pinion: gears[0].into(),
                 wheel: gears[1].into(),
                 frequency_hz: 683.3,
+                static_transmission_error: TransmissionErrorSummary {
+                    peak_to_peak_m: 4e-6,
+                    harmonics_m: [1.5e-6, 0.5e-6, 0.2e-6],
+                },
                 force: Some(ForceColumns {
                     force_n: SummaryStatistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap(),
                     percentile_bound_n: 0.5,
                     friction_loss_w: 1500.0,
                     efficiency: 0.99,
+                    transmission_error: TransmissionErrorSummary {
+                        peak_to_peak_m: 6e-6,
+                        harmonics_m: [1.6e-6, 0.4e-6, 0.3e-6],
+                    },
                 }),
             }],
             gears: gears
@@ -923,10 +968,19 @@ mod tests {
             row("b", "1-3", ["gear1", "gear3"]),
         ];
         let mut frame = summary_frame(&rows).unwrap();
-        // 9 mode columns; per mesh (2) its frequency, 9 force statistics and their bound, its
-        // friction loss and efficiency; per gear (4) 2 directions × 3 statistics, damage in 2
+        // 9 mode columns; per mesh (2) its frequency, the static transmission error's 4
+        // statistics, 9 force statistics and their bound, its friction loss and efficiency, the
+        // dynamic transmission error's 4; per gear (4) 2 directions × 3 statistics, damage in 2
         // failure modes and life; the mode's life.
-        assert_eq!(frame.width(), 9 + 2 * 13 + 4 * (6 + 3) + 1);
+        assert_eq!(frame.width(), 9 + 2 * 21 + 4 * (6 + 3) + 1);
+        // Written in µm: 1.6e-6 m times 1e6, to rounding.
+        let h1 = column_of(&frame, "te_h1_um_2-4").0.unwrap();
+        assert!((h1 - 1.6).abs() < 1e-12, "{h1}");
+        let pp = column_of(&frame, "static_te_pp_um_1-3");
+        assert!(
+            pp.0.is_none() && (pp.1.unwrap() - 4.0).abs() < 1e-12,
+            "{pp:?}"
+        );
         assert_eq!(column_of(&frame, "mesh_efficiency_2-4"), (Some(0.99), None));
         let column = |name: &str| column_of(&frame, name);
         assert_eq!(column("life_hours"), (Some(1e4), Some(1e4)));
@@ -960,7 +1014,7 @@ mod tests {
             (g.vibration, g.damage) = (None, None);
         }
         let frame = summary_frame(&[simulated]).unwrap();
-        // The mode's columns and the mesh frequency.
-        assert_eq!(frame.width(), 10);
+        // The mode's columns, the mesh frequency and the static transmission error's four.
+        assert_eq!(frame.width(), 14);
     }
 }

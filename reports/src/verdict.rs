@@ -192,6 +192,7 @@ mod tests {
     use crate::fatigue::{DamageRow, RatingRow};
     use crate::tables::{LoadedMeshColumns, SummaryRow};
     use ptolife_stages::dynamics::placement::Flank;
+    use ptolife_stages::dynamics::transmission_error::TransmissionErrorSummary;
     use ptolife_stages::fatigue::damage::DutyCycleDamage;
     use ptolife_stages::fatigue::histories::LoadedFlanks;
     use ptolife_stages::fatigue::vocabulary::ResiduePolicy;
@@ -231,6 +232,10 @@ mod tests {
                 pinion: "gear1".into(),
                 wheel: "gear3".into(),
                 frequency_hz: 594.0,
+                static_transmission_error: TransmissionErrorSummary {
+                    peak_to_peak_m: 3e-6,
+                    harmonics_m: [1e-6; 3],
+                },
                 force: None,
             }],
             gears: Vec::new(),

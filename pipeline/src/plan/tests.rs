@@ -322,7 +322,7 @@ fn the_recording_resolves_its_sink_and_decimation() {
     let default = crate::presets::pipeline_text("paper-table5").unwrap();
     let recording = plan(default).unwrap().recording.unwrap();
     assert_eq!(recording.sink, RecordingSink::Save("recording.rrd".into()));
-    assert_eq!(recording.decimation, 18);
+    assert_eq!(recording.decimation, 19);
     let off = plan(&format!("{MINIMAL}rerun: off\n")).unwrap();
     assert!(off.recording.is_none());
     let spawn = plan(&format!("{MINIMAL}rerun: {{spawn: true, decimation: 2}}\n")).unwrap();

@@ -208,15 +208,15 @@ impl<'a> ModeChain<'a> {
             .iter()
             .map(|&m| {
                 let mesh = &driveline.meshes[m];
+                let pair = driveline
+                    .gear_pair(m)
+                    .expect("a loaded mesh is a gear pair");
                 EngagedPair {
                     mesh: mesh.name.clone(),
                     pinion: driveline.bodies[mesh.pinion].name.clone(),
                     wheel: driveline.bodies[mesh.wheel].name.clone(),
-                    pinion_base_radius_m: driveline
-                        .gear_pair(m)
-                        .expect("a loaded mesh is a gear pair")
-                        .pinion
-                        .base_radius_m(),
+                    pinion_base_radius_m: pair.pinion.base_radius_m(),
+                    pinion_teeth: pair.pinion.teeth,
                 }
             })
             .collect();

@@ -253,11 +253,13 @@ pub(super) fn summary_row(plan: &Plan, planned: &PlannedMode, outcome: &ModeOutc
             pinion: pair.pinion.clone(),
             wheel: pair.wheel.clone(),
             frequency_hz: planned.mesh_frequency_hz(k),
+            static_transmission_error: planned.static_transmission_error(k),
             force: outcome.mesh.get(k).map(|s| ForceColumns {
                 force_n: s.force_n,
                 percentile_bound_n: s.percentile_bound_n,
                 friction_loss_w: s.friction_loss_w,
                 efficiency: s.efficiency,
+                transmission_error: s.transmission_error,
             }),
         })
         .collect();

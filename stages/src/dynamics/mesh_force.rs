@@ -3,6 +3,7 @@
 //! memory that does not grow with the run.
 
 use crate::dynamics::signal::{MissingSignal, Quantity, Signal, SignalBlock, SignalLayout};
+use crate::dynamics::transmission_error::{MeshOrderTracker, TransmissionErrorSummary};
 use crate::statistics::{StreamingPercentiles, SummaryStatistics};
 
 /// Running mean, standard deviation, RMS and extremes of a signal, sample by sample (Welford), so
@@ -90,6 +91,8 @@ pub struct EngagedPair {
     pub wheel: String,
     /// The driving gear's base radius, at which the mesh force takes its power \[m\].
     pub pinion_base_radius_m: f64,
+    /// The driving gear's teeth: the mesh phase is z1·θ1/2π.
+    pub pinion_teeth: u32,
 }
 
 impl EngagedPair {
@@ -125,6 +128,9 @@ pub struct MeshForceSummary {
     /// The mesh's efficiency, 1 − (mean friction loss)/(mean power Fm·rb1·ω1 the pinion puts
     /// in).
     pub efficiency: f64,
+    /// The dynamic transmission error's peak-to-peak and mesh harmonics, by order tracking on
+    /// the pinion's angle.
+    pub transmission_error: TransmissionErrorSummary,
 }
 
 /// The `mesh_force` stage: [`MeshForceStage::push`] every block of one drive mode, then
@@ -133,9 +139,12 @@ pub struct MeshForceSummary {
 #[derive(Debug, Clone)]
 pub struct MeshForceStage {
     /// Column indices: force, pinion lateral, pinion vertical, wheel lateral, wheel vertical,
-    /// friction loss, pinion speed.
-    columns: [usize; 7],
+    /// friction loss, pinion speed, transmission error, pinion angle.
+    columns: [usize; 9],
     pinion_base_radius_m: f64,
+    /// Mesh periods per radian of pinion rotation, z1/2π.
+    phase_per_rad: f64,
+    transmission_error: MeshOrderTracker,
     force_moments: RunningMoments,
     friction_loss_w: RunningMoments,
     input_power_w: RunningMoments,
@@ -157,8 +166,12 @@ impl MeshForceStage {
                 gear(&pair.wheel, Quantity::VerticalAcceleration)?,
                 layout.index(&Signal::mesh(&pair.mesh, Quantity::MeshFrictionLoss))?,
                 gear(&pair.pinion, Quantity::Speed)?,
+                layout.index(&Signal::mesh(&pair.mesh, Quantity::TransmissionError))?,
+                gear(&pair.pinion, Quantity::Angle)?,
             ],
             pinion_base_radius_m: pair.pinion_base_radius_m,
+            phase_per_rad: f64::from(pair.pinion_teeth) / std::f64::consts::TAU,
+            transmission_error: MeshOrderTracker::default(),
             force_moments: RunningMoments::default(),
             friction_loss_w: RunningMoments::default(),
             input_power_w: RunningMoments::default(),
@@ -170,8 +183,11 @@ impl MeshForceStage {
 
     /// Take in one block.
     pub fn push(&mut self, block: &SignalBlock) {
-        let [force, pl, pv, wl, wv, loss, speed] =
+        let [force, pl, pv, wl, wv, loss, speed, te, angle] =
             self.columns.map(|c| block.columns[c].as_slice());
+        for (&te, &angle) in te.iter().zip(angle) {
+            self.transmission_error.push(te, self.phase_per_rad * angle);
+        }
         for ((&f, &loss), &speed) in force.iter().zip(loss).zip(speed) {
             self.force_moments.push(f);
             self.force_percentiles.push(f);
@@ -212,6 +228,7 @@ impl MeshForceStage {
             wheel: self.wheel,
             friction_loss_w: self.friction_loss_w.mean(),
             efficiency: 1.0 - self.friction_loss_w.mean() / self.input_power_w.mean(),
+            transmission_error: self.transmission_error.finish()?,
         })
     }
 }

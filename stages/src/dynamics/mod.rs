@@ -19,3 +19,4 @@ pub mod signal;
 pub mod simulate;
 pub mod speed;
 pub mod stability;
+pub mod transmission_error;

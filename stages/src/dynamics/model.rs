@@ -67,6 +67,8 @@ struct CompiledMesh {
     /// What `table` is tabulated for.
     conditions: MeshConditions,
     table: MeshPhaseTable,
+    /// The mesh force under the operating point's mean torques (0 before one) \[N\].
+    static_force_n: f64,
 }
 
 /// A gear's displacement along (`row` 0) or across (1) a mesh's line of action.
@@ -374,6 +376,7 @@ impl DrivelineModel {
                     table: MeshPhaseTable::new(&stiffness, &conditions),
                     conditions,
                     stiffness,
+                    static_force_n: 0.0,
                 })
             })
             .collect::<Result<_, ParameterError>>()?;
@@ -566,8 +569,30 @@ impl DrivelineModel {
                 pinion_speed_rad_per_s: speeds[mesh.pinion.angle],
             };
             mesh.table = MeshPhaseTable::new(&mesh.stiffness, &mesh.conditions);
+            mesh.static_force_n = samples[i].force_n;
         }
         Ok(model)
+    }
+
+    /// Mesh `index`'s static transmission error over one mesh period under the operating
+    /// point's mean mesh force F: F/k(φ), the teeth's deflection along the line of action, at
+    /// `points` phases from 0 \[m\]. Without micro-geometry the unloaded error is zero, so the
+    /// loaded one is this deflection.
+    pub fn static_transmission_error_m(&self, index: usize, points: usize) -> Vec<f64> {
+        let m = &self.meshes[index];
+        (0..points)
+            .map(|i| {
+                let phase = i as f64 / points as f64;
+                m.static_force_n / m.table.state_at(phase).stiffness_n_per_m
+            })
+            .collect()
+    }
+
+    /// Mesh `index`'s transmission error at coordinates `q`: rb1·θ1 − rb2·θ2, what encoders on
+    /// its two shafts measure, as a displacement along the line of action \[m\].
+    pub fn transmission_error_m(&self, index: usize, q: &[f64]) -> f64 {
+        let m = &self.meshes[index];
+        m.pinion_base_radius_m * q[m.pinion.angle] - m.wheel_base_radius_m * q[m.wheel.angle]
     }
 
     /// Every coordinate's velocity at the nominal motion with the engine at

@@ -36,6 +36,8 @@ pub enum Quantity {
     MeshStiffness,
     /// The power a mesh's tooth friction dissipates \[W\].
     MeshFrictionLoss,
+    /// A mesh's transmission error rb1·θ1 − rb2·θ2 \[m\].
+    TransmissionError,
     /// A gear's tooth-root bending stress \[Pa\]: the `tooth_stress` stage's, tooth by tooth.
     BendingStress,
     /// A gear's flank contact stress \[Pa\].
@@ -58,6 +60,7 @@ impl Quantity {
             Quantity::MeshFriction => "friction_n",
             Quantity::MeshStiffness => "stiffness_n_per_m",
             Quantity::MeshFrictionLoss => "friction_loss_w",
+            Quantity::TransmissionError => "transmission_error_m",
             Quantity::BendingStress => "bending",
             Quantity::ContactStress => "contact",
         }
@@ -166,6 +169,9 @@ impl Signal {
             (Owner::Mesh(mesh), Quantity::MeshFrictionLoss) => {
                 format!("mesh/{mesh}/friction_loss")
             }
+            (Owner::Mesh(mesh), Quantity::TransmissionError) => {
+                format!("mesh/{mesh}/transmission_error")
+            }
             (Owner::Body(gear), Quantity::BendingStress) => format!("stress/{gear}/bending"),
             (Owner::Body(gear), Quantity::ContactStress) => format!("stress/{gear}/contact"),
             (Owner::Flank(gear, flank), Quantity::ContactStress) => {
@@ -249,7 +255,7 @@ impl SignalLayout {
 
     /// The signals a [`crate::dynamics::simulate::Simulator`] of `model` writes: the excitation
     /// torques, each body's angle and speed, each gear's displacements and accelerations, each
-    /// mesh's force, friction, stiffness and friction loss.
+    /// mesh's force, friction, stiffness, friction loss and transmission error.
     pub fn of(model: &DrivelineModel) -> SignalLayout {
         let d = model.driveline();
         let mut signals = vec![
@@ -276,6 +282,7 @@ impl SignalLayout {
                 Quantity::MeshFriction,
                 Quantity::MeshStiffness,
                 Quantity::MeshFrictionLoss,
+                Quantity::TransmissionError,
             ] {
                 signals.push(Signal::mesh(&mesh.name, q));
             }
@@ -389,12 +396,12 @@ mod tests {
     }
 
     #[test]
-    fn the_layout_of_the_17_dof_model_has_its_44_signals_and_finds_each_by_value() {
+    fn the_layout_of_the_17_dof_model_has_its_46_signals_and_finds_each_by_value() {
         let model =
             DrivelineModel::new(Shao2022Parameters::default().full(Position::Pto1000)).unwrap();
         let layout = SignalLayout::of(&model);
-        // 2 torques, 7 bodies × (angle, speed), 5 gears × 4, 2 meshes × 4.
-        assert_eq!(layout.len(), 2 + 7 * 2 + 5 * 4 + 2 * 4);
+        // 2 torques, 7 bodies × (angle, speed), 5 gears × 4, 2 meshes × 5.
+        assert_eq!(layout.len(), 2 + 7 * 2 + 5 * 4 + 2 * 5);
         for (i, s) in layout.signals().iter().enumerate() {
             assert_eq!(layout.index(s), Ok(i));
             assert_eq!(layout.names()[i], s.column_name());

@@ -608,11 +608,12 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
                 push(a[g.vertical] / GRAVITY_M_PER_S2);
             }
         }
-        for m in &self.meshes {
+        for (i, m) in self.meshes.iter().enumerate() {
             push(m.force_n);
             push(m.friction_n);
             push(m.stiffness_n_per_m);
             push(m.friction_loss_w);
+            push(model.transmission_error_m(i, q));
         }
     }
 }
@@ -958,6 +959,7 @@ mod tests {
                 pinion: driveline.bodies[pinion].name.clone(),
                 wheel: driveline.bodies[wheel].name.clone(),
                 pinion_base_radius_m: pair.pinion.base_radius_m(),
+                pinion_teeth: pair.pinion.teeth,
             };
             let mut stage = MeshForceStage::new(sim.layout(), &engaged).unwrap();
             while let Some(block) = sim.next_block(1000).unwrap() {
@@ -976,6 +978,70 @@ mod tests {
             println!("{position:?}: loss {loss:.5}, Niemann {niemann:.5} (H_V {h_v:.4})");
             assert!((loss / niemann - 1.0).abs() < 0.25, "{loss} vs {niemann}");
         }
+    }
+
+    #[test]
+    fn the_dynamic_transmission_error_follows_the_static_one_below_the_mesh_mode() {
+        // Constant torques at group 6 of the 1000 position: the 22/41 pair's mesh frequency,
+        // 683 Hz, lies below its mesh mode (3.3 kHz), so the gears' turning follows the teeth's
+        // deflection F/k(φ), amplified by the modes below: the mesh mode's 1/(1 − (f/fn)²) is
+        // 1.04 at fm, 1.2 at 2fm and 1.6 at 3fm, and the gears' centres swing on their supports
+        // (gear 2's 4.9 g lateral std is 2.6 µm at fm) through the support modes at 0.8–1.4 kHz.
+        // Measured 1.26, 1.20 and 1.80 times the static harmonics; asserted 1–2, and a
+        // peak-to-peak at least the static one.
+        use crate::dynamics::mesh_force::{EngagedPair, MeshForceStage};
+        use crate::dynamics::mesh_stiffness::MeshContact;
+        use crate::dynamics::transmission_error::TransmissionErrorSummary;
+        let (excitation, speed) = group6();
+        let driveline = Shao2022Parameters::default().full(Position::Pto1000);
+        let mesh = driveline.loaded_meshes[0];
+        let pair = driveline.gear_pair(mesh).unwrap();
+        let settings = SimulationSettings {
+            warmup_s: 0.2,
+            duration_s: 0.3,
+            ..Default::default()
+        };
+        let mut sim = at_operating_point("te", driveline.clone(), excitation, speed, settings);
+        let static_te =
+            TransmissionErrorSummary::of_period(&sim.model.static_transmission_error_m(mesh, 1024))
+                .unwrap();
+        let engaged = EngagedPair {
+            mesh: driveline.meshes[mesh].name.clone(),
+            pinion: "gear2".into(),
+            wheel: "gear4".into(),
+            pinion_base_radius_m: pair.pinion.base_radius_m(),
+            pinion_teeth: pair.pinion.teeth,
+        };
+        let mut stage = MeshForceStage::new(sim.layout(), &engaged).unwrap();
+        while let Some(block) = sim.next_block(1000).unwrap() {
+            stage.push(&block);
+        }
+        let dynamic = stage.finish().unwrap().transmission_error;
+        for k in 0..3 {
+            let ratio = dynamic.harmonics_m[k] / static_te.harmonics_m[k];
+            assert!((1.0..2.0).contains(&ratio), "harmonic {}: {ratio}", k + 1);
+        }
+        assert!(dynamic.peak_to_peak_m > static_te.peak_to_peak_m);
+        // The static error of the unmodified loaded pair: F·(1/k_min − 1/k_max), the loaded
+        // k(φ) 3.06e8 to 5.35e8 N/m at F = 12.6 kN (docs/parameters.md): 17.7 µm. The table's
+        // interpolation between its nodes: 1e-3.
+        let contact = sim.model.mesh_conditions(mesh).contact;
+        let MeshContact::Loaded { force_n } = contact else {
+            panic!("{contact:?}")
+        };
+        let (k_min, k_max) = (0..1024)
+            .map(|i| {
+                let phase = i as f64 / 1024.0;
+                let stiffness = sim.model.mesh_stiffness(mesh);
+                stiffness.contact_at(phase, contact).stiffness_n_per_m
+            })
+            .fold((f64::INFINITY, 0.0f64), |(a, b), k| (a.min(k), b.max(k)));
+        let expected = force_n * (1.0 / k_min - 1.0 / k_max);
+        assert!(
+            (static_te.peak_to_peak_m / expected - 1.0).abs() < 1e-3,
+            "{} vs {expected}",
+            static_te.peak_to_peak_m
+        );
     }
 
     #[test]
