@@ -232,6 +232,12 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
                 force.map_or("—".into(), |f| {
                     fixed(1e6 * f.transmission_error.harmonics_m[0], 2)
                 }),
+                force.map_or("—".into(), |f| {
+                    fixed(1e6 * f.transmission_error.harmonics_m[1], 2)
+                }),
+                force.map_or("—".into(), |f| {
+                    fixed(1e6 * f.transmission_error.harmonics_m[2], 2)
+                }),
                 vibration.map_or("—".into(), |v| fixed(v[0].rms, 4)),
                 r.life_hours().map_or("—".into(), |l| sci(Some(l))),
             ]
@@ -261,6 +267,8 @@ fn summary_tables(summary: &[SummaryRow]) -> [Table; 2] {
                 "static_te_pp_um_<first>",
                 "te_pp_um_<first>",
                 "te_h1_um_<first>",
+                "te_h2_um_<first>",
+                "te_h3_um_<first>",
                 "accel_lateral_rms_g_<its pinion>",
                 "life_hours",
             ]),
