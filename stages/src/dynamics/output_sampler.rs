@@ -118,10 +118,10 @@ fn mean_over_two_periods_gain(cycles_per_sample: f64) -> f64 {
     }
 }
 
-/// Intervals of the Simpson rule for [`equalised_low_pass`]: the integrand is smooth over the
-/// band (the mean's response stays above 0.9 below a cut-off of at most a tenth of the rate), so
-/// 256 intervals reach 1e-12.
-const EQUALISER_INTERVALS: usize = 256;
+/// Intervals of the Simpson rule for [`equalised_low_pass`]: at the outermost taps of the
+/// default filter (|x| ≈ 200) the integrand turns some 20 times over the band; 1024 intervals
+/// keep every tap within 2e-10 of a 8192-interval reference, far below the stop band's 1e-5.
+const EQUALISER_INTERVALS: usize = 1024;
 
 /// The ideal impulse response at tap offset `x` of a low-pass to `cutoff` (cycles per sample)
 /// whose band is the inverse of [`mean_over_two_periods_gain`]: 2·∫₀^fc cos(2πfx)/H(f) df.

@@ -987,7 +987,7 @@ mod tests {
         // deflection F/k(φ), amplified by the modes below: the mesh mode's 1/(1 − (f/fn)²) is
         // 1.04 at fm, 1.2 at 2fm and 1.6 at 3fm, and the gears' centres swing on their supports
         // (gear 2's 4.9 g lateral std is 2.6 µm at fm) through the support modes at 0.8–1.4 kHz.
-        // Measured 1.26, 1.20 and 1.80 times the static harmonics; asserted 1–2, and a
+        // Measured 1.24, 1.20 and 1.81 times the static harmonics; asserted 1–2, and a
         // peak-to-peak at least the static one.
         use crate::dynamics::mesh_force::{EngagedPair, MeshForceStage};
         use crate::dynamics::mesh_stiffness::MeshContact;
@@ -1019,6 +1019,7 @@ mod tests {
         let dynamic = stage.finish().unwrap().transmission_error;
         for k in 0..3 {
             let ratio = dynamic.harmonics_m[k] / static_te.harmonics_m[k];
+            println!("harmonic {}: dynamic / static {ratio:.3}", k + 1);
             assert!((1.0..2.0).contains(&ratio), "harmonic {}: {ratio}", k + 1);
         }
         assert!(dynamic.peak_to_peak_m > static_te.peak_to_peak_m);

@@ -19,14 +19,21 @@ pub struct TransmissionErrorSummary {
 
 /// A streaming order tracker: each sample comes with the mesh phase it was taken at (mesh
 /// periods since any origin), and the k-th harmonic is the Fourier coefficient at k cycles per
-/// mesh period, Σ x·e^(−i2πkφ) over the samples. Tracking the phase rather than a frequency
-/// keeps each harmonic in its bin while the speed varies, and a harmonic above the sample rate's
-/// Nyquist frequency is still measured: the sample and its reference alias alike.
+/// mesh period, Σ (x − x̄)·e^(−i2πkφ) over the samples. Tracking the phase rather than a
+/// frequency keeps each harmonic in its bin while the speed varies, and a harmonic above the
+/// sample rate's Nyquist frequency is still measured, the sample and its reference aliasing
+/// alike, unless another component of the signal aliases onto it. The mean is taken out: a
+/// transmission error's mean (the static deflection, tens of µm) would otherwise leak into a
+/// harmonic whose alias falls near zero frequency.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshOrderTracker {
     count: u64,
+    /// Σ x.
+    sum: f64,
     /// Σ x·cos(2πkφ) and Σ x·sin(2πkφ), k = 1…3.
     sums: [[f64; 2]; MESH_HARMONICS],
+    /// Σ cos(2πkφ) and Σ sin(2πkφ): the mean's share of each, taken out at the end.
+    references: [[f64; 2]; MESH_HARMONICS],
     min: f64,
     max: f64,
 }
@@ -35,7 +42,9 @@ impl Default for MeshOrderTracker {
     fn default() -> Self {
         Self {
             count: 0,
+            sum: 0.0,
             sums: [[0.0; 2]; MESH_HARMONICS],
+            references: [[0.0; 2]; MESH_HARMONICS],
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
         }
@@ -46,12 +55,16 @@ impl MeshOrderTracker {
     /// Take in value `x` at mesh phase `phase`.
     pub fn push(&mut self, x: f64, phase: f64) {
         self.count += 1;
+        self.sum += x;
         self.min = self.min.min(x);
         self.max = self.max.max(x);
-        for (k, sum) in self.sums.iter_mut().enumerate() {
+        let sums = self.sums.iter_mut().zip(&mut self.references);
+        for (k, (sum, reference)) in sums.enumerate() {
             let (sin, cos) = (TAU * (k + 1) as f64 * phase).sin_cos();
             sum[0] += x * cos;
             sum[1] += x * sin;
+            reference[0] += cos;
+            reference[1] += sin;
         }
     }
 
@@ -59,9 +72,16 @@ impl MeshOrderTracker {
     /// sampled uniformly in phase; over a long record the leakage of a part period is its share
     /// of the record.
     pub fn finish(&self) -> Option<TransmissionErrorSummary> {
-        (self.count > 0).then(|| TransmissionErrorSummary {
+        let n = self.count as f64;
+        let mean = self.sum / n;
+        let mut harmonics_m = [0.0; MESH_HARMONICS];
+        let sums = self.sums.iter().zip(&self.references);
+        for (h, ([c, s], [rc, rs])) in harmonics_m.iter_mut().zip(sums) {
+            *h = 2.0 * (c - mean * rc).hypot(s - mean * rs) / n;
+        }
+        (self.count > 0).then_some(TransmissionErrorSummary {
             peak_to_peak_m: self.max - self.min,
-            harmonics_m: self.sums.map(|[c, s]| 2.0 * c.hypot(s) / self.count as f64),
+            harmonics_m,
         })
     }
 }
@@ -122,5 +142,27 @@ mod tests {
         assert!((s.harmonics_m[0] - 3.0).abs() < 1e-2, "{:?}", s.harmonics_m);
         assert!(s.harmonics_m[1] < 1e-2, "{:?}", s.harmonics_m);
         assert!((s.harmonics_m[2] - 1.0).abs() < 1e-2, "{:?}", s.harmonics_m);
+    }
+
+    #[test]
+    fn a_large_mean_does_not_leak_into_a_harmonic_whose_alias_falls_near_zero() {
+        // 50 µm of mean and a 7 µm first harmonic, sampled 2.999 times per mesh period: the
+        // third harmonic's reference turns by 1e-3 of a cycle per sample, nearly constant over
+        // the 1800 samples, so with the mean left in it would read about 2·50·|Σ e^(−i2π3φ)|/N,
+        // tens of µm.
+        let mut tracker = MeshOrderTracker::default();
+        for n in 0..1800 {
+            let phase = n as f64 / 2.999;
+            tracker.push(50e-6 + 7e-6 * (TAU * phase).cos(), phase);
+        }
+        let s = tracker.finish().unwrap();
+        // The first harmonic to 1e-3 of itself; the absent third below 1e-2 of the first, what
+        // the cross terms of the record leave.
+        assert!(
+            (s.harmonics_m[0] / 7e-6 - 1.0).abs() < 1e-3,
+            "{:?}",
+            s.harmonics_m
+        );
+        assert!(s.harmonics_m[2] < 7e-8, "{:?}", s.harmonics_m);
     }
 }
