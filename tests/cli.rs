@@ -140,7 +140,7 @@ fn the_default_sweep_writes_every_output_and_reproduces_the_papers_findings() {
     let stdout = std::fs::read_to_string(out.with_file_name("stdout.txt")).unwrap();
     let tail: Vec<&str> = stdout.lines().rev().take(2).collect();
     assert!(
-        tail[1].starts_with("FAIL: gear1 in contact lasts 385 h (S = 0.863)"),
+        tail[1].starts_with("FAIL: gear1 in contact lasts 225 h (S = 0.822)"),
         "{stdout}"
     );
     assert_eq!(
@@ -531,15 +531,17 @@ fn bad_input_exits_2_naming_file_field_line_and_writes_nothing() {
 #[test]
 fn a_diverging_run_exits_1_naming_the_mode_and_time_and_writes_nothing() {
     // What no estimate at the static state foresees: gear 4 a thousandth of a millimetre wide,
-    // idling in the 540 position. Its pair's stiffness and its inertia are nearly nothing, the
-    // engine's pulses rattle it, and its mesh deflects beyond 1 mm within half a millisecond.
+    // idling in the 540 position, its teeth a frozen spring that pulls as it pushes (with the
+    // instantaneous contact they would part and the gear fly free across its backlash). Its
+    // pair's stiffness and its inertia are nearly nothing, the engine's pulses shake it, and its
+    // mesh deflects beyond 1 mm within half a millisecond.
     // (A step RK4 cannot take is refused before the run: see the test below.)
     let (file, out) = pipeline_file(
         "diverging",
         &SHORT
             .replace(
                 "driveline: { preset: shao2022 }",
-                "driveline: { preset: shao2022, gears: [{}, {}, {}, {face_width_mm: 0.001}] }",
+                "driveline: { preset: shao2022, mesh_contact: loaded, gears: [{}, {}, {}, {face_width_mm: 0.001}] }",
             )
             .replace("only: [pto1000-g06]", "only: [pto540-g06]"),
     );

@@ -192,15 +192,17 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
         // one sample of a band-limited signal, a rare spike.
         //
         // Against the paper's simulation, sampled as it sampled (instantaneous 6000 Hz): the
-        // lateral std is the mesh force's doing, 1.53 (gear 2) and 1.04 (gear 4) of the
-        // paper's; its stepped k(φ) gives 3.6 and 2.1. The paper's gear 4 vibrating as much as
-        // the lighter gear 2 is not explained (docs/validation.md). Asserted: 1–1.6. The
+        // lateral std is the mesh force's doing, 1.62 (gear 2) and 1.09 (gear 4) of the
+        // paper's (1.53 and 1.04 with the frozen contact: the idle 1-3 pair's rattle reaches
+        // gear 2 through the driving shaft); its stepped k(φ) gives 3.6 and 2.1. The paper's
+        // gear 4 vibrating as much as the lighter gear 2 is not explained (docs/validation.md).
+        // Asserted: 1–1.8. The
         // vertical std is the friction's, whose coefficient is assumed and whose law is
         // regularised: 0.3–0.6 of the paper's.
         let (inst_lateral, inst_vertical) = (of(&instantaneous, true), of(&instantaneous, false));
         let paper_lateral = inst_lateral.std / row.lateral_std_g;
         assert!(
-            (1.0..1.6).contains(&paper_lateral),
+            (1.0..1.8).contains(&paper_lateral),
             "{gear}: {paper_lateral}"
         );
         let paper_vertical = inst_vertical.std / row.vertical_std_g;
@@ -211,8 +213,8 @@ fn table3_like_for_like_and_against_the_papers_own_simulation() {
         // Against the bench, processed as it acquires (the mean acceleration through the
         // anti-aliasing filter): its sensors sit on the housing, which also carries the
         // bearings, the idle mesh, the engine and the loading motor with their own responses,
-        // and one tested value stands for both gears. ptolife's gears give 0.47 and 0.43 of the
-        // housing's lateral std and 0.12 and 0.11 of its vertical: the housing carries about
+        // and one tested value stands for both gears. ptolife's gears give 0.48 and 0.44 of the
+        // housing's lateral std and 0.13 and 0.11 of its vertical: the housing carries about
         // twice the gears' lateral vibration and eight times their vertical. Asserted: 0.3–0.6
         // and 0.05–0.25.
         let housing_lateral = lateral.std / tested.lateral_std_g;

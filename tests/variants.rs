@@ -330,12 +330,17 @@ const CALIBRATION_BASE: &str = "output: OUT\n\
 drive_modes: { preset: table5, only: [pto1000-g06] }\n\
 simulation: { duration_s: 0.3, warmup_s: 0.2 }\nstages: [simulate, mesh_force]\nrerun: off\n";
 
+/// The calibration runs take the frozen contact: under the instantaneous one the idle 1-3 pair
+/// rattles, chaotically, and the statistics then vary with the unknowns by a jitter (docs/studies.md:
+/// the 2-4 force's std moves by up to 1.5 % for steps of 0.0002 in ξ, where the frozen contact's
+/// falls by 0.06 % a step), which no simplex fits to the 0.5 % these tests ask.
+///
 /// Targets from a run with the mesh damping ratio at 0.10 and gear 2's lumped mass at 5 kg.
 fn synthetic_targets(dir: &str) -> std::path::PathBuf {
     let (file, out) = pipeline_file(
         dir,
         &format!(
-            "name: truth\n{CALIBRATION_BASE}driveline:\n  preset: shao2022\n  mesh_damping_ratio: 0.10\n  gears: [{{}}, {{ lumped_mass_kg: 5.0 }}]\n"
+            "name: truth\n{CALIBRATION_BASE}driveline:\n  preset: shao2022\n  mesh_contact: loaded\n  mesh_damping_ratio: 0.10\n  gears: [{{}}, {{ lumped_mass_kg: 5.0 }}]\n"
         ),
     );
     run_ok(&file);
@@ -365,7 +370,7 @@ fn calibration_finds_the_values_a_synthetic_bench_was_simulated_with() {
     let (file, out) = pipeline_file(
         "calibration-fit",
         &format!(
-            "name: fit\n{CALIBRATION_BASE}driveline: {{ preset: shao2022 }}\ncalibration:\n  unknowns:\n\
+            "name: fit\n{CALIBRATION_BASE}driveline: {{ preset: shao2022, mesh_contact: loaded }}\ncalibration:\n  unknowns:\n\
              \x20   - {{ path: driveline.mesh_damping_ratio, low: 0.03, high: 0.15 }}\n\
              \x20   - {{ path: \"driveline.gears[1].lumped_mass_kg\", low: 2.0, high: 6.0 }}\n"
         ),
@@ -425,7 +430,7 @@ fn calibration_keeps_its_bounds_and_says_which_targets_it_cannot_meet() {
     let (file, out) = pipeline_file(
         "calibration-bounded",
         &format!(
-            "name: fit\n{CALIBRATION_BASE}driveline: {{ preset: shao2022 }}\ncalibration:\n  max_iterations: 30\n  unknowns:\n\
+            "name: fit\n{CALIBRATION_BASE}driveline: {{ preset: shao2022, mesh_contact: loaded }}\ncalibration:\n  max_iterations: 30\n  unknowns:\n\
              \x20   - {{ path: \"driveline.gears[1].lumped_mass_kg\", low: 2.0, high: 4.0 }}\n"
         ),
     );

@@ -28,7 +28,7 @@ driveline:
   mesh_damping_ratio: 0.07
   friction_coefficient: 0.06
   mesh_damping_mass: torsional
-  mesh_contact: loaded
+  mesh_contact: instantaneous
   friction_regularisation_m_per_s: 0.1
   couplings:
     - { id: clutch, bodies: [engine, pinion], stiffness_nm_per_rad: 2.0e4, damping_nm_s_per_rad: 10 }

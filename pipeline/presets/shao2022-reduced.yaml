@@ -43,10 +43,11 @@ meshes:
 - id: 2-4
   gears: [gear2, gear4]
   centre_distance_mm: 189.0
+  backlash_mm: 0.223
 mesh_damping_ratio: 0.07
 friction_coefficient: 0.06
 mesh_damping_mass: torsional
-mesh_contact: loaded
+mesh_contact: instantaneous
 friction_regularisation_m_per_s: 0.1
 couplings:
 - id: clutch

@@ -72,13 +72,15 @@ meshes:
 - id: 1-3
   gears: [gear1, gear3]
   centre_distance_mm: 189.0  # gears 1/3 and 2/4 share the two shafts
+  backlash_mm: 0.193  # assumed: the minimum of ISO/TR 10064-2, 2/3*(0.06 + 0.0005*a + 0.03*mn)
 - id: 2-4
   gears: [gear2, gear4]
   centre_distance_mm: 189.0
+  backlash_mm: 0.223  # assumed: the minimum of ISO/TR 10064-2
 mesh_damping_ratio: 0.07  # paper, section 2.2.1
 friction_coefficient: 0.06  # assumed: mixed lubrication, 0.04-0.08 (Benedict-Kelley)
 mesh_damping_mass: torsional  # the equivalent mass of the torsional mesh mode, which realises the damping ratio (the paper, section 2.1.3, names the gear masses: translational)
-mesh_contact: loaded  # extended tooth contact under the mean mesh force
+mesh_contact: instantaneous  # every tooth pair loaded by the deflection of the instant, extended contact, back flanks across the backlash
 friction_regularisation_m_per_s: 0.1  # a few per cent slide-to-roll at 4-6 m/s rolling
 couplings:
 - id: clutch

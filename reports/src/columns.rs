@@ -159,7 +159,7 @@ pub const TABLES: &[TableDoc] = &[
     },
     TableDoc {
         files: "mesh_stiffness.csv",
-        row: "one point of one k(φ) curve: each pair's `unloaded` involutes, and each mode's `loaded` curve of its engaged pair, at 256 phases per mesh period",
+        row: "one point of one k(φ) curve: each pair's `unloaded` involutes, and each mode's `loaded` curve of its engaged pair (under instantaneous contact, the secant F/δ of its tooth pairs at the mode's static force), at 256 phases per mesh period",
         columns: &[
             column("pair", "", "simulate", "the pair, `1-3` or `2-4`"),
             column("curve", "", "simulate", "`unloaded` or `loaded`"),
@@ -210,7 +210,7 @@ pub const TABLES: &[TableDoc] = &[
             column("<gear>.accel_{lateral,vertical}_g", "g", "simulate", "the same as accelerations: with the anti-aliasing filter, the filtered mean acceleration over the fine samples either side (as an acquisition's integrating front end takes it in); without it, the instantaneous value"),
             column("mesh<pair>.force_n", "N", "simulate", "each mesh's dynamic force along the line of action"),
             column("mesh<pair>.friction_n", "N", "simulate", "its tooth friction force"),
-            column("mesh<pair>.stiffness_n_per_m", "N/m", "simulate", "its stiffness at that instant"),
+            column("mesh<pair>.stiffness_n_per_m", "N/m", "simulate", "its stiffness at that instant: under instantaneous contact the force of its tooth pairs over the deflection of the flanks in contact, 0 while the teeth are apart"),
             column("mesh<pair>.friction_loss_w", "W", "simulate", "the power its tooth friction dissipates at that instant: the sliding force's moments about the two gears' axes and its work across the line of action"),
             column("mesh<pair>.transmission_error_m", "m", "simulate", "its transmission error rb1·θ1 − rb2·θ2, what encoders on its two shafts measure, as a displacement along the line of action (the static deflection included)"),
         ],

@@ -12,10 +12,12 @@ use crate::spec::{
 };
 use ptolife_load_spectra::DriveMode;
 use ptolife_stages::dynamics::driveline::{
-    Body, DragTorque, GearBody, GearMeshDefinition, Support,
+    Body, ContactModel, DragTorque, GearBody, GearMeshDefinition, Support,
 };
 use ptolife_stages::dynamics::gear::GearGeometry;
 use ptolife_stages::dynamics::gear::GearMaterial;
+use ptolife_stages::dynamics::gear::GearPair;
+use ptolife_stages::dynamics::gear::{ProfileModification, Relief, ReliefShape};
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife_stages::dynamics::model::DrivelineModel;
 use ptolife_stages::dynamics::model::{Inputs, OperatingPoint};
@@ -210,6 +212,7 @@ impl Resolver<'_> {
         let mut element_ids: BTreeMap<String, Element> = BTreeMap::new();
         let mut meshes = Vec::new();
         let mut stated_centre_distances = Vec::new();
+        let mut stated_backlash = Vec::new();
         for (i, spec) in d.meshes.as_deref().unwrap_or_default().iter().enumerate() {
             let path = place("meshes", i);
             let id = self.item_id(&spec.id, &path)?;
@@ -253,9 +256,12 @@ impl Resolver<'_> {
                     velocity_m_per_s => FrictionLaw::Regularised { velocity_m_per_s },
                 },
                 contact: d.mesh_contact.ok_or_else(|| need("mesh_contact"))?,
+                // Filled in below from the gears where the file gives none.
+                backlash_m: spec.backlash_mm.map_or(0.0, |b| 1e-3 * b.0),
                 direction_rad: spec.direction_deg.unwrap_or(0.0).to_radians(),
             };
             stated_centre_distances.push(spec.centre_distance_mm.map(|c| c.0));
+            stated_backlash.push(spec.backlash_mm.is_some());
             meshes.push(definition);
         }
         let mut couplings = Vec::new();
@@ -360,7 +366,7 @@ impl Resolver<'_> {
                 .collect::<Result<Vec<_>, PlanError>>()?;
             positions.push(GearPositionDefinition { id, engaged, drags });
         }
-        let network = DrivelineNetwork {
+        let mut network = DrivelineNetwork {
             name: name.into(),
             material,
             bodies,
@@ -379,20 +385,41 @@ impl Resolver<'_> {
             };
             self.error(path, e.message)
         })?;
-        for (i, (mesh, stated)) in network
+        for (i, ((mesh, stated), backlash_stated)) in network
             .meshes
-            .iter()
+            .iter_mut()
             .zip(stated_centre_distances)
+            .zip(stated_backlash)
             .enumerate()
         {
             let gear = |b: usize| &network.bodies[b].gear.as_ref().expect("checked").geometry;
+            let pair = GearPair {
+                pinion: gear(mesh.pinion).clone(),
+                wheel: gear(mesh.wheel).clone(),
+            };
             self.check_centre_distance(
                 &mesh.name,
-                gear(mesh.pinion),
-                gear(mesh.wheel),
+                &pair.pinion,
+                &pair.wheel,
                 stated,
                 &place("meshes", i),
             )?;
+            if !backlash_stated {
+                mesh.backlash_m = pair.minimum_backlash_m();
+            }
+            if mesh.contact == ContactModel::Unloaded {
+                for b in [mesh.pinion, mesh.wheel] {
+                    let profile = gear(b).profile;
+                    if profile != ProfileModification::default() {
+                        let end = if profile.tip.is_some() { "tip" } else { "root" };
+                        return Err(self.error(
+                            format!("{}.{end}_relief_um", body_paths[b]),
+                            "the unloaded involutes have no profile relief: give \
+                             `mesh_contact: instantaneous` or `loaded`",
+                        ));
+                    }
+                }
+            }
         }
         for i in 0..network.positions.len() {
             let driveline = network.driveline(i).expect("checked");
@@ -434,6 +461,59 @@ impl Resolver<'_> {
         Ok(id.to_string())
     }
 
+    /// The `end` (`tip` or `root`) relief of gear `g` at `path`, of `geometry`: its amount and
+    /// start diameter given together, the start on the flank.
+    fn relief(
+        &self,
+        g: &GearSpec,
+        geometry: &GearGeometry,
+        path: &str,
+        end: &str,
+    ) -> Result<Option<Relief>, PlanError> {
+        let (amount, start) = match end {
+            "tip" => (g.tip_relief_um, g.tip_relief_start_diameter_mm),
+            _ => (g.root_relief_um, g.root_relief_start_diameter_mm),
+        };
+        let (amount_field, start_field) = (
+            format!("{path}.{end}_relief_um"),
+            format!("{path}.{end}_relief_start_diameter_mm"),
+        );
+        let (amount, start) = match (amount, start) {
+            (None, None) => return Ok(None),
+            (Some(a), Some(d)) => (a.0, d.0),
+            (Some(_), None) => {
+                return Err(self.error(
+                    start_field,
+                    format!("missing: where the {end} relief starts"),
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(self.error(
+                    amount_field,
+                    format!("missing: a start diameter needs the {end} relief's amount beside it"),
+                ))
+            }
+        };
+        let (form_mm, tip_mm) = (
+            2e3 * geometry.form_radius_m(),
+            2e3 * geometry.tip_radius_m(),
+        );
+        if !(start > form_mm && start < tip_mm) {
+            return Err(self.error(
+                start_field,
+                format!(
+                    "expected a diameter on the flank, between the root form diameter \
+                     {form_mm:.2} mm and the tip diameter {tip_mm:.2} mm, got {start}"
+                ),
+            ));
+        }
+        Ok(Some(Relief {
+            amount_m: 1e-6 * amount,
+            start_radius_m: 0.5e-3 * start,
+            shape: g.relief_shape.unwrap_or(ReliefShape::Linear),
+        }))
+    }
+
     /// The gear `g` at `path` as a body: its geometry checked, its mass and inertia from the
     /// material, its support its own or the driveline's `common` one (at `common_path`).
     fn gear_body(
@@ -454,7 +534,7 @@ impl Resolver<'_> {
         }
         let module_mm = g.module_mm.ok_or_else(|| need("module_mm"))?.0;
         let bore_mm = g.bore_mm.ok_or_else(|| need("bore_mm"))?.0;
-        let geometry = GearGeometry::standard(
+        let mut geometry = GearGeometry::standard(
             teeth,
             module_mm * 1e-3,
             g.face_width_mm.ok_or_else(|| need("face_width_mm"))?.0 * 1e-3,
@@ -464,6 +544,10 @@ impl Resolver<'_> {
                 .to_radians(),
             bore_mm * 0.5e-3,
         );
+        geometry.profile = ProfileModification {
+            tip: self.relief(g, &geometry, path, "tip")?,
+            root: self.relief(g, &geometry, path, "root")?,
+        };
         if geometry.bore_radius_m >= geometry.root_radius_m() {
             return Err(self.error(
                 format!("{path}.bore_mm"),

@@ -3,6 +3,7 @@
 use super::*;
 use ptolife_load_spectra::{EngineTorque, TillerField};
 use ptolife_stages::dynamics::driveline::Body;
+use ptolife_stages::dynamics::gear::ReliefShape;
 use ptolife_stages::dynamics::shao2022::Shao2022Parameters;
 use ptolife_stages::dynamics::signal::SignalLayout;
 use ptolife_stages::fatigue::sn_curve::SnCurve;
@@ -508,14 +509,18 @@ fn a_file_without_driveline_or_stages_gets_the_paper_driveline_and_every_stage()
     assert_eq!(schema["properties"]["stages"]["default"][5], "report");
 }
 
+/// The plan of group 6 of the 1000 position on the `shao2022` preset with the `driveline` lines
+/// (indented by two) laid over it: the preset is line 3, the first of these line 4.
+fn over_the_preset(driveline: &str) -> Result<Plan, PlanError> {
+    plan(&format!(
+        "name: t\ndriveline:\n  preset: shao2022\n{driveline}\
+         drive_modes: {{preset: table5, only: [pto1000-g06]}}\nstages: [simulate]\n"
+    ))
+}
+
 #[test]
 fn gears_that_cannot_reach_their_centre_distance_or_cannot_mesh_are_refused() {
-    let with = |driveline: &str| {
-        plan(&format!(
-            "name: t\ndriveline:\n  preset: shao2022\n{driveline}\
-             drive_modes: {{preset: table5, only: [pto1000-g06]}}\nstages: [simulate]\n"
-        ))
-    };
+    let with = over_the_preset;
     // A gear 1 of 1000 teeth: 2398.5 mm against the 189 mm the preset's mesh 1-3 states.
     let e = with("  gears: [{teeth: 1000}]\n")
         .map(|_| ())
@@ -549,6 +554,65 @@ fn gears_that_cannot_reach_their_centre_distance_or_cannot_mesh_are_refused() {
     )
     .map(|_| ()).expect_err("refused");
     assert!(e.message.contains("involute interference"), "{e}");
+}
+
+#[test]
+fn a_profile_relief_is_refused_at_its_line_unless_its_start_lies_on_the_flank() {
+    let with = over_the_preset;
+    let refused = |driveline: &str, path: &str, line: usize, words: &str| {
+        let e = with(driveline).map(|_| ()).expect_err("refused");
+        assert_eq!(e.path, path, "{e}");
+        assert_eq!(e.location.map(|l| l.line), Some(line), "{e}");
+        assert!(e.message.contains(words), "{e}");
+    };
+    // Gear 2, 22 teeth of module 6: tip diameter 144 mm.
+    refused(
+        "  gears:\n    - {id: gear2, tip_relief_um: 20}\n",
+        "driveline.gears[0].tip_relief_start_diameter_mm",
+        5,
+        "where the tip relief starts",
+    );
+    refused(
+        "  gears:\n    - {id: gear2, root_relief_start_diameter_mm: 130}\n",
+        "driveline.gears[0].root_relief_um",
+        5,
+        "amount beside it",
+    );
+    refused(
+        "  gears:\n    - {id: gear2, tip_relief_um: 20, tip_relief_start_diameter_mm: 150}\n",
+        "driveline.gears[0].tip_relief_start_diameter_mm",
+        5,
+        "tip diameter 144.00 mm",
+    );
+    refused(
+        "  mesh_contact: unloaded\n  gears:\n    - {id: gear2, tip_relief_um: 20, tip_relief_start_diameter_mm: 138}\n",
+        "driveline.gears[0].tip_relief_um",
+        6,
+        "unloaded involutes have no profile relief",
+    );
+    let relieved = with(
+        "  gears:\n    - {id: gear2, tip_relief_um: 20, tip_relief_start_diameter_mm: 138, relief_shape: parabolic}\n",
+    )
+    .unwrap();
+    let gear2 = body(&relieved, "gear2")
+        .gear
+        .as_ref()
+        .unwrap()
+        .geometry
+        .profile;
+    let tip = gear2.tip.unwrap();
+    // 20 µm and 138 mm, converted once: to rounding.
+    assert!((tip.amount_m / 20e-6 - 1.0).abs() < 1e-12, "{tip:?}");
+    assert!((tip.start_radius_m / 0.069 - 1.0).abs() < 1e-12, "{tip:?}");
+    assert_eq!(tip.shape, ReliefShape::Parabolic);
+    assert_eq!(gear2.root, None);
+    // The preset's backlash: ISO/TR 10064-2's minimum for the 22/41 pair at 189 mm.
+    let mesh = &relieved.network.meshes[1];
+    assert!(
+        (mesh.backlash_m - 0.223e-3).abs() < 1e-12,
+        "{}",
+        mesh.backlash_m
+    );
 }
 
 #[test]

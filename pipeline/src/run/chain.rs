@@ -699,11 +699,12 @@ mod tests {
             chain().with_simulation_beside().collect_signals().unwrap(),
             chain().collect_signals().unwrap()
         );
-        // Gear 4 a thousandth of a millimetre wide, idling in the 540 position: the plan's
-        // checks pass, and its mesh rattles beyond 1 mm within half a millisecond.
+        // Gear 4 a thousandth of a millimetre wide, idling in the 540 position, its teeth a
+        // frozen spring: the plan's checks pass, and its mesh deflects beyond 1 mm within half a
+        // millisecond.
         let unstable = Plan::from_yaml(
             "t.yaml",
-            "name: t\ndriveline: {preset: shao2022, gears: [{}, {}, {}, {face_width_mm: 0.001}]}\n\
+            "name: t\ndriveline: {preset: shao2022, mesh_contact: loaded, gears: [{}, {}, {}, {face_width_mm: 0.001}]}\n\
              drive_modes: {preset: table5, only: [pto540-g06]}\n\
              simulation: {duration_s: 0.05, warmup_s: 0.05}\nstages: [simulate]\nrerun: off\n",
         )

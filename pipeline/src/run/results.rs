@@ -55,7 +55,10 @@ pub(super) fn write_mesh_stiffness(
     }
     for m in &plan.modes {
         for &i in m.loaded_meshes() {
-            let MeshContact::Loaded { force_n } = m.model.mesh_conditions(i).contact else {
+            // The instantaneous contact's curve at the static force is the frozen one's.
+            let (MeshContact::Loaded { force_n } | MeshContact::Instantaneous { force_n }) =
+                m.model.mesh_conditions(i).contact
+            else {
                 continue;
             };
             curves.push(MeshStiffnessCurve {

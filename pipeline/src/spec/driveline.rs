@@ -5,6 +5,7 @@ use super::NonNegative;
 use super::Positive;
 use ptolife_stages::dynamics::driveline::ContactModel;
 use ptolife_stages::dynamics::driveline::DampingMass;
+use ptolife_stages::dynamics::gear::ReliefShape;
 use schemars::JsonSchema;
 use serde::Deserialize;
 use serde::Deserializer;
@@ -61,8 +62,10 @@ pub struct DrivelineSpec {
     /// paper's formula writes them) or `torsional` (J1·J2/(J1·rb2² + J2·rb1²)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_damping_mass: Option<DampingMass>,
-    /// Stiffness of a mesh in power flow: `loaded` (extended tooth contact under the mode's
-    /// mean mesh force) or `unloaded` (the theoretical involutes, jumps at the contact changes).
+    /// The meshes' contact: `instantaneous` (every tooth pair loaded by the deflection of the
+    /// instant, the back flanks engaging across the backlash), `loaded` (the mesh in power flow
+    /// frozen at the extended contact under the mode's mean mesh force) or `unloaded` (the
+    /// theoretical involutes, jumps at the contact changes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_contact: Option<ContactModel>,
     /// Regularisation velocity of the tooth friction \[m/s\]: the friction direction is the
@@ -166,6 +169,11 @@ pub struct MeshSpec {
     /// standard (unshifted) teeth either way.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub centre_distance_mm: Option<Positive>,
+    /// Normal backlash j_bn between the back flanks along the line of action \[mm\], which the
+    /// instantaneous contact's back flanks engage across; when left out, the minimum
+    /// ISO/TR 10064-2 recommends, ⅔·(0.06 + 0.0005·a + 0.03·mn) mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub backlash_mm: Option<NonNegative>,
     /// Mesh damping ratio ξ; the driveline's `mesh_damping_ratio` when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<NonNegative>,
@@ -281,6 +289,26 @@ pub struct GearSpec {
     /// Its bearing support; the driveline's `support` when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub support: Option<SupportSpec>,
+    /// Tip relief C_a \[µm\]: the material taken off the involute at the tip, from nothing at
+    /// `tip_relief_start_diameter_mm`; none when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_relief_um: Option<NonNegative>,
+    /// Where the tip relief starts, the diameter d_Ca \[mm\], between the root form and the
+    /// tip diameter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_relief_start_diameter_mm: Option<Positive>,
+    /// Root relief C_f \[µm\] at the root form circle, from nothing at
+    /// `root_relief_start_diameter_mm`; none when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root_relief_um: Option<NonNegative>,
+    /// Where the root relief starts, the diameter d_Cf \[mm\], between the root form and the
+    /// tip diameter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root_relief_start_diameter_mm: Option<Positive>,
+    /// How the reliefs grow over the roll length from their start: `linear` (when left out) or
+    /// `parabolic`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relief_shape: Option<ReliefShape>,
 }
 
 /// Bearing support of a gear, lateral (along the line of action) and vertical.

@@ -114,6 +114,10 @@ crate::vocabulary! {
         /// carries only its drag; its teeth deflect by a fraction of a micrometre and it keeps
         /// the unloaded curve.
         Loaded = "loaded",
+        /// Every tooth pair of every mesh carries k_i·max(δ − g_i, 0) of the deflection at each
+        /// instant ([`crate::dynamics::pair_contact`]): the extended contact follows the dynamic
+        /// force, a pair can lose contact, and the back flanks engage across the backlash.
+        Instantaneous = "instantaneous",
     }
 }
 
@@ -150,6 +154,10 @@ pub struct GearMeshDefinition {
     pub friction_law: FrictionLaw,
     /// The contact the mesh stiffness follows when the pair is in power flow.
     pub contact: ContactModel,
+    /// Normal backlash j_bn, the play between the back flanks along the line of action, which
+    /// the instantaneous contact's back flanks engage across \[m\] (default
+    /// [`GearPair::minimum_backlash_m`]).
+    pub backlash_m: f64,
     /// Direction of the driven gear's centre seen from the driving gear's, in the housing,
     /// counter-clockwise with the engine turning counter-clockwise \[rad\]. It matters only where
     /// a gear meshes twice (an idler): it sets the angle between the two lines of action and the
@@ -347,6 +355,7 @@ impl Driveline {
             let at = format!("meshes[{}]", m.name);
             non_negative(format!("{at}.damping_ratio"), m.damping_ratio)?;
             non_negative(format!("{at}.friction_coefficient"), m.friction_coefficient)?;
+            non_negative(format!("{at}.backlash_m"), m.backlash_m)?;
             if !m.direction_rad.is_finite() {
                 return Err(ParameterError::new(
                     format!("{at}.direction_rad"),

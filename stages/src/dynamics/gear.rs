@@ -30,6 +30,41 @@ pub struct GearGeometry {
     /// Root fillet radius coefficient ρ*fP of the basic rack (0.38, ISO 53 profile A), which
     /// shapes the root fillet the ISO 6336-3 root stress is evaluated in.
     pub root_fillet_coefficient: f64,
+    /// The flanks' profile modification (none by default): material taken off the involute
+    /// towards the tip and the root, which the loaded contact sees as a gap.
+    pub profile: ProfileModification,
+}
+
+crate::vocabulary! {
+    /// How a relief grows from its start to its end.
+    pub enum ReliefShape ("relief shape") {
+        /// In proportion to the roll length from its start.
+        Linear = "linear",
+        /// With the square of the roll length from its start.
+        Parabolic = "parabolic",
+    }
+}
+
+/// A relief of one end of the flank: `amount_m` taken off where the flank ends (the tip, or the
+/// root form circle), growing from nothing at `start_radius_m` as `shape` says over the roll
+/// length ξ = √(r² − rb²) between.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Relief {
+    /// C_a or C_f, the relief at the flank's end \[m\].
+    pub amount_m: f64,
+    /// Where it starts, the radius of the start diameter d_Ca or d_Cf \[m\].
+    pub start_radius_m: f64,
+    /// Linear or parabolic.
+    pub shape: ReliefShape,
+}
+
+/// The profile modification of one gear's flanks: tip relief and root relief, each optional.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ProfileModification {
+    /// Relief towards the tip, from its start diameter out to the tip.
+    pub tip: Option<Relief>,
+    /// Relief towards the root, from its start diameter in to the root form circle.
+    pub root: Option<Relief>,
 }
 
 impl GearGeometry {
@@ -50,7 +85,44 @@ impl GearGeometry {
             addendum_coefficient: 1.0,
             dedendum_coefficient: 1.25,
             root_fillet_coefficient: 0.38,
+            profile: ProfileModification::default(),
         }
+    }
+
+    /// Roll length ξ = √(r² − rb²) of radius `radius_m` on the involute, 0 below the base
+    /// circle \[m\].
+    pub fn roll_length_m(&self, radius_m: f64) -> f64 {
+        let rb = self.base_radius_m();
+        (radius_m * radius_m - rb * rb).max(0.0).sqrt()
+    }
+
+    /// The material the profile modification takes off the involute at radius `radius_m`,
+    /// along the flank's normal \[m\]: what a contact there stands off the unmodified mate by.
+    pub fn relief_m(&self, radius_m: f64) -> f64 {
+        let roll = self.roll_length_m(radius_m);
+        let grown = |relief: &Relief, from: f64, to: f64| {
+            let u = ((roll - from) / (to - from)).clamp(0.0, 1.0);
+            relief.amount_m
+                * match relief.shape {
+                    ReliefShape::Linear => u,
+                    ReliefShape::Parabolic => u * u,
+                }
+        };
+        let tip = self.profile.tip.as_ref().map_or(0.0, |r| {
+            grown(
+                r,
+                self.roll_length_m(r.start_radius_m),
+                self.roll_length_m(self.tip_radius_m()),
+            )
+        });
+        let root = self.profile.root.as_ref().map_or(0.0, |r| {
+            grown(
+                r,
+                self.roll_length_m(r.start_radius_m),
+                self.roll_length_m(self.form_radius_m()),
+            )
+        });
+        tip + root
     }
 
     /// Pitch radius r = m·z/2 \[m\].
@@ -173,6 +245,15 @@ impl GearPair {
     /// Standard centre distance a = r1 + r2 \[m\].
     pub fn centre_distance_m(&self) -> f64 {
         self.pinion.pitch_radius_m() + self.wheel.pitch_radius_m()
+    }
+
+    /// The minimum normal backlash ISO/TR 10064-2 recommends for industrial drives,
+    /// j_bn,min = ⅔·(0.06 + 0.0005·a + 0.03·mn) mm with a and mn in mm \[m\]: what the tooth
+    /// thickness allowances of a pair must leave at least, and the default of a mesh's
+    /// backlash (0.223 mm for the 22/41 pair at 189 mm).
+    pub fn minimum_backlash_m(&self) -> f64 {
+        let (a_mm, m_mm) = (1e3 * self.centre_distance_m(), 1e3 * self.pinion.module_m);
+        2.0 / 3.0 * (0.06 + 0.0005 * a_mm + 0.03 * m_mm) * 1e-3
     }
 
     /// Speed ratio n_pinion / n_wheel = z_wheel / z_pinion.

@@ -2,7 +2,9 @@
 //! root segment below the base circle and the fillet-foundation compliance of Sainsot et al. (2004),
 //! tabulated once per gear pair; and the ISO 6336-1 single stiffness as an independent reference.
 
-use crate::dynamics::gear::{CornerContact, GearGeometry, GearMaterial, GearPair};
+use crate::dynamics::gear::{
+    CornerContact, GearGeometry, GearMaterial, GearPair, ProfileModification,
+};
 
 /// Shear correction factor of a rectangular section in the shear energy (Tian 2004).
 const SHEAR_CORRECTION: f64 = 1.2;
@@ -229,6 +231,13 @@ pub fn fractional_part(x: f64) -> f64 {
     }
 }
 
+/// A path table at fractional index `pos` in \[0, PATH_TABLE_POINTS − 1\].
+#[inline]
+fn interpolate(table: &[f64], pos: f64) -> f64 {
+    let i = (pos as usize).min(PATH_TABLE_POINTS - 2);
+    table[i] + (pos - i as f64) * (table[i + 1] - table[i])
+}
+
 /// Stiffness and friction direction of a mesh at one mesh phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshState {
@@ -259,6 +268,28 @@ pub enum MeshContact {
         /// The mesh force the teeth carry \[N\].
         force_n: f64,
     },
+    /// Extended tooth contact at every instant: each pair carries k_i·max(δ − g_i, 0) of the
+    /// deflection δ the teeth have at that instant ([`crate::dynamics::pair_contact`]), so the
+    /// transition ramps scale with the load, and a pair that separates carries nothing. Read
+    /// as one curve, k(φ) is the secant at the static force `force_n`, the same as
+    /// [`MeshContact::Loaded`]'s: the linearised modes, the step limit and the static
+    /// transmission error take it.
+    Instantaneous {
+        /// The static mesh force \[N\].
+        force_n: f64,
+    },
+}
+
+impl MeshContact {
+    /// The force a curve of k(φ) is read at: `None` for the unloaded involutes.
+    fn curve_force_n(self) -> Option<f64> {
+        match self {
+            MeshContact::Unloaded => None,
+            MeshContact::Loaded { force_n } | MeshContact::Instantaneous { force_n } => {
+                Some(force_n)
+            }
+        }
+    }
 }
 
 /// How the tooth friction follows the sliding velocity, which passes through zero at the pitch
@@ -314,6 +345,9 @@ pub struct PairLoad {
 pub struct ContactState {
     /// Mesh stiffness \[N/m\].
     pub stiffness_n_per_m: f64,
+    /// The deflection along the line of action that carries the force (for a unit force on the
+    /// unloaded involutes) \[m\].
+    pub deflection_m: f64,
     pairs: [PairLoad; MAX_PAIRS],
     count: usize,
 }
@@ -327,7 +361,7 @@ impl ContactState {
 
 /// Pairs a [`ContactState`] holds: a spur pair of the standard rack has a contact ratio below 2,
 /// so at most two pairs on the path and one tip contact at either end.
-const MAX_PAIRS: usize = 4;
+pub(crate) const MAX_PAIRS: usize = 4;
 
 /// Points of each tip-contact table beyond the path of contact.
 const CORNER_TABLE_POINTS: usize = 129;
@@ -358,6 +392,9 @@ impl CornerZone {
         outward: f64,
         stiffness: impl Fn(&CornerContact) -> f64,
     ) -> Self {
+        let relief = |c: &CornerContact| {
+            pair.pinion.relief_m(c.pinion_radius_m) + pair.wheel.relief_m(c.wheel_radius_m)
+        };
         let limit = 0.5 * pair.pinion.base_pitch_m();
         let probe = limit / 1000.0;
         let mut extent = 0.0;
@@ -372,12 +409,14 @@ impl CornerZone {
             .map(|i| {
                 let d = extent_m * i as f64 / (CORNER_TABLE_POINTS - 1) as f64;
                 // The first point is the path's end itself, where the corner touches: its
-                // stiffness is the tip-loaded pair's and its gap zero.
+                // stiffness is the tip-loaded pair's and its gap the flanks' relief there. The
+                // relief is that of the tip and of the flank where the corner meets it.
                 let nudge = outward * 1e-12;
                 let c = pair
                     .corner_contact(edge_m + d + nudge)
                     .expect("inside the zone just followed");
-                (stiffness(&c), if i == 0 { 0.0 } else { c.gap_m })
+                let gap = if i == 0 { 0.0 } else { c.gap_m };
+                (stiffness(&c), gap + relief(&c))
             })
             .collect();
         Self {
@@ -428,8 +467,14 @@ pub struct MeshStiffness {
     contact_ratio: f64,
     /// 1 + 1/u: the sliding velocity is ω1 times this times the distance from the pitch point.
     sliding_per_pinion_rad: f64,
+    /// 2ψ(r1)·z1/2π: mesh periods from a drive-flank pair's passage of the pitch point to a
+    /// back-flank pair's.
+    back_flank_offset: f64,
     /// Single-pair stiffness at equally spaced points from contact start to end \[N/m\].
     pair_stiffness_n_per_m: Vec<f64>,
+    /// The no-load gap of a pair at the same points, the two flanks' profile relief there; empty
+    /// for unmodified flanks \[m\].
+    pair_gap_m: Vec<f64>,
     /// Tip contacts before the start of contact (the wheel's tip on the pinion's flank) and after
     /// its end (the pinion's tip on the wheel's flank).
     approach: CornerZone,
@@ -452,15 +497,29 @@ impl MeshStiffness {
         };
         let start = pair.contact_start_m();
         let length = pair.contact_end_m() - start;
+        let path_point = |i: usize| start + length * i as f64 / (PATH_TABLE_POINTS - 1) as f64;
         let pair_stiffness_n_per_m = (0..PATH_TABLE_POINTS)
             .map(|i| {
-                let s = start + length * i as f64 / (PATH_TABLE_POINTS - 1) as f64;
+                let s = path_point(i);
                 pair_stiffness(
                     pair.pinion_contact_radius_m(s),
                     pair.wheel_contact_radius_m(s),
                 )
             })
             .collect();
+        let modified = pair.pinion.profile != ProfileModification::default()
+            || pair.wheel.profile != ProfileModification::default();
+        let pair_gap_m = if modified {
+            (0..PATH_TABLE_POINTS)
+                .map(|i| {
+                    let s = path_point(i);
+                    pair.pinion.relief_m(pair.pinion_contact_radius_m(s))
+                        + pair.wheel.relief_m(pair.wheel_contact_radius_m(s))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         // A tip contact loads the tip of one tooth and the flank of the other where the corner
         // meets it; the compliances are those of the involute loaded there.
         let corner = |c: &CornerContact| pair_stiffness(c.pinion_radius_m, c.wheel_radius_m);
@@ -472,7 +531,13 @@ impl MeshStiffness {
             line_of_action_length_m: pair.line_of_action_length_m(),
             contact_ratio: pair.contact_ratio(),
             sliding_per_pinion_rad: 1.0 + 1.0 / pair.ratio(),
+            back_flank_offset: pair
+                .pinion
+                .half_tooth_angle_rad(pair.pinion.pitch_radius_m())
+                * f64::from(pair.pinion.teeth)
+                / std::f64::consts::PI,
             pair_stiffness_n_per_m,
+            pair_gap_m,
             approach: CornerZone::new(pair, start, -1.0, corner),
             recess: CornerZone::new(pair, start + length, 1.0, corner),
         }
@@ -489,7 +554,7 @@ impl MeshStiffness {
     }
 
     /// The mesh phase at which a pair passes the pitch point.
-    fn pitch_phase(&self) -> f64 {
+    pub(crate) fn pitch_phase(&self) -> f64 {
         ((self.pitch_point_m - self.contact_start_m) / self.base_pitch_m).fract()
     }
 
@@ -514,7 +579,10 @@ impl MeshStiffness {
         if !(0.0..=1.0).contains(&u) {
             return 0.0;
         }
-        self.interpolate(u * (PATH_TABLE_POINTS - 1) as f64)
+        interpolate(
+            &self.pair_stiffness_n_per_m,
+            u * (PATH_TABLE_POINTS - 1) as f64,
+        )
     }
 
     /// Stiffness and gap of a pair at line-of-action position `s_m`: on the path with no gap,
@@ -522,7 +590,13 @@ impl MeshStiffness {
     fn pair_with_gap(&self, s_m: f64) -> Option<(f64, f64)> {
         let u = (s_m - self.contact_start_m) / self.contact_length_m;
         if (0.0..=1.0).contains(&u) {
-            Some((self.interpolate(u * (PATH_TABLE_POINTS - 1) as f64), 0.0))
+            let pos = u * (PATH_TABLE_POINTS - 1) as f64;
+            let gap = if self.pair_gap_m.is_empty() {
+                0.0
+            } else {
+                interpolate(&self.pair_gap_m, pos)
+            };
+            Some((interpolate(&self.pair_stiffness_n_per_m, pos), gap))
         } else if u < 0.0 {
             self.approach.at(s_m)
         } else {
@@ -537,16 +611,10 @@ impl MeshStiffness {
                 self.contact_start_m,
                 self.contact_start_m + self.contact_length_m,
             ),
-            MeshContact::Loaded { .. } => (self.approach.bounds().0, self.recess.bounds().1),
+            MeshContact::Loaded { .. } | MeshContact::Instantaneous { .. } => {
+                (self.approach.bounds().0, self.recess.bounds().1)
+            }
         }
-    }
-
-    /// The pair-stiffness table at fractional index `pos` in \[0, PATH_TABLE_POINTS − 1\].
-    #[inline]
-    fn interpolate(&self, pos: f64) -> f64 {
-        let i = (pos as usize).min(PATH_TABLE_POINTS - 2);
-        let t = &self.pair_stiffness_n_per_m;
-        t[i] + (pos - i as f64) * (t[i + 1] - t[i])
     }
 
     /// The pairs carrying load at mesh phase `phase` (any real number; its fractional part is
@@ -582,8 +650,8 @@ impl MeshStiffness {
         let candidates = &mut candidates[..n];
         candidates.sort_by(|a, b| a.3.total_cmp(&b.3));
         // The deflection δ under force F; unloaded, a unit force on the pairs of the path.
-        let (deflection, force) = match contact {
-            MeshContact::Loaded { force_n } if force_n > 0.0 => {
+        let (deflection, force) = match contact.curve_force_n() {
+            Some(force_n) if force_n > 0.0 => {
                 let (mut sum_k, mut sum_kg) = (0.0, 0.0);
                 let mut deflection = 0.0;
                 for (i, &(_, _, k, g)) in candidates.iter().enumerate() {
@@ -600,7 +668,20 @@ impl MeshStiffness {
                 (deflection, force_n)
             }
             _ => {
-                let sum_k: f64 = candidates.iter().filter(|c| c.3 == 0.0).map(|c| c.2).sum();
+                // The involutes as drawn: the pairs on the path, with neither tip contact nor
+                // profile relief.
+                let (start, end) = (
+                    self.contact_start_m,
+                    self.contact_start_m + self.contact_length_m,
+                );
+                for c in candidates.iter_mut() {
+                    if (start..=end).contains(&c.1) {
+                        c.3 = 0.0;
+                    } else {
+                        c.2 = 0.0;
+                    }
+                }
+                let sum_k: f64 = candidates.iter().map(|c| c.2).sum();
                 (1.0 / sum_k, 1.0)
             }
         };
@@ -619,6 +700,7 @@ impl MeshStiffness {
         pairs[..count].sort_by_key(|p| p.age);
         ContactState {
             stiffness_n_per_m: force / deflection,
+            deflection_m: deflection,
             pairs,
             count,
         }
@@ -628,21 +710,7 @@ impl MeshStiffness {
     /// part is used) under `conditions`.
     pub fn state_at(&self, phase: f64, conditions: &MeshConditions) -> MeshState {
         let contact = self.contact_at(phase, conditions.contact);
-        let direction = |s: f64| match conditions.friction {
-            FrictionLaw::Switch => {
-                if s < self.pitch_point_m {
-                    1.0
-                } else {
-                    -1.0
-                }
-            }
-            FrictionLaw::Regularised { velocity_m_per_s } => {
-                let sliding = conditions.pinion_speed_rad_per_s
-                    * self.sliding_per_pinion_rad
-                    * (self.pitch_point_m - s);
-                (sliding / velocity_m_per_s).clamp(-1.0, 1.0)
-            }
-        };
+        let direction = |s: f64| self.friction_direction(s, conditions);
         MeshState {
             stiffness_n_per_m: contact.stiffness_n_per_m,
             friction_direction: contact
@@ -656,6 +724,62 @@ impl MeshStiffness {
                 .map(|p| p.share * p.position_m * direction(p.position_m))
                 .sum(),
         }
+    }
+
+    /// The friction direction of a pair at line-of-action position `s_m` under `conditions`:
+    /// +1 before the pitch point, −1 after, or the regularised law between.
+    fn friction_direction(&self, s_m: f64, conditions: &MeshConditions) -> f64 {
+        match conditions.friction {
+            FrictionLaw::Switch => {
+                if s_m < self.pitch_point_m {
+                    1.0
+                } else {
+                    -1.0
+                }
+            }
+            FrictionLaw::Regularised { velocity_m_per_s } => {
+                let sliding = conditions.pinion_speed_rad_per_s
+                    * self.sliding_per_pinion_rad
+                    * (self.pitch_point_m - s_m);
+                (sliding / velocity_m_per_s).clamp(-1.0, 1.0)
+            }
+        }
+    }
+
+    /// Every tooth pair that can touch at mesh phase `phase` (its fractional part is used),
+    /// oldest last: for pair slot j, of age j − 1, its stiffness k \[N/m\], its no-load gap g
+    /// \[m\], its friction direction d under `conditions` and d times its line-of-action
+    /// position \[m\]. A slot whose pair cannot touch holds zeros, and carries nothing.
+    pub(crate) fn pairs_at(
+        &self,
+        phase: f64,
+        conditions: &MeshConditions,
+    ) -> [[f64; 4]; MAX_PAIRS] {
+        let phase = fractional_part(phase);
+        let (lo, hi) = self.loaded_range_m(conditions.contact);
+        let mut slots = [[0.0; 4]; MAX_PAIRS];
+        for (j, slot) in slots.iter_mut().enumerate() {
+            let s = self.contact_start_m + (phase + j as f64 - 1.0) * self.base_pitch_m;
+            if s < lo || s > hi {
+                continue;
+            }
+            if let Some((k, gap)) = self.pair_with_gap(s) {
+                let d = self.friction_direction(s, conditions);
+                *slot = [k, gap, d, d * s];
+            }
+        }
+        let beyond = self.contact_start_m + (phase + MAX_PAIRS as f64 - 1.0) * self.base_pitch_m;
+        assert!(beyond > hi, "more than {MAX_PAIRS} pairs can touch");
+        slots
+    }
+
+    /// The mesh phase φ′ of the back flanks at drive-flank phase φ is this less φ: the pair
+    /// slots of [`Self::pairs_at`] at φ′ are the back-flank pairs, mirrored about the line of
+    /// centres. A back-flank pair passes the pitch point 2ψ(r1)·z1/2π periods after a drive
+    /// flank pair does (ψ the pinion's half tooth angle at its pitch radius: half a period for
+    /// the standard tooth thickness), and mirrored positions run the other way.
+    pub fn back_flank_phase(&self) -> f64 {
+        fractional_part(2.0 * self.pitch_phase() + self.back_flank_offset)
     }
 
     /// The unloaded k(φ) at `points` equally spaced phases over one mesh period:
@@ -687,12 +811,11 @@ impl MeshStiffness {
 /// resolve the regularised friction's passage through the pitch point over some 30 intervals.
 const PHASE_TABLE_INTERVALS: usize = 768;
 
-/// k(φ) and the friction direction over one mesh period, for the integrator's inner loop, where
-/// [`MeshStiffness::state_at`] is too slow: the period is cut at its jumps into up to three
-/// segments, each sampled uniformly from `state_at` and interpolated linearly, so a lookup is two
-/// comparisons and one interpolation and every jump stays sharp.
+/// Where the nodes of a table over one mesh period sit: the period cut at the jumps of what it
+/// tabulates into up to three segments, each sampled uniformly, so a lookup is two comparisons
+/// and one interpolation and every jump stays sharp.
 #[derive(Debug, Clone)]
-pub struct MeshPhaseTable {
+pub(crate) struct PhaseGrid {
     /// Start phase of each segment, ascending from 0; unused segments start at +∞.
     start: [f64; 3],
     /// Table intervals per unit phase in each segment.
@@ -701,64 +824,92 @@ pub struct MeshPhaseTable {
     first_node: [usize; 3],
     /// Intervals of each segment.
     intervals: [usize; 3],
-    /// (stiffness, friction direction, friction arm) at each node: one lookup reads its two
-    /// nodes' values from one or two cache lines.
-    nodes: Vec<[f64; 3]>,
     jumps: Vec<f64>,
 }
 
-impl MeshPhaseTable {
-    /// Sample `mesh` under `conditions` segment by segment. The end nodes sit a billionth of the
-    /// segment inside it, so that each takes the one-sided limit of its own segment at a jump.
-    pub fn new(mesh: &MeshStiffness, conditions: &MeshConditions) -> Self {
-        let jumps = mesh.jump_phases(conditions);
+impl PhaseGrid {
+    /// The grid for a table that jumps at `jumps`, and the phase of each of its nodes. The end
+    /// nodes sit a billionth of the segment inside it, so that each takes the one-sided limit of
+    /// its own segment at a jump.
+    pub(crate) fn new(jumps: Vec<f64>) -> (Self, Vec<f64>) {
         let mut breaks: Vec<f64> = vec![0.0];
         breaks.extend(&jumps);
         breaks.push(1.0);
         breaks.sort_by(f64::total_cmp);
         breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-        let mut start = [f64::INFINITY; 3];
-        let mut scale = [0.0; 3];
-        let mut first_node = [0; 3];
-        let mut intervals = [1; 3];
-        let mut nodes = Vec::new();
+        let mut grid = Self {
+            start: [f64::INFINITY; 3],
+            scale: [0.0; 3],
+            first_node: [0; 3],
+            intervals: [1; 3],
+            jumps,
+        };
+        let mut phases = Vec::new();
         for (i, w) in breaks.windows(2).enumerate() {
             let (a, b) = (w[0], w[1]);
             let n = ((PHASE_TABLE_INTERVALS as f64 * (b - a)).round() as usize).max(16);
-            start[i] = a;
-            scale[i] = n as f64 / (b - a);
-            first_node[i] = nodes.len();
-            intervals[i] = n;
+            grid.start[i] = a;
+            grid.scale[i] = n as f64 / (b - a);
+            grid.first_node[i] = phases.len();
+            grid.intervals[i] = n;
             let inset = 1e-9 * (b - a);
-            for j in 0..=n {
-                let phase = (a + (b - a) * j as f64 / n as f64).clamp(a + inset, b - inset);
+            phases.extend(
+                (0..=n).map(|j| (a + (b - a) * j as f64 / n as f64).clamp(a + inset, b - inset)),
+            );
+        }
+        (grid, phases)
+    }
+
+    /// The node at or before mesh phase `phase` (any real number; its fractional part is used)
+    /// and the weight of the node after it.
+    #[inline(always)]
+    pub(crate) fn locate(&self, phase: f64) -> (usize, f64) {
+        let f = fractional_part(phase);
+        let segment = usize::from(f >= self.start[1]) + usize::from(f >= self.start[2]);
+        let u = (f - self.start[segment]) * self.scale[segment];
+        let i = (u as usize).min(self.intervals[segment] - 1);
+        (self.first_node[segment] + i, u - i as f64)
+    }
+
+    /// The phases where the table jumps.
+    pub(crate) fn jump_phases(&self) -> &[f64] {
+        &self.jumps
+    }
+}
+
+/// k(φ) and the friction direction over one mesh period, for the integrator's inner loop, where
+/// [`MeshStiffness::state_at`] is too slow: sampled from `state_at` on a [`PhaseGrid`] and
+/// interpolated linearly.
+#[derive(Debug, Clone)]
+pub struct MeshPhaseTable {
+    grid: PhaseGrid,
+    /// (stiffness, friction direction, friction arm) at each node: one lookup reads its two
+    /// nodes' values from one or two cache lines.
+    nodes: Vec<[f64; 3]>,
+}
+
+impl MeshPhaseTable {
+    /// Sample `mesh` under `conditions`, segment by segment between its jumps.
+    pub fn new(mesh: &MeshStiffness, conditions: &MeshConditions) -> Self {
+        let (grid, phases) = PhaseGrid::new(mesh.jump_phases(conditions));
+        let nodes = phases
+            .iter()
+            .map(|&phase| {
                 let state = mesh.state_at(phase, conditions);
-                nodes.push([
+                [
                     state.stiffness_n_per_m,
                     state.friction_direction,
                     state.friction_arm_m,
-                ]);
-            }
-        }
-        Self {
-            start,
-            scale,
-            first_node,
-            intervals,
-            nodes,
-            jumps,
-        }
+                ]
+            })
+            .collect();
+        Self { grid, nodes }
     }
 
     /// The state at mesh phase `phase` (any real number; its fractional part is used).
     #[inline]
     pub fn state_at(&self, phase: f64) -> MeshState {
-        let f = fractional_part(phase);
-        let segment = usize::from(f >= self.start[1]) + usize::from(f >= self.start[2]);
-        let u = (f - self.start[segment]) * self.scale[segment];
-        let i = (u as usize).min(self.intervals[segment] - 1);
-        let w = u - i as f64;
-        let node = self.first_node[segment] + i;
+        let (node, w) = self.grid.locate(phase);
         let (a, b) = (&self.nodes[node], &self.nodes[node + 1]);
         let lerp = |i: usize| a[i] + w * (b[i] - a[i]);
         MeshState {
@@ -770,7 +921,7 @@ impl MeshPhaseTable {
 
     /// The phases where the table jumps (none for a loaded mesh with regularised friction).
     pub fn jump_phases(&self) -> &[f64] {
-        &self.jumps
+        self.grid.jump_phases()
     }
 }
 

@@ -6,6 +6,7 @@ use crate::dynamics::driveline::{ContactModel, DampingMass, Driveline, Parameter
 use crate::dynamics::mesh_stiffness::{
     fractional_part, MeshConditions, MeshContact, MeshPhaseTable, MeshStiffness,
 };
+use crate::dynamics::pair_contact::PairContactTable;
 use crate::dynamics::placement::Projection;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
@@ -67,6 +68,11 @@ struct CompiledMesh {
     /// What `table` is tabulated for.
     conditions: MeshConditions,
     table: MeshPhaseTable,
+    /// The tooth pairs one by one, for instantaneous contact at an operating point; `None`
+    /// evaluates `table`'s k(φ) as a linear spring.
+    pairs: Option<PairContactTable>,
+    /// Normal backlash j_bn \[m\].
+    backlash_m: f64,
     /// The mesh force under the operating point's mean torques (0 before one) \[N\].
     static_force_n: f64,
 }
@@ -140,12 +146,31 @@ impl CompiledMesh {
     /// The mesh's state at `phase` and its forces at `deflection` and its `rate`.
     #[inline(always)]
     fn force(&self, phase: f64, deflection: f64, rate: f64) -> MeshForces {
-        let state = self.table.state_at(phase);
-        let k = state.stiffness_n_per_m;
-        // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
-        let force = k * deflection + self.damping_per_sqrt_stiffness * k.sqrt() * rate;
-        let friction = self.friction_coefficient * state.friction_direction * force;
-        let pinion_moment = self.friction_coefficient * state.friction_arm_m * force;
+        let (k, force, direction, arm) = match &self.pairs {
+            None => {
+                let state = self.table.state_at(phase);
+                let k = state.stiffness_n_per_m;
+                // Paper Eq. (5): Fm = k·(r2θ2 − r4θ4 + x2 − x4) + c·(d/dt of the same).
+                let force = k * deflection + self.damping_per_sqrt_stiffness * k.sqrt() * rate;
+                (k, force, state.friction_direction, state.friction_arm_m)
+            }
+            Some(pairs) => {
+                let contact = pairs.contact(phase, deflection);
+                let k = contact.secant_n_per_m;
+                // The damping of the flanks in contact, at the secant stiffness as the frozen
+                // curve has it. Teeth push and cannot pull: where the flanks part faster than
+                // they spring back, the damping leaves them unloaded, not in tension.
+                let total = contact.force_n + self.damping_per_sqrt_stiffness * k.sqrt() * rate;
+                let force = if contact.force_n >= 0.0 {
+                    total.max(0.0)
+                } else {
+                    total.min(0.0)
+                };
+                (k, force, contact.friction_direction, contact.friction_arm_m)
+            }
+        };
+        let friction = self.friction_coefficient * direction * force;
+        let pinion_moment = self.friction_coefficient * arm * force;
         MeshForces {
             stiffness: k,
             force,
@@ -374,6 +399,8 @@ impl DrivelineModel {
                     damping_per_sqrt_stiffness: 2.0 * m.damping_ratio * equivalent_mass_kg.sqrt(),
                     friction_coefficient: m.friction_coefficient,
                     table: MeshPhaseTable::new(&stiffness, &conditions),
+                    pairs: None,
+                    backlash_m: m.backlash_m,
                     conditions,
                     stiffness,
                     static_force_n: 0.0,
@@ -557,10 +584,10 @@ impl DrivelineModel {
             .zip(&self.driveline.meshes)
             .enumerate()
         {
+            let force_n = samples[i].force_n.max(0.0);
             let contact = match definition.contact {
-                ContactModel::Loaded if loaded.contains(&i) => MeshContact::Loaded {
-                    force_n: samples[i].force_n.max(0.0),
-                },
+                ContactModel::Instantaneous => MeshContact::Instantaneous { force_n },
+                ContactModel::Loaded if loaded.contains(&i) => MeshContact::Loaded { force_n },
                 _ => MeshContact::Unloaded,
             };
             mesh.conditions = MeshConditions {
@@ -569,6 +596,8 @@ impl DrivelineModel {
                 pinion_speed_rad_per_s: speeds[mesh.pinion.angle],
             };
             mesh.table = MeshPhaseTable::new(&mesh.stiffness, &mesh.conditions);
+            mesh.pairs = matches!(contact, MeshContact::Instantaneous { .. })
+                .then(|| PairContactTable::new(&mesh.stiffness, &mesh.conditions, mesh.backlash_m));
             mesh.static_force_n = samples[i].force_n;
         }
         Ok(model)
@@ -616,16 +645,41 @@ impl DrivelineModel {
     /// The static deflected state at velocities `v` under `inputs`: displacements solving
     /// f(q) = 0 with the engine angle held at zero (Newton with a finite-difference Jacobian,
     /// the forces being piecewise linear in q). The engine's own equation is left out: what
-    /// torque it still lacks (an idle drag) is the governor's to supply.
+    /// torque it still lacks (an idle drag) is the governor's to supply. Instantaneous contact
+    /// starts from the state of its secant curves: at rest, with the teeth not yet touching, its
+    /// meshes have no stiffness to start from.
     pub fn static_displacements(
         &self,
+        v: &[f64],
+        inputs: Inputs,
+    ) -> Result<Vec<f64>, ParameterError> {
+        if self.meshes.iter().any(|m| m.pairs.is_some()) {
+            let mut secant = self.clone();
+            for m in &mut secant.meshes {
+                m.pairs = None;
+            }
+            let start = secant.static_displacements(v, inputs)?;
+            // At phase 0, a node of both tables, the pairs give the secant's force: its state is
+            // already the static one. Newton only polishes it, and cannot where a mesh carries
+            // no force at all (an idle gear without drag floats in its backlash, and the state
+            // with its teeth just touching is as static as any).
+            return Ok(self
+                .static_displacements_from(start.clone(), v, inputs)
+                .unwrap_or(start));
+        }
+        self.static_displacements_from(vec![0.0; self.dof_count()], v, inputs)
+    }
+
+    /// Newton's iterations of [`Self::static_displacements`] from `q`.
+    fn static_displacements_from(
+        &self,
+        mut q: Vec<f64>,
         v: &[f64],
         inputs: Inputs,
     ) -> Result<Vec<f64>, ParameterError> {
         let n = self.dof_count();
         let pinned = self.angle_dof(self.driveline.engine);
         let free: Vec<usize> = (0..n).filter(|&i| i != pinned).collect();
-        let mut q = vec![0.0; n];
         let mut f0 = vec![0.0; n];
         let mut f1 = vec![0.0; n];
         for _ in 0..4 {

@@ -5,7 +5,7 @@
 use crate::dynamics::driveline::{
     Body, ContactModel, DampingMass, DragTorque, Driveline, GearBody, GearMeshDefinition, Support,
 };
-use crate::dynamics::gear::{GearGeometry, GearMaterial};
+use crate::dynamics::gear::{GearGeometry, GearMaterial, GearPair};
 use crate::dynamics::mesh_stiffness::FrictionLaw;
 use crate::dynamics::network::{
     Coupling, DrivelineNetwork, Element, GearPositionDefinition, RadialStiffness,
@@ -130,7 +130,8 @@ pub struct Shao2022Parameters {
     /// Tooth friction: regularised Coulomb friction, v_r = 0.1 m/s (see
     /// [`DEFAULT_FRICTION_REGULARISATION_M_PER_S`]).
     pub friction_law: FrictionLaw,
-    /// The engaged pair's stiffness: loaded, with extended tooth contact.
+    /// The meshes' contact: instantaneous, every tooth pair loaded by the deflection of the
+    /// instant, with extended tooth contact and the back flanks across the backlash.
     pub mesh_contact: ContactModel,
     /// The engine's rated speed, 2200 r/min (paper §3.2: Table 5's group 12 runs the engine at
     /// its rated speed); modes above it are flagged.
@@ -186,7 +187,7 @@ impl Default for Shao2022Parameters {
             friction_law: FrictionLaw::Regularised {
                 velocity_m_per_s: DEFAULT_FRICTION_REGULARISATION_M_PER_S,
             },
-            mesh_contact: ContactModel::Loaded,
+            mesh_contact: ContactModel::Instantaneous,
             engine_rated_speed_rpm: 2200.0,
         }
     }
@@ -244,8 +245,20 @@ impl Shao2022Parameters {
         ]
     }
 
-    fn mesh(&self, name: &str, pinion: usize, wheel: usize) -> GearMeshDefinition {
+    /// Mesh `name` from body `pinion` to body `wheel`, of gears `gears`: its backlash the
+    /// minimum ISO/TR 10064-2 recommends.
+    fn mesh(
+        &self,
+        name: &str,
+        (pinion, wheel): (usize, usize),
+        gears: [&GearParameters; 2],
+    ) -> GearMeshDefinition {
+        let pair = GearPair {
+            pinion: gears[0].geometry.clone(),
+            wheel: gears[1].geometry.clone(),
+        };
         GearMeshDefinition {
+            backlash_m: pair.minimum_backlash_m(),
             name: name.into(),
             pinion,
             wheel,
@@ -329,8 +342,8 @@ impl Shao2022Parameters {
                 ),
             ],
             meshes: vec![
-                self.mesh("1-3", GEAR1, GEAR3),
-                self.mesh("2-4", GEAR2, GEAR4),
+                self.mesh("1-3", (GEAR1, GEAR3), [&self.gear1, &self.gear3]),
+                self.mesh("2-4", (GEAR2, GEAR4), [&self.gear2, &self.gear4]),
             ],
             engine: ENGINE,
             load: LOAD,
@@ -375,7 +388,7 @@ impl Shao2022Parameters {
                 Self::rotor("load", self.load_inertia_kg_m2),
             ],
             couplings: self.ends(0, 1, 2, 3).into(),
-            meshes: vec![self.mesh("2-4", 1, 2)],
+            meshes: vec![self.mesh("2-4", (1, 2), [&self.gear2, &self.gear4])],
             engine: 0,
             load: 3,
             positions: vec![GearPositionDefinition {
@@ -420,10 +433,10 @@ impl Shao2022Parameters {
             ],
             couplings: self.ends(0, 1, 3, 4).into(),
             meshes: vec![
-                self.mesh("2-i", 1, 2),
+                self.mesh("2-i", (1, 2), [&self.gear2, &idler]),
                 GearMeshDefinition {
                     direction_rad,
-                    ..self.mesh("i-4", 2, 3)
+                    ..self.mesh("i-4", (2, 3), [&idler, &self.gear4])
                 },
             ],
             engine: 0,

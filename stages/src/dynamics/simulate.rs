@@ -1,7 +1,7 @@
 //! The `simulate` stage: a streaming source that starts the driveline from its static deflected
 //! state at nominal speed, discards a warm-up, and yields blocks of samples at the output rate.
 
-use crate::dynamics::driveline::ParameterError;
+use crate::dynamics::driveline::{ContactModel, ParameterError};
 use crate::dynamics::integrator::{Integrator, OdeSystem, Rk4};
 use crate::dynamics::model::{DrivelineModel, Inputs, MeshSample, GRAVITY_M_PER_S2};
 use crate::dynamics::signal::{Quantity, Signal, SignalBlock, SignalLayout};
@@ -501,9 +501,15 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         }
         for (i, mesh) in self.model.driveline().meshes.iter().enumerate() {
             let deflection = self.model.mesh_deflection_m(i, &self.state);
-            if deflection.abs() > DIVERGED_DEFLECTION_M {
+            // Under instantaneous contact the teeth move freely across the backlash.
+            let play = match mesh.contact {
+                ContactModel::Instantaneous => mesh.backlash_m,
+                _ => 0.0,
+            };
+            if deflection > DIVERGED_DEFLECTION_M || deflection < -play - DIVERGED_DEFLECTION_M {
                 return Err(diverged(format!(
-                    "mesh {} deflection {deflection:.3e} m exceeds {DIVERGED_DEFLECTION_M} m",
+                    "mesh {} deflection {deflection:.3e} m exceeds {DIVERGED_DEFLECTION_M} m \
+                     beyond the flanks",
                     mesh.name
                 )));
             }
@@ -841,6 +847,15 @@ mod tests {
     /// exactly as ½·Δk·(δ0² + δ1²)/2 between samples, so an idle mesh's jumps count too).
     /// Each term is computed from its physics, not from the equations of motion, so a wrong
     /// sign in any force of the model breaks the balance.
+    /// The parameters with the frozen loaded contact, whose meshes store ½·k(φ)·δ² as the power
+    /// balance sums it.
+    fn frozen_contact() -> Shao2022Parameters {
+        Shao2022Parameters {
+            mesh_contact: crate::dynamics::driveline::ContactModel::Loaded,
+            ..Default::default()
+        }
+    }
+
     fn assert_power_balance(driveline: Driveline) {
         let ratio = 41.0 / 22.0;
         let excitation = ConstantTorques {
@@ -914,14 +929,14 @@ mod tests {
 
     #[test]
     fn the_power_balance_closes_over_a_window() {
-        assert_power_balance(Shao2022Parameters::default().full(Position::Pto1000));
+        assert_power_balance(frozen_contact().full(Position::Pto1000));
     }
 
     #[test]
     fn the_power_balance_closes_through_an_idler() {
         // The idler's second mesh acts through the projection of its frame and its own phase: a
         // wrong sign or angle in either breaks the balance as a wrong force would.
-        assert_power_balance(Shao2022Parameters::default().idler_driveline(-1.2));
+        assert_power_balance(frozen_contact().idler_driveline(-1.2));
     }
 
     #[test]
@@ -987,8 +1002,9 @@ mod tests {
         // deflection F/k(φ), amplified by the modes below: the mesh mode's 1/(1 − (f/fn)²) is
         // 1.04 at fm, 1.2 at 2fm and 1.6 at 3fm, and the gears' centres swing on their supports
         // (gear 2's 4.9 g lateral std is 2.6 µm at fm) through the support modes at 0.8–1.4 kHz.
-        // Measured 1.24, 1.20 and 1.81 times the static harmonics; asserted 1–2, and a
-        // peak-to-peak at least the static one.
+        // The idle 1-3 pair rattles and feeds the driving shaft its impacts. Measured 1.14, 1.41
+        // and 2.06 times the static harmonics (1.24, 1.20, 1.81 with the frozen contact, whose
+        // idle pair cannot rattle); asserted 1–2.5, and a peak-to-peak at least the static one.
         use crate::dynamics::mesh_force::{EngagedPair, MeshForceStage};
         use crate::dynamics::mesh_stiffness::MeshContact;
         use crate::dynamics::transmission_error::TransmissionErrorSummary;
@@ -1013,21 +1029,30 @@ mod tests {
             pinion_teeth: pair.pinion.teeth,
         };
         let mut stage = MeshForceStage::new(sim.layout(), &engaged).unwrap();
+        let (mut apart, mut samples) = (0, 0);
         while let Some(block) = sim.next_block(1000).unwrap() {
             stage.push(&block);
+            let idle = block
+                .column(&Signal::mesh("1-3", Quantity::MeshForce))
+                .unwrap();
+            apart += idle.iter().filter(|&&f| f == 0.0).count();
+            samples += idle.len();
         }
+        // The idle pair rattles across its backlash: its teeth apart most of the time
+        // (measured 98 %), between impacts of up to 2.3 kN on either flank.
+        assert!(apart as f64 > 0.5 * samples as f64, "{apart} of {samples}");
         let dynamic = stage.finish().unwrap().transmission_error;
         for k in 0..3 {
             let ratio = dynamic.harmonics_m[k] / static_te.harmonics_m[k];
             println!("harmonic {}: dynamic / static {ratio:.3}", k + 1);
-            assert!((1.0..2.0).contains(&ratio), "harmonic {}: {ratio}", k + 1);
+            assert!((1.0..2.5).contains(&ratio), "harmonic {}: {ratio}", k + 1);
         }
         assert!(dynamic.peak_to_peak_m > static_te.peak_to_peak_m);
         // The static error of the unmodified loaded pair: F·(1/k_min − 1/k_max), the loaded
         // k(φ) 3.06e8 to 5.35e8 N/m at F = 12.6 kN (docs/parameters.md): 17.7 µm. The table's
         // interpolation between its nodes: 1e-3.
         let contact = sim.model.mesh_conditions(mesh).contact;
-        let MeshContact::Loaded { force_n } = contact else {
+        let MeshContact::Instantaneous { force_n } = contact else {
             panic!("{contact:?}")
         };
         let (k_min, k_max) = (0..1024)

@@ -305,8 +305,10 @@ pub struct PairStress {
 /// where real teeth carry tip relief and ISO does not rate, and σHlim is calibrated on ISO's
 /// formula, Zε included.
 ///
-/// The shares are those of the mesh's contact at its mean force: a loaded mesh's tip contacts
-/// carry what the mean deflection gives them, scaled with the simulated force.
+/// Under instantaneous contact each pair's share is that of the deflection carrying the
+/// simulated force at that instant, so the tip contacts take up their load as the force has it;
+/// under the frozen loaded contact the shares are those at the mean force, scaled with the
+/// simulated force.
 #[derive(Debug, Clone)]
 pub struct ToothStressModel {
     teeth: [u32; 2],
@@ -406,7 +408,7 @@ impl ToothStressModel {
     pub fn contact_change_phases(&self) -> Vec<f64> {
         match self.contact {
             MeshContact::Unloaded => vec![0.0, self.contact_ratio.fract()],
-            MeshContact::Loaded { .. } => Vec::new(),
+            MeshContact::Loaded { .. } | MeshContact::Instantaneous { .. } => Vec::new(),
         }
     }
 
@@ -416,13 +418,19 @@ impl ToothStressModel {
     }
 
     /// The pairs in contact at mesh position `mesh_position` (z1·θ1/2π, not wrapped: its integer
-    /// part counts mesh cycles) under mesh force `force_n`, newest pair first. A negative force
-    /// (the teeth separate; the back flanks are not modelled) stresses nothing.
+    /// part counts mesh cycles) under mesh force `force_n`, newest pair first. Under
+    /// instantaneous contact the pairs share the force as the deflection that carries it
+    /// shares it, under the frozen contacts as at the static force. A negative force (the teeth
+    /// apart, or the back flanks in contact, whose stresses are not rated) stresses nothing.
     pub fn pairs_in_contact(&self, mesh_position: f64, force_n: f64, out: &mut Vec<PairStress>) {
         out.clear();
         let cycle = mesh_position.floor();
-        let state = self.mesh.contact_at(mesh_position - cycle, self.contact);
         let force = force_n.max(0.0);
+        let contact = match self.contact {
+            MeshContact::Instantaneous { .. } => MeshContact::Loaded { force_n: force },
+            frozen => frozen,
+        };
+        let state = self.mesh.contact_at(mesh_position - cycle, contact);
         out.extend(state.pairs().iter().map(|p| {
             let (i, t) = table_point((p.position_m - self.range_start_m) * self.points_per_m);
             let pair_force = p.share * force;
@@ -632,7 +640,8 @@ impl ToothStressStage {
             let sample = MeshSampleAt {
                 position: theta * self.cycles_per_rad + self.feed.phase_offset,
                 force_n: f,
-                deflection_m: f / k,
+                // The stiffness is zero while the teeth are apart, and so is the force.
+                deflection_m: if k > 0.0 { f / k } else { 0.0 },
             };
             if self.received == 0 {
                 self.evaluate(sample.position, sample.force_n, 0, out);
