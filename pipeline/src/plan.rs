@@ -543,6 +543,44 @@ impl Resolver<'_> {
         }
     }
 
+    /// A face whose load the simulation distributes (a lead modification or a misalignment on
+    /// some mesh) takes no face load factor besides: it would count the distribution twice.
+    fn check_face_load(
+        &self,
+        network: &DrivelineNetwork,
+        fatigue: &FatiguePlan,
+    ) -> Result<(), PlanError> {
+        let lead = |b: usize| {
+            network.bodies[b]
+                .gear
+                .as_ref()
+                .is_some_and(|g| g.geometry.lead != Default::default())
+        };
+        let simulated = network
+            .meshes
+            .iter()
+            .find(|m| m.misalignment_m > 0.0 || lead(m.pinion) || lead(m.wheel));
+        let factors = &fatigue.load_factors;
+        match simulated {
+            Some(mesh) if factors.face_bending != 1.0 || factors.face_contact != 1.0 => {
+                let field = if factors.face_contact != 1.0 {
+                    "kh_beta"
+                } else {
+                    "kf_beta"
+                };
+                Err(self.error(
+                    format!("fatigue.load_factors.{field}"),
+                    format!(
+                        "mesh {} has a lead modification or a misalignment, so the simulation \
+                         distributes the load across the face itself; give 1 here",
+                        mesh.name
+                    ),
+                ))
+            }
+            _ => Ok(()),
+        }
+    }
+
     fn resolve(&self, spec: PipelineFile) -> Result<Plan, PlanError> {
         let file_driveline = spec.driveline.clone();
         let spec = self.complete(spec)?;
@@ -622,6 +660,7 @@ impl Resolver<'_> {
         let steps =
             (stages.tooth_stress || anti_aliasing.is_some()).then_some(sim.steps_per_sample);
         let fatigue = self.fatigue(&spec.fatigue, &mode_specs, steps)?;
+        self.check_face_load(&driveline.network, &fatigue)?;
         let modes = self.plan_modes(&mode_specs, &driveline, &settings, &fatigue)?;
         let signals = self.signals(&spec, &settings, &modes)?;
         let recording = self.recording(&spec.rerun, &settings, &modes, stages)?;

@@ -17,7 +17,7 @@ use ptolife_stages::dynamics::driveline::{
 use ptolife_stages::dynamics::gear::GearGeometry;
 use ptolife_stages::dynamics::gear::GearMaterial;
 use ptolife_stages::dynamics::gear::GearPair;
-use ptolife_stages::dynamics::gear::{ProfileModification, Relief, ReliefShape};
+use ptolife_stages::dynamics::gear::{LeadModification, ProfileModification, Relief, ReliefShape};
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife_stages::dynamics::model::DrivelineModel;
 use ptolife_stages::dynamics::model::{Inputs, OperatingPoint};
@@ -258,6 +258,7 @@ impl Resolver<'_> {
                 contact: d.mesh_contact.ok_or_else(|| need("mesh_contact"))?,
                 // Filled in below from the gears where the file gives none.
                 backlash_m: spec.backlash_mm.map_or(0.0, |b| 1e-3 * b.0),
+                misalignment_m: spec.misalignment_um.map_or(0.0, |m| 1e-6 * m.0),
                 direction_rad: spec.direction_deg.unwrap_or(0.0).to_radians(),
             };
             stated_centre_distances.push(spec.centre_distance_mm.map(|c| c.0));
@@ -514,6 +515,47 @@ impl Resolver<'_> {
         }))
     }
 
+    /// The lead modification of gear `g` at `path`, of `geometry`: an end relief's amount and
+    /// width given together, the width at most half the face.
+    fn lead(
+        &self,
+        g: &GearSpec,
+        geometry: &GearGeometry,
+        path: &str,
+    ) -> Result<LeadModification, PlanError> {
+        let (end_relief_m, end_relief_width_m) = match (g.end_relief_um, g.end_relief_width_mm) {
+            (None, None) => (0.0, 0.0),
+            (Some(c), Some(w)) => (1e-6 * c.0, 1e-3 * w.0),
+            (Some(_), None) => {
+                return Err(self.error(
+                    format!("{path}.end_relief_width_mm"),
+                    "missing: how far the end relief reaches in from each end",
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(self.error(
+                    format!("{path}.end_relief_um"),
+                    "missing: an end relief width needs the end relief's amount beside it",
+                ))
+            }
+        };
+        let half_mm = 0.5e3 * geometry.face_width_m;
+        if 1e3 * end_relief_width_m > half_mm {
+            return Err(self.error(
+                format!("{path}.end_relief_width_mm"),
+                format!(
+                    "expected at most half the face width, {half_mm:.2} mm, got {}",
+                    1e3 * end_relief_width_m
+                ),
+            ));
+        }
+        Ok(LeadModification {
+            crowning_m: g.crowning_um.map_or(0.0, |c| 1e-6 * c.0),
+            end_relief_m,
+            end_relief_width_m,
+        })
+    }
+
     /// The gear `g` at `path` as a body: its geometry checked, its mass and inertia from the
     /// material, its support its own or the driveline's `common` one (at `common_path`).
     fn gear_body(
@@ -548,6 +590,7 @@ impl Resolver<'_> {
             tip: self.relief(g, &geometry, path, "tip")?,
             root: self.relief(g, &geometry, path, "root")?,
         };
+        geometry.lead = self.lead(g, &geometry, path)?;
         if geometry.bore_radius_m >= geometry.root_radius_m() {
             return Err(self.error(
                 format!("{path}.bore_mm"),

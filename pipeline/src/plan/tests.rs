@@ -616,6 +616,52 @@ fn a_profile_relief_is_refused_at_its_line_unless_its_start_lies_on_the_flank() 
 }
 
 #[test]
+fn a_lead_modification_is_checked_and_takes_no_face_load_factor_besides() {
+    let refused = |driveline: &str, path: &str, words: &str| {
+        let e = over_the_preset(driveline).map(|_| ()).expect_err("refused");
+        assert_eq!(e.path, path, "{e}");
+        assert!(e.message.contains(words), "{e}");
+    };
+    refused(
+        "  gears:\n    - {id: gear2, end_relief_um: 10}\n",
+        "driveline.gears[0].end_relief_width_mm",
+        "how far the end relief reaches",
+    );
+    refused(
+        "  gears:\n    - {id: gear2, end_relief_um: 10, end_relief_width_mm: 15}\n",
+        "driveline.gears[0].end_relief_width_mm",
+        "half the face width, 14.00 mm",
+    );
+    let modified = over_the_preset(
+        "  gears:\n    - {id: gear2, crowning_um: 8, end_relief_um: 10, end_relief_width_mm: 4}\n  \
+         meshes:\n    - {id: 2-4, misalignment_um: 12}\n",
+    )
+    .unwrap();
+    let lead = body(&modified, "gear2")
+        .gear
+        .as_ref()
+        .unwrap()
+        .geometry
+        .lead;
+    assert!((lead.crowning_m / 8e-6 - 1.0).abs() < 1e-12, "{lead:?}");
+    assert!(
+        (lead.end_relief_width_m / 4e-3 - 1.0).abs() < 1e-12,
+        "{lead:?}"
+    );
+    assert!((modified.network.meshes[1].misalignment_m / 12e-6 - 1.0).abs() < 1e-12);
+    // The simulation distributes the face load itself: a face load factor besides is refused.
+    let e = plan(
+        "name: t\ndriveline:\n  preset: shao2022\n  meshes:\n    - {id: 2-4, misalignment_um: 12}\n\
+         drive_modes: {preset: table5, only: [pto1000-g06]}\n\
+         fatigue: {load_factors: {kh_beta: 1.2}}\nstages: [simulate]\n",
+    )
+    .map(|_| ())
+    .expect_err("refused");
+    assert_eq!(e.path, "fatigue.load_factors.kh_beta", "{e}");
+    assert!(e.message.contains("mesh 2-4"), "{e}");
+}
+
+#[test]
 fn a_key_given_twice_is_refused_at_its_second_line() {
     let e = plan(&format!("{MINIMAL}name: again\n")).unwrap_err();
     assert!(e.message.contains("duplicate field `name`"), "{e}");

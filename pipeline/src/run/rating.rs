@@ -111,12 +111,12 @@ fn quantities(
                 ("sigma_F0", sigma_f0, "MPa", "nominal root stress Ft/(b·mn)·YF·YS·Yβ·YB·YDT"),
                 ("KA", 1.0, "1", "application factor: 1, the load is simulated"),
                 ("KV", 1.0, "1", "dynamic factor: 1, the dynamics are simulated (sigma_F_max includes them)"),
-                ("KFbeta", lf.face_bending, "1", "face load factor (fatigue.load_factors.kf_beta)"),
+                ("KFbeta", lf.face_bending, "1", "face load factor (fatigue.load_factors.kf_beta; 1 where the face is simulated in slices)"),
                 ("KFalpha", lf.transverse_bending, "1", "transverse load factor (fatigue.load_factors.kf_alpha); the load share between pairs is simulated"),
                 ("sigma_F", sigma_f0 * k, "MPa", "root stress at the nominal torque, σF0·KA·KV·KFβ·KFα"),
             ]);
             if let Some(peak) = peak_mpa {
-                q.push(("sigma_F_max", peak, "MPa", "largest simulated root stress of any tooth: dynamics, load sharing, YB, KFβ·KFα"));
+                q.push(("sigma_F_max", peak, "MPa", "largest simulated root stress of any tooth: dynamics, load sharing, YB, KFβ·KFα, and the load across the face where a lead modification or misalignment splits it into slices"));
             }
             q.extend([
                 ("sigma_FE", s_reference * 1e-6, "MPa", "σFlim·YST, the material curve at its knee"),
@@ -153,7 +153,7 @@ fn quantities(
                 ("ZB/ZD", zbd, "1", "single pair tooth contact factor (ZB pinion, ZD wheel), from M1, M2"),
                 ("KA", 1.0, "1", "application factor: 1, the load is simulated"),
                 ("KV", 1.0, "1", "dynamic factor: 1, the dynamics are simulated (sigma_H_max includes them)"),
-                ("KHbeta", lf.face_contact, "1", "face load factor (fatigue.load_factors.kh_beta)"),
+                ("KHbeta", lf.face_contact, "1", "face load factor (fatigue.load_factors.kh_beta; 1 where the face is simulated in slices)"),
                 ("KHalpha", lf.transverse_contact, "1", "transverse load factor (fatigue.load_factors.kh_alpha); the load share between pairs is simulated"),
                 ("sigma_H", zbd * sigma_h0 * k.sqrt(), "MPa", "contact stress at the nominal torque, ZB/ZD·σH0·√(KA·KV·KHβ·KHα)"),
             ]);
@@ -162,7 +162,7 @@ fn quantities(
                     "sigma_H_max",
                     peak,
                     "MPa",
-                    "largest simulated contact stress of any tooth: dynamics and load sharing",
+                    "largest simulated contact stress of any tooth: dynamics and load sharing, and the load across the face where a lead modification or misalignment splits it into slices",
                 ));
             }
             q.extend([

@@ -174,6 +174,12 @@ pub struct MeshSpec {
     /// ISO/TR 10064-2 recommends, ⅔·(0.06 + 0.0005·a + 0.03·mn) mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub backlash_mm: Option<NonNegative>,
+    /// Misalignment F_β of the flanks across the common face width \[µm\]: the gap the
+    /// deflection must close at one end of the face once the other end touches (lead deviations
+    /// and shaft deflection together); 0 when left out. With it, or a gear's lead modification,
+    /// the face is split into 10 slices and the simulated load across it sets the stresses.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub misalignment_um: Option<NonNegative>,
     /// Mesh damping ratio ξ; the driveline's `mesh_damping_ratio` when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<NonNegative>,
@@ -309,6 +315,17 @@ pub struct GearSpec {
     /// `parabolic`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relief_shape: Option<ReliefShape>,
+    /// Lead crowning C_β \[µm\]: taken off at both ends of the face, growing with the square of
+    /// the distance from its middle; none when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crowning_um: Option<NonNegative>,
+    /// End relief C_I \[µm\] at both ends of the face, from nothing `end_relief_width_mm` in;
+    /// none when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_relief_um: Option<NonNegative>,
+    /// How far the end relief reaches in from each end \[mm\], at most half the face width.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_relief_width_mm: Option<Positive>,
 }
 
 /// Bearing support of a gear, lateral (along the line of action) and vertical.

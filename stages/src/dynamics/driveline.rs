@@ -158,6 +158,10 @@ pub struct GearMeshDefinition {
     /// the instantaneous contact's back flanks engage across \[m\] (default
     /// [`GearPair::minimum_backlash_m`]).
     pub backlash_m: f64,
+    /// Misalignment F_β of the flanks across the common face width: the gap the deflection must
+    /// close at one end of the face once the other touches (the mesh's lead deviations and the
+    /// shafts' deflection under load, as ISO 6336-1 calls F_βy) \[m\] (default 0).
+    pub misalignment_m: f64,
     /// Direction of the driven gear's centre seen from the driving gear's, in the housing,
     /// counter-clockwise with the engine turning counter-clockwise \[rad\]. It matters only where
     /// a gear meshes twice (an idler): it sets the angle between the two lines of action and the
@@ -356,6 +360,7 @@ impl Driveline {
             non_negative(format!("{at}.damping_ratio"), m.damping_ratio)?;
             non_negative(format!("{at}.friction_coefficient"), m.friction_coefficient)?;
             non_negative(format!("{at}.backlash_m"), m.backlash_m)?;
+            non_negative(format!("{at}.misalignment_m"), m.misalignment_m)?;
             if !m.direction_rad.is_finite() {
                 return Err(ParameterError::new(
                     format!("{at}.direction_rad"),

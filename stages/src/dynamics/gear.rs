@@ -33,6 +33,22 @@ pub struct GearGeometry {
     /// The flanks' profile modification (none by default): material taken off the involute
     /// towards the tip and the root, which the loaded contact sees as a gap.
     pub profile: ProfileModification,
+    /// The flanks' lead modification (none by default): material taken off towards the ends of
+    /// the face, which the loaded contact sees as a gap across the face.
+    pub lead: LeadModification,
+}
+
+/// The lead modification of one gear's flanks, symmetric about the middle of its face.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LeadModification {
+    /// Lead crowning C_β: taken off at both ends of the face, growing with the square of the
+    /// distance from its middle \[m\].
+    pub crowning_m: f64,
+    /// End relief C_I: taken off at both ends, growing linearly from nothing over
+    /// `end_relief_width_m` \[m\].
+    pub end_relief_m: f64,
+    /// How far the end relief reaches in from each end of the face \[m\].
+    pub end_relief_width_m: f64,
 }
 
 crate::vocabulary! {
@@ -86,7 +102,23 @@ impl GearGeometry {
             dedendum_coefficient: 1.25,
             root_fillet_coefficient: 0.38,
             profile: ProfileModification::default(),
+            lead: LeadModification::default(),
         }
+    }
+
+    /// The material the lead modification takes off at `y_m` from the middle of the face,
+    /// along the flank's normal \[m\].
+    pub fn lead_relief_m(&self, y_m: f64) -> f64 {
+        let half = 0.5 * self.face_width_m;
+        let lead = &self.lead;
+        let crowning = lead.crowning_m * (y_m / half).powi(2);
+        let into_end = y_m.abs() - (half - lead.end_relief_width_m);
+        let end = if lead.end_relief_width_m > 0.0 && into_end > 0.0 {
+            lead.end_relief_m * into_end / lead.end_relief_width_m
+        } else {
+            0.0
+        };
+        crowning + end
     }
 
     /// Roll length ξ = √(r² − rb²) of radius `radius_m` on the involute, 0 below the base

@@ -337,6 +337,9 @@ pub struct PairLoad {
     pub position_m: f64,
     /// Its share of the mesh force.
     pub share: f64,
+    /// Its largest load per unit face width over its mean, 1 for a face without lead
+    /// modification or misalignment: the simulated face load factor of the pair.
+    pub face_load_factor: f64,
 }
 
 /// The pairs carrying load at one mesh phase: at most two on the path of a spur pair, one before
@@ -362,6 +365,10 @@ impl ContactState {
 /// Pairs a [`ContactState`] holds: a spur pair of the standard rack has a contact ratio below 2,
 /// so at most two pairs on the path and one tip contact at either end.
 pub(crate) const MAX_PAIRS: usize = 4;
+
+/// Slices of the face a lead modification or a misalignment splits it into, each with its share
+/// of a pair's stiffness and its own gap.
+pub(crate) const FACE_SLICES: usize = 10;
 
 /// Points of each tip-contact table beyond the path of contact.
 const CORNER_TABLE_POINTS: usize = 129;
@@ -475,6 +482,10 @@ pub struct MeshStiffness {
     /// The no-load gap of a pair at the same points, the two flanks' profile relief there; empty
     /// for unmodified flanks \[m\].
     pair_gap_m: Vec<f64>,
+    /// The gap of each of the [`FACE_SLICES`] slices of the face, from the middle of the first
+    /// slice to the last: the two gears' lead relief there and the misalignment's share; empty for
+    /// a face without either \[m\].
+    slice_gaps_m: Vec<f64>,
     /// Tip contacts before the start of contact (the wheel's tip on the pinion's flank) and after
     /// its end (the pinion's tip on the wheel's flank).
     approach: CornerZone,
@@ -482,8 +493,36 @@ pub struct MeshStiffness {
 }
 
 impl MeshStiffness {
-    /// Tabulate the mesh stiffness of `pair` (both gears in `material`).
+    /// Tabulate the mesh stiffness of `pair` (both gears in `material`), its flanks aligned.
     pub fn new(pair: &GearPair, material: &GearMaterial) -> Self {
+        Self::with_misalignment(pair, material, 0.0)
+    }
+
+    /// Tabulate the mesh stiffness of `pair` whose flanks are out of parallel by
+    /// `misalignment_m` across the common face width (F_β, the gap the deflection must close at
+    /// one end of the face before the other end touches) \[m\].
+    pub fn with_misalignment(
+        pair: &GearPair,
+        material: &GearMaterial,
+        misalignment_m: f64,
+    ) -> Self {
+        let width = pair.pinion.face_width_m.min(pair.wheel.face_width_m);
+        let slice_gaps_m: Vec<f64> = (0..FACE_SLICES)
+            .map(|i| {
+                let u = (i as f64 + 0.5) / FACE_SLICES as f64;
+                let y = (u - 0.5) * width;
+                pair.pinion.lead_relief_m(y) + pair.wheel.lead_relief_m(y) + misalignment_m * u
+            })
+            .collect();
+        let mut mesh = Self::aligned(pair, material);
+        if slice_gaps_m.iter().any(|&g| g != 0.0) {
+            mesh.slice_gaps_m = slice_gaps_m;
+        }
+        mesh
+    }
+
+    /// The tabulation of [`Self::new`], the face uniform.
+    fn aligned(pair: &GearPair, material: &GearMaterial) -> Self {
         let pinion = ToothModel::new(pair.pinion.clone(), *material);
         let wheel = ToothModel::new(pair.wheel.clone(), *material);
         let hertz = hertz_compliance_m_per_n(
@@ -538,6 +577,7 @@ impl MeshStiffness {
                 / std::f64::consts::PI,
             pair_stiffness_n_per_m,
             pair_gap_m,
+            slice_gaps_m: Vec::new(),
             approach: CornerZone::new(pair, start, -1.0, corner),
             recess: CornerZone::new(pair, start + length, 1.0, corner),
         }
@@ -629,6 +669,7 @@ impl MeshStiffness {
             age: 0,
             position_m: 0.0,
             share: 0.0,
+            face_load_factor: 1.0,
         }; MAX_PAIRS];
         // (age, position, stiffness, gap) of each candidate, by rising gap.
         let mut candidates = [(0i64, 0.0, 0.0, 0.0); MAX_PAIRS];
@@ -649,50 +690,76 @@ impl MeshStiffness {
         }
         let candidates = &mut candidates[..n];
         candidates.sort_by(|a, b| a.3.total_cmp(&b.3));
+        let force_n = contact.curve_force_n().filter(|&f| f > 0.0);
+        if force_n.is_none() {
+            // The involutes as drawn: the pairs on the path, with neither tip contact nor
+            // profile relief.
+            let (start, end) = (
+                self.contact_start_m,
+                self.contact_start_m + self.contact_length_m,
+            );
+            for c in candidates.iter_mut() {
+                if (start..=end).contains(&c.1) {
+                    c.3 = 0.0;
+                } else {
+                    c.2 = 0.0;
+                }
+            }
+        }
+        // The face: one slice of the whole width, or the slices of a lead modification or a
+        // misalignment, each with its share of the stiffness and its own gap.
+        let slices: &[f64] = if force_n.is_none() || self.slice_gaps_m.is_empty() {
+            &[0.0]
+        } else {
+            &self.slice_gaps_m
+        };
+        let per_slice = 1.0 / slices.len() as f64;
+        // (candidate, stiffness, gap) of every slice of every pair, by rising gap.
+        let mut parts = [(0usize, 0.0, 0.0); MAX_PAIRS * FACE_SLICES];
+        let mut m = 0;
+        for (i, c) in candidates.iter().enumerate() {
+            for &g in slices {
+                parts[m] = (i, c.2 * per_slice, c.3 + g);
+                m += 1;
+            }
+        }
+        let parts = &mut parts[..m];
+        parts.sort_by(|a, b| a.2.total_cmp(&b.2));
         // The deflection δ under force F; unloaded, a unit force on the pairs of the path.
-        let (deflection, force) = match contact.curve_force_n() {
-            Some(force_n) if force_n > 0.0 => {
+        let (deflection, force) = match force_n {
+            Some(force_n) => {
                 let (mut sum_k, mut sum_kg) = (0.0, 0.0);
                 let mut deflection = 0.0;
-                for (i, &(_, _, k, g)) in candidates.iter().enumerate() {
+                for (i, &(_, k, g)) in parts.iter().enumerate() {
                     sum_k += k;
                     sum_kg += k * g;
                     deflection = (force_n + sum_kg) / sum_k;
-                    if candidates
-                        .get(i + 1)
-                        .is_none_or(|next| deflection <= next.3)
-                    {
+                    if parts.get(i + 1).is_none_or(|next| deflection <= next.2) {
                         break;
                     }
                 }
                 (deflection, force_n)
             }
-            _ => {
-                // The involutes as drawn: the pairs on the path, with neither tip contact nor
-                // profile relief.
-                let (start, end) = (
-                    self.contact_start_m,
-                    self.contact_start_m + self.contact_length_m,
-                );
-                for c in candidates.iter_mut() {
-                    if (start..=end).contains(&c.1) {
-                        c.3 = 0.0;
-                    } else {
-                        c.2 = 0.0;
-                    }
-                }
-                let sum_k: f64 = candidates.iter().map(|c| c.2).sum();
+            None => {
+                let sum_k: f64 = parts.iter().map(|p| p.1).sum();
                 (1.0 / sum_k, 1.0)
             }
         };
         let mut count = 0;
-        for &(age, s, k, gap) in candidates.iter() {
-            let share = k * (deflection - gap).max(0.0) / force;
+        for (i, &(age, s, _, _)) in candidates.iter().enumerate() {
+            let (mut load, mut largest) = (0.0, 0.0f64);
+            for &(_, k, g) in parts.iter().filter(|p| p.0 == i) {
+                let slice = k * (deflection - g).max(0.0);
+                load += slice;
+                largest = largest.max(slice);
+            }
+            let share = load / force;
             if share > 0.0 {
                 pairs[count] = PairLoad {
                     age,
                     position_m: s,
                     share,
+                    face_load_factor: slices.len() as f64 * largest / load,
                 };
                 count += 1;
             }
@@ -771,6 +838,11 @@ impl MeshStiffness {
         let beyond = self.contact_start_m + (phase + MAX_PAIRS as f64 - 1.0) * self.base_pitch_m;
         assert!(beyond > hi, "more than {MAX_PAIRS} pairs can touch");
         slots
+    }
+
+    /// The gaps of the face's slices (empty for a uniform face) \[m\].
+    pub(crate) fn slice_gaps_m(&self) -> &[f64] {
+        &self.slice_gaps_m
     }
 
     /// The mesh phase φ′ of the back flanks at drive-flank phase φ is this less φ: the pair

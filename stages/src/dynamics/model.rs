@@ -363,7 +363,11 @@ impl DrivelineModel {
             .enumerate()
             .map(|(i, (m, placement))| {
                 let pair = driveline.gear_pair(i)?;
-                let stiffness = Arc::new(MeshStiffness::new(&pair, &driveline.material));
+                let stiffness = Arc::new(MeshStiffness::with_misalignment(
+                    &pair,
+                    &driveline.material,
+                    m.misalignment_m,
+                ));
                 let (rb1, rb2) = (pair.pinion.base_radius_m(), pair.wheel.base_radius_m());
                 let equivalent_mass_kg = match m.damping_mass {
                     DampingMass::Translational => {

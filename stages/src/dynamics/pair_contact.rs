@@ -32,6 +32,32 @@ pub struct PairContactTable {
     nodes: Vec<[[f64; 4]; MAX_PAIRS]>,
     back_flank_phase: f64,
     backlash_m: f64,
+    /// The face's slices, for a lead modification or a misalignment; `None` for a uniform face.
+    face: Option<FaceSlices>,
+}
+
+/// The gaps of a face's slices, each carrying an equal share of a pair's stiffness: a pair
+/// deflected u beyond its own gap carries k·H(u), H(u) = mean over the slices of max(u − g_s, 0).
+#[derive(Debug, Clone)]
+struct FaceSlices {
+    gaps_m: Vec<f64>,
+    smallest_m: f64,
+    largest_m: f64,
+    mean_m: f64,
+}
+
+impl FaceSlices {
+    /// H(u): nothing before the first slice touches, u less the mean gap once all do.
+    #[inline(always)]
+    fn engaged(&self, u: f64) -> f64 {
+        if u <= self.smallest_m {
+            0.0
+        } else if u >= self.largest_m {
+            u - self.mean_m
+        } else {
+            self.gaps_m.iter().map(|g| (u - g).max(0.0)).sum::<f64>() / self.gaps_m.len() as f64
+        }
+    }
 }
 
 impl PairContactTable {
@@ -43,11 +69,19 @@ impl PairContactTable {
             .iter()
             .map(|&phase| mesh.pairs_at(phase, conditions))
             .collect();
+        let gaps = mesh.slice_gaps_m();
+        let face = (!gaps.is_empty()).then(|| FaceSlices {
+            gaps_m: gaps.to_vec(),
+            smallest_m: gaps.iter().copied().fold(f64::INFINITY, f64::min),
+            largest_m: gaps.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            mean_m: gaps.iter().sum::<f64>() / gaps.len() as f64,
+        });
         Self {
             grid,
             nodes,
             back_flank_phase: mesh.back_flank_phase(),
             backlash_m,
+            face,
         }
     }
 
@@ -107,7 +141,12 @@ impl PairContactTable {
         let mut sums = [0.0; 3];
         for (a, b) in a.iter().zip(b) {
             let lerp = |i: usize| a[i] + w * (b[i] - a[i]);
-            let force = lerp(0) * (deflection_m - lerp(1)).max(0.0);
+            let beyond = deflection_m - lerp(1);
+            let force = lerp(0)
+                * match &self.face {
+                    None => beyond.max(0.0),
+                    Some(face) => face.engaged(beyond),
+                };
             sums[0] += force;
             if with_friction {
                 sums[1] += force * lerp(2);
@@ -149,11 +188,19 @@ mod tests {
         // period; 1.4e-2 at 500 N, whose take-up is shorter than an interval; 3.8e-2 at three
         // times group 6, whose deflection reaches the end of a tip-contact zone (where the corner
         // would meet the flank below its form circle), so that a pair drops out there.
-        let mesh = MeshStiffness::new(&pair_22_41(), &GearMaterial::default());
-        for force in [500.0, GROUP6_FORCE_N, 3.0 * GROUP6_FORCE_N] {
+        let (aligned, misaligned) = (
+            MeshStiffness::new(&pair_22_41(), &GearMaterial::default()),
+            MeshStiffness::with_misalignment(&crowned_22_41(8e-6), &GearMaterial::default(), 15e-6),
+        );
+        for (mesh, force) in [
+            (&aligned, 500.0),
+            (&aligned, GROUP6_FORCE_N),
+            (&aligned, 3.0 * GROUP6_FORCE_N),
+            (&misaligned, GROUP6_FORCE_N),
+        ] {
             let conditions = conditions(force);
-            let secant = MeshPhaseTable::new(&mesh, &conditions);
-            let pairs = PairContactTable::new(&mesh, &conditions, 2e-4);
+            let secant = MeshPhaseTable::new(mesh, &conditions);
+            let pairs = PairContactTable::new(mesh, &conditions, 2e-4);
             let (mut at_nodes, mut between) = (0.0f64, 0.0f64);
             let (_, nodes) = PhaseGrid::new(mesh.jump_phases(&conditions));
             for (i, &phase) in nodes.iter().enumerate() {
@@ -172,10 +219,90 @@ mod tests {
             }
             println!("F = {force} N: at the nodes {at_nodes:.1e}, between {between:.1e}");
             assert!(at_nodes < 1e-9, "{at_nodes}");
-            if force == GROUP6_FORCE_N {
+            if force == GROUP6_FORCE_N && std::ptr::eq(mesh, &aligned) {
                 assert!(between < 2e-3, "{between}");
             }
         }
+    }
+
+    /// The 22/41 pair with a lead crowning of `crowning_m` on each gear.
+    fn crowned_22_41(crowning_m: f64) -> crate::dynamics::gear::GearPair {
+        let mut pair = pair_22_41();
+        for gear in [&mut pair.pinion, &mut pair.wheel] {
+            gear.lead.crowning_m = crowning_m;
+        }
+        pair
+    }
+
+    #[test]
+    fn a_misaligned_face_carries_iso_6336s_face_load_and_crowning_loads_its_middle() {
+        // One pair in single contact (phase 0.8 of the 22/41 pair) at group 6, k its stiffness.
+        // Misaligned by F_β across the face, the slices' gaps are F_β·u at their middles u =
+        // 0.05 … 0.95 of the width; the whole face in contact, δ = F/k + F_β/2, and the most
+        // loaded slice, at u = 0.05, carries (δ − 0.05·F_β)/(F/k) times the mean:
+        // 1 + 0.45·F_β·k/F. ISO 6336-1 (§7.6, KHβ ≤ 2) gives 1 + F_β·cγβ/(2·Fm/b) =
+        // 1 + 0.5·F_β·k/F with the stiffness per width at the face's very end: ten slices give
+        // nine tenths of the excess.
+        let material = GearMaterial::default();
+        let phase = 0.8;
+        let single = MeshStiffness::new(&pair_22_41(), &material)
+            .contact_at(phase, MeshContact::Unloaded)
+            .stiffness_n_per_m;
+        let loaded = MeshContact::Loaded {
+            force_n: GROUP6_FORCE_N,
+        };
+        let factor = |mesh: &MeshStiffness| {
+            let state = mesh.contact_at(phase, loaded);
+            assert_eq!(state.pairs().len(), 1);
+            state.pairs()[0].face_load_factor
+        };
+        assert_eq!(factor(&MeshStiffness::new(&pair_22_41(), &material)), 1.0);
+        let misalignment = 10e-6;
+        let excess = misalignment * single / GROUP6_FORCE_N;
+        let got = factor(&MeshStiffness::with_misalignment(
+            &pair_22_41(),
+            &material,
+            misalignment,
+        ));
+        assert!((got - (1.0 + 0.45 * excess)).abs() < 1e-9, "{got}");
+        let iso = 1.0 + 0.5 * excess;
+        println!("KHβ: ten slices {got:.4}, ISO 6336-1 {iso:.4}");
+        assert!((got - 1.0) / (iso - 1.0) > 0.89);
+        // Misaligned beyond the deflection, part of the face stands off: ISO's
+        // KHβ = √(2·F_β·cγβ·b/Fm) for KHβ > 2, Fm the pair's own force (the deflection now
+        // reaches the next pair's tip corner, which takes a share). Ten slices: within 10 %.
+        let wide = 150e-6;
+        let state = MeshStiffness::with_misalignment(&pair_22_41(), &material, wide)
+            .contact_at(phase, loaded);
+        let main = state
+            .pairs()
+            .iter()
+            .max_by(|a, b| a.share.total_cmp(&b.share))
+            .unwrap();
+        let got = main.face_load_factor;
+        let iso = (2.0 * wide * single / (main.share * GROUP6_FORCE_N)).sqrt();
+        println!("KHβ beyond 2: ten slices {got:.4}, ISO 6336-1 {iso:.4}");
+        assert!(iso > 2.0 && (got / iso - 1.0).abs() < 0.1, "{got} vs {iso}");
+        // A lead crowning C_β on each gear, aligned: gaps 2·C_β·(2y/b)², whose mean over the
+        // slices' middles is 2·C_β·0.33 and least, at the middle ones, 2·C_β·0.01; the face in
+        // contact, the middle carries 1 + 0.64·C_β·k/F times the mean.
+        let crowning = 5e-6;
+        let got = factor(&MeshStiffness::new(&crowned_22_41(crowning), &material));
+        let expected = 1.0 + 0.64 * crowning * single / GROUP6_FORCE_N;
+        assert!((got - expected).abs() < 1e-9, "{got} vs {expected}");
+        // And the crowning takes the misalignment's load off the face's end: the largest load
+        // per width falls.
+        let both = factor(&MeshStiffness::with_misalignment(
+            &crowned_22_41(crowning),
+            &material,
+            misalignment,
+        ));
+        let misaligned = factor(&MeshStiffness::with_misalignment(
+            &pair_22_41(),
+            &material,
+            misalignment,
+        ));
+        assert!(both < misaligned, "{both} vs {misaligned}");
     }
 
     #[test]

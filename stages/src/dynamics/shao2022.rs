@@ -259,6 +259,7 @@ impl Shao2022Parameters {
         };
         GearMeshDefinition {
             backlash_m: pair.minimum_backlash_m(),
+            misalignment_m: 0.0,
             name: name.into(),
             pinion,
             wheel,

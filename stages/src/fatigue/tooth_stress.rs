@@ -433,13 +433,16 @@ impl ToothStressModel {
         let state = self.mesh.contact_at(mesh_position - cycle, contact);
         out.extend(state.pairs().iter().map(|p| {
             let (i, t) = table_point((p.position_m - self.range_start_m) * self.points_per_m);
+            // The stresses at the most loaded slice of the face, where a lead modification or
+            // a misalignment puts more than the mean load per width.
             let pair_force = p.share * force;
+            let peak_force = pair_force * p.face_load_factor;
             PairStress {
                 entered: cycle as i64 - p.age,
                 position_m: p.position_m,
                 share: p.share,
-                bending_pa: [0, 1].map(|g| pair_force * lerp(&self.bending_pa_per_n[g], i, t)),
-                contact_pa: self.contact_pa_per_sqrt_n.map(|c| c * pair_force.sqrt()),
+                bending_pa: [0, 1].map(|g| peak_force * lerp(&self.bending_pa_per_n[g], i, t)),
+                contact_pa: self.contact_pa_per_sqrt_n.map(|c| c * peak_force.sqrt()),
             }
         }));
     }
@@ -903,6 +906,42 @@ mod tests {
         )
         .unwrap();
         (pair, model)
+    }
+
+    #[test]
+    fn a_misaligned_face_raises_the_stresses_by_its_simulated_face_load_factor() {
+        // The root stress follows the most loaded slice's load per width, the contact stress
+        // its square root: in single contact the ratios to the aligned pair's are the pair's
+        // face load factor and its root.
+        let pair = pair_22_41();
+        let material = GearMaterial::default();
+        let force_n = 12_632.0;
+        let model = |misalignment_m: f64| {
+            let mesh = MeshStiffness::with_misalignment(&pair, &material, misalignment_m);
+            ToothStressModel::new(
+                &pair,
+                &material,
+                Arc::new(mesh),
+                MeshContact::Instantaneous { force_n },
+                LoadFactors::default(),
+            )
+            .unwrap()
+        };
+        let (aligned, misaligned) = (model(0.0), model(10e-6));
+        let factor = misaligned
+            .mesh
+            .contact_at(0.8, MeshContact::Loaded { force_n })
+            .pairs()[0]
+            .face_load_factor;
+        assert!(factor > 1.05, "{factor}");
+        let (mut a, mut m) = (Vec::new(), Vec::new());
+        aligned.pairs_in_contact(0.8, force_n, &mut a);
+        misaligned.pairs_in_contact(0.8, force_n, &mut m);
+        assert_eq!((a.len(), m.len()), (1, 1));
+        for g in 0..2 {
+            assert!((m[0].bending_pa[g] / a[0].bending_pa[g] / factor - 1.0).abs() < 1e-12);
+            assert!((m[0].contact_pa[g] / a[0].contact_pa[g] / factor.sqrt() - 1.0).abs() < 1e-12);
+        }
     }
 
     #[test]
