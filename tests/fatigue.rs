@@ -160,7 +160,7 @@ fn the_default_sweep_rates_both_gears_of_every_mode_and_the_duty_cycle() {
 fn the_default_verdict_is_pinned() {
     // The default run's verdict (docs/getting-started.md, "Reading the verdict"): over the uniform duty cycle of
     // 2000 h, gear 1 (the assumed 540 pinion) fails in pitting, life 225 h, S = 0.822, and
-    // just fails in bending (S = 0.998, 1967 h); every other gear holds in both failure modes.
+    // just fails in bending (S = 0.999, 1977 h); every other gear holds in both failure modes.
     // Tolerances: 2e-4 relative on S and 0.3 % on the life (k ≈ 13 turns 2e-4 of stress into
     // 0.26 % of life). They absorb the rounding of a reordered sum; any change of a stress, a
     // factor or a curve moves the verdict by more and breaks this test.
@@ -169,14 +169,14 @@ fn the_default_verdict_is_pinned() {
     let (gear, failure) = (strings(&duty, "gear"), strings(&duty, "failure_mode"));
     let (life, safety) = (f64s(&duty, "life_hours"), f64s(&duty, "safety_factor"));
     let expected = [
-        ("gear1", "bending", 1967.04, 0.998275),
-        ("gear1", "contact", 224.718, 0.822048),
-        ("gear2", "bending", 1.67672e7, 2.64998),
-        ("gear2", "contact", 24192.9, 1.24000),
-        ("gear3", "bending", 233292.0, 1.76555),
-        ("gear3", "contact", 2433.26, 1.01773),
-        ("gear4", "bending", 3.10763e7, 3.04983),
-        ("gear4", "contact", 79821.0, 1.37453),
+        ("gear1", "bending", 1977.0, 0.998799),
+        ("gear1", "contact", 225.229, 0.822216),
+        ("gear2", "bending", 1.6778e7, 2.65017),
+        ("gear2", "contact", 24195.1, 1.24001),
+        ("gear3", "bending", 233275.0, 1.76553),
+        ("gear3", "contact", 2433.82, 1.01775),
+        ("gear4", "bending", 3.09976e7, 3.04893),
+        ("gear4", "contact", 79709.7, 1.37436),
     ];
     for (i, (g, f, l, s)) in expected.into_iter().enumerate() {
         assert_eq!((gear[i].as_str(), failure[i].as_str()), (g, f));
@@ -221,7 +221,7 @@ fn the_default_verdict_is_pinned() {
         })
         .unwrap();
     let peak = f64s(&damage, "max_range_mpa")[row];
-    assert!((peak / 1616.03 - 1.0).abs() < 2e-4, "{peak} MPa");
+    assert!((peak / 1615.51 - 1.0).abs() < 2e-4, "{peak} MPa");
     let knee = rating_value(out, "pto540-g01", "gear1", "contact", "sigma_HG_reference");
     assert!((knee / 1371.62 - 1.0).abs() < 2e-4, "{knee} MPa");
 }

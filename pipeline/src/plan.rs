@@ -551,10 +551,10 @@ impl Resolver<'_> {
         fatigue: &FatiguePlan,
     ) -> Result<(), PlanError> {
         let lead = |b: usize| {
-            network.bodies[b]
-                .gear
-                .as_ref()
-                .is_some_and(|g| g.geometry.lead != Default::default())
+            network.bodies[b].gear.as_ref().is_some_and(|g| {
+                let lead = &g.geometry.lead;
+                lead.crowning_m > 0.0 || lead.end_relief_m > 0.0
+            })
         };
         let simulated = network
             .meshes

@@ -409,16 +409,33 @@ impl Resolver<'_> {
                 mesh.backlash_m = pair.minimum_backlash_m();
             }
             if mesh.contact == ContactModel::Unloaded {
+                let advice = "give `mesh_contact: instantaneous` or `loaded`";
                 for b in [mesh.pinion, mesh.wheel] {
-                    let profile = gear(b).profile;
+                    let (profile, lead) = (gear(b).profile, gear(b).lead);
                     if profile != ProfileModification::default() {
                         let end = if profile.tip.is_some() { "tip" } else { "root" };
                         return Err(self.error(
                             format!("{}.{end}_relief_um", body_paths[b]),
-                            "the unloaded involutes have no profile relief: give \
-                             `mesh_contact: instantaneous` or `loaded`",
+                            format!("the unloaded involutes have no profile relief: {advice}"),
                         ));
                     }
+                    if lead.crowning_m > 0.0 || lead.end_relief_m > 0.0 {
+                        let field = if lead.crowning_m > 0.0 {
+                            "crowning_um"
+                        } else {
+                            "end_relief_um"
+                        };
+                        return Err(self.error(
+                            format!("{}.{field}", body_paths[b]),
+                            format!("the unloaded involutes carry a uniform face: {advice}"),
+                        ));
+                    }
+                }
+                if mesh.misalignment_m > 0.0 {
+                    return Err(self.error(
+                        format!("{}.misalignment_um", place("meshes", i)),
+                        format!("the unloaded involutes carry a uniform face: {advice}"),
+                    ));
                 }
             }
         }
@@ -540,6 +557,18 @@ impl Resolver<'_> {
             }
         };
         let half_mm = 0.5e3 * geometry.face_width_m;
+        // The slices see the relief at their middles: one narrower than a slice would vanish.
+        let slice_mm = 1e3 * geometry.face_width_m / 10.0;
+        if end_relief_m > 0.0 && 1e3 * end_relief_width_m < slice_mm {
+            return Err(self.error(
+                format!("{path}.end_relief_width_mm"),
+                format!(
+                    "expected at least a tenth of the face width, {slice_mm:.2} mm, the slice \
+                     the face is simulated in, got {}",
+                    1e3 * end_relief_width_m
+                ),
+            ));
+        }
         if 1e3 * end_relief_width_m > half_mm {
             return Err(self.error(
                 format!("{path}.end_relief_width_mm"),

@@ -649,6 +649,21 @@ fn a_lead_modification_is_checked_and_takes_no_face_load_factor_besides() {
         "{lead:?}"
     );
     assert!((modified.network.meshes[1].misalignment_m / 12e-6 - 1.0).abs() < 1e-12);
+    refused(
+        "  gears:\n    - {id: gear2, end_relief_um: 10, end_relief_width_mm: 2}\n",
+        "driveline.gears[0].end_relief_width_mm",
+        "a tenth of the face width, 2.80 mm",
+    );
+    refused(
+        "  mesh_contact: unloaded\n  gears:\n    - {id: gear2, crowning_um: 8}\n",
+        "driveline.gears[0].crowning_um",
+        "uniform face",
+    );
+    refused(
+        "  mesh_contact: unloaded\n  meshes:\n    - {id: 2-4, misalignment_um: 12}\n",
+        "driveline.meshes[0].misalignment_um",
+        "uniform face",
+    );
     // The simulation distributes the face load itself: a face load factor besides is refused.
     let e = plan(
         "name: t\ndriveline:\n  preset: shao2022\n  meshes:\n    - {id: 2-4, misalignment_um: 12}\n\

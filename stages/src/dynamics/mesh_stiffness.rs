@@ -272,8 +272,8 @@ pub enum MeshContact {
     /// deflection δ the teeth have at that instant ([`crate::dynamics::pair_contact`]), so the
     /// transition ramps scale with the load, and a pair that separates carries nothing. Read
     /// as one curve, k(φ) is the secant at the static force `force_n`, the same as
-    /// [`MeshContact::Loaded`]'s: the linearised modes, the step limit and the static
-    /// transmission error take it.
+    /// [`MeshContact::Loaded`]'s: the linearised modes and the static transmission error take
+    /// it (the step limit differentiates the evaluation itself, the pairs in contact at rest).
     Instantaneous {
         /// The static mesh force \[N\].
         force_n: f64,
@@ -365,6 +365,10 @@ impl ContactState {
 /// Pairs a [`ContactState`] holds: a spur pair of the standard rack has a contact ratio below 2,
 /// so at most two pairs on the path and one tip contact at either end.
 pub(crate) const MAX_PAIRS: usize = 4;
+
+/// The gap of a pair slot whose pair cannot touch, far beyond any deflection (a metre): with no
+/// stiffness it carries nothing, and interpolated towards a neighbour it keeps the pair apart.
+pub(crate) const OUT_OF_REACH_GAP_M: f64 = 1.0;
 
 /// Slices of the face a lead modification or a misalignment splits it into, each with its share
 /// of a pair's stiffness and its own gap.
@@ -660,8 +664,9 @@ impl MeshStiffness {
     /// The pairs carrying load at mesh phase `phase` (any real number; its fractional part is
     /// used) under `contact`, and the mesh stiffness. Unloaded, each pair on the path carries the
     /// share k_i/Σk. Loaded by a force F, the deflection δ solves F = Σ k_i·max(δ − g_i, 0) over
-    /// the pairs on the path (gap 0) and in tip contact (gap g_i), each pair carries
-    /// k_i·max(δ − g_i, 0), and the stiffness is F/δ.
+    /// the pairs on the path (gap: their profile relief) and in tip contact (gap g_i), each of a
+    /// sliced face's slices taking k_i/10 and its own gap besides; each pair carries what its
+    /// slices do, and the stiffness is F/δ.
     pub fn contact_at(&self, phase: f64, contact: MeshContact) -> ContactState {
         let phase = fractional_part(phase);
         let (lo, hi) = self.loaded_range_m(contact);
@@ -816,7 +821,9 @@ impl MeshStiffness {
     /// Every tooth pair that can touch at mesh phase `phase` (its fractional part is used),
     /// oldest last: for pair slot j, of age j − 1, its stiffness k \[N/m\], its no-load gap g
     /// \[m\], its friction direction d under `conditions` and d times its line-of-action
-    /// position \[m\]. A slot whose pair cannot touch holds zeros, and carries nothing.
+    /// position \[m\]. A slot whose pair cannot touch holds no stiffness and a gap of
+    /// [`OUT_OF_REACH_GAP_M`], so that between its node and a neighbour where the pair can
+    /// touch the interpolated gap rises with the falling stiffness instead of closing.
     pub(crate) fn pairs_at(
         &self,
         phase: f64,
@@ -824,7 +831,7 @@ impl MeshStiffness {
     ) -> [[f64; 4]; MAX_PAIRS] {
         let phase = fractional_part(phase);
         let (lo, hi) = self.loaded_range_m(conditions.contact);
-        let mut slots = [[0.0; 4]; MAX_PAIRS];
+        let mut slots = [[0.0, OUT_OF_REACH_GAP_M, 0.0, 0.0]; MAX_PAIRS];
         for (j, slot) in slots.iter_mut().enumerate() {
             let s = self.contact_start_m + (phase + j as f64 - 1.0) * self.base_pitch_m;
             if s < lo || s > hi {

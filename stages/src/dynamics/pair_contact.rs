@@ -184,10 +184,11 @@ mod tests {
         // Between the nodes each table interpolates its own values, the secant curve k and the
         // pairs k_i and g_i, so the two part by the interpolation error, largest in the interval
         // where a tip corner starts to touch: the pairs' sum keeps that kink, the secant curve's
-        // interpolation rounds it off. Measured 1.0e-3 at group 6, whose take-up spans 9 % of a
-        // period; 1.4e-2 at 500 N, whose take-up is shorter than an interval; 3.8e-2 at three
-        // times group 6, whose deflection reaches the end of a tip-contact zone (where the corner
-        // would meet the flank below its form circle), so that a pair drops out there.
+        // interpolation rounds it off. Measured 9.9e-4 at group 6, whose take-up spans 9 % of a
+        // period, and 2.2e-3 at three times that; 1.4e-2 at 500 N, whose take-up is shorter than
+        // an interval. A slot with no pair holds a gap out of reach, so that where a pair leaves
+        // its tip zone the gap it is interpolated with does not close (with a gap of 0 there,
+        // three times group 6 parted by 3.8e-2).
         let (aligned, misaligned) = (
             MeshStiffness::new(&pair_22_41(), &GearMaterial::default()),
             MeshStiffness::with_misalignment(&crowned_22_41(8e-6), &GearMaterial::default(), 15e-6),
@@ -219,8 +220,8 @@ mod tests {
             }
             println!("F = {force} N: at the nodes {at_nodes:.1e}, between {between:.1e}");
             assert!(at_nodes < 1e-9, "{at_nodes}");
-            if force == GROUP6_FORCE_N && std::ptr::eq(mesh, &aligned) {
-                assert!(between < 2e-3, "{between}");
+            if force > 1e4 && std::ptr::eq(mesh, &aligned) {
+                assert!(between < 3e-3, "{between}");
             }
         }
     }
