@@ -4,9 +4,10 @@
 
 use crate::dynamics::driveline::{ContactModel, DampingMass, Driveline, ParameterError};
 use crate::dynamics::mesh_stiffness::{
-    fractional_part, MeshConditions, MeshContact, MeshPhaseTable, MeshStiffness,
+    fractional_part, MeshConditions, MeshContact, MeshStiffness,
 };
 use crate::dynamics::pair_contact::PairContactTable;
+use crate::dynamics::phase_table::MeshPhaseTable;
 use crate::dynamics::placement::Projection;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;

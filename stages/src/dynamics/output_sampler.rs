@@ -5,9 +5,9 @@
 //! time base; the simulator supplies the fine samples the filter needs either side of the window
 //! ([`crate::dynamics::simulate::SimulationSettings::margin_samples`]).
 
-use crate::dynamics::mesh_stiffness::simpson;
 use crate::dynamics::signal::{SignalBlock, SignalLayout};
 use crate::dynamics::simulate::AccelerationSampling;
+use crate::dynamics::tooth_compliance::simpson;
 use std::f64::consts::PI;
 use std::iter::StepBy;
 use std::ops::Range;

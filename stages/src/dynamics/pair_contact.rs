@@ -4,7 +4,8 @@
 //! across the backlash. What the pairs are is [`MeshStiffness`]'s; this module only holds them
 //! for the integrator's inner loop.
 
-use crate::dynamics::mesh_stiffness::{MeshConditions, MeshStiffness, PhaseGrid, MAX_PAIRS};
+use crate::dynamics::mesh_stiffness::{MeshConditions, MeshStiffness, MAX_PAIRS};
+use crate::dynamics::phase_table::PhaseGrid;
 
 /// What the teeth of a mesh exert at one deflection, before damping.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -162,7 +163,8 @@ mod tests {
     use super::*;
     use crate::dynamics::driveline::ContactModel;
     use crate::dynamics::gear::{pair_22_41, GearMaterial};
-    use crate::dynamics::mesh_stiffness::{FrictionLaw, MeshContact, MeshPhaseTable};
+    use crate::dynamics::mesh_stiffness::{FrictionLaw, MeshContact};
+    use crate::dynamics::phase_table::MeshPhaseTable;
 
     /// The 22/41 pair at group 6, F = T1/rb1.
     const GROUP6_FORCE_N: f64 = 12_632.0;
