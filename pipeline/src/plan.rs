@@ -30,6 +30,7 @@ mod excitation;
 mod fatigue;
 mod file_names;
 mod footprint;
+mod gears;
 mod outputs;
 mod sampling;
 

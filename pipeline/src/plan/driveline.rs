@@ -7,29 +7,23 @@ use super::FatiguePlan;
 use super::PlanError;
 use super::PlannedMode;
 use super::Resolver;
-use crate::spec::{
-    DriveModeSpec, DriveModesSpec, DrivelineSpec, GearSpec, NonNegative, SupportSpec,
-};
+use crate::spec::{DriveModeSpec, DriveModesSpec, DrivelineSpec, NonNegative};
 use ptolife_load_spectra::DriveMode;
-use ptolife_stages::dynamics::driveline::{
-    Body, ContactModel, DragTorque, GearBody, GearMeshDefinition, Support,
-};
+use ptolife_stages::dynamics::driveline::{Body, ContactModel, DragTorque, GearMeshDefinition};
 use ptolife_stages::dynamics::gear::GearGeometry;
 use ptolife_stages::dynamics::gear::GearMaterial;
 use ptolife_stages::dynamics::gear::GearPair;
-use ptolife_stages::dynamics::gear::{LeadModification, ProfileModification, Relief, ReliefShape};
+use ptolife_stages::dynamics::gear::ProfileModification;
 use ptolife_stages::dynamics::mesh_stiffness::FrictionLaw;
 use ptolife_stages::dynamics::model::DrivelineModel;
 use ptolife_stages::dynamics::model::{Inputs, OperatingPoint};
 use ptolife_stages::dynamics::network::{
     Coupling, DrivelineNetwork, Element, GearPositionDefinition, NetworkPart, RadialStiffness,
 };
-use ptolife_stages::dynamics::shao2022::GearParameters;
 use ptolife_stages::dynamics::simulate::SimulationSettings;
 use ptolife_stages::dynamics::stability::{step_limit, DIVERGED_DEFLECTION_M};
 use ptolife_stages::fatigue::histories::StressHistories;
 use ptolife_stages::fatigue::rating::RatingError;
-use ptolife_stages::fatigue::tooth_stress::RimThickness;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -458,12 +452,12 @@ impl Resolver<'_> {
     }
 
     /// A field at `path` that neither the file nor its preset gives.
-    fn missing(&self, path: String) -> PlanError {
+    pub(super) fn missing(&self, path: String) -> PlanError {
         self.error(path, "missing: give it, or a `preset` that does")
     }
 
     /// The `id` of the list item at `path`: present, and letters, digits, `-` and `_`.
-    fn item_id(&self, id: &Option<String>, path: &str) -> Result<String, PlanError> {
+    pub(super) fn item_id(&self, id: &Option<String>, path: &str) -> Result<String, PlanError> {
         let id = id
             .as_deref()
             .ok_or_else(|| self.error(format!("{path}.id"), "missing: every item needs an `id`"))?;
@@ -477,203 +471,6 @@ impl Resolver<'_> {
             ));
         }
         Ok(id.to_string())
-    }
-
-    /// The `end` (`tip` or `root`) relief of gear `g` at `path`, of `geometry`: its amount and
-    /// start diameter given together, the start on the flank.
-    fn relief(
-        &self,
-        g: &GearSpec,
-        geometry: &GearGeometry,
-        path: &str,
-        end: &str,
-    ) -> Result<Option<Relief>, PlanError> {
-        let (amount, start) = match end {
-            "tip" => (g.tip_relief_um, g.tip_relief_start_diameter_mm),
-            _ => (g.root_relief_um, g.root_relief_start_diameter_mm),
-        };
-        let (amount_field, start_field) = (
-            format!("{path}.{end}_relief_um"),
-            format!("{path}.{end}_relief_start_diameter_mm"),
-        );
-        let (amount, start) = match (amount, start) {
-            (None, None) => return Ok(None),
-            (Some(a), Some(d)) => (a.0, d.0),
-            (Some(_), None) => {
-                return Err(self.error(
-                    start_field,
-                    format!("missing: where the {end} relief starts"),
-                ))
-            }
-            (None, Some(_)) => {
-                return Err(self.error(
-                    amount_field,
-                    format!("missing: a start diameter needs the {end} relief's amount beside it"),
-                ))
-            }
-        };
-        let (form_mm, tip_mm) = (
-            2e3 * geometry.form_radius_m(),
-            2e3 * geometry.tip_radius_m(),
-        );
-        if !(start > form_mm && start < tip_mm) {
-            return Err(self.error(
-                start_field,
-                format!(
-                    "expected a diameter on the flank, between the root form diameter \
-                     {form_mm:.2} mm and the tip diameter {tip_mm:.2} mm, got {start}"
-                ),
-            ));
-        }
-        Ok(Some(Relief {
-            amount_m: 1e-6 * amount,
-            start_radius_m: 0.5e-3 * start,
-            shape: g.relief_shape.unwrap_or(ReliefShape::Linear),
-        }))
-    }
-
-    /// The lead modification of gear `g` at `path`, of `geometry`: an end relief's amount and
-    /// width given together, the width at most half the face.
-    fn lead(
-        &self,
-        g: &GearSpec,
-        geometry: &GearGeometry,
-        path: &str,
-    ) -> Result<LeadModification, PlanError> {
-        let (end_relief_m, end_relief_width_m) = match (g.end_relief_um, g.end_relief_width_mm) {
-            (None, None) => (0.0, 0.0),
-            (Some(c), Some(w)) => (1e-6 * c.0, 1e-3 * w.0),
-            (Some(_), None) => {
-                return Err(self.error(
-                    format!("{path}.end_relief_width_mm"),
-                    "missing: how far the end relief reaches in from each end",
-                ))
-            }
-            (None, Some(_)) => {
-                return Err(self.error(
-                    format!("{path}.end_relief_um"),
-                    "missing: an end relief width needs the end relief's amount beside it",
-                ))
-            }
-        };
-        let half_mm = 0.5e3 * geometry.face_width_m;
-        // The slices see the relief at their middles: one narrower than a slice would vanish.
-        let slice_mm = 1e3 * geometry.face_width_m / 10.0;
-        if end_relief_m > 0.0 && 1e3 * end_relief_width_m < slice_mm {
-            return Err(self.error(
-                format!("{path}.end_relief_width_mm"),
-                format!(
-                    "expected at least a tenth of the face width, {slice_mm:.2} mm, the slice \
-                     the face is simulated in, got {}",
-                    1e3 * end_relief_width_m
-                ),
-            ));
-        }
-        if 1e3 * end_relief_width_m > half_mm {
-            return Err(self.error(
-                format!("{path}.end_relief_width_mm"),
-                format!(
-                    "expected at most half the face width, {half_mm:.2} mm, got {}",
-                    1e3 * end_relief_width_m
-                ),
-            ));
-        }
-        Ok(LeadModification {
-            crowning_m: g.crowning_um.map_or(0.0, |c| 1e-6 * c.0),
-            end_relief_m,
-            end_relief_width_m,
-        })
-    }
-
-    /// The gear `g` at `path` as a body: its geometry checked, its mass and inertia from the
-    /// material, its support its own or the driveline's `common` one (at `common_path`).
-    fn gear_body(
-        &self,
-        g: &GearSpec,
-        (common, common_path): (Option<&SupportSpec>, &str),
-        path: &str,
-        material: &GearMaterial,
-    ) -> Result<Body, PlanError> {
-        let need = |field: &str| self.missing(format!("{path}.{field}"));
-        let id = self.item_id(&g.id, path)?;
-        let teeth = g.teeth.ok_or_else(|| need("teeth"))?;
-        if teeth < 8 {
-            return Err(self.error(
-                format!("{path}.teeth"),
-                format!("expected at least 8 teeth (a standard rack undercuts below), got {teeth}"),
-            ));
-        }
-        let module_mm = g.module_mm.ok_or_else(|| need("module_mm"))?.0;
-        let bore_mm = g.bore_mm.ok_or_else(|| need("bore_mm"))?.0;
-        let mut geometry = GearGeometry::standard(
-            teeth,
-            module_mm * 1e-3,
-            g.face_width_mm.ok_or_else(|| need("face_width_mm"))?.0 * 1e-3,
-            g.pressure_angle_deg
-                .ok_or_else(|| need("pressure_angle_deg"))?
-                .0
-                .to_radians(),
-            bore_mm * 0.5e-3,
-        );
-        geometry.profile = ProfileModification {
-            tip: self.relief(g, &geometry, path, "tip")?,
-            root: self.relief(g, &geometry, path, "root")?,
-        };
-        geometry.lead = self.lead(g, &geometry, path)?;
-        if geometry.bore_radius_m >= geometry.root_radius_m() {
-            return Err(self.error(
-                format!("{path}.bore_mm"),
-                format!(
-                    "expected less than the root diameter {:.1} mm, got {bore_mm}",
-                    2e3 * geometry.root_radius_m()
-                ),
-            ));
-        }
-        if let Err(rim) = RimThickness::of(&geometry) {
-            return Err(self.error(format!("{path}.bore_mm"), format!("{id}: {rim}")));
-        }
-        let parameters = GearParameters {
-            geometry,
-            lumped_mass_kg: g.lumped_mass_kg.ok_or_else(|| need("lumped_mass_kg"))?.0,
-            lumped_inertia_kg_m2: g
-                .lumped_inertia_kg_m2
-                .ok_or_else(|| need("lumped_inertia_kg_m2"))?
-                .0,
-        };
-        let (s, support_path) = match (&g.support, common) {
-            (Some(own), _) => (own, format!("{path}.support")),
-            (None, Some(common)) => (common, common_path.to_string()),
-            (None, None) => return Err(need("support")),
-        };
-        let field = |v: Option<f64>, f: &str| {
-            v.ok_or_else(|| self.error(format!("{support_path}.{f}"), "missing"))
-        };
-        Ok(Body {
-            name: id,
-            inertia_kg_m2: parameters.inertia_kg_m2(material),
-            gear: Some(GearBody {
-                mass_kg: parameters.mass_kg(material),
-                geometry: parameters.geometry,
-                support: Support {
-                    lateral_stiffness_n_per_m: field(
-                        s.lateral_stiffness_n_per_m.map(|v| v.0),
-                        "lateral_stiffness_n_per_m",
-                    )?,
-                    vertical_stiffness_n_per_m: field(
-                        s.vertical_stiffness_n_per_m.map(|v| v.0),
-                        "vertical_stiffness_n_per_m",
-                    )?,
-                    lateral_damping_n_s_per_m: field(
-                        s.lateral_damping_n_s_per_m.map(|v| v.0),
-                        "lateral_damping_n_s_per_m",
-                    )?,
-                    vertical_damping_n_s_per_m: field(
-                        s.vertical_damping_n_s_per_m.map(|v| v.0),
-                        "vertical_damping_n_s_per_m",
-                    )?,
-                },
-            }),
-        })
     }
 
     /// A stated centre distance must be one the pair can reach by profile shift: within one
