@@ -86,17 +86,6 @@ impl PairContactTable {
         }
     }
 
-    /// The normal backlash j_bn between the back flanks along the line of action \[m\].
-    pub fn backlash_m(&self) -> f64 {
-        self.backlash_m
-    }
-
-    /// The phases where a pair's friction direction jumps (Coulomb's switch at the pitch point);
-    /// the stiffnesses and gaps are continuous.
-    pub fn jump_phases(&self) -> &[f64] {
-        self.grid.jump_phases()
-    }
-
     /// What the teeth exert at mesh phase `phase` (any real number) and deflection `deflection_m`
     /// (rb1·θ1 − rb2·θ2 + x1 − x2, positive closing the drive flanks). Every slot is summed,
     /// the empty ones with k = 0, so the loop has no branch but the flanks'.
