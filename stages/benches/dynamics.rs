@@ -1,7 +1,8 @@
 //! The driveline dynamics alone, on one thread: the `shao2022` 17-DOF network in group 6 of the
 //! 1000 position at its operating point, driven by three firing harmonics against a constant load,
 //! integrated on the pipeline's fine grid (30 kHz, two RK4 steps per sample) for 0.5 s, every
-//! fine sample recorded: the kernel of a single case's run (docs/performance.md). Also one evaluation of the accelerations alone.
+//! fine sample recorded: the kernel of a single case's run (docs/performance.md). Also one
+//! evaluation of the accelerations alone, at the static state.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ptolife_stages::dynamics::mesh_stiffness::fractional_part;
@@ -105,13 +106,18 @@ fn dynamics(c: &mut Criterion) {
     let n = model.dof_count();
     let speed = rpm_to_rad_per_s(1000.0 * RATIO);
     let v = model.nominal_velocities(speed).expect("valid");
-    let q = vec![1e-6; n];
     let mut acc = vec![0.0; n];
     let inputs = Inputs {
-        engine_torque_nm: 783.0,
+        engine_torque_nm: 1460.0 / RATIO,
         load_torque_nm: 1460.0,
         mesh_lead_s: 0.0,
     };
+    // At the static state every loaded mesh is in contact, as it is through a run: away from it
+    // (teeth apart) a mesh's evaluation skips its pairs and measures a path the run rarely takes.
+    let q = model
+        .static_displacements(&v, inputs)
+        .expect("a static state");
+    assert!((0..n).any(|i| q[i] != 0.0));
     group.sample_size(30);
     group.bench_function("accelerations_17dof", |b| {
         b.iter(|| {
