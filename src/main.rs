@@ -383,10 +383,12 @@ fn execute(command: Command) -> Result<(), Failure> {
                 }
                 Pipeline::Study(study) => {
                     eprintln!(
-                        "{} variant(s), {} sensitivity run(s), {} uncertainty sample(s): {}",
+                        "{} variant(s), {} sensitivity run(s), {} uncertainty sample(s), {} of \
+                         them rated on the baseline's stresses: {}",
                         study.variants.len(),
                         2 * study.sensitivity.len(),
                         study.uncertainty.as_ref().map_or(0, |u| u.samples.len()),
+                        study.rated_from().iter().flatten().count(),
                         study.cost()
                     );
                     print_study(&run_study(&study, &options).map_err(failure)?);

@@ -161,7 +161,10 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
     let (file, out) = sensitivity_pipeline(
         "sensitivity",
         "  parameters:\n    - { path: \"driveline.positions[pto540].drags[0].torque_nm\", low: 1, high: 4 }\n\
-         \x20   - { path: \"driveline.gears[1].face_width_mm\", low: 24, high: 28 }\n",
+         \x20   - { path: \"driveline.gears[1].face_width_mm\", low: 24, high: 28 }\n\
+         \x20   - { path: fatigue.material.contact, low: 1300, high: 1650, label: flank strength }\n\
+         \x20   - { path: fatigue.material.bending, low: 624, high: 1050 }\n\
+         \x20   - { path: \"driveline.gears[1].accuracy_grade\", low: 6, high: 8 }\n",
     );
     run_ok(&file);
     let table = read_csv(&out.join("sensitivity.csv"));
@@ -170,11 +173,16 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
         strings(&table, "parameter"),
         [
             "driveline.positions[pto540].drags[0].torque_nm",
-            "driveline.gears[1].face_width_mm"
+            "driveline.gears[1].face_width_mm",
+            "fatigue.material.contact",
+            "fatigue.material.bending",
+            "driveline.gears[1].accuracy_grade"
         ]
     );
-    // Group 6 of the 1000 position: gear 2 pits first.
-    assert_eq!(strings(&table, "gear"), ["gear2", "gear2"]);
+    assert_eq!(strings(&table, "label")[2], "flank strength");
+    assert_eq!(strings(&table, "label")[3], "fatigue.material.bending");
+    // Group 6 of the 1000 position: gear 2 limits.
+    assert_eq!(strings(&table, "gear"), ["gear2"; 5]);
     let (life, safety) = (
         f64s(&table, "life_elasticity"),
         f64s(&table, "safety_factor_elasticity"),
@@ -195,6 +203,24 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
         life[1] > 2.0,
         "the life rises steeply with the width: {life:?}"
     );
+    // S is the factor on every stress that brings the damage at the required life to 1, and a
+    // strength grade scales the whole curve: the limiting mode's S is proportional to its
+    // curve's knee (above 1200 MPa ISO's ZL, ZV and ZR do not depend on σHlim), elasticity 1
+    // to the solver's 1e-13 in ln D; the other mode's curve cannot move it at all.
+    let limiting_curve = match strings(&table, "failure_mode")[0].as_str() {
+        "contact" => 2,
+        _ => 3,
+    };
+    assert!((safety[limiting_curve] - 1.0).abs() < 1e-6, "{safety:?}");
+    assert_eq!(safety[5 - limiting_curve], 0.0, "{safety:?}");
+    // A coarser grade means larger deviations, a larger KHβ and KFβ: S falls from grade 6 to 8.
+    let s_low = f64s(&table, "safety_factor_low")[4];
+    let s_high = f64s(&table, "safety_factor_high")[4];
+    let s_base = f64s(&table, "safety_factor")[4];
+    assert!(
+        s_low > s_base && s_base > s_high,
+        "{s_low} {s_base} {s_high}"
+    );
     for end in ["low", "high"] {
         let point = out.join(format!(
             "sensitivity/driveline-positions-pto540-drags-0-torque_nm-{end}"
@@ -203,6 +229,10 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## Sensitivity of the verdict"));
+    assert!(
+        report.contains("The verdict hangs most on flank strength (S 0.858 … 1.089)"),
+        "{report}"
+    );
     assert!(out.join("figures/sensitivity-tornado.svg").is_file());
     // resolved.yaml states every point's values and runs the same study.
     let resolved = std::fs::read_to_string(out.join("resolved.yaml")).unwrap();
@@ -210,6 +240,84 @@ fn the_sensitivity_of_the_verdict_is_nil_where_a_parameter_does_not_act_and_foll
         resolved.contains("low: 24.0") && resolved.contains("high: 4.0"),
         "{resolved}"
     );
+}
+
+/// Every file under `dir`, relative to it, in order.
+fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files.extend(
+                files_under(&path)
+                    .into_iter()
+                    .map(|f| Path::new(path.file_name().unwrap()).join(f)),
+            );
+        } else {
+            files.push(path.file_name().unwrap().into());
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn a_point_that_changes_only_the_rating_is_rated_on_the_baselines_stresses_as_a_run_of_it_would_be()
+{
+    let (file, out) = sensitivity_pipeline(
+        "sensitivity-rated",
+        "  parameters:\n    - { path: fatigue.material.contact, low: 1300, high: 1650 }\n\
+         \x20   - { path: fatigue.strength.root_roughness_rz_um, low: 6, high: 19 }\n\
+         \x20   - { path: driveline.friction_coefficient, low: 0.04, high: 0.08 }\n",
+    );
+    run_ok(&file);
+    let simulated = |point: &str| {
+        let timings = read_csv(&out.join("sensitivity").join(point).join("timings.csv"));
+        f64s(&timings, "simulate_s")[0] > 0.0
+    };
+    // The material's curve and the root's roughness change what rates the stresses, not the
+    // stresses: those points take the baseline's; the friction changes the dynamics.
+    assert!(!simulated("fatigue-material-contact-low"));
+    assert!(!simulated("fatigue-strength-root_roughness_rz_um-high"));
+    assert!(simulated("driveline-friction_coefficient-low"));
+    // Each file a rated point wrote is, byte for byte, what a run of its own complete file
+    // writes, simulating: the same stresses, cycles and worst teeth, rated on the same curves.
+    // Only the wall times differ, and the run of the file keeps its cycles besides, which its
+    // folder's marker lists among what it wrote.
+    for point in [
+        "fatigue-material-contact-low",
+        "fatigue-strength-root_roughness_rz_um-high",
+    ] {
+        let rated = out.join("sensitivity").join(point);
+        let own = out.parent().unwrap().join(format!("own-{point}"));
+        crate::field::run_ok(&[
+            "run",
+            rated.join("resolved.yaml").to_str().unwrap(),
+            "--out",
+            own.to_str().unwrap(),
+            "--force",
+        ]);
+        let files = files_under(&rated);
+        assert!(files.iter().any(|f| f.starts_with("spectra")), "{files:?}");
+        // Nothing the run of the file wrote is missing but its cycles.
+        for f in files_under(&own) {
+            assert!(
+                files.contains(&f) || f.starts_with("cycles"),
+                "{point}: {} not written",
+                f.display()
+            );
+        }
+        for f in files
+            .iter()
+            .filter(|f| !["timings.csv", ".ptolife-output"].contains(&f.to_str().unwrap()))
+        {
+            assert!(
+                std::fs::read(rated.join(f)).unwrap() == std::fs::read(own.join(f)).unwrap(),
+                "{point}: {} differs",
+                f.display()
+            );
+        }
+    }
 }
 
 #[test]
@@ -230,6 +338,10 @@ fn a_bad_sensitivity_parameter_exits_2_naming_it() {
         (
             "{ path: \"driveline.bodies[engine].inertia_kg_m2\", low: -1, high: 2 }",
             "`driveline.bodies[engine].inertia_kg_m2` = -1 (low)",
+        ),
+        (
+            "{ path: \"driveline.gears[0].accuracy_grade\", low: 6.5, high: 8 }",
+            "is a whole number: expected whole numbers at both ends, got 6.5 and 8",
         ),
     ] {
         let (file, out) = sensitivity_pipeline(

@@ -26,5 +26,6 @@ variants:
   stiffer-clutch:
     driveline: { couplings: [{ id: clutch, stiffness_nm_per_rad: 3.0e4 }] }
 # Every assumed parameter of docs/parameters.md at the ends of its plausible range, one at a time
-# about the baseline (36 more runs of the twelve modes): sensitivity.csv and the tornado chart.
+# about the baseline (58 more runs of the twelve modes, 10 of them rated on the baseline's
+# stresses): sensitivity.csv and the tornado chart.
 sensitivity: {}

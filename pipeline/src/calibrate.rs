@@ -7,7 +7,7 @@
 use crate::plan::{Plan, PlanError};
 use crate::run::{io_error, run, OutputKind, RunError, RunOptions, Staging, StagingPolicy};
 use crate::spec::{CalibrationSpec, DriveModesSpec};
-use crate::study::{value_at_mut, PlanContext};
+use crate::study::{set_number, PlanContext};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use ptolife_reports::summary_numbers;
@@ -232,7 +232,7 @@ impl Fit<'_> {
     fn plan(&self, x: &[f64]) -> Result<Plan, PlanError> {
         let mut doc = self.doc.clone();
         for ((path, _), &v) in self.unknowns.iter().zip(x) {
-            *value_at_mut(&mut doc, path).expect("checked") = Value::from(v);
+            set_number(&mut doc, path, v);
         }
         let text = serde_yaml::to_string(&doc).expect("a YAML value serialises");
         Plan::from_yaml(self.file, &text)
@@ -461,7 +461,7 @@ pub fn calibrate(
         .collect();
     let mut calibrated = serde_yaml::to_value(&base.resolved).expect("the plan serialises");
     for u in &unknowns {
-        *value_at_mut(&mut calibrated, &u.path).expect("checked") = Value::from(u.values[1]);
+        set_number(&mut calibrated, &u.path, u.values[1]);
     }
     let header: String = std::iter::once(format!(
         "# Calibrated by ptolife {} from {file}: Nelder–Mead on Σ w·((simulated − measured)/measured)² over {} targets, {} runs; objective {:.4e} → {:.4e}.\n",

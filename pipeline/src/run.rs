@@ -15,11 +15,14 @@ pub mod ownership;
 mod progress;
 mod rating;
 mod report;
+mod rerate;
 mod results;
+mod schedule;
 mod session;
 mod staging;
 
 pub(crate) use report::utc_date;
+pub(crate) use rerate::rates_alike;
 pub(crate) use session::check_recording_target;
 pub(crate) use staging::Staging;
 pub use staging::StagingPolicy;
@@ -45,10 +48,9 @@ use rerun::RecordingStream;
 use results::{
     record_run_summary, summary_row, write_damage, write_mesh_stiffness, MeshStiffnessTables,
 };
+use schedule::longest_first;
 use session::RecordingSession;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// How to run a plan.
@@ -203,7 +205,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<RunReport, RunError> {
 
 /// One case of a run: a plan (by its index among the run's plans), one of its drive modes (by
 /// index) and a realization.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) struct CaseRef {
     pub(crate) plan: usize,
     pub(crate) mode: usize,
@@ -257,6 +259,9 @@ pub(crate) struct CaseTarget<'a> {
     pub(crate) plan: &'a Plan,
     pub(crate) dir: &'a Path,
     pub(crate) recording: CaseRecording<'a>,
+    /// The plans (by index among the run's) rated on its cases' stresses ([`rerate`]): each of
+    /// its cases rates theirs as soon as it is done, and keeps nothing of it after.
+    pub(crate) dependents: Vec<usize>,
 }
 
 /// Where a case's recorded series go.
@@ -279,14 +284,23 @@ pub fn run_all(
     plans: &[(&Plan, PathBuf)],
     options: &RunOptions,
 ) -> Result<Vec<RunReport>, RunError> {
-    run_all_from(plans, options, &CaseSource::Simulate)
+    run_all_from(
+        plans,
+        options,
+        &CaseSource::Simulate,
+        &vec![None; plans.len()],
+    )
 }
 
-/// [`run_all`] with the cases' results from `source`.
+/// [`run_all`] with the cases' results from `source`. A plan whose `rated_from` is another
+/// plan's index (one that differs from it only in its rating, [`rerate::rates_alike`]) is not
+/// simulated when the source simulates: its cases are that plan's stresses and cycles rated
+/// again.
 pub(crate) fn run_all_from(
     plans: &[(&Plan, PathBuf)],
     options: &RunOptions,
     source: &CaseSource,
+    rated_from: &[Option<usize>],
 ) -> Result<Vec<RunReport>, RunError> {
     let started = Instant::now();
     // Every plan's recording outside its folder first, as the folders are checked first in
@@ -312,16 +326,27 @@ pub(crate) fn run_all_from(
             let targets: Vec<CaseTarget> = plans
                 .iter()
                 .zip(&prepared)
-                .map(|((plan, _), (staging, recording, _))| CaseTarget {
+                .enumerate()
+                .map(|(p, ((plan, _), (staging, recording, _)))| CaseTarget {
                     plan,
                     dir: staging.path(),
                     recording: recording
                         .as_ref()
                         .map_or(CaseRecording::Off, |r| CaseRecording::Shared(r.stream())),
+                    dependents: (0..rated_from.len())
+                        .filter(|&d| rated_from[d] == Some(p))
+                        .collect(),
                 })
                 .collect();
             let plans: Vec<&Plan> = plans.iter().map(|(plan, _)| *plan).collect();
-            simulate_cases(&targets, &all_cases(&plans), options)?
+            let cases = all_cases(&plans);
+            let simulated: Vec<CaseRef> = cases
+                .iter()
+                .copied()
+                .filter(|c| rated_from[c.plan].is_none())
+                .collect();
+            let results = simulate_cases(&targets, &simulated, options)?;
+            rerate::complete(&cases, simulated.into_iter().zip(results), rated_from)?
         }
         CaseSource::Recorded(read) => {
             let mut all = Vec::new();
@@ -405,6 +430,7 @@ pub(crate) fn simulate_cases(
             progress: &progress,
             case_prefix: &case_prefix,
             beside,
+            keeps_stresses: !target.dependents.is_empty(),
         };
         run_mode(
             target.plan,
@@ -412,39 +438,10 @@ pub(crate) fn simulate_cases(
             c.realization,
             &context,
         )
+        .and_then(|result| rerate::rate_dependents(targets, *c, result))
     });
     progress.finish();
     Ok(results)
-}
-
-/// `run` of every task on `pool`, the costliest (by `cost`) first, each thread taking the next
-/// task when it is done with one: the run then ends on a short task, where an even split of the
-/// list can leave one thread idle behind another's long tail. The results in the order of
-/// `tasks`.
-fn longest_first<T: Sync, R: Send>(
-    pool: &rayon::ThreadPool,
-    tasks: &[T],
-    cost: impl Fn(&T) -> f64,
-    run: impl Fn(&T) -> R + Sync,
-) -> Vec<R> {
-    let mut order: Vec<usize> = (0..tasks.len()).collect();
-    // Stable: tasks of equal cost keep their order, realization 0 of every mode first.
-    order.sort_by(|&a, &b| cost(&tasks[b]).total_cmp(&cost(&tasks[a])));
-    let next = AtomicUsize::new(0);
-    let done: Vec<Mutex<Option<R>>> = tasks.iter().map(|_| Mutex::new(None)).collect();
-    pool.broadcast(|_| {
-        while let Some(&i) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-            let result = run(&tasks[i]);
-            *done[i].lock().expect("no task panics while holding it") = Some(result);
-        }
-    });
-    done.into_iter()
-        .map(|slot| {
-            slot.into_inner()
-                .expect("no task panicked")
-                .expect("every task ran")
-        })
-        .collect()
 }
 
 /// The rows a run wrote, for its report.
@@ -587,6 +584,12 @@ pub(crate) struct ModeResult {
     /// With the report stage and every cycle kept: each history's worst tooth's stress from-to
     /// matrix \[MPa\], by history.
     tooth_from_to: Vec<(usize, FromToMatrix)>,
+    /// What the stages found, for the plans rated on this case ([`rerate`]), until they are.
+    #[serde(skip)]
+    stresses: Option<Box<ModeOutcome>>,
+    /// The same mode and realization of each plan rated on this case, by plan index.
+    #[serde(skip)]
+    dependents: Vec<(usize, ModeResult)>,
 }
 
 /// Where a mode's task writes and reports, and how it runs.
@@ -599,6 +602,8 @@ struct ModeContext<'a> {
     case_prefix: &'a str,
     /// Whether the simulation runs on a thread of its own ([`ModeChain::with_simulation_beside`]).
     beside: bool,
+    /// Whether the result keeps what the stages found, for plans rated on it.
+    keeps_stresses: bool,
 }
 
 /// Simulate one mode in one realization through the plan's stages; in realization 0, write its
@@ -615,6 +620,7 @@ fn run_mode(
         progress,
         case_prefix,
         beside,
+        keeps_stresses,
     } = *context;
     let case = |label: &str| format!("{case_prefix}{label}");
     let mode = &planned.mode;
@@ -722,12 +728,19 @@ fn run_mode(
         })?;
     }
     let mut torque_from_to = None;
-    if let Some(spectra) = outcome.spectra.take() {
+    if let Some(spectra) = &outcome.spectra {
         let path = dir.join(mode_file("spectra", &mode.id));
         let period_s = 1.0 / plan.settings.sample_rate_hz;
-        write_spectra(&outcome, &spectra, histories, period_s, &path)?;
+        write_spectra(
+            (outcome.cycles.as_ref(), &outcome.damage),
+            spectra,
+            &outcome.pairs[0].force(),
+            histories,
+            period_s,
+            &path,
+        )?;
         if plan.stages.report {
-            torque_from_to = Some(spectra.torque_from_to);
+            torque_from_to = Some(spectra.torque_from_to.clone());
         }
     }
     if let Some(own) = own_recording {
@@ -736,15 +749,22 @@ fn run_mode(
     Ok(ModeResult {
         row: summary_row(plan, planned, &outcome),
         timings: timer.timings().clone(),
-        stress_peaks_mpa: outcome
-            .stress_peaks_pa
-            .as_ref()
-            .map(|p| p.iter().map(|s| s * 1e-6).collect()),
-        damage: outcome.damage,
+        stress_peaks_mpa: stress_peaks_mpa(&outcome),
+        damage: outcome.damage.clone(),
         traces: traces.map(|t| t.finish(&mode.id)),
         torque_from_to,
         tooth_from_to,
+        stresses: keeps_stresses.then(|| Box::new(outcome)),
+        dependents: Vec::new(),
     })
+}
+
+/// The largest stress of each history's teeth \[MPa\], with the tooth stresses.
+fn stress_peaks_mpa(outcome: &ModeOutcome) -> Option<Vec<f64>> {
+    outcome
+        .stress_peaks_pa
+        .as_ref()
+        .map(|p| p.iter().map(|s| s * 1e-6).collect())
 }
 
 /// Complete a mode's recording: its last points, and each gear's worst tooth's rainflow matrix
@@ -806,55 +826,5 @@ impl RunError {
                 | RunError::Foreign(_)
                 | RunError::NoSpace { .. }
         )
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_costliest_tasks_run_first_and_every_task_once() {
-        let costs = [3.0, 9.0, 1.0, 9.0, 5.0, 0.5, 7.0];
-        let tasks: Vec<usize> = (0..costs.len()).collect();
-        let one = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let started = Mutex::new(Vec::new());
-        let results = longest_first(
-            &one,
-            &tasks,
-            |&t| costs[t],
-            |&t| {
-                started.lock().unwrap().push(t);
-                10 * t
-            },
-        );
-        // On one thread: by falling cost, ties in their order; the results in the tasks' order.
-        assert_eq!(started.into_inner().unwrap(), [1, 3, 6, 4, 0, 2, 5]);
-        assert_eq!(results, [0, 10, 20, 30, 40, 50, 60]);
-        let many: Vec<usize> = (0..200).collect();
-        for threads in [2, 3, 8] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            let runs = Mutex::new(vec![0; many.len()]);
-            let results = longest_first(
-                &pool,
-                &many,
-                |&t| (t % 17) as f64,
-                |&t| {
-                    runs.lock().unwrap()[t] += 1;
-                    t
-                },
-            );
-            assert!(
-                runs.into_inner().unwrap().iter().all(|&n| n == 1),
-                "{threads} threads"
-            );
-            assert_eq!(results, many);
-        }
     }
 }

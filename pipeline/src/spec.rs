@@ -233,8 +233,13 @@ pub struct SensitivitySpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SensitivityParameterSpec {
-    /// Field path, `driveline.friction_coefficient`, `driveline.gears[0].lumped_mass_kg`.
+    /// Field path, `driveline.friction_coefficient`, `driveline.gears[0].lumped_mass_kg`; one
+    /// naming an S-N curve (`fatigue.material.contact`) stands for its knee stress, and the
+    /// curve is scaled with it.
     pub path: String,
+    /// What it is, in words, for the tornado chart (the path when not given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
     /// The low value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub low: Option<f64>,

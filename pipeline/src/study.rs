@@ -6,11 +6,19 @@
 //! `comparison.*`, `sensitivity.*`, `uncertainty.*` and a report that compares them
 //! ([`run_study`]). A file with none of these sections is one plan ([`Pipeline::Plan`]).
 
+mod field_path;
+mod outcomes;
 pub mod sensitivity;
 pub mod uncertainty;
 
+pub use field_path::{
+    holds_whole_number, number_of, rates_only, set_number, value_at, value_at_mut, RATING_ONLY,
+};
+use outcomes::{limiting_mode, sensitivity_rows, uncertainty_rows};
+
 use crate::locate::FieldLocations;
 use crate::plan::{is_folder_name, lay_over, Lists, Plan, PlanCost, PlanError};
+use crate::run::rates_alike;
 use crate::run::{
     check_recording_target, io_error, run_all_from, CaseSource, OutputKind, RunError, RunOptions,
     RunReport, Staging,
@@ -18,10 +26,9 @@ use crate::run::{
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
     sensitivity_frame, uncertainty_frame, variant_rows, variants_frame, write_csv, write_parquet,
-    write_variants_report, DamageRow, SensitivityRow, UncertaintyRow, VariantOutcome, VariantRow,
+    write_variants_report, SensitivityRow, UncertaintyRow, VariantOutcome, VariantRow,
     VariantsReport,
 };
-use ptolife_stages::fatigue::damage::{limiting_duty_cycle, GearDutyCycle};
 use sensitivity::SensitivityPoint;
 use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
@@ -184,6 +191,25 @@ impl Study {
         plans
     }
 
+    /// For each of [`Self::plans`], the index of the plan whose cases it is rated on instead of
+    /// simulating its own: the baseline's (the first), for a sensitivity point or uncertainty
+    /// sample that changes only what rates the stresses ([`RATING_ONLY`]).
+    pub fn rated_from(&self) -> Vec<Option<usize>> {
+        let baseline = &self.variants[0].plan;
+        let rated = |paths: &[&str], plan: &Plan| {
+            (paths.iter().all(|p| rates_only(p)) && rates_alike(plan, baseline)).then_some(0)
+        };
+        let mut from = vec![None; self.variants.len()];
+        for point in &self.sensitivity {
+            from.extend(point.plans.iter().map(|p| rated(&[&point.path], p)));
+        }
+        if let Some(u) = &self.uncertainty {
+            let paths: Vec<&str> = u.parameters.iter().map(|(p, _)| p.as_str()).collect();
+            from.extend(u.samples.iter().map(|s| rated(&paths, &s.plan)));
+        }
+        from
+    }
+
     fn of(file: &str, text: &str, base: Plan, sections: Sections) -> Result<Self, PlanError> {
         let Sections {
             variants,
@@ -296,6 +322,7 @@ impl Study {
                 .iter()
                 .map(|p| crate::spec::SensitivityParameterSpec {
                     path: p.path.clone(),
+                    label: (p.label != p.path).then(|| p.label.clone()),
                     low: Some(p.values[0]),
                     high: Some(p.values[1]),
                     relative: None,
@@ -321,21 +348,25 @@ impl Study {
         })
     }
 
-    /// What the whole study will cost: every variant, sensitivity point and uncertainty sample,
-    /// and the study's own files.
+    /// What the whole study will cost run here: every variant, sensitivity point and
+    /// uncertainty sample (one rated on the baseline's stresses, [`Self::rated_from`], simulates
+    /// nothing and costs next to no CPU), and the study's own files.
     pub fn cost(&self) -> PlanCost {
-        let variants = self.variants.iter().map(|v| v.plan.cost());
-        let points = self
-            .sensitivity
-            .iter()
-            .flat_map(|p| p.plans.iter().map(Plan::cost));
-        let samples = self
-            .uncertainty
-            .iter()
-            .flat_map(|u| u.samples.iter().map(|s| s.plan.cost()));
-        let plans = variants
-            .chain(points)
-            .chain(samples)
+        let plans = self
+            .plans()
+            .into_iter()
+            .zip(self.rated_from())
+            .map(|((plan, _), rated)| {
+                let cost = plan.cost();
+                match rated {
+                    None => cost,
+                    Some(_) => PlanCost {
+                        simulated_s: 0.0,
+                        cpu_s: 0.0,
+                        ..cost
+                    },
+                }
+            })
             .fold(PlanCost::default(), |a, b| a + b);
         PlanCost {
             written_bytes: plans.written_bytes
@@ -408,77 +439,31 @@ impl<'a> PlanContext<'a> {
         doc["rerun"] = Value::from("off");
         doc["outputs"]["signals"] = Value::from("off");
         let mut plan = self.resolve(doc, folder)?;
-        // Nor its cycles, which the study does not read: a design review's 36 points would
-        // write 0.9 GB of them.
+        // Nor its cycles, which the study does not read: the 36 points a design review had
+        // before the rating's assumptions joined them would have written 0.9 GB.
         plan.cycles_file = false;
         Ok(plan)
     }
 }
 
 impl PlanContext<'_> {
-    /// The number at field path `path` of `baseline`, which `at` (a section's item) names; an
-    /// error at `<at>.path` when there is none.
+    /// The number field path `path` stands for in `baseline` ([`number_of`]), which `at` (a
+    /// section's item) names; an error at `<at>.path` when there is none.
     pub(crate) fn number_at(
         &self,
         baseline: &Value,
         path: &str,
         at: &str,
     ) -> Result<f64, PlanError> {
-        value_at(baseline, path)
-            .and_then(Value::as_f64)
-            .ok_or_else(|| {
-                self.error(
-                    format!("{at}.path"),
-                    format!(
-                        "no number at `{path}` in the complete file (`ptolife validate` prints it)"
-                    ),
-                )
-            })
+        number_of(baseline, path).ok_or_else(|| {
+            self.error(
+                format!("{at}.path"),
+                format!(
+                    "no number at `{path}` in the complete file (`ptolife validate` prints it)"
+                ),
+            )
+        })
     }
-}
-
-/// The value at field path `path` (`a.b[2].c`) of `doc`.
-pub fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
-    path_steps(path).try_fold(doc, |v, step| match step {
-        Step::Key(k) => v.get(k),
-        Step::Index(i) => v.get(i),
-        Step::Id(id) => v
-            .as_sequence()?
-            .iter()
-            .find(|item| item.get("id").and_then(Value::as_str) == Some(id)),
-    })
-}
-
-/// The same, to change it.
-pub fn value_at_mut<'v>(doc: &'v mut Value, path: &str) -> Option<&'v mut Value> {
-    path_steps(path).try_fold(doc, |v, step| match step {
-        Step::Key(k) => v.get_mut(k),
-        Step::Index(i) => v.get_mut(i),
-        Step::Id(id) => v
-            .as_sequence_mut()?
-            .iter_mut()
-            .find(|item| item.get("id").and_then(Value::as_str) == Some(id)),
-    })
-}
-
-enum Step<'p> {
-    Key(&'p str),
-    Index(usize),
-    /// The item of a list whose `id` is this: `couplings[clutch]`.
-    Id(&'p str),
-}
-
-/// `a.b[2].c` as `a`, `b`, 2, `c`; `couplings[clutch]` as `couplings`, the item of id `clutch`.
-fn path_steps(path: &str) -> impl Iterator<Item = Step<'_>> {
-    path.split('.').flat_map(|part| {
-        let (key, indices) = part.split_once('[').unwrap_or((part, ""));
-        std::iter::once(Step::Key(key)).chain(indices.split('[').filter(|s| !s.is_empty()).map(
-            |i| {
-                let i = i.trim_end_matches(']');
-                i.parse().map_or(Step::Id(i), Step::Index)
-            },
-        ))
-    })
 }
 
 /// `over` laid over the complete file `base` as phase 1 lays a file over its presets: mappings
@@ -559,7 +544,11 @@ pub(crate) fn run_study_from(
         .into_iter()
         .map(|(plan, folder)| (plan, dir.join(folder)))
         .collect();
-    let mut reports = run_all_from(&plans, options, source)?.into_iter();
+    let rated_from = match source {
+        CaseSource::Simulate => study.rated_from(),
+        CaseSource::Recorded(_) => vec![None; plans.len()],
+    };
+    let mut reports = run_all_from(&plans, options, source, &rated_from)?.into_iter();
     let variants: Vec<(String, RunReport)> = study
         .variants
         .iter()
@@ -631,110 +620,6 @@ pub(crate) fn run_study_from(
         uncertainty: uncertainty.map(|(rows, _)| rows).unwrap_or_default(),
         elapsed: started.elapsed(),
     })
-}
-
-/// The baseline's limiting row at both ends of every sensitivity point of `study`, from the
-/// points' runs (`reports`, in the points' order).
-fn sensitivity_rows(
-    study: &Study,
-    baseline: &VariantOutcome,
-    reports: &[[RunReport; 2]],
-) -> Vec<SensitivityRow> {
-    let Some(limiting) = limiting_duty_cycle(&baseline.duty_cycle) else {
-        return Vec::new();
-    };
-    let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
-    let mut rows = Vec::new();
-    for (point, ends_run) in study.sensitivity.iter().zip(reports) {
-        let mut ends = [(f64::NAN, None); 2];
-        for (end, report) in ends_run.iter().enumerate() {
-            let same = report
-                .duty_cycle
-                .iter()
-                .find(|r| r.gear == limiting.gear && r.failure == limiting.failure);
-            ends[end] = same.map_or((f64::NAN, None), |r| {
-                (r.damage.life_hours, r.damage.safety_factor)
-            });
-        }
-        rows.push(SensitivityRow {
-            parameter: point.path.clone(),
-            reason: point.reason.clone(),
-            value: point.value,
-            low: point.values[0],
-            high: point.values[1],
-            gear: limiting.gear.clone(),
-            failure_mode: limiting.failure,
-            life_hours: [limiting.damage.life_hours, ends[0].0, ends[1].0],
-            safety_factor: [limiting.damage.safety_factor, ends[0].1, ends[1].1],
-            required_life_h,
-        });
-    }
-    rows
-}
-
-/// Each of the baseline's gears and failure modes over the uncertainty samples of `study`, from
-/// the samples' runs (`reports`), and the index of the baseline's limiting one.
-fn uncertainty_rows(
-    study: &Study,
-    baseline: &VariantOutcome,
-    reports: &[RunReport],
-) -> Option<(Vec<UncertaintyRow>, usize)> {
-    study.uncertainty.as_ref()?;
-    let duty: Vec<&Vec<GearDutyCycle>> = reports.iter().map(|r| &r.duty_cycle).collect();
-    let required_life_h = study.variants[0].plan.fatigue.rating.required_life_h;
-    let rows: Vec<UncertaintyRow> = baseline
-        .duty_cycle
-        .iter()
-        .map(|row| {
-            let same: Vec<_> = duty
-                .iter()
-                .map(|d| {
-                    d.iter()
-                        .find(|r| r.gear == row.gear && r.failure == row.failure)
-                        .map(|r| r.damage)
-                })
-                .collect();
-            let probabilities: Option<Vec<f64>> = same
-                .iter()
-                .map(|d| d.and_then(|d| d.failure_probability))
-                .collect();
-            UncertaintyRow {
-                gear: row.gear.clone(),
-                failure_mode: row.failure,
-                lives_h: same
-                    .iter()
-                    .map(|d| d.map_or(f64::NAN, |d| d.life_hours))
-                    .collect(),
-                failure_probabilities: probabilities,
-                required_life_h,
-            }
-        })
-        .collect();
-    let limiting = limiting_duty_cycle(&baseline.duty_cycle)
-        .and_then(|l| {
-            rows.iter()
-                .position(|r| r.gear == l.gear && r.failure_mode == l.failure)
-        })
-        .unwrap_or(0);
-    Some((rows, limiting))
-}
-
-/// The drive mode with the largest share of `row`'s duty-cycle damage (hours × damage per hour);
-/// `None` when no mode adds any.
-fn limiting_mode(plan: &Plan, damage: &[DamageRow], row: &GearDutyCycle) -> Option<String> {
-    plan.modes
-        .iter()
-        .zip(&plan.fatigue.duty_hours)
-        .filter_map(|(planned, &hours)| {
-            let id = &planned.mode.id;
-            damage
-                .iter()
-                .find(|d| &d.mode_id == id && d.gear == row.gear && d.failure_mode == row.failure)
-                .map(|d| (id, hours * d.damage_per_hour))
-        })
-        .filter(|(_, share)| *share > 0.0)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(id, _)| id.clone())
 }
 
 #[cfg(test)]
@@ -843,6 +728,28 @@ mod tests {
             .find(|p| p.path == "driveline.friction_coefficient")
             .unwrap();
         assert_eq!((friction.value, friction.values), (0.06, [0.04, 0.08]));
+        // The rating's assumptions are in the set: the material's grade moves its whole curve
+        // (ISO 6336-5's ML to ME), an accuracy grade stays a whole number.
+        let point = |path: &str| s.sensitivity.iter().find(|p| p.path == path).unwrap();
+        let contact = point("fatigue.material.contact");
+        assert_eq!((contact.value, contact.values), (1500.0, [1300.0, 1650.0]));
+        let curve = |p: &Plan| p.fatigue.rating.contact.points().to_vec();
+        let (ml, mq) = (curve(&contact.plans[0]), curve(&s.variants[0].plan));
+        for ((n, at_ml), (m, at_mq)) in ml.iter().zip(&mq) {
+            assert_eq!(n, m);
+            assert!(
+                (at_ml / at_mq - 1300.0 / 1500.0).abs() < 1e-12,
+                "{ml:?} {mq:?}"
+            );
+        }
+        let grade = point("driveline.gears[0].accuracy_grade");
+        assert_eq!((grade.value, grade.values), (7.0, [6.0, 8.0]));
+        let accuracy = |p: &Plan| p.resolved.driveline.gears.clone().unwrap()[0].accuracy_grade;
+        assert_eq!(
+            (accuracy(&grade.plans[0]), accuracy(&grade.plans[1])),
+            (Some(6), Some(8))
+        );
+        assert_eq!(grade.label, "accuracy grade of gear 1");
         // With modes of the 540 position only, the sleeve into gear 4 and the drag of the 1000
         // position move nothing, and are left out.
         let only_540 = text.replace("pto540-g01, pto1000-g06", "pto540-g01");
@@ -850,11 +757,16 @@ mod tests {
             panic!("a file with a sensitivity section is a study")
         };
         let paths: Vec<&str> = s.sensitivity.iter().map(|p| p.path.as_str()).collect();
+        // So are the accuracy grades of gears 2 and 4, which no 540 mode loads.
         assert_eq!(
             paths.len(),
-            sensitivity::DEFAULT_PARAMETERS.len() - 2,
+            sensitivity::DEFAULT_PARAMETERS.len() - 4,
             "{paths:?}"
         );
+        assert!(!paths
+            .iter()
+            .any(|p| p.contains("gears[1].accuracy") || p.contains("gears[3].accuracy")));
+        assert!(paths.contains(&"driveline.gears[2].accuracy_grade"));
         assert!(paths.contains(&"driveline.couplings[sleeve-540].stiffness_nm_per_rad"));
         assert!(!paths
             .iter()
@@ -874,22 +786,6 @@ mod tests {
         assert_eq!(
             mass.plans[1].output,
             PathBuf::from("out/s/sensitivity/driveline-gears-0-lumped_mass_kg-high")
-        );
-    }
-
-    #[test]
-    fn field_paths_reach_into_maps_and_lists() {
-        let mut doc: Value = serde_yaml::from_str("a: {b: [{c: 1}, {c: 2.5}]}\nd: 3\n").unwrap();
-        assert_eq!(
-            value_at(&doc, "a.b[1].c").and_then(Value::as_f64),
-            Some(2.5)
-        );
-        assert_eq!(value_at(&doc, "d").and_then(Value::as_f64), Some(3.0));
-        assert!(value_at(&doc, "a.b[2].c").is_none() && value_at(&doc, "a.b[x]").is_none());
-        *value_at_mut(&mut doc, "a.b[0].c").unwrap() = Value::from(7.0);
-        assert_eq!(
-            value_at(&doc, "a.b[0].c").and_then(Value::as_f64),
-            Some(7.0)
         );
     }
 
@@ -922,5 +818,46 @@ mod tests {
                     .contains("driveline.bodies[engine].inertia_kg_m2 = -"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn only_a_sample_that_changes_only_the_rating_is_rated_and_a_grade_is_drawn_whole() {
+        let with = |parameters: &str| {
+            let text = BASE.replace(
+                "rerun: off\n",
+                &format!("rerun: off\nuncertainty:\n  samples: 6\n  parameters:\n{parameters}"),
+            );
+            match Pipeline::from_yaml("s.yaml", &text).unwrap() {
+                Pipeline::Study(s) => s,
+                Pipeline::Plan(_) => panic!("a file with uncertainty is a study"),
+            }
+        };
+        let material = "    - { path: fatigue.material.contact, distribution: uniform, low: 1300, high: 1650 }\n";
+        let grade = "    - { path: \"driveline.gears[0].accuracy_grade\", distribution: uniform, low: 5.5, high: 8.5 }\n";
+        // The baseline is simulated; the samples of the material alone are rated on it.
+        let s = with(material);
+        assert_eq!(
+            s.rated_from(),
+            [None, Some(0), Some(0), Some(0), Some(0), Some(0), Some(0)]
+        );
+        // With a grade beside it, which sets the load factors and so the stresses, none is.
+        let s = with(&format!("{material}{grade}"));
+        assert!(s.rated_from().iter().all(Option::is_none));
+        // Each grade drawn is a whole number from 6 to 8, recorded as the plan ran it.
+        let samples = &s.uncertainty.as_ref().unwrap().samples;
+        let mut grades = Vec::new();
+        for sample in samples {
+            let drawn = sample.values[1];
+            assert!(
+                drawn.fract() == 0.0 && (6.0..=8.0).contains(&drawn),
+                "{drawn}"
+            );
+            let planned = sample.plan.resolved.driveline.gears.clone().unwrap()[0].accuracy_grade;
+            assert_eq!(planned, Some(drawn as u32));
+            grades.push(drawn);
+        }
+        // Six Latin-hypercube strata of 5.5–8.5 give each grade twice.
+        grades.sort_by(f64::total_cmp);
+        assert_eq!(grades, [6.0, 6.0, 7.0, 7.0, 8.0, 8.0]);
     }
 }

@@ -238,7 +238,19 @@ pub const TABLES: &[TableDoc] = &[
         files: "sensitivity.parquet, sensitivity.csv (a study)",
         row: "one parameter, moved alone to both ends of its range about the first variant, for that variant's limiting gear and failure mode",
         columns: &[
-            column("parameter", "", "study", "its field path"),
+            column(
+                "parameter",
+                "",
+                "study",
+                "its field path; an S-N curve's (`fatigue.material.contact`) stands for its knee \
+                 stress σHlim or σFE, and the whole curve is scaled with it",
+            ),
+            column(
+                "label",
+                "",
+                "study",
+                "what it is, in words, as the tornado chart names it",
+            ),
             column("value", "", "study", "the baseline's value"),
             column("{low,high}", "", "study", "the ends of its range"),
             column("gear", "", "study", "the baseline's limiting gear"),

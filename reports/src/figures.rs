@@ -1,6 +1,7 @@
 //! The report's figures, drawn with plotters into SVG strings: the paper's Figs. 5, 8, 9, 10 and
 //! 11 for this run, and the fatigue figures (stress spectrum over the S-N curve, rainflow matrix,
-//! damage per mode). Every figure has axes with units and is sized for A4 width.
+//! damage per mode); a study's are in [`crate::study_figures`]. Every figure has axes with units
+//! and is sized for A4 width.
 
 use crate::tables::PositionModes;
 use plotters::coord::Shift;
@@ -9,11 +10,11 @@ use ptolife_stages::fatigue::from_to::{FromToCell, FromToMatrix};
 
 /// Width of every figure \[px\]: an A4 text column at 96 dpi.
 const WIDTH: u32 = 760;
-const HEIGHT: u32 = 340;
-const FONT: &str = "sans-serif";
+pub(crate) const HEIGHT: u32 = 340;
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Series colours (Okabe–Ito, readable by colour-blind readers).
-const COLOURS: [RGBColor; 4] = [
+pub(crate) const COLOURS: [RGBColor; 4] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -41,9 +42,9 @@ pub struct Figure {
     pub svg: String,
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+pub(crate) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
-fn draw(
+pub(crate) fn draw(
     id: &'static str,
     caption: String,
     height: u32,
@@ -95,7 +96,7 @@ fn log_span(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
 }
 
 /// The legend, one style for every figure.
-fn legend<'a, CT: plotters::coord::CoordTranslate>(
+pub(crate) fn legend<'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
     position: SeriesLabelPosition,
 ) -> Result<(), Box<dyn std::error::Error>> {
@@ -666,143 +667,6 @@ pub fn damage_shares(row: &str, shares: &[(String, f64)]) -> Result<Figure, Figu
                 let y = (n - 1 - i) as f64;
                 Rectangle::new([(0.0, y - 0.38), (s.1, y + 0.38)], COLOURS[1].filled())
             }))?;
-            Ok(())
-        },
-    )
-}
-
-/// The tornado chart of a sensitivity study: for each parameter (largest swing first) a bar from
-/// the limiting row's safety factor at the parameter's low end to its high end, the baseline's as
-/// a line, and S = 1 (the verdict) dashed. `parameters`: name and `[baseline, low, high]`.
-pub fn tornado(parameters: &[(String, [Option<f64>; 3])]) -> Result<Figure, FigureError> {
-    let mut bars: Vec<(&str, f64, f64, f64)> = parameters
-        .iter()
-        .filter_map(|(name, s)| match *s {
-            [Some(base), Some(low), Some(high)] => Some((name.as_str(), base, low, high)),
-            _ => None,
-        })
-        .collect();
-    bars.sort_by(|a, b| (b.3 - b.2).abs().total_cmp(&(a.3 - a.2).abs()));
-    let n = bars.len().max(1);
-    let values = bars.iter().flat_map(|b| [b.1, b.2, b.3]).chain([1.0]);
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-        (l.min(v), h.max(v))
-    });
-    let pad = 0.05 * (hi - lo).max(1e-3);
-    let height = 80 + 22 * n as u32;
-    draw(
-        "sensitivity-tornado",
-        "Safety factor of the limiting gear at each parameter's low (light) and high (dark) end; \
-         the baseline solid, S = 1 dashed"
-            .into(),
-        height,
-        |root| {
-            let mut chart = ChartBuilder::on(root)
-                .margin(8)
-                .x_label_area_size(40)
-                .y_label_area_size(300)
-                .build_cartesian_2d(lo - pad..hi + pad, -0.5f64..n as f64 - 0.5)?;
-            // The largest swing on top.
-            let row = |i: usize| (n - 1 - i) as f64;
-            chart
-                .configure_mesh()
-                .x_desc("safety factor S")
-                .max_light_lines(0)
-                .y_labels(n)
-                .y_label_formatter(&|y| {
-                    let from_top = n as f64 - 1.0 - y;
-                    bars.get(from_top.round().max(0.0) as usize)
-                        .filter(|_| (y - y.round()).abs() < 1e-6)
-                        .map(|b| b.0.to_string())
-                        .unwrap_or_default()
-                })
-                .y_label_style((FONT, 10))
-                .disable_y_mesh()
-                .draw()?;
-            for (i, &(_, base, low, high)) in bars.iter().enumerate() {
-                let y = row(i);
-                chart.draw_series([
-                    Rectangle::new(
-                        [(base, y - 0.35), (low, y + 0.35)],
-                        COLOURS[1].mix(0.45).filled(),
-                    ),
-                    Rectangle::new([(base, y - 0.35), (high, y + 0.35)], COLOURS[1].filled()),
-                ])?;
-            }
-            if let Some(&(_, base, _, _)) = bars.first() {
-                chart.draw_series(LineSeries::new(
-                    [(base, -0.5), (base, n as f64 - 0.5)],
-                    BLACK.stroke_width(1),
-                ))?;
-            }
-            chart.draw_series(DashedLineSeries::new(
-                [(1.0, -0.5), (1.0, n as f64 - 0.5)],
-                6,
-                4,
-                RED.stroke_width(1),
-            ))?;
-            Ok(())
-        },
-    )
-}
-
-/// The histogram of a row's life over the samples of an uncertainty study, on a log axis (20
-/// bins between the extremes of the finite lives), with the required life dashed.
-pub fn life_histogram(row: &str, lives_h: &[f64], required_h: f64) -> Result<Figure, FigureError> {
-    let finite: Vec<f64> = lives_h
-        .iter()
-        .copied()
-        .filter(|l| l.is_finite() && *l > 0.0)
-        .collect();
-    let (lo, hi) = finite
-        .iter()
-        .chain([&required_h])
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v.log10()), h.max(v.log10()))
-        });
-    let (lo, hi) = (lo - 0.05, hi + 0.05);
-    const BINS: usize = 20;
-    let width = (hi - lo) / BINS as f64;
-    let mut counts = [0u32; BINS];
-    for l in &finite {
-        counts[(((l.log10() - lo) / width) as usize).min(BINS - 1)] += 1;
-    }
-    let top = counts.iter().copied().max().unwrap_or(1).max(1);
-    draw(
-        "uncertainty-life",
-        format!(
-            "Duty-cycle life of {row} over the {} samples ({} without damage left out); the required \
-             life dashed",
-            lives_h.len(),
-            lives_h.len() - finite.len()
-        ),
-        HEIGHT,
-        |root| {
-            let mut chart = ChartBuilder::on(root)
-                .margin(8)
-                .x_label_area_size(40)
-                .y_label_area_size(50)
-                .build_cartesian_2d(lo..hi, 0.0..f64::from(top) * 1.1)?;
-            chart
-                .configure_mesh()
-                .x_desc("life [h]")
-                .y_desc("samples")
-                .x_label_formatter(&|x| format!("{:.0}", 10f64.powf(*x)))
-                .max_light_lines(0)
-                .draw()?;
-            chart.draw_series(counts.iter().enumerate().map(|(i, &c)| {
-                let x = lo + i as f64 * width;
-                Rectangle::new([(x, 0.0), (x + 0.95 * width, f64::from(c))], COLOURS[0].filled())
-            }))?;
-            chart.draw_series(DashedLineSeries::new(
-                [
-                    (required_h.log10(), 0.0),
-                    (required_h.log10(), f64::from(top) * 1.1),
-                ],
-                6,
-                4,
-                RED.stroke_width(1),
-            ))?;
             Ok(())
         },
     )

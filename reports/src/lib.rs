@@ -28,6 +28,7 @@ mod natural_modes;
 pub mod paper;
 mod report;
 mod schematic;
+pub mod study_figures;
 mod tables;
 mod terminal;
 mod variants;

@@ -126,6 +126,8 @@ pub fn variants_frame(rows: &[VariantRow]) -> Result<DataFrame, TableError> {
 pub struct SensitivityRow {
     /// Field path of the parameter.
     pub parameter: String,
+    /// What it is, in words.
+    pub label: String,
     /// Why this range.
     pub reason: String,
     /// The baseline's value, the low and the high.
@@ -187,6 +189,7 @@ pub fn sensitivity_frame(rows: &[SensitivityRow]) -> Result<DataFrame, TableErro
     let columns = RowColumns(rows);
     DataFrame::new_infer_height(vec![
         columns.text("parameter", |r| &r.parameter),
+        columns.text("label", |r| &r.label),
         columns.number("value", |r| r.value),
         columns.number("low", |r| r.low),
         columns.number("high", |r| r.high),
@@ -221,11 +224,52 @@ fn significant(x: f64) -> String {
         .map_or_else(|_| x.to_string(), |r| r.to_string())
 }
 
+/// The tornado chart's bars of `rows`, in their order.
+fn tornado_bars(rows: &[SensitivityRow]) -> Vec<crate::study_figures::TornadoBar> {
+    rows.iter()
+        .map(|r| crate::study_figures::TornadoBar {
+            label: r.label.clone(),
+            safety_factor: r.safety_factor,
+            flips_verdict: r.flips_verdict(),
+        })
+        .collect()
+}
+
+/// The sentence that names the three parameters whose ranges move the limiting row's safety
+/// factor most, with the S each spans.
+fn hangs_on(rows: &[SensitivityRow], bars: &[crate::study_figures::TornadoBar]) -> String {
+    let named: Vec<String> = crate::study_figures::tornado_order(bars)
+        .into_iter()
+        .filter(|&i| bars[i].largest_change().is_some_and(|c| c > 0.0))
+        .take(3)
+        .map(|i| {
+            let [_, low, high] = rows[i].safety_factor.map(|s| s.unwrap_or(f64::NAN));
+            format!(
+                "{} (S {} … {})",
+                rows[i].label,
+                fixed(low, 3),
+                fixed(high, 3)
+            )
+        })
+        .collect();
+    match named.len() {
+        0 => "No parameter's range moves the verdict.".into(),
+        1 => format!("The verdict hangs on {}.", named[0]),
+        _ => format!(
+            "The verdict hangs most on {} and {}.",
+            named[..named.len() - 1].join(", "),
+            named[named.len() - 1]
+        ),
+    }
+}
+
 fn sensitivity_table(rows: &[SensitivityRow]) -> Table {
+    let order = crate::study_figures::tornado_order(&tornado_bars(rows));
     let optional = |x: Option<f64>, digits: usize| x.map_or("—".into(), |x| fixed(x, digits));
     Table {
         header: [
             "parameter",
+            "field path",
             "value",
             "low … high",
             "life [h] low … high",
@@ -236,10 +280,12 @@ fn sensitivity_table(rows: &[SensitivityRow]) -> Table {
         ]
         .map(String::from)
         .to_vec(),
-        rows: rows
+        rows: order
             .iter()
-            .map(|r| {
+            .map(|&i| {
+                let r = &rows[i];
                 vec![
+                    r.label.clone(),
                     r.parameter.clone(),
                     significant(r.value),
                     format!("{} … {}", significant(r.low), significant(r.high)),
@@ -259,11 +305,11 @@ fn sensitivity_table(rows: &[SensitivityRow]) -> Table {
                 ]
             })
             .collect(),
-        marked: rows
+        marked: order
             .iter()
             .enumerate()
-            .filter(|(_, r)| r.flips_verdict())
-            .map(|(i, _)| i)
+            .filter(|(_, &i)| rows[i].flips_verdict())
+            .map(|(row, _)| row)
             .collect(),
     }
 }
@@ -537,13 +583,9 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
             first.failure_mode,
             fixed(first.required_life_h, 0)
         );
-        let tornado = crate::figures::tornado(
-            &report
-                .sensitivity
-                .iter()
-                .map(|r| (r.parameter.clone(), r.safety_factor))
-                .collect::<Vec<_>>(),
-        )?;
+        let bars = tornado_bars(report.sensitivity);
+        let tornado = crate::study_figures::tornado(&bars)?;
+        let intro = format!("{intro} {}", hangs_on(report.sensitivity, &bars));
         write_figure(dir, &tornado)?;
         let _ = write!(
             html,
@@ -592,10 +634,12 @@ pub fn write_variants_report(report: &VariantsReport, dir: &Path) -> Result<Stri
             table.markdown()
         );
         if let Some(row) = rows.get(limiting) {
-            let histogram = crate::figures::life_histogram(
+            let n = row.lives_h.len();
+            let histogram = crate::study_figures::life_histogram(
                 &format!("{} {}", row.gear, row.failure_mode),
                 &row.lives_h,
                 row.required_life_h,
+                [0.1, 0.5, 0.9].map(|p| row.life_percentile(p, n)),
             )?;
             write_figure(dir, &histogram)?;
             let _ = writeln!(

@@ -595,25 +595,35 @@ impl Downstream<'_> {
     /// `damage`: each gear's worst tooth on its permissible curve of this mode.
     fn damage(&mut self, cycles: Option<&ToothCycles>) -> Vec<GearDamage> {
         let (plan, planned) = (self.plan, self.planned);
-        let Some(cycles) = cycles.filter(|_| plan.stages.damage) else {
-            return Vec::new();
-        };
-        let failures: Vec<FailureMode> = planned
-            .histories
-            .histories
-            .iter()
-            .map(|h| h.failure)
-            .collect();
-        self.timer.time(Timed::Damage, || {
-            rate_gears(
-                cycles,
-                &plan.fatigue.rating,
-                &failures,
-                &planned.rating.curves,
-                plan.settings.duration_s,
-            )
-        })
+        match cycles.filter(|_| plan.stages.damage) {
+            Some(cycles) => self
+                .timer
+                .time(Timed::Damage, || rate_mode(plan, planned, cycles)),
+            None => Vec::new(),
+        }
     }
+}
+
+/// The `damage` stage of `planned` on its counted `cycles`: each stress history's worst tooth on
+/// its permissible curve of the mode.
+pub(crate) fn rate_mode(
+    plan: &Plan,
+    planned: &PlannedMode,
+    cycles: &ToothCycles,
+) -> Vec<GearDamage> {
+    let failures: Vec<FailureMode> = planned
+        .histories
+        .histories
+        .iter()
+        .map(|h| h.failure)
+        .collect();
+    rate_gears(
+        cycles,
+        &plan.fatigue.rating,
+        &failures,
+        &planned.rating.curves,
+        plan.settings.duration_s,
+    )
 }
 
 /// The fine grid over the output rate: the plan's oversampling when the tooth stresses or the

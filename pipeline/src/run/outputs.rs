@@ -3,7 +3,7 @@
 //! [`ModeOutput`]s, and, once the mode is done, `cycles/<mode_id>.parquet` and
 //! `spectra/<mode_id>.parquet`.
 
-use super::chain::{ModeOutcome, ModeOutput, Timed};
+use super::chain::{ModeOutput, Timed};
 use super::report::TraceRecorder;
 use super::RunError;
 use crate::recording::ModeRecorder;
@@ -13,6 +13,7 @@ use ptolife_reports::{
     SpectraColumns,
 };
 use ptolife_stages::dynamics::signal::{Quantity, Signal, SignalBlock};
+use ptolife_stages::fatigue::damage::GearDamage;
 use ptolife_stages::fatigue::histories::StressHistory;
 use ptolife_stages::fatigue::spectrum::cumulative_levels_mpa;
 use ptolife_stages::fatigue::tooth_rainflow::ToothCycles;
@@ -243,22 +244,24 @@ fn spectra_columns(
     c
 }
 
-/// `spectra/<mode_id>.parquet` of a finished mode whose stress histories are `histories`, its output samples
-/// `sample_period_s` apart.
+/// `spectra/<mode_id>.parquet` of a finished mode whose stress histories are `histories`, its
+/// output samples `sample_period_s` apart and `force` its first loaded mesh's force signal. The
+/// worst tooth of each history, whose stress spectrum it holds, is the one the damage rated on
+/// the counted cycles picked: a mode rated again on another curve may pick another.
 pub(super) fn write_spectra(
-    outcome: &ModeOutcome,
+    (cycles, damage): (Option<&ToothCycles>, &[GearDamage]),
     spectra: &LoadSpectra,
+    force: &Signal,
     histories: &[StressHistory],
     sample_period_s: f64,
     path: &Path,
 ) -> Result<(), RunError> {
-    let worst: Vec<WorstTooth> = match &outcome.cycles {
+    let worst: Vec<WorstTooth> = match cycles {
         Some(cycles) => histories
             .iter()
             .enumerate()
             .map(|(h, history)| {
-                let tooth = outcome
-                    .damage
+                let tooth = damage
                     .iter()
                     .find(|g| g.history == h)
                     .map_or(0, |g| g.worst_tooth);
@@ -271,7 +274,7 @@ pub(super) fn write_spectra(
             .collect(),
         None => Vec::new(),
     };
-    let columns = spectra_columns(spectra, &outcome.pairs[0].force(), sample_period_s, &worst);
+    let columns = spectra_columns(spectra, force, sample_period_s, &worst);
     Ok(write_parquet(&mut spectra_frame(columns)?, path)?)
 }
 

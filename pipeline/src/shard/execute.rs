@@ -125,6 +125,7 @@ pub fn run_shard(
             plan,
             dir,
             recording: CaseRecording::PerMode,
+            dependents: Vec::new(),
         })
         .collect();
     let refs: Vec<CaseRef> = to_run.iter().map(|&i| all[i].at).collect();

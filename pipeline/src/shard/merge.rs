@@ -76,7 +76,7 @@ pub fn merge(shards: &[PathBuf], options: &RunOptions) -> Result<Merged, RunErro
                 .output
                 .clone()
                 .unwrap_or_else(|| plan.output.clone());
-            let mut reports = run_all_from(&[(plan, output)], options, &source)?;
+            let mut reports = run_all_from(&[(plan, output)], options, &source, &[None])?;
             Merged::Plan(reports.pop().expect("one plan, one report"))
         }
         Pipeline::Study(study) => Merged::Study(run_study_from(study, options, &source)?),

@@ -1,7 +1,7 @@
 //! The `uncertainty` section: the uncertain parameters' distributions about the baseline,
 //! sampled by Latin hypercube, every sample a plan of its own ([`UncertaintyStudy`]).
 
-use super::{value_at_mut, PlanContext};
+use super::{holds_whole_number, set_number, PlanContext};
 use crate::plan::{Plan, PlanError};
 use crate::spec::{DistributionKind, UncertaintySpec};
 use ptolife_stages::uncertainty::{latin_hypercube, Distribution, ParameterDistribution};
@@ -101,14 +101,29 @@ pub(super) fn study(
         ));
     }
     let distributions: Vec<ParameterDistribution> = parameters.iter().map(|p| p.1).collect();
-    let points = latin_hypercube(&distributions, spec.samples as usize, spec.seed);
+    // A whole-number field (an accuracy grade) takes each draw rounded to its nearest whole
+    // number, and the sample records what it ran: a uniform draw from 5.5 to 8.5 is grade 6, 7
+    // or 8 alike.
+    let whole: Vec<bool> = parameters
+        .iter()
+        .map(|(path, _)| holds_whole_number(baseline, path))
+        .collect();
+    let points: Vec<Vec<f64>> = latin_hypercube(&distributions, spec.samples as usize, spec.seed)
+        .into_iter()
+        .map(|draw| {
+            draw.iter()
+                .zip(&whole)
+                .map(|(&v, &whole)| if whole { v.round() } else { v })
+                .collect()
+        })
+        .collect();
     let samples = points
         .into_iter()
         .enumerate()
         .map(|(i, values)| {
             let mut doc = baseline.clone();
             for ((path, _), &v) in parameters.iter().zip(&values) {
-                *value_at_mut(&mut doc, path).expect("found above") = Value::from(v);
+                set_number(&mut doc, path, v);
             }
             let folder = format!("uncertainty/{}", UncertaintyStudy::folder(i));
             let plan = context.resolve_point(doc, &folder).map_err(|e| {
