@@ -678,8 +678,8 @@ fn a_run_states_its_cases_and_their_cost_before_it_starts() {
     let (file, _) = pipeline_file("cost", SHORT);
     let result = ptolife(&["run", file.to_str().unwrap()]);
     assert!(result.status.success());
-    // One mode, 0.1 s + 0.2 s: 18 000 steps of 1/60 000 s plus the mesh jumps, at 0.57 µs each
-    // 0.011 s.
+    // One mode, 0.1 s + 0.2 s: 18 000 steps of 1/60 000 s plus the mesh jumps, at 1.0 µs each
+    // 0.02 s.
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(
         stderr.starts_with("1 case (0.3 s of driveline time), about 0.0 s of CPU"),

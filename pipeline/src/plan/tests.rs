@@ -421,7 +421,7 @@ fn the_cost_of_a_plan_is_its_cases_and_their_integration_steps() {
     assert_eq!(cost.cases, 24);
     assert!((cost.simulated_s - 24.0 * 13.0).abs() < 1e-9);
     // 60 000 steps per simulated second and the mesh jumps (a few thousand a second): between
-    // 60 000 and 70 000 steps per second at 0.57 µs.
+    // 60 000 and 70 000 steps per second, each at `CPU_S_PER_STEP`.
     let per_second = cost.cpu_s / cost.simulated_s / CPU_S_PER_STEP;
     assert!((60_000.0..70_000.0).contains(&per_second), "{per_second}");
     assert_eq!(cost.written_bytes, plan.estimated_bytes());
