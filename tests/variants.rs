@@ -282,42 +282,78 @@ fn a_point_that_changes_only_the_rating_is_rated_on_the_baselines_stresses_as_a_
     assert!(simulated("driveline-friction_coefficient-low"));
     // Each file a rated point wrote is, byte for byte, what a run of its own complete file
     // writes, simulating: the same stresses, cycles and worst teeth, rated on the same curves.
-    // Only the wall times differ, and the run of the file keeps its cycles besides, which its
-    // folder's marker lists among what it wrote.
     for point in [
         "fatigue-material-contact-low",
         "fatigue-strength-root_roughness_rz_um-high",
     ] {
-        let rated = out.join("sensitivity").join(point);
-        let own = out.parent().unwrap().join(format!("own-{point}"));
-        crate::field::run_ok(&[
-            "run",
-            rated.join("resolved.yaml").to_str().unwrap(),
-            "--out",
-            own.to_str().unwrap(),
-            "--force",
-        ]);
-        let files = files_under(&rated);
-        assert!(files.iter().any(|f| f.starts_with("spectra")), "{files:?}");
-        // Nothing the run of the file wrote is missing but its cycles.
-        for f in files_under(&own) {
-            assert!(
-                files.contains(&f) || f.starts_with("cycles"),
-                "{point}: {} not written",
-                f.display()
-            );
-        }
-        for f in files
-            .iter()
-            .filter(|f| !["timings.csv", ".ptolife-output"].contains(&f.to_str().unwrap()))
-        {
-            assert!(
-                std::fs::read(rated.join(f)).unwrap() == std::fs::read(own.join(f)).unwrap(),
-                "{point}: {} differs",
-                f.display()
-            );
-        }
+        assert_as_its_own_run(
+            &out.join("sensitivity").join(point),
+            &out.parent().unwrap().join(format!("own-{point}")),
+        );
     }
+}
+
+/// Each file `rated` holds is byte for byte what a run of its own `resolved.yaml` writes, and
+/// that run wrote nothing else but its cycles: the wall times, and the folder's marker that
+/// lists the cycles besides, aside.
+fn assert_as_its_own_run(rated: &Path, own: &Path) {
+    crate::field::run_ok(&[
+        "run",
+        rated.join("resolved.yaml").to_str().unwrap(),
+        "--out",
+        own.to_str().unwrap(),
+        "--force",
+    ]);
+    let files = files_under(rated);
+    assert!(files.iter().any(|f| f.starts_with("spectra")), "{files:?}");
+    for f in files
+        .iter()
+        .filter(|f| !["timings.csv", ".ptolife-output"].contains(&f.to_str().unwrap()))
+    {
+        assert!(
+            std::fs::read(rated.join(f)).unwrap() == std::fs::read(own.join(f)).unwrap(),
+            "{}: {} differs",
+            rated.display(),
+            f.display()
+        );
+    }
+    for f in files_under(own) {
+        assert!(
+            files.contains(&f) || f.starts_with("cycles"),
+            "{}: {} not written",
+            rated.display(),
+            f.display()
+        );
+    }
+}
+
+#[test]
+fn samples_that_change_only_the_rating_are_rated_realization_by_realization() {
+    // A tiller's random load in two realizations, and samples of the material and the oil
+    // alone: every sample is rated on the baseline's cases, each realization on its own.
+    let (file, out) = pipeline_file(
+        "uncertainty-rated",
+        "name: unc\noutput: OUT\ndriveline: { preset: shao2022 }\n\
+         drive_modes:\n  - { id: till-540, gear_position: pto540, pto_speed_rpm: 540, pto_torque_nm: 1000 }\n\
+         excitation:\n  load: { kind: rotary_tiller }\n\
+         simulation: { duration_s: 1, warmup_s: 0.5, realizations: 2 }\n\
+         stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\nrerun: off\n\
+         uncertainty:\n  samples: 2\n  parameters:\n\
+         \x20   - { path: fatigue.material.contact, distribution: uniform, low: 1300, high: 1650 }\n\
+         \x20   - { path: fatigue.strength.lubricant.viscosity_40c_mm2_per_s, distribution: uniform, low: 46, high: 100 }\n",
+    );
+    run_ok(&file);
+    let sample = out.join("uncertainty/sample-001");
+    let timings = read_csv(&sample.join("timings.csv"));
+    assert!(f64s(&timings, "simulate_s").iter().all(|&t| t == 0.0));
+    // damage.csv holds the spread over both realizations: each was rated on its own.
+    let damage = read_csv(&sample.join("damage.csv"));
+    let (p05, p95) = (
+        f64s(&damage, "damage_per_hour_p05"),
+        f64s(&damage, "damage_per_hour_p95"),
+    );
+    assert!(p05.iter().zip(&p95).any(|(a, b)| a < b), "{p05:?} {p95:?}");
+    assert_as_its_own_run(&sample, &out.parent().unwrap().join("own-sample-001"));
 }
 
 #[test]
