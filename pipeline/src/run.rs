@@ -346,7 +346,7 @@ pub(crate) fn run_all_from(
                 .filter(|c| rated_from[c.plan].is_none())
                 .collect();
             let results = simulate_cases(&targets, &simulated, options)?;
-            rerate::complete(&cases, simulated.into_iter().zip(results), rated_from)?
+            rerate::complete(&cases, simulated.into_iter().zip(results))?
         }
         CaseSource::Recorded(read) => {
             let mut all = Vec::new();

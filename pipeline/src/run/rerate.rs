@@ -60,7 +60,6 @@ pub(super) fn rate_dependents(
 pub(super) fn complete(
     cases: &[CaseRef],
     simulated: impl Iterator<Item = (CaseRef, Result<ModeResult, RunError>)>,
-    rated_from: &[Option<usize>],
 ) -> Result<Vec<Result<ModeResult, RunError>>, RunError> {
     let mut done: HashMap<CaseRef, ModeResult> = HashMap::new();
     for (case, result) in simulated {
@@ -72,10 +71,7 @@ pub(super) fn complete(
     }
     Ok(cases
         .iter()
-        .map(|case| {
-            debug_assert!(rated_from[case.plan].is_none() || done.contains_key(case));
-            Ok(done.remove(case).expect("every case simulated or rated"))
-        })
+        .map(|case| Ok(done.remove(case).expect("every case simulated or rated")))
         .collect())
 }
 
