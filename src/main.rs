@@ -5,7 +5,7 @@ use clap::{Parser, Subcommand};
 use ptolife_pipeline::modes::{modes_text, position_modes};
 use ptolife_pipeline::presets::{self, PresetKind, PRESETS};
 use ptolife_pipeline::{
-    calibrate, run, run_study, shard, Pipeline, RunError, RunOptions, StagingPolicy,
+    calibrate, run, run_study, shard, Pipeline, Reuse, RunError, RunOptions, StagingPolicy,
 };
 use ptolife_reports::{
     duty_cycle_text, summary_text, variant_verdicts, verdict_headline, VariantsReport,
@@ -382,13 +382,21 @@ fn execute(command: Command) -> Result<(), Failure> {
                     print_run(&run(&plan, &options).map_err(failure)?);
                 }
                 Pipeline::Study(study) => {
+                    let reuse = study.rated_from();
+                    let reused = |kind: Reuse| {
+                        reuse
+                            .iter()
+                            .filter(|r| r.is_some_and(|(_, k)| k == kind))
+                            .count()
+                    };
                     eprintln!(
                         "{} variant(s), {} sensitivity run(s), {} uncertainty sample(s), {} of \
-                         them rated on the baseline's stresses: {}",
+                         them rated on the baseline's stresses and {} on its simulation: {}",
                         study.variants.len(),
                         2 * study.sensitivity.len(),
                         study.uncertainty.as_ref().map_or(0, |u| u.samples.len()),
-                        study.rated_from().iter().flatten().count(),
+                        reused(Reuse::Stresses),
+                        reused(Reuse::Simulation),
                         study.cost()
                     );
                     print_study(&run_study(&study, &options).map_err(failure)?);

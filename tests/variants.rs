@@ -262,13 +262,14 @@ fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
 }
 
 #[test]
-fn a_point_that_changes_only_the_rating_is_rated_on_the_baselines_stresses_as_a_run_of_it_would_be()
-{
+fn a_point_that_changes_only_the_rating_or_the_stresses_reuses_the_baselines_as_a_run_of_it_would_be(
+) {
     let (file, out) = sensitivity_pipeline(
         "sensitivity-rated",
         "  parameters:\n    - { path: fatigue.material.contact, low: 1300, high: 1650 }\n\
          \x20   - { path: fatigue.strength.root_roughness_rz_um, low: 6, high: 19 }\n\
-         \x20   - { path: driveline.friction_coefficient, low: 0.04, high: 0.08 }\n",
+         \x20   - { path: driveline.friction_coefficient, low: 0.04, high: 0.08 }\n\
+         \x20   - { path: \"driveline.gears[1].accuracy_grade\", low: 6, high: 8 }\n",
     );
     run_ok(&file);
     let simulated = |point: &str| {
@@ -280,11 +281,15 @@ fn a_point_that_changes_only_the_rating_is_rated_on_the_baselines_stresses_as_a_
     assert!(!simulated("fatigue-material-contact-low"));
     assert!(!simulated("fatigue-strength-root_roughness_rz_um-high"));
     assert!(simulated("driveline-friction_coefficient-low"));
+    // The accuracy grade sets the load factors, and so the stresses, not the dynamics: the
+    // point's stages run on the baseline's simulation.
+    assert!(!simulated("driveline-gears-1-accuracy_grade-high"));
     // Each file a rated point wrote is, byte for byte, what a run of its own complete file
     // writes, simulating: the same stresses, cycles and worst teeth, rated on the same curves.
     for point in [
         "fatigue-material-contact-low",
         "fatigue-strength-root_roughness_rz_um-high",
+        "driveline-gears-1-accuracy_grade-high",
     ] {
         assert_as_its_own_run(
             &out.join("sensitivity").join(point),

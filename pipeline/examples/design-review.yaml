@@ -27,5 +27,5 @@ variants:
     driveline: { couplings: [{ id: clutch, stiffness_nm_per_rad: 3.0e4 }] }
 # Every assumed parameter of docs/parameters.md at the ends of its plausible range, one at a time
 # about the baseline (58 more runs of the twelve modes, 10 of them rated on the baseline's
-# stresses): sensitivity.csv and the tornado chart.
+# stresses and 4 on its simulation): sensitivity.csv and the tornado chart.
 sensitivity: {}

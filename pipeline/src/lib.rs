@@ -28,5 +28,5 @@ pub mod study;
 mod units;
 
 pub use plan::{Plan, PlanCost, PlanError};
-pub use run::{run, RunError, RunOptions, RunReport, StagingPolicy};
+pub use run::{run, Reuse, RunError, RunOptions, RunReport, StagingPolicy};
 pub use study::{run_study, Pipeline, Study, StudyReport};

@@ -241,6 +241,15 @@ pub(crate) fn mode_file(folder: &str, mode_id: &str) -> PathBuf {
 /// The folder of the per-mode recordings a shard writes (`<folder>/<mode_id>.rrd`).
 pub(crate) const MODE_RECORDINGS: &str = "recording";
 
+/// What a plan's cases take of another plan's ([`run_all_from`]'s `rated_from`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reuse {
+    /// Its stresses and counted cycles: only the damage stage runs again ([`rerate`]).
+    Stresses,
+    /// Its simulation: the stages after it run again on its blocks.
+    Simulation,
+}
+
 /// Where the results of a run's cases come from.
 pub(crate) enum CaseSource<'a> {
     /// Simulated here, on the run's pool.
@@ -262,6 +271,9 @@ pub(crate) struct CaseTarget<'a> {
     /// The plans (by index among the run's) rated on its cases' stresses ([`rerate`]): each of
     /// its cases rates theirs as soon as it is done, and keeps nothing of it after.
     pub(crate) dependents: Vec<usize>,
+    /// The plans (by index) whose stages its cases' simulation feeds besides its own
+    /// ([`ModeChain::with_dependents`]).
+    pub(crate) sharing: Vec<usize>,
 }
 
 /// Where a case's recorded series go.
@@ -292,15 +304,15 @@ pub fn run_all(
     )
 }
 
-/// [`run_all`] with the cases' results from `source`. A plan whose `rated_from` is another
-/// plan's index (one that differs from it only in its rating, [`rerate::rates_alike`]) is not
-/// simulated when the source simulates: its cases are that plan's stresses and cycles rated
-/// again.
+/// [`run_all`] with the cases' results from `source`. A plan whose `rated_from` names another
+/// plan ([`rerate::rates_alike`]) is not simulated when the source simulates: its cases are
+/// that plan's stresses and cycles rated again ([`Reuse::Stresses`]), or its own stages on that
+/// plan's simulation ([`Reuse::Simulation`]).
 pub(crate) fn run_all_from(
     plans: &[(&Plan, PathBuf)],
     options: &RunOptions,
     source: &CaseSource,
-    rated_from: &[Option<usize>],
+    rated_from: &[Option<(usize, Reuse)>],
 ) -> Result<Vec<RunReport>, RunError> {
     let started = Instant::now();
     // Every plan's recording outside its folder first, as the folders are checked first in
@@ -334,7 +346,10 @@ pub(crate) fn run_all_from(
                         .as_ref()
                         .map_or(CaseRecording::Off, |r| CaseRecording::Shared(r.stream())),
                     dependents: (0..rated_from.len())
-                        .filter(|&d| rated_from[d] == Some(p))
+                        .filter(|&d| rated_from[d] == Some((p, Reuse::Stresses)))
+                        .collect(),
+                    sharing: (0..rated_from.len())
+                        .filter(|&d| rated_from[d] == Some((p, Reuse::Simulation)))
                         .collect(),
                 })
                 .collect();
@@ -424,7 +439,11 @@ pub(crate) fn simulate_cases(
             .name
             .split_once('/')
             .map_or(String::new(), |(_, rest)| format!("{rest}/"));
+        let sharing: Vec<(usize, &CaseTarget)> =
+            target.sharing.iter().map(|&p| (p, &targets[p])).collect();
         let context = ModeContext {
+            case: *c,
+            sharing: &sharing,
             dir: target.dir,
             recording: target.recording,
             progress: &progress,
@@ -595,6 +614,10 @@ pub(crate) struct ModeResult {
 /// Where a mode's task writes and reports, and how it runs.
 #[derive(Clone, Copy)]
 struct ModeContext<'a> {
+    /// The case.
+    case: CaseRef,
+    /// The plans (index, target) whose stages the case's simulation feeds besides its own.
+    sharing: &'a [(usize, &'a CaseTarget<'a>)],
     dir: &'a Path,
     recording: CaseRecording<'a>,
     progress: &'a Progress,
@@ -615,6 +638,8 @@ fn run_mode(
     context: &ModeContext,
 ) -> Result<ModeResult, RunError> {
     let ModeContext {
+        case: this_case,
+        sharing,
         dir,
         recording,
         progress,
@@ -634,6 +659,15 @@ fn run_mode(
     let mut chain = ModeChain::new(plan, planned, realization, &label)?;
     if beside {
         chain = chain.with_simulation_beside();
+    }
+    if !sharing.is_empty() {
+        let dependents = sharing
+            .iter()
+            .map(|(_, t)| {
+                ModeChain::new(t.plan, &t.plan.modes[this_case.mode], realization, &label)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        chain = chain.with_dependents(dependents);
     }
     let pair = chain.pairs()[0].clone();
     let histories = &planned.histories.histories;
@@ -697,6 +731,7 @@ fn run_mode(
     }
     let key = case(&label);
     let mut outcome = chain.run(&mut outputs, &mut |s| progress.simulated(&key, s))?;
+    let shared_outcomes = std::mem::take(&mut outcome.dependents);
     drop(outputs);
     if let Some(signals) = signals {
         signals.finish()?;
@@ -746,6 +781,14 @@ fn run_mode(
     if let Some(own) = own_recording {
         own.close()?;
     }
+    let mut dependents = Vec::new();
+    for (&(p, target), shared) in sharing.iter().zip(&shared_outcomes) {
+        let case = CaseRef {
+            plan: p,
+            ..this_case
+        };
+        dependents.push((p, rerate::shared(target, case, shared)?));
+    }
     Ok(ModeResult {
         row: summary_row(plan, planned, &outcome),
         timings: timer.timings().clone(),
@@ -755,7 +798,7 @@ fn run_mode(
         torque_from_to,
         tooth_from_to,
         stresses: keeps_stresses.then(|| Box::new(outcome)),
-        dependents: Vec::new(),
+        dependents,
     })
 }
 

@@ -12,17 +12,23 @@ pub mod sensitivity;
 pub mod uncertainty;
 
 pub use field_path::{
-    holds_whole_number, number_of, rates_only, set_number, value_at, value_at_mut, RATING_ONLY,
+    holds_whole_number, number_of, rates_only, set_number, sets_only_the_stresses, value_at,
+    value_at_mut, RATING_ONLY,
 };
+
+/// The share of a case's CPU time its stages after the simulation take: the default sweep's
+/// output sampling, mesh force, tooth stress, rainflow and damage, 4.1 s of its 14.5 s of
+/// stages (`timings.csv`, 2026-12-21), rounded up.
+const DOWNSTREAM_SHARE: f64 = 0.3;
 use outcomes::{limiting_mode, sensitivity_rows, uncertainty_rows};
 
 use crate::locate::FieldLocations;
 use crate::plan::{is_folder_name, lay_over, Lists, Plan, PlanCost, PlanError};
-use crate::run::rates_alike;
 use crate::run::{
     check_recording_target, io_error, run_all_from, CaseSource, OutputKind, RunError, RunOptions,
     RunReport, Staging,
 };
+use crate::run::{rates_alike, Reuse};
 use crate::spec::{SensitivitySpec, UncertaintySpec};
 use ptolife_reports::{
     sensitivity_frame, uncertainty_frame, variant_rows, variants_frame, write_csv, write_parquet,
@@ -191,13 +197,23 @@ impl Study {
         plans
     }
 
-    /// For each of [`Self::plans`], the index of the plan whose cases it is rated on instead of
-    /// simulating its own: the baseline's (the first), for a sensitivity point or uncertainty
-    /// sample that changes only what rates the stresses ([`RATING_ONLY`]).
-    pub fn rated_from(&self) -> Vec<Option<usize>> {
+    /// For each of [`Self::plans`], the plan whose cases it takes instead of simulating its own,
+    /// and what it takes: the baseline's (the first) stresses and cycles, for a sensitivity
+    /// point or uncertainty sample that changes only what rates the stresses ([`RATING_ONLY`]);
+    /// its simulation, for one that changes besides only what sets the stresses from it
+    /// ([`sets_only_the_stresses`]: an accuracy grade, a shaft, a load factor).
+    pub fn rated_from(&self) -> Vec<Option<(usize, Reuse)>> {
         let baseline = &self.variants[0].plan;
         let rated = |paths: &[&str], plan: &Plan| {
-            (paths.iter().all(|p| rates_only(p)) && rates_alike(plan, baseline)).then_some(0)
+            if !rates_alike(plan, baseline) {
+                None
+            } else if paths.iter().all(|p| rates_only(p)) {
+                Some((0, Reuse::Stresses))
+            } else if paths.iter().all(|p| sets_only_the_stresses(p)) {
+                Some((0, Reuse::Simulation))
+            } else {
+                None
+            }
         };
         let mut from = vec![None; self.variants.len()];
         for point in &self.sensitivity {
@@ -349,8 +365,9 @@ impl Study {
     }
 
     /// What the whole study will cost run here: every variant, sensitivity point and
-    /// uncertainty sample (one rated on the baseline's stresses, [`Self::rated_from`], simulates
-    /// nothing and costs next to no CPU), and the study's own files.
+    /// uncertainty sample, and the study's own files. One rated on the baseline's stresses
+    /// ([`Self::rated_from`]) simulates nothing and costs next to no CPU; one on its simulation
+    /// costs the stages after it ([`DOWNSTREAM_SHARE`]).
     pub fn cost(&self) -> PlanCost {
         let plans = self
             .plans()
@@ -360,9 +377,12 @@ impl Study {
                 let cost = plan.cost();
                 match rated {
                     None => cost,
-                    Some(_) => PlanCost {
+                    Some((_, reuse)) => PlanCost {
                         simulated_s: 0.0,
-                        cpu_s: 0.0,
+                        cpu_s: match reuse {
+                            Reuse::Stresses => 0.0,
+                            Reuse::Simulation => DOWNSTREAM_SHARE * cost.cpu_s,
+                        },
                         ..cost
                     },
                 }
@@ -836,13 +856,24 @@ mod tests {
         let grade = "    - { path: \"driveline.gears[0].accuracy_grade\", distribution: uniform, low: 5.5, high: 8.5 }\n";
         // The baseline is simulated; the samples of the material alone are rated on it.
         let s = with(material);
+        let rated = Some((0, Reuse::Stresses));
         assert_eq!(
             s.rated_from(),
-            [None, Some(0), Some(0), Some(0), Some(0), Some(0), Some(0)]
+            [None, rated, rated, rated, rated, rated, rated]
         );
-        // With a grade beside it, which sets the load factors and so the stresses, none is.
+        // With a grade beside it, which sets the load factors and so the stresses, each takes
+        // the baseline's simulation, and its own stages after it.
         let s = with(&format!("{material}{grade}"));
+        let shared = Some((0, Reuse::Simulation));
+        assert_eq!(
+            s.rated_from(),
+            [None, shared, shared, shared, shared, shared, shared]
+        );
+        // With the friction beside them, which moves the dynamics, none is.
+        let friction = "    - { path: driveline.friction_coefficient, distribution: uniform, low: 0.04, high: 0.08 }\n";
+        let s = with(&format!("{material}{grade}{friction}"));
         assert!(s.rated_from().iter().all(Option::is_none));
+        let s = with(&format!("{material}{grade}"));
         // Each grade drawn is a whole number from 6 to 8, recorded as the plan ran it.
         let samples = &s.uncertainty.as_ref().unwrap().samples;
         let mut grades = Vec::new();

@@ -152,6 +152,8 @@ pub struct ModeOutcome {
     pub output_samples: usize,
     /// The stages' and the outputs' wall time.
     pub timer: StageTimer,
+    /// The outcomes of the chain's dependents ([`ModeChain::with_dependents`]), in their order.
+    pub dependents: Vec<ModeOutcome>,
 }
 
 /// The stages of one drive mode in one realization, as the plan has them: the simulator, and
@@ -163,6 +165,8 @@ pub struct ModeChain<'a> {
     /// Whether `simulate` runs on a thread of its own, a block ahead of the other stages.
     beside: bool,
     downstream: Downstream<'a>,
+    /// The stages of other plans whose simulation is this one ([`Self::with_dependents`]).
+    dependents: Vec<Downstream<'a>>,
 }
 
 /// Every stage after `simulate`, block by block.
@@ -318,6 +322,7 @@ impl<'a> ModeChain<'a> {
         Ok(Self {
             block_samples: plan.block_samples * factor as usize,
             beside: false,
+            dependents: Vec::new(),
             downstream: Downstream {
                 plan,
                 planned,
@@ -345,6 +350,15 @@ impl<'a> ModeChain<'a> {
     /// run). The results are the same; only the wall time changes.
     pub fn with_simulation_beside(mut self) -> Self {
         self.beside = true;
+        self
+    }
+
+    /// The same chain with each block of its simulation through the stages of `dependents` as
+    /// well: chains of plans whose simulation is this one's (their complete files differ only in
+    /// what sets the stresses from it), whose own simulators are not run. Their outcomes are
+    /// the outcome's [`ModeOutcome::dependents`], in their order.
+    pub fn with_dependents(mut self, dependents: Vec<ModeChain<'a>>) -> Self {
+        self.dependents = dependents.into_iter().map(|c| c.downstream).collect();
         self
     }
 
@@ -380,6 +394,7 @@ impl<'a> ModeChain<'a> {
             block_samples,
             beside,
             mut downstream,
+            mut dependents,
         } = self;
         let n = block_samples.max(1);
         if !beside {
@@ -388,8 +403,9 @@ impl<'a> ModeChain<'a> {
                 .time(Timed::Simulate, || simulate.next_block(n))?
             {
                 downstream.block(&fine, outputs, simulated)?;
+                Downstream::dependents_block(&mut dependents, &fine)?;
             }
-            return downstream.finish(outputs);
+            return downstream.finish_with(outputs, dependents);
         }
         // Two blocks in flight: enough to keep both threads busy, and memory stays bounded.
         let (sender, receiver) = std::sync::mpsc::sync_channel(2);
@@ -410,17 +426,40 @@ impl<'a> ModeChain<'a> {
             for next in receiver {
                 let Some(fine) = next? else { break };
                 downstream.block(&fine, outputs, simulated)?;
+                Downstream::dependents_block(&mut dependents, &fine)?;
             }
             let seconds = simulation
                 .join()
                 .expect("the simulation thread does not panic");
             downstream.timer.add(Timed::Simulate, seconds);
-            downstream.finish(outputs)
+            downstream.finish_with(outputs, dependents)
         })
     }
 }
 
-impl Downstream<'_> {
+impl<'a> Downstream<'a> {
+    /// A block through the stages of a chain's dependents, which have no outputs of their own.
+    fn dependents_block(dependents: &mut [Downstream], fine: &SignalBlock) -> Result<(), RunError> {
+        for dependent in dependents {
+            dependent.block(fine, &mut [], &mut |_| {})?;
+        }
+        Ok(())
+    }
+
+    /// [`Self::finish`], the dependents' outcomes with it.
+    fn finish_with(
+        self,
+        outputs: &mut [&mut dyn ModeOutput],
+        dependents: Vec<Downstream<'a>>,
+    ) -> Result<ModeOutcome, RunError> {
+        let mut outcome = self.finish(outputs)?;
+        outcome.dependents = dependents
+            .into_iter()
+            .map(|d| d.finish(&mut []))
+            .collect::<Result<_, _>>()?;
+        Ok(outcome)
+    }
+
     /// One block of the fine grid through every stage and output.
     fn block(
         &mut self,
@@ -486,6 +525,7 @@ impl Downstream<'_> {
             damage,
             output_samples: self.output_samples,
             timer: self.timer,
+            dependents: Vec::new(),
         })
     }
 

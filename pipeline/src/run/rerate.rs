@@ -1,13 +1,17 @@
 //! Rating again: a plan that differs from another only in its rating (a sensitivity point of
 //! the material's strength, the oil or the roughness) takes that plan's simulated stresses and
-//! counted cycles case by case, and only its `damage` stage runs. Its tables are those a run of
-//! its own would write; its timings show the damage stage alone.
+//! counted cycles case by case, and only its `damage` stage runs; one that differs besides in
+//! what sets the stresses from the simulation (an accuracy grade) has its stages run on that
+//! plan's simulation ([`shared`]). Its tables are those a run of its own would write; its
+//! timings show no simulation.
 
 use super::chain::{rate_mode, ModeOutcome, StageTimer, Timed};
 use super::outputs::write_spectra;
 use super::results::summary_row;
 use super::{mode_file, stress_peaks_mpa, CaseRef, CaseTarget, ModeResult, RunError};
 use crate::plan::Plan;
+use ptolife_load_spectra::load_spectrum::LoadSpectra;
+use ptolife_stages::fatigue::tooth_rainflow::ToothCycles;
 use std::collections::HashMap;
 
 /// Whether `plan`'s cases can be those of `source` rated again. The caller has checked that
@@ -90,16 +94,6 @@ fn rerated(
         (Some(cycles), true) => timer.time(Timed::Damage, || rate_mode(plan, planned, cycles)),
         _ => Vec::new(),
     };
-    if let (Some(spectra), 0) = (&source.spectra, case.realization) {
-        write_spectra(
-            (source.cycles.as_ref(), &damage),
-            spectra,
-            &source.pairs[0].force(),
-            &planned.histories.histories,
-            1.0 / plan.settings.sample_rate_hz,
-            &target.dir.join(mode_file("spectra", &planned.mode.id)),
-        )?;
-    }
     let outcome = ModeOutcome {
         pairs: source.pairs.clone(),
         mesh: source.mesh.clone(),
@@ -109,12 +103,61 @@ fn rerated(
         damage,
         output_samples: source.output_samples,
         timer,
+        dependents: Vec::new(),
     };
+    finished(
+        target,
+        case,
+        &outcome,
+        source.cycles.as_ref(),
+        source.spectra.as_ref(),
+    )
+}
+
+/// `case` of `target`'s plan from its stages' `outcome` on its source case's simulation
+/// ([`ModeChain::with_dependents`](super::ModeChain::with_dependents)): a plan whose complete
+/// file differs from the source's only in what sets the stresses from the simulation (an
+/// accuracy grade, a shaft, a load factor) and in the rating.
+pub(super) fn shared(
+    target: &CaseTarget,
+    case: CaseRef,
+    outcome: &ModeOutcome,
+) -> Result<ModeResult, RunError> {
+    finished(
+        target,
+        case,
+        outcome,
+        outcome.cycles.as_ref(),
+        outcome.spectra.as_ref(),
+    )
+}
+
+/// The result of a case of `target`'s plan whose stages found `outcome`, over the counted
+/// `cycles`: in realization 0 its `spectra` written, with the worst teeth of its damage.
+fn finished(
+    target: &CaseTarget,
+    case: CaseRef,
+    outcome: &ModeOutcome,
+    cycles: Option<&ToothCycles>,
+    spectra: Option<&LoadSpectra>,
+) -> Result<ModeResult, RunError> {
+    let plan = target.plan;
+    let planned = &plan.modes[case.mode];
+    if let (Some(spectra), 0) = (spectra, case.realization) {
+        write_spectra(
+            (cycles, &outcome.damage),
+            spectra,
+            &outcome.pairs[0].force(),
+            &planned.histories.histories,
+            1.0 / plan.settings.sample_rate_hz,
+            &target.dir.join(mode_file("spectra", &planned.mode.id)),
+        )?;
+    }
     Ok(ModeResult {
-        row: summary_row(plan, planned, &outcome),
+        row: summary_row(plan, planned, outcome),
         timings: outcome.timer.timings().clone(),
-        stress_peaks_mpa: stress_peaks_mpa(&outcome),
-        damage: outcome.damage,
+        stress_peaks_mpa: stress_peaks_mpa(outcome),
+        damage: outcome.damage.clone(),
         traces: None,
         torque_from_to: None,
         tooth_from_to: Vec::new(),

@@ -126,6 +126,7 @@ pub fn run_shard(
             dir,
             recording: CaseRecording::PerMode,
             dependents: Vec::new(),
+            sharing: Vec::new(),
         })
         .collect();
     let refs: Vec<CaseRef> = to_run.iter().map(|&i| all[i].at).collect();

@@ -21,6 +21,22 @@ pub fn rates_only(path: &str) -> bool {
     })
 }
 
+/// Whether field path `path` changes only what sets the stresses from the simulation, or what
+/// rates them: a gear's accuracy grade or shaft (the load factors), `fatigue.load_factors`, or
+/// a [`RATING_ONLY`] section. None of them moves the dynamics.
+pub fn sets_only_the_stresses(path: &str) -> bool {
+    let in_section = |path: &str, section: &str| {
+        path.strip_prefix(section)
+            .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+    };
+    rates_only(path)
+        || in_section(path, "fatigue.load_factors")
+        || path
+            .strip_prefix("driveline.gears[")
+            .and_then(|rest| rest.split_once("]."))
+            .is_some_and(|(_, field)| field == "accuracy_grade" || in_section(field, "shaft"))
+}
+
 /// The number field path `path` stands for in `doc`: the number there or, where the path names
 /// an S-N curve (`fatigue.material.contact`, a mapping with `points`), the stress of its knee,
 /// its last point \[MPa\], which is σHlim of a contact curve and σFE = 2·σFlim of a bending one.
@@ -153,6 +169,22 @@ mod tests {
         // the stresses, do not.
         assert!(!rates_only("fatigue.materials") && !rates_only("fatigue.load_factors.kh_beta"));
         assert!(!rates_only("driveline.gears[0].accuracy_grade"));
+        // A grade, a shaft and a load factor set the stresses, a face width the dynamics.
+        for path in [
+            "driveline.gears[0].accuracy_grade",
+            "driveline.gears[gear1].shaft.offset_mm",
+            "fatigue.load_factors.kh_beta",
+            "fatigue.material.contact",
+        ] {
+            assert!(sets_only_the_stresses(path), "{path}");
+        }
+        for path in [
+            "driveline.gears[0].face_width_mm",
+            "driveline.gears[0].accuracy_grades",
+            "driveline.friction_coefficient",
+        ] {
+            assert!(!sets_only_the_stresses(path), "{path}");
+        }
     }
 
     #[test]
