@@ -809,15 +809,18 @@ mod tests {
         );
     }
 
+    /// `BASE` with the uncertainty section `section`.
+    fn with_uncertainty(section: &str) -> Result<Pipeline, PlanError> {
+        let text = BASE.replace(
+            "rerun: off\n",
+            &format!("rerun: off\nuncertainty:\n{section}"),
+        );
+        Pipeline::from_yaml("s.yaml", &text)
+    }
+
     #[test]
     fn uncertain_parameters_are_checked_before_anything_runs() {
-        let with = |section: &str| {
-            let text = BASE.replace(
-                "rerun: off\n",
-                &format!("rerun: off\nuncertainty:\n{section}"),
-            );
-            Pipeline::from_yaml("s.yaml", &text).map(|_| ())
-        };
+        let with = |section: &str| with_uncertainty(section).map(|_| ());
         let e = with(
             "  parameters:\n    - { path: driveline.friction_coefficient, distribution: normal }\n",
         )
@@ -841,16 +844,14 @@ mod tests {
     }
 
     #[test]
-    fn only_a_sample_that_changes_only_the_rating_is_rated_and_a_grade_is_drawn_whole() {
-        let with = |parameters: &str| {
-            let text = BASE.replace(
-                "rerun: off\n",
-                &format!("rerun: off\nuncertainty:\n  samples: 6\n  parameters:\n{parameters}"),
-            );
-            match Pipeline::from_yaml("s.yaml", &text).unwrap() {
-                Pipeline::Study(s) => s,
-                Pipeline::Plan(_) => panic!("a file with uncertainty is a study"),
-            }
+    fn a_sample_reuses_what_its_parameters_leave_alone_and_a_grade_is_drawn_whole() {
+        let with = |parameters: &str| match with_uncertainty(&format!(
+            "  samples: 6\n  parameters:\n{parameters}"
+        ))
+        .unwrap()
+        {
+            Pipeline::Study(s) => s,
+            Pipeline::Plan(_) => panic!("a file with uncertainty is a study"),
         };
         let material = "    - { path: fatigue.material.contact, distribution: uniform, low: 1300, high: 1650 }\n";
         let grade = "    - { path: \"driveline.gears[0].accuracy_grade\", distribution: uniform, low: 5.5, high: 8.5 }\n";
