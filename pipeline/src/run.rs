@@ -367,7 +367,7 @@ pub(crate) fn run_all_from(
             let mut all = Vec::new();
             for (p, (staging, recording, _)) in prepared.iter().enumerate() {
                 let stream = recording.as_ref().map(RecordingSession::stream);
-                all.extend(read(p, staging.path(), stream)?.into_iter().map(Ok));
+                all.extend(read(p, staging.path(), stream)?);
             }
             all
         }
@@ -378,7 +378,7 @@ pub(crate) fn run_all_from(
         let own = results
             .by_ref()
             .take(plan.modes.len() * plan.realizations as usize)
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect();
         let tables = write_epilogue(
             plan,
             own,
@@ -767,7 +767,8 @@ fn run_mode(
         let path = dir.join(mode_file("spectra", &mode.id));
         let period_s = 1.0 / plan.settings.sample_rate_hz;
         write_spectra(
-            (outcome.cycles.as_ref(), &outcome.damage),
+            outcome.cycles.as_ref(),
+            &outcome.damage,
             spectra,
             &outcome.pairs[0].force(),
             histories,

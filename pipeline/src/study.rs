@@ -321,7 +321,7 @@ impl Study {
         let baseline =
             serde_yaml::to_value(&planned[0].plan.resolved).expect("the plan serialises");
         let sensitivity_points = match &sensitivity {
-            Some(spec) => sensitivity::points(spec, &baseline, &context)?,
+            Some(spec) => sensitivity::points(spec, &baseline, &planned[0].plan, &context)?,
             None => Vec::new(),
         };
         let uncertainty_study = uncertainty

@@ -249,7 +249,8 @@ fn spectra_columns(
 /// worst tooth of each history, whose stress spectrum it holds, is the one the damage rated on
 /// the counted cycles picked: a mode rated again on another curve may pick another.
 pub(super) fn write_spectra(
-    (cycles, damage): (Option<&ToothCycles>, &[GearDamage]),
+    cycles: Option<&ToothCycles>,
+    damage: &[GearDamage],
     spectra: &LoadSpectra,
     force: &Signal,
     histories: &[StressHistory],

@@ -64,7 +64,7 @@ pub(super) fn rate_dependents(
 pub(super) fn complete(
     cases: &[CaseRef],
     simulated: impl Iterator<Item = (CaseRef, Result<ModeResult, RunError>)>,
-) -> Result<Vec<Result<ModeResult, RunError>>, RunError> {
+) -> Result<Vec<ModeResult>, RunError> {
     let mut done: HashMap<CaseRef, ModeResult> = HashMap::new();
     for (case, result) in simulated {
         let mut result = result?;
@@ -75,7 +75,7 @@ pub(super) fn complete(
     }
     Ok(cases
         .iter()
-        .map(|case| Ok(done.remove(case).expect("every case simulated or rated")))
+        .map(|case| done.remove(case).expect("every case simulated or rated"))
         .collect())
 }
 
@@ -145,7 +145,8 @@ fn finished(
     let planned = &plan.modes[case.mode];
     if let (Some(spectra), 0) = (spectra, case.realization) {
         write_spectra(
-            (cycles, &outcome.damage),
+            cycles,
+            &outcome.damage,
             spectra,
             &outcome.pairs[0].force(),
             &planned.histories.histories,

@@ -15,20 +15,19 @@ pub const RATING_ONLY: [&str; 5] = [
 
 /// Whether field path `path` lies in one of the [`RATING_ONLY`] sections.
 pub fn rates_only(path: &str) -> bool {
-    RATING_ONLY.iter().any(|section| {
-        path.strip_prefix(section)
-            .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
-    })
+    RATING_ONLY.iter().any(|section| in_section(path, section))
+}
+
+/// Whether field path `path` is `section` or lies within it (`section.…`, `section[…]`).
+fn in_section(path: &str, section: &str) -> bool {
+    path.strip_prefix(section)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
 }
 
 /// Whether field path `path` changes only what sets the stresses from the simulation, or what
 /// rates them: a gear's accuracy grade or shaft (the load factors), `fatigue.load_factors`, or
 /// a [`RATING_ONLY`] section. None of them moves the dynamics.
 pub fn sets_only_the_stresses(path: &str) -> bool {
-    let in_section = |path: &str, section: &str| {
-        path.strip_prefix(section)
-            .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
-    };
     rates_only(path)
         || in_section(path, "fatigue.load_factors")
         || path

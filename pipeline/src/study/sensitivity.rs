@@ -280,10 +280,11 @@ impl SensitivityPoint {
 }
 
 /// The parameters `spec` names (or the defaults), checked against `baseline` (the complete file of
-/// the first variant) and resolved at both ends.
+/// the first variant, whose plan is `base`) and resolved at both ends.
 pub(super) fn points(
     spec: &SensitivitySpec,
     baseline: &Value,
+    base: &Plan,
     context: &PlanContext,
 ) -> Result<Vec<SensitivityPoint>, PlanError> {
     let given: Vec<(String, SensitivityParameterSpec)> = match &spec.parameters {
@@ -334,14 +335,13 @@ pub(super) fn points(
     // grade that moves none in any of the study's modes (the idle pair's gears, in a study of
     // one position; every gear where `fatigue.load_factors` gives all four) could not move them
     // either, and is left out.
-    let base = context.resolve_point(baseline.clone(), "sensitivity/baseline")?;
     let factors = |plan: &Plan| {
         plan.modes
             .iter()
             .map(|m| m.load_factors.iter().map(|f| f.applied).collect::<Vec<_>>())
             .collect::<Vec<_>>()
     };
-    let baseline_factors = factors(&base);
+    let baseline_factors = factors(base);
     Ok(points
         .into_iter()
         .filter(|p| {
