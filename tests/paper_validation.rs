@@ -1,7 +1,7 @@
 //! The model against Shao et al. (2022): the 1000 position at group 6 (PTO 1000 r/min, 1460 N·m,
 //! constant load) for Tables 3 and 4, and the Table 5 sweep for the trends of Figs. 9–11.
 
-use ptolife::pipeline::run::ModeChain;
+use ptolife::pipeline::run::{ModeChain, OutputSignals};
 use ptolife::pipeline::Plan;
 use ptolife::reports::ComparisonTable;
 use ptolife::stages::dynamics::shao2022::Position;
@@ -36,7 +36,7 @@ fn simulate(modes: &str, driveline: &str, simulation: &str) -> Vec<ModeRun> {
         .map(|planned| ModeRun {
             mesh_frequency_hz: planned.mesh_frequency_hz(0),
             engine_torque_nm: planned.engine_torque_nm,
-            signals: ModeChain::new(&plan, planned, 0, &planned.mode.id)
+            signals: ModeChain::new(&plan, planned, 0, &planned.mode.id, OutputSignals::Every)
                 .and_then(ModeChain::collect_signals)
                 .expect("the mode runs"),
         })

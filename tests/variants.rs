@@ -2,6 +2,7 @@
 //! comparison against the first variant, and a bad variant refused before anything runs.
 
 use crate::cli::{f64s, pipeline_file, ptolife, read_csv, strings};
+use polars::prelude::DataType::Float64;
 use std::path::Path;
 
 /// Groups 1 and 12 of the 540 position, 1 s after 0.5 s: gear 1 is the engaged pinion.
@@ -296,6 +297,50 @@ fn a_point_that_changes_only_the_rating_or_the_stresses_reuses_the_baselines_as_
             &out.parent().unwrap().join(format!("own-{point}")),
         );
     }
+}
+
+#[test]
+fn a_rated_point_rates_the_teeth_on_its_own_curve_and_writes_the_spectra_of_its_worst() {
+    // Miner's original rule: no damage below the knee. On the preset's curve (1500 MPa) no
+    // contact cycle of this second reaches it, and the first tooth is as good as any; at
+    // 1250 MPa the largest do, on the teeth that carry them. The rated point's worst teeth are
+    // then not the baseline's, and its spectra are those of its own.
+    let (file, out) = pipeline_file(
+        "sensitivity-worst-tooth",
+        "name: sens\noutput: OUT\ndriveline: { preset: shao2022 }\n\
+         drive_modes: { preset: table5, only: [pto1000-g06] }\n\
+         simulation: { duration_s: 1, warmup_s: 0.5 }\nfatigue: { miner: original }\n\
+         stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\nrerun: off\n\
+         sensitivity:\n  parameters:\n    - { path: fatigue.material.contact, low: 1250, high: 1450 }\n",
+    );
+    run_ok(&file);
+    let contact_rows = |dir: &Path| {
+        let damage = read_csv(&dir.join("damage.csv"));
+        let failure = strings(&damage, "failure_mode");
+        let teeth = damage
+            .column("worst_tooth")
+            .unwrap()
+            .cast(&Float64)
+            .unwrap();
+        let teeth: Vec<f64> = teeth.f64().unwrap().into_no_null_iter().collect();
+        let damages = f64s(&damage, "damage");
+        (0..failure.len())
+            .filter(|&i| failure[i] == "contact")
+            .map(|i| (teeth[i], damages[i]))
+            .collect::<Vec<_>>()
+    };
+    let point = out.join("sensitivity").join("fatigue-material-contact-low");
+    let (baseline, rated) = (contact_rows(&out.join("baseline")), contact_rows(&point));
+    assert_eq!(baseline, [(0.0, 0.0), (0.0, 0.0)]);
+    assert!(
+        rated
+            .iter()
+            .all(|&(tooth, damage)| tooth > 0.0 && damage > 0.0),
+        "{rated:?}"
+    );
+    let timings = read_csv(&point.join("timings.csv"));
+    assert_eq!(f64s(&timings, "simulate_s")[0], 0.0, "rated, not simulated");
+    assert_as_its_own_run(&point, &out.parent().unwrap().join("own-worst-tooth"));
 }
 
 /// Each file `rated` holds is byte for byte what a run of its own `resolved.yaml` writes, and

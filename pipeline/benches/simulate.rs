@@ -9,7 +9,7 @@
 //! anti-aliasing filter on a 30 kHz fine grid.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ptolife_pipeline::run::ModeChain;
+use ptolife_pipeline::run::{ModeChain, OutputSignals};
 use ptolife_pipeline::Plan;
 use std::hint::black_box;
 use std::time::Duration;
@@ -30,7 +30,7 @@ fn group6_plan(simulation: &str) -> Plan {
 /// The number of output samples of one run of the plan's only mode.
 fn simulate(plan: &Plan) -> usize {
     let planned = &plan.modes[0];
-    ModeChain::new(plan, planned, 0, &planned.mode.id)
+    ModeChain::new(plan, planned, 0, &planned.mode.id, OutputSignals::Every)
         .and_then(ModeChain::collect_signals)
         .expect("the mode runs")
         .len()

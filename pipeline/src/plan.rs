@@ -11,7 +11,7 @@ use ptolife_load_spectra::{DriveMode, FiringHarmonic, MeasuredRecord, Playback, 
 use ptolife_stages::dynamics::gear::GearQuality;
 use ptolife_stages::dynamics::model::DrivelineModel;
 use ptolife_stages::dynamics::network::DrivelineNetwork;
-use ptolife_stages::dynamics::output_sampler::AntiAliasing;
+use ptolife_stages::dynamics::output_sampler::AntiAliasingFilter;
 use ptolife_stages::dynamics::simulate::{Governor, SimulationSettings};
 use ptolife_stages::dynamics::speed::rad_per_s_to_rpm;
 use ptolife_stages::dynamics::transmission_error::TransmissionErrorSummary;
@@ -390,8 +390,9 @@ pub struct Plan {
     pub realizations: u32,
     /// Integration and sampling.
     pub settings: SimulationSettings,
-    /// The acquisition's low-pass on the accelerations, unless off.
-    pub anti_aliasing: Option<AntiAliasing>,
+    /// The acquisition's low-pass on the accelerations, unless off: designed for the fine grid,
+    /// fed the mean accelerations over two of its periods.
+    pub anti_aliasing: Option<AntiAliasingFilter>,
     /// Governor gains.
     pub governor: Governor,
     /// Samples per streamed block.

@@ -27,7 +27,9 @@ pub(crate) use session::check_recording_target;
 pub(crate) use staging::Staging;
 pub use staging::StagingPolicy;
 
-pub use chain::{ModeChain, ModeOutcome, ModeOutput, SignalCollector, StageTimer, Timed};
+pub use chain::{
+    ModeChain, ModeOutcome, ModeOutput, OutputSignals, SignalCollector, StageTimer, Timed,
+};
 
 use crate::plan::{Plan, PlannedMode, SignalsPlan};
 use crate::recording::{record_rainflow, ModeRecorder, RecordedRainflow, RecordingError};
@@ -656,7 +658,18 @@ fn run_mode(
     };
     let writes = realization == 0;
     let factor = chain::fine_grid_factor(plan);
-    let mut chain = ModeChain::new(plan, planned, realization, &label)?;
+    // The signals file and the recording take every signal; the stages and the report only
+    // those of the loaded meshes.
+    let records = match recording {
+        CaseRecording::Off => false,
+        CaseRecording::Shared(_) | CaseRecording::PerMode => plan.recording.is_some(),
+    };
+    let signals = if writes && (plan.signals.decimation().is_some() || records) {
+        OutputSignals::Every
+    } else {
+        OutputSignals::Analysed
+    };
+    let mut chain = ModeChain::new(plan, planned, realization, &label, signals)?;
     if beside {
         chain = chain.with_simulation_beside();
     }
@@ -664,7 +677,14 @@ fn run_mode(
         let dependents = sharing
             .iter()
             .map(|(_, t)| {
-                ModeChain::new(t.plan, &t.plan.modes[this_case.mode], realization, &label)
+                // The same signals as this chain's, whose blocks they read.
+                ModeChain::new(
+                    t.plan,
+                    &t.plan.modes[this_case.mode],
+                    realization,
+                    &label,
+                    signals,
+                )
             })
             .collect::<Result<Vec<_>, _>>()?;
         chain = chain.with_dependents(dependents);

@@ -10,13 +10,15 @@ use ptolife_stages::dynamics::simulate::{AccelerationSampling, SimulationSetting
 
 impl Resolver<'_> {
     /// The anti-aliasing filter, checked against the fine grid it reads and the warm-up its
-    /// lead-in comes out of.
+    /// lead-in comes out of, and designed for that grid, fed the mean accelerations the
+    /// simulator gives it: once per plan, for every case (its taps integrate over the band, a
+    /// tenth of a second of CPU).
     pub(super) fn anti_aliasing(
         &self,
         spec: &AntiAliasingSpec,
         fatigue: &FatigueSpec,
         settings: &SimulationSettings,
-    ) -> Result<Option<AntiAliasing>, PlanError> {
+    ) -> Result<Option<AntiAliasingFilter>, PlanError> {
         let AntiAliasingSpec::Filter(f) = spec else {
             return Ok(None);
         };
@@ -60,13 +62,12 @@ impl Resolver<'_> {
                 ),
             ));
         }
-        // The delay is half the filter's length, whatever the input it equalises.
-        let delay_samples = AntiAliasingFilter::design(
+        let designed = AntiAliasingFilter::design(
             &filter,
             factor as usize,
-            AccelerationSampling::Instantaneous,
-        )
-        .delay();
+            AccelerationSampling::MeanOverTwoPeriods,
+        );
+        let delay_samples = designed.delay();
         let fine_rate = settings.sample_rate_hz * f64::from(factor);
         let lead_in_s = delay_samples as f64 / fine_rate;
         if settings.warmup_s < lead_in_s {
@@ -80,6 +81,6 @@ impl Resolver<'_> {
                 ),
             ));
         }
-        Ok(Some(filter))
+        Ok(Some(designed))
     }
 }

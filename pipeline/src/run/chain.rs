@@ -13,7 +13,7 @@ use ptolife_load_spectra::{
 use ptolife_reports::StageTimings;
 use ptolife_stages::dynamics::mesh_force::{EngagedPair, MeshForceStage, MeshForceSummary};
 use ptolife_stages::dynamics::output_sampler::{AntiAliasingFilter, OutputSampler};
-use ptolife_stages::dynamics::signal::{SignalBlock, SignalLayout};
+use ptolife_stages::dynamics::signal::{Owner, SignalBlock, SignalLayout};
 use ptolife_stages::dynamics::simulate::{AccelerationSampling, SimulationSettings, Simulator};
 use ptolife_stages::dynamics::speed::rpm_to_rad_per_s;
 use ptolife_stages::fatigue::damage::{rate_gears, GearDamage};
@@ -156,6 +156,17 @@ pub struct ModeOutcome {
     pub dependents: Vec<ModeOutcome>,
 }
 
+/// Which signals the output blocks of a [`ModeChain`] carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputSignals {
+    /// Every signal of the simulation: for a case that writes or records them.
+    Every,
+    /// What the stages and the report read: the excitation, and the signals of the loaded
+    /// meshes and of the gears they turn. The simulator records no other, and the
+    /// anti-aliasing filter runs over those gears' accelerations alone.
+    Analysed,
+}
+
 /// The stages of one drive mode in one realization, as the plan has them: the simulator, and
 /// what reads its blocks.
 pub struct ModeChain<'a> {
@@ -197,13 +208,14 @@ struct Downstream<'a> {
 }
 
 impl<'a> ModeChain<'a> {
-    /// The chain of `planned` in `realization`, its stages those of the plan; `label` names the
-    /// mode in errors and timings.
+    /// The chain of `planned` in `realization`, its stages those of the plan, its output blocks
+    /// carrying `signals`; `label` names the mode in errors and timings.
     pub fn new(
         plan: &'a Plan,
         planned: &'a PlannedMode,
         realization: u32,
         label: &str,
+        signals: OutputSignals,
     ) -> Result<Self, RunError> {
         let model = &planned.model;
         let driveline = model.driveline();
@@ -234,17 +246,13 @@ impl<'a> ModeChain<'a> {
         } else {
             AccelerationSampling::Instantaneous
         };
-        let sampler = OutputSampler::new(
-            &Arc::new(SignalLayout::of(model)),
-            factor as usize,
-            plan.settings.sample_count(),
-            plan.anti_aliasing
-                .map(|a| AntiAliasingFilter::design(&a, factor as usize, accelerations)),
-        );
         let fine = SimulationSettings {
             sample_rate_hz: plan.settings.sample_rate_hz * f64::from(factor),
             steps_per_sample: plan.settings.steps_per_sample / factor,
-            margin_samples: sampler.margin_samples(),
+            margin_samples: plan
+                .anti_aliasing
+                .as_ref()
+                .map_or(0, AntiAliasingFilter::delay),
             accelerations,
             ..plan.settings
         };
@@ -266,14 +274,32 @@ impl<'a> ModeChain<'a> {
             planned.engine_speed_rad_per_s,
             fine,
         )?;
+        let simulate = match signals {
+            OutputSignals::Every => simulate,
+            OutputSignals::Analysed => {
+                let turned = |body: &str| pairs.iter().any(|p| p.pinion == body || p.wheel == body);
+                simulate.recording_only(|signal| match &signal.owner {
+                    Owner::Excitation => true,
+                    Owner::Body(gear) | Owner::Flank(gear, _) => turned(gear),
+                    Owner::Mesh(mesh) => pairs.iter().any(|p| &p.mesh == mesh),
+                })
+            }
+        };
         let layout = simulate.layout().clone();
+        let sampler = OutputSampler::new(
+            &layout,
+            factor as usize,
+            plan.settings.sample_count(),
+            plan.anti_aliasing.clone(),
+        );
+        debug_assert_eq!(sampler.margin_samples(), simulate.settings().margin_samples);
         let stages = plan.stages;
         let fatigue = &plan.fatigue;
         let mesh_force: Vec<MeshForceStage> = pairs
             .iter()
             .filter(|_| stages.mesh_force)
             .map(|pair| {
-                MeshForceStage::new(&layout, pair).expect("simulate writes the pair's signals")
+                MeshForceStage::new(&layout, pair).expect("the blocks carry the pair's signals")
             })
             .collect();
         // The spectra are written for realization 0 only.
@@ -358,6 +384,13 @@ impl<'a> ModeChain<'a> {
     /// what sets the stresses from it), whose own simulators are not run. Their outcomes are
     /// the outcome's [`ModeOutcome::dependents`], in their order.
     pub fn with_dependents(mut self, dependents: Vec<ModeChain<'a>>) -> Self {
+        for dependent in &dependents {
+            assert_eq!(
+                dependent.layout(),
+                self.layout(),
+                "a dependent reads the blocks of this chain's simulation"
+            );
+        }
         self.dependents = dependents.into_iter().map(|c| c.downstream).collect();
         self
     }
@@ -367,7 +400,7 @@ impl<'a> ModeChain<'a> {
         &self.downstream.pairs
     }
 
-    /// The signals of the output blocks.
+    /// The signals of the blocks, fine and output alike.
     pub fn layout(&self) -> &Arc<SignalLayout> {
         self.simulate.layout()
     }
@@ -471,11 +504,9 @@ impl<'a> Downstream<'a> {
         let (start, end) = self.window_s;
         let analysed = fine.range_within(start, end);
         let analysed_s = analysed.len() as f64 / self.fine_rate_hz;
-        let (block, window) = self.sample(fine, analysed);
+        let block = self.sample(fine);
         self.mesh_force(&block);
-        if let Some(window) = &window {
-            self.tooth_stress(window, outputs);
-        }
+        self.tooth_stress(fine, analysed, outputs);
         for output in outputs.iter_mut() {
             let timed = output.timed();
             self.timer.time(timed, || output.block(&block))?;
@@ -529,18 +560,11 @@ impl<'a> Downstream<'a> {
         })
     }
 
-    /// The output samples a fine block completes, and, when the tooth stresses read it, its
-    /// samples `analysed` (its part in the analysed window).
-    fn sample(
-        &mut self,
-        fine: &SignalBlock,
-        analysed: std::ops::Range<usize>,
-    ) -> (SignalBlock, Option<SignalBlock>) {
+    /// The output samples a fine block completes.
+    fn sample(&mut self, fine: &SignalBlock) -> SignalBlock {
         let sampler = &mut self.sampler;
-        let read = !self.tooth_stress.is_empty();
-        self.timer.time(Timed::OutputSampling, || {
-            (sampler.push(fine), read.then(|| fine.samples(analysed)))
-        })
+        self.timer
+            .time(Timed::OutputSampling, || sampler.push(fine))
     }
 
     /// `mesh_force`, with the load spectra, over output samples.
@@ -556,25 +580,32 @@ impl<'a> Downstream<'a> {
         });
     }
 
-    /// `tooth_stress` over the fine window; its samples to `rainflow` and the outputs.
-    fn tooth_stress(&mut self, window: &SignalBlock, outputs: &mut [&mut dyn ModeOutput]) {
+    /// `tooth_stress` over the samples `analysed` of a fine block (its part in the analysed
+    /// window); its samples to `rainflow` and the outputs.
+    fn tooth_stress(
+        &mut self,
+        fine: &SignalBlock,
+        analysed: std::ops::Range<usize>,
+        outputs: &mut [&mut dyn ModeOutput],
+    ) {
         if self.tooth_stress.is_empty() {
             return;
         }
-        self.stresses(Some(window));
+        self.stresses(Some((fine, analysed)));
         self.pass_on(outputs);
     }
 
-    /// Every loaded mesh's `tooth_stress` stage over `window`, or finished without one, its
-    /// samples into `tooth_samples`: as they come for one mesh, merged for several.
-    fn stresses(&mut self, window: Option<&SignalBlock>) {
+    /// Every loaded mesh's `tooth_stress` stage over `window` (a fine block and its analysed
+    /// samples), or finished without one, its samples into `tooth_samples`: as they come for one
+    /// mesh, merged for several.
+    fn stresses(&mut self, window: Option<(&SignalBlock, std::ops::Range<usize>)>) {
         fn step(
             stage: &mut ToothStressStage,
-            window: Option<&SignalBlock>,
+            window: &Option<(&SignalBlock, std::ops::Range<usize>)>,
             out: &mut impl FnMut(ToothSample),
         ) {
             match window {
-                Some(window) => stage.push(window, out),
+                Some((fine, analysed)) => stage.push(fine, analysed.clone(), out),
                 None => stage.finish(out),
             }
         }
@@ -591,13 +622,13 @@ impl<'a> Downstream<'a> {
             match merge {
                 None => {
                     for stage in tooth_stress.iter_mut() {
-                        step(stage, window, &mut |s| tooth_samples.push(s));
+                        step(stage, &window, &mut |s| tooth_samples.push(s));
                     }
                 }
                 Some(merge) => {
                     for (k, stage) in tooth_stress.iter_mut().enumerate() {
                         mesh_samples.clear();
-                        step(stage, window, &mut |s| mesh_samples.push(s));
+                        step(stage, &window, &mut |s| mesh_samples.push(s));
                         merge.push(k, mesh_samples);
                     }
                     merge.drain(tooth_samples);
@@ -719,7 +750,7 @@ mod tests {
     fn a_run_has_the_requested_samples_and_the_engaged_pair() {
         let plan = group6("");
         let planned = &plan.modes[0];
-        let chain = ModeChain::new(&plan, planned, 0, "g06").unwrap();
+        let chain = ModeChain::new(&plan, planned, 0, "g06", OutputSignals::Every).unwrap();
         assert_eq!(chain.pairs().len(), 1);
         assert_eq!(chain.pairs()[0].mesh, "2-4");
         assert_eq!(chain.collect_signals().unwrap().len(), 300);
@@ -730,7 +761,7 @@ mod tests {
     fn results_do_not_depend_on_the_block_size() {
         let signals = |block_s: &str| {
             let plan = group6(&format!(", block_s: {block_s}"));
-            ModeChain::new(&plan, &plan.modes[0], 0, "g06")
+            ModeChain::new(&plan, &plan.modes[0], 0, "g06", OutputSignals::Every)
                 .unwrap()
                 .collect_signals()
                 .unwrap()
@@ -743,9 +774,42 @@ mod tests {
     }
 
     #[test]
+    fn a_chain_carrying_the_analysed_signals_finds_what_one_carrying_every_signal_does() {
+        // Group 6 of the 540 position with every stage: the 1000 pair idles, and its gears'
+        // signals are neither recorded nor filtered.
+        let plan = Plan::from_yaml(
+            "t.yaml",
+            "name: t\ndriveline: {preset: shao2022}\ndrive_modes: {preset: table5, only: [pto540-g06]}\n\
+             simulation: {duration_s: 0.05, warmup_s: 0.05}\n\
+             stages: [simulate, mesh_force, tooth_stress, rainflow, damage]\nrerun: off\n",
+        )
+        .unwrap();
+        let outcome = |signals| {
+            let chain = ModeChain::new(&plan, &plan.modes[0], 0, "g06", signals).unwrap();
+            let names = chain.layout().names().to_vec();
+            (names, chain.run(&mut [], &mut |_| {}).unwrap())
+        };
+        let (every, all) = outcome(OutputSignals::Every);
+        let (analysed, some) = outcome(OutputSignals::Analysed);
+        assert!(every.iter().any(|n| n.starts_with("gear4.")), "{every:?}");
+        assert!(
+            !analysed.iter().any(|n| n.starts_with("gear4.")),
+            "{analysed:?}"
+        );
+        assert!(analysed.len() < every.len() / 2, "{analysed:?}");
+        // Bit for bit: the stages read the same samples of the same trajectory.
+        assert_eq!(some.mesh, all.mesh);
+        assert_eq!(some.stress_peaks_pa, all.stress_peaks_pa);
+        assert_eq!(some.damage, all.damage);
+        assert_eq!(some.output_samples, all.output_samples);
+        assert!(!some.damage.is_empty());
+    }
+
+    #[test]
     fn the_simulation_on_a_thread_of_its_own_gives_the_same_signals_and_errors() {
         let plan = group6(", block_s: 0.01");
-        let chain = || ModeChain::new(&plan, &plan.modes[0], 0, "g06").unwrap();
+        let chain =
+            || ModeChain::new(&plan, &plan.modes[0], 0, "g06", OutputSignals::Every).unwrap();
         assert_eq!(
             chain().with_simulation_beside().collect_signals().unwrap(),
             chain().collect_signals().unwrap()
@@ -761,7 +825,14 @@ mod tests {
         )
         .unwrap();
         for beside in [false, true] {
-            let mut chain = ModeChain::new(&unstable, &unstable.modes[0], 0, "g06").unwrap();
+            let mut chain = ModeChain::new(
+                &unstable,
+                &unstable.modes[0],
+                0,
+                "g06",
+                OutputSignals::Analysed,
+            )
+            .unwrap();
             if beside {
                 chain = chain.with_simulation_beside();
             }
@@ -782,7 +853,7 @@ mod tests {
         );
         let plan = Plan::from_yaml("four-speed.yaml", &text).unwrap();
         for planned in &plan.modes {
-            let signals = ModeChain::new(&plan, planned, 0, &planned.mode.id)
+            let signals = ModeChain::new(&plan, planned, 0, &planned.mode.id, OutputSignals::Every)
                 .unwrap()
                 .collect_signals()
                 .unwrap();

@@ -269,6 +269,8 @@ pub struct Simulator<E: Excitation, I: Integrator = Rk4> {
     engine_speed_rad_per_s: f64,
     integrator: I,
     layout: Arc<SignalLayout>,
+    /// Per signal of the whole layout ([`SignalLayout::of`]), whether the blocks carry it.
+    recorded: Vec<bool>,
     state: Vec<f64>,
     derivative: Vec<f64>,
     /// Whether `derivative` is f at the current state with no mesh lead: the record of a sample
@@ -342,27 +344,9 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         }
         let layout = Arc::new(SignalLayout::of(&model));
         let meshes = vec![MeshSample::default(); model.driveline().meshes.len()];
-        let acceleration_columns = model
-            .driveline()
-            .bodies
-            .iter()
-            .enumerate()
-            .filter_map(|(id, body)| Some((body, model.gear_dofs(id)?)))
-            .flat_map(|(body, dofs)| {
-                [
-                    (Quantity::LateralAcceleration, dofs.lateral),
-                    (Quantity::VerticalAcceleration, dofs.vertical),
-                ]
-                .map(|(quantity, dof)| {
-                    let column = layout.index(&Signal::body(&body.name, quantity));
-                    (
-                        column.expect("the layout has every gear's accelerations"),
-                        dof,
-                    )
-                })
-            })
-            .collect();
+        let acceleration_columns = acceleration_columns(&model, &layout);
         let mut sim = Self {
+            recorded: vec![true; layout.len()],
             label: label.into(),
             excitation,
             governor,
@@ -389,6 +373,23 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
     /// The names of the columns of every block.
     pub fn layout(&self) -> &Arc<SignalLayout> {
         &self.layout
+    }
+
+    /// The same simulator with only the signals `kept` in its blocks: a block's every signal is
+    /// a push per fine sample, and where nothing writes the signals the stages read a few.
+    pub fn recording_only(mut self, kept: impl Fn(&Signal) -> bool) -> Self {
+        let whole = SignalLayout::of(&self.model);
+        self.recorded = whole.signals().iter().map(&kept).collect();
+        self.layout = Arc::new(SignalLayout::new(
+            whole
+                .signals()
+                .iter()
+                .filter(|s| kept(s))
+                .cloned()
+                .collect(),
+        ));
+        self.acceleration_columns = acceleration_columns(&self.model, &self.layout);
+        self
     }
 
     /// The settings of this run.
@@ -600,7 +601,12 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         );
         block.time_s.push(t - warmup_s);
         let mut columns = block.columns.iter_mut();
-        let mut push = |x: f64| columns.next().expect("layout matches").push(x);
+        let mut recorded = self.recorded.iter();
+        let mut push = |x: f64| {
+            if *recorded.next().expect("a flag per signal") {
+                columns.next().expect("layout matches").push(x);
+            }
+        };
         push(inputs.engine_torque_nm);
         push(inputs.load_torque_nm);
         for (id, _) in model.driveline().bodies.iter().enumerate() {
@@ -622,6 +628,28 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
             push(model.transmission_error_m(i, q));
         }
     }
+}
+
+/// The columns of `layout` that hold a gear's accelerations, with their coordinates.
+fn acceleration_columns(model: &DrivelineModel, layout: &SignalLayout) -> Vec<(usize, usize)> {
+    model
+        .driveline()
+        .bodies
+        .iter()
+        .enumerate()
+        .filter_map(|(id, body)| Some((body, model.gear_dofs(id)?)))
+        .flat_map(|(body, dofs)| {
+            [
+                (Quantity::LateralAcceleration, dofs.lateral),
+                (Quantity::VerticalAcceleration, dofs.vertical),
+            ]
+            .map(|(quantity, dof)| {
+                let column = layout.index(&Signal::body(&body.name, quantity));
+                column.ok().map(|column| (column, dof))
+            })
+        })
+        .flatten()
+        .collect()
 }
 
 fn driven<'a, E>(
@@ -648,7 +676,7 @@ mod tests {
     use crate::dynamics::driveline::Driveline;
     use crate::dynamics::shao2022::Position;
     use crate::dynamics::shao2022::Shao2022Parameters;
-    use crate::dynamics::signal::{Quantity, Signal};
+    use crate::dynamics::signal::{Owner, Quantity, Signal};
     use crate::dynamics::speed::rpm_to_rad_per_s;
 
     #[derive(Clone, Copy)]
@@ -1111,6 +1139,55 @@ mod tests {
             self.steps.set(self.steps.get() + 1);
             self.rk4.step_from(system, t_s, dt_s, y, derivative);
         }
+    }
+
+    #[test]
+    fn a_simulator_recording_some_signals_gives_the_columns_of_one_recording_all() {
+        let settings = SimulationSettings {
+            duration_s: 0.01,
+            warmup_s: 0.01,
+            sample_rate_hz: 30_000.0,
+            steps_per_sample: 2,
+            margin_samples: 4,
+            accelerations: AccelerationSampling::MeanOverTwoPeriods,
+        };
+        let driveline = Shao2022Parameters::default().full(Position::Pto1000);
+        let mut all = simulator(driveline.clone(), settings).unwrap();
+        // Gear 2's and mesh 2-4's, as a chain of the 1000 position keeps them: among them
+        // accelerations, whose columns the mean over two periods overwrites.
+        let kept = |s: &Signal| match &s.owner {
+            Owner::Body(body) => body == "gear2",
+            Owner::Mesh(mesh) => mesh == "2-4",
+            _ => false,
+        };
+        let mut some = simulator(driveline, settings).unwrap().recording_only(kept);
+        let whole = all.layout().clone();
+        let names: Vec<&str> = some.layout().names().iter().map(String::as_str).collect();
+        assert_eq!(
+            names,
+            whole
+                .signals()
+                .iter()
+                .zip(whole.names())
+                .filter(|(s, _)| kept(s))
+                .map(|(_, n)| n.as_str())
+                .collect::<Vec<_>>()
+        );
+        assert!(names.contains(&"gear2.accel_vertical_g"), "{names:?}");
+        while let Some(a) = all.next_block(97).unwrap() {
+            let b = some.next_block(97).unwrap().expect("as many blocks");
+            assert_eq!(b.time_s, a.time_s);
+            for (column, signal) in b.columns.iter().zip(b.layout.signals()) {
+                // Bit for bit: the same trajectory, the same value recorded.
+                assert_eq!(
+                    column,
+                    a.column(signal).unwrap(),
+                    "{}",
+                    signal.column_name()
+                );
+            }
+        }
+        assert!(some.next_block(97).unwrap().is_none());
     }
 
     #[test]

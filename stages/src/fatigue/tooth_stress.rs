@@ -641,10 +641,16 @@ impl ToothStressStage {
         self.peak_pa[role as usize][failure as usize]
     }
 
-    /// Take in one block; each tooth sample goes to `out`, in time order, up to the sample before
-    /// the block's last.
-    pub fn push(&mut self, block: &SignalBlock, out: &mut impl FnMut(ToothSample)) {
-        let [angle, force, stiffness] = self.columns.map(|c| block.columns[c].as_slice());
+    /// Take in the samples `samples` of one block (a block's part in the analysed window, read
+    /// in place); each tooth sample goes to `out`, in time order, up to the sample before the
+    /// last.
+    pub fn push(
+        &mut self,
+        block: &SignalBlock,
+        samples: std::ops::Range<usize>,
+        out: &mut impl FnMut(ToothSample),
+    ) {
+        let [angle, force, stiffness] = self.columns.map(|c| &block.columns[c][samples.clone()]);
         for ((&theta, &f), &k) in angle.iter().zip(force).zip(stiffness) {
             let sample = MeshSampleAt {
                 position: theta * self.cycles_per_rad + self.feed.phase_offset,
@@ -1143,19 +1149,6 @@ mod tests {
         }
     }
 
-    fn split(block: &SignalBlock, at: usize) -> [SignalBlock; 2] {
-        let part = |r: std::ops::Range<usize>| SignalBlock {
-            layout: block.layout.clone(),
-            time_s: block.time_s[r.clone()].to_vec(),
-            columns: block
-                .columns
-                .iter()
-                .map(|c| c[r.clone()].to_vec())
-                .collect(),
-        };
-        [part(0..at), part(at..block.len())]
-    }
-
     #[test]
     fn every_tooth_reaches_the_continuous_peak_whatever_the_sampling_phase() {
         // 10.5 samples a mesh period: even teeth enter contact on a sample, odd teeth half-way
@@ -1190,7 +1183,7 @@ mod tests {
                 peak[s.tooth as usize] = peak[s.tooth as usize].max(s.stress_pa);
             }
         };
-        stage.push(&block, &mut record);
+        stage.push(&block, 0..block.len(), &mut record);
         stage.finish(&mut record);
         for (tooth, p) in peak.iter().enumerate() {
             // 0.5 %: the peak falls between the four evaluations a sample period (1 − cos(π/42)
@@ -1218,7 +1211,7 @@ mod tests {
         )
         .unwrap();
         let mut emitted = Vec::new();
-        stage.push(&block, &mut |s| emitted.push(s));
+        stage.push(&block, 0..block.len(), &mut |s| emitted.push(s));
         stage.finish(&mut |s| emitted.push(s));
         // The dense history of pinion tooth 5 on the index grid, rebuilt from its samples: an
         // index not emitted repeats the value before it (zero outside contact).
@@ -1255,12 +1248,12 @@ mod tests {
         let sparse = sparse.finish(ResiduePolicy::Half);
         let dense = count_cycles(&dense, RainflowMethod::FourPoint, 0.0, ResiduePolicy::Half);
         assert_eq!(sparse.all(0, 5), Some(dense.cycles.as_slice()));
-        // Split into blocks anywhere, the stage emits the same samples.
+        // Split into parts anywhere, the stage emits the same samples.
         let mut pieces =
             ToothStressStage::new(&block.layout, "2-4", "gear2", model, MeshFeed::ALONE).unwrap();
         let mut again = Vec::new();
-        for part in split(&block, 101) {
-            pieces.push(&part, &mut |s| again.push(s));
+        for part in [0..101, 101..block.len()] {
+            pieces.push(&block, part, &mut |s| again.push(s));
         }
         pieces.finish(&mut |s| again.push(s));
         assert_eq!(again, emitted);
