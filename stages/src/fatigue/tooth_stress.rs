@@ -598,6 +598,9 @@ pub struct ToothStressStage {
     window: Vec<MeshSampleAt>,
     previous: Vec<PairStress>,
     current: Vec<PairStress>,
+    /// The contact changes within the interval in progress, kept so that no interval (one per
+    /// fine sample) allocates.
+    instants: Vec<(f64, f64)>,
     /// Largest stress of any tooth so far, per role and failure mode \[Pa\].
     peak_pa: [[f64; 2]; 2],
 }
@@ -627,6 +630,7 @@ impl ToothStressStage {
             window: Vec::with_capacity(4),
             previous: Vec::new(),
             current: Vec::new(),
+            instants: Vec::new(),
             peak_pa: [[0.0; 2]; 2],
         })
     }
@@ -693,7 +697,8 @@ impl ToothStressStage {
         };
         let (p0, p1) = (w[1].position, w[2].position);
         // (t, mesh position) of every evaluation, t the fraction of the sample period.
-        let mut instants: Vec<(f64, f64)> = Vec::with_capacity(4);
+        let mut instants = std::mem::take(&mut self.instants);
+        instants.clear();
         if p1 > p0 {
             for &phase in &self.change_phases {
                 let change = (p0 - phase).floor() + 1.0 + phase;
@@ -714,6 +719,7 @@ impl ToothStressStage {
                 out,
             );
         }
+        self.instants = instants;
         self.evaluate(p1, w[2].force_n, (start + 1) * INDEX_STEPS_PER_SAMPLE, out);
     }
 
