@@ -674,20 +674,11 @@ fn run_mode(
         chain = chain.with_simulation_beside();
     }
     if !sharing.is_empty() {
-        let dependents = sharing
+        let dependents: Vec<(&Plan, &PlannedMode)> = sharing
             .iter()
-            .map(|(_, t)| {
-                // The same signals as this chain's, whose blocks they read.
-                ModeChain::new(
-                    t.plan,
-                    &t.plan.modes[this_case.mode],
-                    realization,
-                    &label,
-                    signals,
-                )
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        chain = chain.with_dependents(dependents);
+            .map(|(_, t)| (t.plan, &t.plan.modes[this_case.mode]))
+            .collect();
+        chain = chain.with_dependents(&dependents, realization, &label);
     }
     let pair = chain.pairs()[0].clone();
     let histories = &planned.histories.histories;

@@ -217,25 +217,6 @@ impl<'a> ModeChain<'a> {
         label: &str,
         signals: OutputSignals,
     ) -> Result<Self, RunError> {
-        let model = &planned.model;
-        let driveline = model.driveline();
-        let pairs: Vec<EngagedPair> = planned
-            .loaded_meshes()
-            .iter()
-            .map(|&m| {
-                let mesh = &driveline.meshes[m];
-                let pair = driveline
-                    .gear_pair(m)
-                    .expect("a loaded mesh is a gear pair");
-                EngagedPair {
-                    mesh: mesh.name.clone(),
-                    pinion: driveline.bodies[mesh.pinion].name.clone(),
-                    wheel: driveline.bodies[mesh.wheel].name.clone(),
-                    pinion_base_radius_m: pair.pinion.base_radius_m(),
-                    pinion_teeth: pair.pinion.teeth,
-                }
-            })
-            .collect();
         // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer
         // grid; the output sampler takes it down to the output grid the other stages read.
         let factor = fine_grid_factor(plan);
@@ -256,10 +237,6 @@ impl<'a> ModeChain<'a> {
             accelerations,
             ..plan.settings
         };
-        // Sample times from 0 to the duration, half a fine sample of tolerance, without the
-        // margins the filter needs.
-        let half_sample_s = 0.5 / fine.sample_rate_hz;
-        let window_s = (-half_sample_s, plan.settings.duration_s - half_sample_s);
         let engine = EngineTorque {
             mean_nm: planned.engine_torque_nm,
             harmonics: plan.harmonics.clone(),
@@ -268,7 +245,7 @@ impl<'a> ModeChain<'a> {
             .expect("the plan checked the harmonic orders");
         let simulate = Simulator::new(
             label.to_string(),
-            model.clone(),
+            planned.model.clone(),
             excitation,
             plan.governor,
             planned.engine_speed_rad_per_s,
@@ -277,6 +254,7 @@ impl<'a> ModeChain<'a> {
         let simulate = match signals {
             OutputSignals::Every => simulate,
             OutputSignals::Analysed => {
+                let pairs = engaged_pairs(planned);
                 let turned = |body: &str| pairs.iter().any(|p| p.pinion == body || p.wheel == body);
                 simulate.recording_only(|signal| match &signal.owner {
                     Owner::Excitation => true,
@@ -285,88 +263,16 @@ impl<'a> ModeChain<'a> {
                 })
             }
         };
-        let layout = simulate.layout().clone();
-        let sampler = OutputSampler::new(
-            &layout,
-            factor as usize,
-            plan.settings.sample_count(),
-            plan.anti_aliasing.clone(),
+        let downstream = Downstream::new(plan, planned, realization, label, simulate.layout());
+        debug_assert_eq!(
+            downstream.sampler.margin_samples(),
+            simulate.settings().margin_samples
         );
-        debug_assert_eq!(sampler.margin_samples(), simulate.settings().margin_samples);
-        let stages = plan.stages;
-        let fatigue = &plan.fatigue;
-        let mesh_force: Vec<MeshForceStage> = pairs
-            .iter()
-            .filter(|_| stages.mesh_force)
-            .map(|pair| {
-                MeshForceStage::new(&layout, pair).expect("the blocks carry the pair's signals")
-            })
-            .collect();
-        // The spectra are written for realization 0 only.
-        let load_spectrum = (stages.mesh_force && realization == 0).then(|| {
-            let first = planned.loaded_meshes()[0];
-            let pinion = driveline.gear_pair(first).expect("a gear pair").pinion;
-            LoadSpectrumStage::new(
-                &layout,
-                &pairs[0].force(),
-                planned.mode.pto_torque_nm,
-                planned.engine_torque_nm / pinion.base_radius_m(),
-                fatigue.method,
-            )
-            .expect("simulate writes the load and the pair's force")
-        });
-        let histories = &planned.histories;
-        let tooth_stress: Vec<ToothStressStage> = planned
-            .loaded_meshes()
-            .iter()
-            .zip(&pairs)
-            .zip(&histories.feeds)
-            .zip(&planned.load_factors)
-            .filter(|_| stages.tooth_stress)
-            .map(|(((&m, pair), &feed), factors)| {
-                let teeth = ToothStressModel::new(
-                    &driveline
-                        .gear_pair(m)
-                        .expect("the plan built the model from gears"),
-                    &driveline.material,
-                    model.mesh_stiffness(m).clone(),
-                    model.mesh_conditions(m).contact,
-                    factors.applied,
-                )
-                .expect("the plan checked the rims");
-                ToothStressStage::new(&layout, &pair.mesh, &pair.pinion, teeth, feed)
-                    .expect("simulate writes the pair's signals")
-            })
-            .collect();
-        let rainflow = (stages.tooth_stress && stages.rainflow).then(|| {
-            let teeth: Vec<u32> = histories.histories.iter().map(|h| h.teeth).collect();
-            let hysteresis = vec![fatigue.hysteresis_pa; teeth.len()];
-            ToothRainflow::new(&teeth, fatigue.method, &hysteresis, plan.cycles)
-        });
-        let merge =
-            (stages.tooth_stress && histories.merged()).then(|| HistoryMerge::new(histories));
         Ok(Self {
             block_samples: plan.block_samples * factor as usize,
             beside: false,
             dependents: Vec::new(),
-            downstream: Downstream {
-                plan,
-                planned,
-                pairs,
-                sampler,
-                window_s,
-                fine_rate_hz: simulate.settings().sample_rate_hz,
-                mesh_force,
-                load_spectrum,
-                tooth_stress,
-                merge,
-                mesh_samples: Vec::new(),
-                tooth_samples: Vec::new(),
-                rainflow,
-                output_samples: 0,
-                warmed_up: false,
-                timer: StageTimer::new(label),
-            },
+            downstream,
             simulate,
         })
     }
@@ -380,18 +286,21 @@ impl<'a> ModeChain<'a> {
     }
 
     /// The same chain with each block of its simulation through the stages of `dependents` as
-    /// well: chains of plans whose simulation is this one's (their complete files differ only in
-    /// what sets the stresses from it), whose own simulators are not run. Their outcomes are
-    /// the outcome's [`ModeOutcome::dependents`], in their order.
-    pub fn with_dependents(mut self, dependents: Vec<ModeChain<'a>>) -> Self {
-        for dependent in &dependents {
-            assert_eq!(
-                dependent.layout(),
-                self.layout(),
-                "a dependent reads the blocks of this chain's simulation"
-            );
-        }
-        self.dependents = dependents.into_iter().map(|c| c.downstream).collect();
+    /// well, each a plan's mode in the same `realization` (`label` naming it in the timings):
+    /// plans whose simulation is this one's (their complete files differ only in what sets the
+    /// stresses from it), which simulate nothing themselves. Their outcomes are the outcome's
+    /// [`ModeOutcome::dependents`], in their order.
+    pub fn with_dependents(
+        mut self,
+        dependents: &[(&'a Plan, &'a PlannedMode)],
+        realization: u32,
+        label: &str,
+    ) -> Self {
+        let layout = self.simulate.layout();
+        self.dependents = dependents
+            .iter()
+            .map(|&(plan, planned)| Downstream::new(plan, planned, realization, label, layout))
+            .collect();
         self
     }
 
@@ -470,7 +379,125 @@ impl<'a> ModeChain<'a> {
     }
 }
 
+/// The loaded pairs of `planned`, from the engine to the load.
+fn engaged_pairs(planned: &PlannedMode) -> Vec<EngagedPair> {
+    let driveline = planned.model.driveline();
+    planned
+        .loaded_meshes()
+        .iter()
+        .map(|&m| {
+            let mesh = &driveline.meshes[m];
+            let pair = driveline
+                .gear_pair(m)
+                .expect("a loaded mesh is a gear pair");
+            EngagedPair {
+                mesh: mesh.name.clone(),
+                pinion: driveline.bodies[mesh.pinion].name.clone(),
+                wheel: driveline.bodies[mesh.wheel].name.clone(),
+                pinion_base_radius_m: pair.pinion.base_radius_m(),
+                pinion_teeth: pair.pinion.teeth,
+            }
+        })
+        .collect()
+}
+
 impl<'a> Downstream<'a> {
+    /// The stages of `plan` after `simulate` for `planned` in `realization`, reading fine blocks
+    /// of `layout`; `label` names the mode in the timings.
+    fn new(
+        plan: &'a Plan,
+        planned: &'a PlannedMode,
+        realization: u32,
+        label: &str,
+        layout: &Arc<SignalLayout>,
+    ) -> Self {
+        let model = &planned.model;
+        let driveline = model.driveline();
+        let pairs = engaged_pairs(planned);
+        let factor = fine_grid_factor(plan);
+        let sampler = OutputSampler::new(
+            layout,
+            factor as usize,
+            plan.settings.sample_count(),
+            plan.anti_aliasing.clone(),
+        );
+        let fine_rate_hz = plan.settings.sample_rate_hz * f64::from(factor);
+        // Sample times from 0 to the duration, half a fine sample of tolerance, without the
+        // margins the filter needs.
+        let half_sample_s = 0.5 / fine_rate_hz;
+        let window_s = (-half_sample_s, plan.settings.duration_s - half_sample_s);
+        let stages = plan.stages;
+        let fatigue = &plan.fatigue;
+        let mesh_force: Vec<MeshForceStage> = pairs
+            .iter()
+            .filter(|_| stages.mesh_force)
+            .map(|pair| {
+                MeshForceStage::new(layout, pair).expect("the blocks carry the pair's signals")
+            })
+            .collect();
+        // The spectra are written for realization 0 only.
+        let load_spectrum = (stages.mesh_force && realization == 0).then(|| {
+            let first = planned.loaded_meshes()[0];
+            let pinion = driveline.gear_pair(first).expect("a gear pair").pinion;
+            LoadSpectrumStage::new(
+                layout,
+                &pairs[0].force(),
+                planned.mode.pto_torque_nm,
+                planned.engine_torque_nm / pinion.base_radius_m(),
+                fatigue.method,
+            )
+            .expect("simulate writes the load and the pair's force")
+        });
+        let histories = &planned.histories;
+        let tooth_stress: Vec<ToothStressStage> = planned
+            .loaded_meshes()
+            .iter()
+            .zip(&pairs)
+            .zip(&histories.feeds)
+            .zip(&planned.load_factors)
+            .filter(|_| stages.tooth_stress)
+            .map(|(((&m, pair), &feed), factors)| {
+                let teeth = ToothStressModel::new(
+                    &driveline
+                        .gear_pair(m)
+                        .expect("the plan built the model from gears"),
+                    &driveline.material,
+                    model.mesh_stiffness(m).clone(),
+                    model.mesh_conditions(m).contact,
+                    factors.applied,
+                )
+                .expect("the plan checked the rims");
+                ToothStressStage::new(layout, &pair.mesh, &pair.pinion, teeth, feed)
+                    .expect("simulate writes the pair's signals")
+            })
+            .collect();
+        let rainflow = (stages.tooth_stress && stages.rainflow).then(|| {
+            let teeth: Vec<u32> = histories.histories.iter().map(|h| h.teeth).collect();
+            let hysteresis = vec![fatigue.hysteresis_pa; teeth.len()];
+            ToothRainflow::new(&teeth, fatigue.method, &hysteresis, plan.cycles)
+        });
+        let merge =
+            (stages.tooth_stress && histories.merged()).then(|| HistoryMerge::new(histories));
+        Self {
+            plan,
+            planned,
+            pairs,
+            sampler,
+            window_s,
+            fine_rate_hz,
+            mesh_force,
+            load_spectrum,
+            tooth_stress,
+            merge,
+            mesh_samples: Vec::new(),
+            tooth_samples: Vec::new(),
+            rainflow,
+            output_samples: 0,
+            warmed_up: false,
+            timer: StageTimer::new(label),
+        }
+    }
+
     /// A block through the stages of a chain's dependents, which have no outputs of their own.
     fn dependents_block(dependents: &mut [Downstream], fine: &SignalBlock) -> Result<(), RunError> {
         for dependent in dependents {
