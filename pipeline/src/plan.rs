@@ -318,7 +318,7 @@ const STATIC_TE_POINTS: usize = 1024;
 /// docs/performance.md, the default sweep's 18.2–23.2 s of CPU over its 24 modes' 1.87e7
 /// estimated steps (0.97–1.24 µs), 2026-12-21 to 12-25, with the instantaneous contact. A
 /// study's points record only what their stages read and take about 0.75 µs (the design
-/// review's 338–343 s over the 4.5e8 steps it simulates, 2026-12-25): the estimate errs high
+/// review's 335–343 s over the 4.5e8 steps it simulates, 2026-12-25): the estimate errs high
 /// for them. Another machine differs; the estimate says what a run will cost relative to
 /// another.
 pub const CPU_S_PER_STEP: f64 = 1.0e-6;
