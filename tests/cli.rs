@@ -274,6 +274,50 @@ fn folder_bytes(dir: &Path) -> u64 {
 }
 
 #[test]
+fn a_run_writes_the_same_tables_whether_or_not_it_writes_its_signals() {
+    // Without a signals file (or a recording) a case records only the signals its stages and
+    // report read; with one, every signal. The tables come from the same samples, bit for bit.
+    let run = |name: &str, outputs: &str| {
+        let (file, out) = pipeline_file(
+            name,
+            &format!(
+                "name: carried\noutput: OUT\ndriveline: {{ preset: shao2022 }}\n\
+                 drive_modes: {{ preset: table5, only: [pto540-g01] }}\n\
+                 simulation: {{ duration_s: 0.5, warmup_s: 0.5 }}\n{outputs}\
+                 stages: [simulate, mesh_force, tooth_stress, rainflow, damage, report]\n\
+                 rerun: off\n"
+            ),
+        );
+        crate::field::run_ok(&["run", file.to_str().unwrap()]);
+        out
+    };
+    let every = run("carried-every", "outputs: { signals: full }\n");
+    let analysed = run("carried-analysed", "");
+    // The signals file holds the idle 1000 pair's gears too, which the analysis does not read.
+    let signals =
+        ParquetReader::new(std::fs::File::open(every.join("signals/pto540-g01.parquet")).unwrap())
+            .finish()
+            .unwrap();
+    assert!(signals.column("gear4.accel_lateral_g").is_ok());
+    assert!(!analysed.join("signals").exists());
+    for table in [
+        "summary.csv",
+        "damage.csv",
+        "duty_cycle.csv",
+        "rating.csv",
+        "mesh_stiffness.csv",
+        "spectra/pto540-g01.parquet",
+        "cycles/pto540-g01.parquet",
+    ] {
+        assert!(
+            std::fs::read(every.join(table)).unwrap()
+                == std::fs::read(analysed.join(table)).unwrap(),
+            "{table} differs"
+        );
+    }
+}
+
+#[test]
 fn the_streamed_percentiles_are_within_their_bound_of_the_written_signals() {
     // Group 6 of the 1000 position as the default sweep runs it, with every signal sample written.
     let dir = scratch("percentiles");

@@ -38,6 +38,7 @@ mod sampling;
 pub(crate) use complete::{lay_over, Lists};
 pub(crate) use file_names::{is_folder_name, is_id};
 pub(crate) use footprint::{CASE_RECORD_BYTES, REPORT_BYTES};
+pub use sampling::FILTERED_ACCELERATIONS;
 
 /// A pipeline that cannot be run as written: which file, which field, where, and what was
 /// expected.
@@ -317,10 +318,10 @@ const STATIC_TE_POINTS: usize = 1024;
 /// CPU time of the whole chain per integration step \[s\]: on the 2-core VM of
 /// docs/performance.md, the default sweep's 18.2–23.2 s of CPU over its 24 modes' 1.87e7
 /// estimated steps (0.97–1.24 µs), 2026-12-21 to 12-25, with the instantaneous contact. A
-/// study's points record only what their stages read and take about 0.75 µs (the design
-/// review's 335–343 s over the 4.5e8 steps it simulates, 2026-12-25): the estimate errs high
-/// for them. Another machine differs; the estimate says what a run will cost relative to
-/// another.
+/// study's points record only what their stages read and write no cycles or recording: on
+/// 2026-12-25, when the default sweep took 0.94 µs a step, the design review took 335–343 s
+/// over the 4.5e8 steps it simulates (0.75 µs), and the estimate errs high for them. Another
+/// machine differs; the estimate says what a run will cost relative to another.
 pub const CPU_S_PER_STEP: f64 = 1.0e-6;
 
 /// The size of a run before it starts.

@@ -664,12 +664,12 @@ fn run_mode(
         CaseRecording::Off => false,
         CaseRecording::Shared(_) | CaseRecording::PerMode => plan.recording.is_some(),
     };
-    let signals = if writes && (plan.signals.decimation().is_some() || records) {
+    let carried = if writes && (plan.signals.decimation().is_some() || records) {
         OutputSignals::Every
     } else {
         OutputSignals::Analysed
     };
-    let mut chain = ModeChain::new(plan, planned, realization, &label, signals)?;
+    let mut chain = ModeChain::new(plan, planned, realization, &label, carried)?;
     if beside {
         chain = chain.with_simulation_beside();
     }
@@ -718,7 +718,11 @@ fn run_mode(
         None => None,
     };
     let mut traces = (plan.stages.report && writes).then(|| {
-        let column = |signal: Signal| layout.index(&signal).expect("simulate writes every signal");
+        let column = |signal: Signal| {
+            layout
+                .index(&signal)
+                .expect("the blocks carry the loaded pair's signals")
+        };
         TraceRecorder::new(
             column(pair.force()),
             column(Signal::body(&pair.pinion, Quantity::LateralAcceleration)),

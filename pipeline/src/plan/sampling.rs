@@ -8,11 +8,16 @@ use ptolife_stages::dynamics::output_sampler::AntiAliasing;
 use ptolife_stages::dynamics::output_sampler::AntiAliasingFilter;
 use ptolife_stages::dynamics::simulate::{AccelerationSampling, SimulationSettings};
 
+/// How the simulator samples the accelerations the anti-aliasing filter takes in: their means
+/// over two fine periods, as an acquisition's integrating front end does, whose response the
+/// filter equalises.
+pub const FILTERED_ACCELERATIONS: AccelerationSampling = AccelerationSampling::MeanOverTwoPeriods;
+
 impl Resolver<'_> {
     /// The anti-aliasing filter, checked against the fine grid it reads and the warm-up its
-    /// lead-in comes out of, and designed for that grid, fed the mean accelerations the
-    /// simulator gives it: once per plan, for every case (its taps integrate over the band, a
-    /// tenth of a second of CPU).
+    /// lead-in comes out of, and designed for that grid, fed the accelerations as the simulator
+    /// samples them for it ([`FILTERED_ACCELERATIONS`]): once per plan, for every case (its taps
+    /// integrate over the band, 85 million instructions, about 0.01 s).
     pub(super) fn anti_aliasing(
         &self,
         spec: &AntiAliasingSpec,
@@ -62,11 +67,7 @@ impl Resolver<'_> {
                 ),
             ));
         }
-        let designed = AntiAliasingFilter::design(
-            &filter,
-            factor as usize,
-            AccelerationSampling::MeanOverTwoPeriods,
-        );
+        let designed = AntiAliasingFilter::design(&filter, factor as usize, FILTERED_ACCELERATIONS);
         let delay_samples = designed.delay();
         let fine_rate = settings.sample_rate_hz * f64::from(factor);
         let lead_in_s = delay_samples as f64 / fine_rate;

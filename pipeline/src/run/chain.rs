@@ -5,7 +5,7 @@
 //! is a [`ModeOutput`]: the chain hands each its blocks, times it, and owns none of them.
 
 use super::RunError;
-use crate::plan::{LoadPlan, Plan, PlannedMode};
+use crate::plan::{LoadPlan, Plan, PlannedMode, FILTERED_ACCELERATIONS};
 use ptolife_load_spectra::load_spectrum::{LoadSpectra, LoadSpectrumStage};
 use ptolife_load_spectra::{
     derive_seed, DriveExcitation, EngineTorque, LoadTorque, MeasuredLoad, RotaryTillerLoad,
@@ -92,7 +92,9 @@ impl StageTimer {
 }
 
 /// A reader of a mode's output blocks and tooth samples that is not a stage: a file, the
-/// recording, the report's traces.
+/// recording, the report's traces. The blocks carry every signal only in a chain built with
+/// [`OutputSignals::Every`]; otherwise only the analysed ones (the excitation, the loaded meshes
+/// and their gears), and an output reading another must make its case's chain `Every`.
 pub trait ModeOutput {
     /// What the timer charges its time to.
     fn timed(&self) -> Timed;
@@ -104,8 +106,8 @@ pub trait ModeOutput {
     fn tooth_samples(&mut self, _samples: &[ToothSample]) {}
 }
 
-/// Every output block of a mode, kept in memory: the whole signal record, for the validation
-/// tests and the benchmark.
+/// Every output block of a mode, kept in memory: the whole record of the signals its chain
+/// carries, for the validation tests and the benchmark.
 #[derive(Debug, Clone, Default)]
 pub struct SignalCollector {
     signals: Option<SignalBlock>,
@@ -220,10 +222,9 @@ impl<'a> ModeChain<'a> {
         // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer
         // grid; the output sampler takes it down to the output grid the other stages read.
         let factor = fine_grid_factor(plan);
-        // With the filter, the simulator gives it the mean accelerations an acquisition's
-        // integrating front end takes in, and the filter equalises that mean's response.
+        // With the filter, the simulator samples the accelerations as the filter was designed for.
         let accelerations = if plan.anti_aliasing.is_some() {
-            AccelerationSampling::MeanOverTwoPeriods
+            FILTERED_ACCELERATIONS
         } else {
             AccelerationSampling::Instantaneous
         };
@@ -255,19 +256,16 @@ impl<'a> ModeChain<'a> {
             OutputSignals::Every => simulate,
             OutputSignals::Analysed => {
                 let pairs = engaged_pairs(planned);
-                let turned = |body: &str| pairs.iter().any(|p| p.pinion == body || p.wheel == body);
+                let of_a_loaded_mesh =
+                    |body: &str| pairs.iter().any(|p| p.pinion == body || p.wheel == body);
                 simulate.recording_only(|signal| match &signal.owner {
                     Owner::Excitation => true,
-                    Owner::Body(gear) | Owner::Flank(gear, _) => turned(gear),
+                    Owner::Body(gear) | Owner::Flank(gear, _) => of_a_loaded_mesh(gear),
                     Owner::Mesh(mesh) => pairs.iter().any(|p| &p.mesh == mesh),
                 })
             }
         };
         let downstream = Downstream::new(plan, planned, realization, label, simulate.layout());
-        debug_assert_eq!(
-            downstream.sampler.margin_samples(),
-            simulate.settings().margin_samples
-        );
         Ok(Self {
             block_samples: plan.block_samples * factor as usize,
             beside: false,
@@ -296,10 +294,17 @@ impl<'a> ModeChain<'a> {
         realization: u32,
         label: &str,
     ) -> Self {
-        let layout = self.simulate.layout();
+        let (layout, fine) = (self.simulate.layout(), self.simulate.settings());
         self.dependents = dependents
             .iter()
-            .map(|&(plan, planned)| Downstream::new(plan, planned, realization, label, layout))
+            .map(|&(plan, planned)| {
+                let dependent = Downstream::new(plan, planned, realization, label, layout);
+                // Its stages read this simulation's grid: the same rate, window and margins.
+                assert_eq!(dependent.fine_rate_hz, fine.sample_rate_hz);
+                assert_eq!(dependent.window_s, self.downstream.window_s);
+                assert_eq!(dependent.sampler.margin_samples(), fine.margin_samples);
+                dependent
+            })
             .collect();
         self
     }
@@ -828,8 +833,10 @@ mod tests {
         assert_eq!(some.mesh, all.mesh);
         assert_eq!(some.stress_peaks_pa, all.stress_peaks_pa);
         assert_eq!(some.damage, all.damage);
+        assert_eq!(some.spectra, all.spectra);
+        assert_eq!(some.cycles, all.cycles);
         assert_eq!(some.output_samples, all.output_samples);
-        assert!(!some.damage.is_empty());
+        assert!(!some.damage.is_empty() && some.spectra.is_some() && some.cycles.is_some());
     }
 
     #[test]

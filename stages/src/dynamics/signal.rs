@@ -327,24 +327,6 @@ impl SignalBlock {
         first..last.max(first)
     }
 
-    /// The samples at times from `start_s` (inclusive) to `end_s` (exclusive).
-    pub fn within(&self, start_s: f64, end_s: f64) -> SignalBlock {
-        self.samples(self.range_within(start_s, end_s))
-    }
-
-    /// The samples at the indices `range`.
-    pub fn samples(&self, range: std::ops::Range<usize>) -> SignalBlock {
-        SignalBlock {
-            layout: self.layout.clone(),
-            time_s: self.time_s[range.clone()].to_vec(),
-            columns: self
-                .columns
-                .iter()
-                .map(|c| c[range.clone()].to_vec())
-                .collect(),
-        }
-    }
-
     /// Append `other`, which must have the same layout.
     pub fn append(&mut self, other: &SignalBlock) {
         debug_assert_eq!(self.layout, other.layout);

@@ -344,7 +344,7 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         }
         let layout = Arc::new(SignalLayout::of(&model));
         let meshes = vec![MeshSample::default(); model.driveline().meshes.len()];
-        let acceleration_columns = acceleration_columns(&model, &layout);
+        let acceleration_columns = acceleration_columns(&model, &layout, |_| true);
         let mut sim = Self {
             recorded: vec![true; layout.len()],
             label: label.into(),
@@ -375,20 +375,26 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
         &self.layout
     }
 
-    /// The same simulator with only the signals `kept` in its blocks: a block's every signal is
-    /// a push per fine sample, and where nothing writes the signals the stages read a few.
+    /// The same simulator with only the signals `kept` in its blocks, before its first block: a
+    /// block's every signal is a push per fine sample, and where nothing writes the signals the
+    /// stages read a few.
     pub fn recording_only(mut self, kept: impl Fn(&Signal) -> bool) -> Self {
+        assert!(
+            self.emitted == 0 && !self.warmed_up,
+            "before the first block"
+        );
         let whole = SignalLayout::of(&self.model);
         self.recorded = whole.signals().iter().map(&kept).collect();
         self.layout = Arc::new(SignalLayout::new(
             whole
                 .signals()
                 .iter()
-                .filter(|s| kept(s))
-                .cloned()
+                .zip(&self.recorded)
+                .filter(|(_, &recorded)| recorded)
+                .map(|(signal, _)| signal.clone())
                 .collect(),
         ));
-        self.acceleration_columns = acceleration_columns(&self.model, &self.layout);
+        self.acceleration_columns = acceleration_columns(&self.model, &self.layout, kept);
         self
     }
 
@@ -630,8 +636,13 @@ impl<E: Excitation, I: Integrator> Simulator<E, I> {
     }
 }
 
-/// The columns of `layout` that hold a gear's accelerations, with their coordinates.
-fn acceleration_columns(model: &DrivelineModel, layout: &SignalLayout) -> Vec<(usize, usize)> {
+/// The columns of `layout` that hold the `kept` accelerations of the gears, with their
+/// coordinates; `layout` holds every kept signal.
+fn acceleration_columns(
+    model: &DrivelineModel,
+    layout: &SignalLayout,
+    kept: impl Fn(&Signal) -> bool,
+) -> Vec<(usize, usize)> {
     model
         .driveline()
         .bodies
@@ -643,12 +654,13 @@ fn acceleration_columns(model: &DrivelineModel, layout: &SignalLayout) -> Vec<(u
                 (Quantity::LateralAcceleration, dofs.lateral),
                 (Quantity::VerticalAcceleration, dofs.vertical),
             ]
-            .map(|(quantity, dof)| {
-                let column = layout.index(&Signal::body(&body.name, quantity));
-                column.ok().map(|column| (column, dof))
-            })
+            .map(|(quantity, dof)| (Signal::body(&body.name, quantity), dof))
         })
-        .flatten()
+        .filter(|(signal, _)| kept(signal))
+        .map(|(signal, dof)| {
+            let column = layout.index(&signal);
+            (column.expect("the layout has every kept acceleration"), dof)
+        })
         .collect()
 }
 
