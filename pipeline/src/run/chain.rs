@@ -221,23 +221,7 @@ impl<'a> ModeChain<'a> {
     ) -> Result<Self, RunError> {
         // With the tooth stresses or the anti-aliasing filter, the simulator samples the finer
         // grid; the output sampler takes it down to the output grid the other stages read.
-        let factor = fine_grid_factor(plan);
-        // With the filter, the simulator samples the accelerations as the filter was designed for.
-        let accelerations = if plan.anti_aliasing.is_some() {
-            FILTERED_ACCELERATIONS
-        } else {
-            AccelerationSampling::Instantaneous
-        };
-        let fine = SimulationSettings {
-            sample_rate_hz: plan.settings.sample_rate_hz * f64::from(factor),
-            steps_per_sample: plan.settings.steps_per_sample / factor,
-            margin_samples: plan
-                .anti_aliasing
-                .as_ref()
-                .map_or(0, AntiAliasingFilter::delay),
-            accelerations,
-            ..plan.settings
-        };
+        let fine = fine_grid(plan);
         let engine = EngineTorque {
             mean_nm: planned.engine_torque_nm,
             harmonics: plan.harmonics.clone(),
@@ -267,7 +251,7 @@ impl<'a> ModeChain<'a> {
         };
         let downstream = Downstream::new(plan, planned, realization, label, simulate.layout());
         Ok(Self {
-            block_samples: plan.block_samples * factor as usize,
+            block_samples: plan.block_samples * fine_grid_factor(plan) as usize,
             beside: false,
             dependents: Vec::new(),
             downstream,
@@ -294,16 +278,13 @@ impl<'a> ModeChain<'a> {
         realization: u32,
         label: &str,
     ) -> Self {
-        let (layout, fine) = (self.simulate.layout(), self.simulate.settings());
+        let layout = self.simulate.layout();
         self.dependents = dependents
             .iter()
             .map(|&(plan, planned)| {
-                let dependent = Downstream::new(plan, planned, realization, label, layout);
-                // Its stages read this simulation's grid: the same rate, window and margins.
-                assert_eq!(dependent.fine_rate_hz, fine.sample_rate_hz);
-                assert_eq!(dependent.window_s, self.downstream.window_s);
-                assert_eq!(dependent.sampler.margin_samples(), fine.margin_samples);
-                dependent
+                // Its stages read this simulation's grid, and would read their own the same.
+                assert_eq!(&fine_grid(plan), self.simulate.settings());
+                Downstream::new(plan, planned, realization, label, layout)
             })
             .collect();
         self
@@ -419,14 +400,13 @@ impl<'a> Downstream<'a> {
         let model = &planned.model;
         let driveline = model.driveline();
         let pairs = engaged_pairs(planned);
-        let factor = fine_grid_factor(plan);
         let sampler = OutputSampler::new(
             layout,
-            factor as usize,
+            fine_grid_factor(plan) as usize,
             plan.settings.sample_count(),
             plan.anti_aliasing.clone(),
         );
-        let fine_rate_hz = plan.settings.sample_rate_hz * f64::from(factor);
+        let fine_rate_hz = fine_grid(plan).sample_rate_hz;
         // Sample times from 0 to the duration, half a fine sample of tolerance, without the
         // margins the filter needs.
         let half_sample_s = 0.5 / fine_rate_hz;
@@ -727,6 +707,27 @@ pub(crate) fn rate_mode(
         &planned.rating.curves,
         plan.settings.duration_s,
     )
+}
+
+/// The settings `plan`'s simulator runs with: its fine grid, the margins the anti-aliasing
+/// filter reads either side of the window, and the accelerations sampled as the filter was
+/// designed for.
+fn fine_grid(plan: &Plan) -> SimulationSettings {
+    let factor = fine_grid_factor(plan);
+    SimulationSettings {
+        sample_rate_hz: plan.settings.sample_rate_hz * f64::from(factor),
+        steps_per_sample: plan.settings.steps_per_sample / factor,
+        margin_samples: plan
+            .anti_aliasing
+            .as_ref()
+            .map_or(0, AntiAliasingFilter::delay),
+        accelerations: if plan.anti_aliasing.is_some() {
+            FILTERED_ACCELERATIONS
+        } else {
+            AccelerationSampling::Instantaneous
+        },
+        ..plan.settings
+    }
 }
 
 /// The fine grid over the output rate: the plan's oversampling when the tooth stresses or the
